@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.22)
+project(isocast VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ISOCAST_WERROR "Treat warnings as errors (CI)" OFF)
+option(ISOCAST_BUILD_TESTS "Build the test suite" ON)
+option(ISOCAST_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" OFF)
+
+include(GNUInstallDirs)
+find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(NiftiLib REQUIRED)       # Debian libnifti2-dev: NIfTI-1 and NIfTI-2
+find_package(CLI11 REQUIRED CONFIG)   # command-line parsing, header-only
+find_package(nlohmann_json 3 REQUIRED)
+
+set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
+if(ISOCAST_WERROR)
+  list(APPEND ISOCAST_WARNINGS -Werror)
+endif()
+
+add_subdirectory(src)
+add_subdirectory(apps)
+if(ISOCAST_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ISOCAST_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Installed package: find_package(isocast) gives isocast::isocast.
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/isocast DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT isocastTargets NAMESPACE isocast:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/isocast)
+configure_package_config_file(cmake/isocastConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/isocastConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/isocast)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/isocastConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isocastConfig.cmake cmake/FindNiftiLib.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/isocastConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/isocast)

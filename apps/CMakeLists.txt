@@ -1,0 +1,6 @@
+file(GLOB ISOCAST_CLI_SOURCES CONFIGURE_DEPENDS isocast/*.cpp)
+add_executable(isocast_cli ${ISOCAST_CLI_SOURCES})
+set_target_properties(isocast_cli PROPERTIES OUTPUT_NAME isocast RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_compile_options(isocast_cli PRIVATE ${ISOCAST_WARNINGS})
+target_link_libraries(isocast_cli PRIVATE isocast nlohmann_json::nlohmann_json CLI11::CLI11)
+install(TARGETS isocast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,150 @@
+// `isocast render`: one frame of one volume, to PNG, with statistics and optional fidelity
+// against the baseline.
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "isocast/error.h"
+#include "isocast/fidelity.h"
+#include "isocast/io.h"
+#include "volume_options.h"
+#include "volume_source.h"
+
+namespace isocast::cli {
+namespace {
+
+struct RenderOptions {
+  VolumeOptions volume;
+  std::string volume_spec = "builtin:torus";
+  int builtin_size = 128;
+  std::vector<std::string> iso;
+  std::string size = "512x512", view, background = "000000", method = "baseline", backend = "cpu";
+  CameraParams camera;
+  RenderSettings settings;
+  std::string out = "isocast.png", depth, stats, classes, aux, diff;
+  bool compare_baseline = false;
+};
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!(f << text << "\n")) throw InputError(path + ": cannot write the file");
+}
+
+int run(RenderOptions& o) {
+  OpenedVolume opened = open_volume(o.volume_spec, to_load_options(o.volume), o.builtin_size);
+  RenderSettings& rs = o.settings;
+  for (const auto& text : o.iso) rs.surfaces.push_back(parse_surface(text));
+  if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces;
+  rs.background = parse_rgb(o.background, "--background");
+  rs.method = o.method == "twopass" ? Method::TwoPass : Method::Baseline;
+  parse_size(o.size, o.camera.width, o.camera.height);
+  if (!o.view.empty()) o.camera.apply(*parse_view_preset(o.view));
+  if (o.backend != "cpu")
+    throw InputError("--backend " + o.backend + ": only the cpu backend is built so far");
+
+  const Camera camera = make_orbit_camera(opened.volume, o.camera);
+  auto renderer = make_cpu_renderer();
+  const Frame frame = renderer->render(opened.volume, camera, rs);
+  write_png(o.out, frame.color);
+  if (!o.depth.empty()) write_depth(o.depth, frame.depth);
+  if (!o.classes.empty()) write_png(o.classes, class_image(frame));
+  if (!o.aux.empty()) {
+    if (frame.aux_depth.empty()) throw InputError("--aux needs --method twopass");
+    write_png(o.aux, aux_image(frame));
+  }
+
+  const FrameStats& s = frame.stats;
+  nlohmann::ordered_json stats = nlohmann::ordered_json::parse(s.to_json());
+  stats["volume"] = opened.volume.source;
+  std::printf("%s: %dx%d %s n=%d, %llu samples (%.1f per pixel), %.1f ms, %d threads -> %s\n",
+              opened.volume.source.c_str(), s.width, s.height, s.method.c_str(), s.n,
+              static_cast<unsigned long long>(s.samples),
+              double(s.samples) / (double(s.width) * s.height), s.time_ms, s.threads,
+              o.out.c_str());
+
+  if (o.compare_baseline || !o.diff.empty()) {
+    RenderSettings base = rs;
+    base.method = Method::Baseline;
+    const Frame ref = renderer->render(opened.volume, camera, base);
+    const Fidelity f = compare_frames(frame, ref, s.step);
+    nlohmann::ordered_json fj = nlohmann::ordered_json::parse(f.to_json());
+    fj["baseline_samples"] = ref.stats.samples;
+    fj["baseline_time_ms"] = ref.stats.time_ms;
+    fj["speedup_samples"] = s.samples ? double(ref.stats.samples) / double(s.samples) : 0.0;
+    fj["speedup_time"] = s.time_ms > 0 ? ref.stats.time_ms / s.time_ms : 0.0;
+    stats["fidelity"] = fj;
+    std::printf(
+        "fidelity vs baseline: %llu hit/miss mismatches (%.4f%%), %llu layer mismatches, "
+        "max depth error %.3f steps, PSNR %s dB; speed-up %.2fx samples, %.2fx time\n",
+        static_cast<unsigned long long>(f.hit_miss_mismatch), 100 * f.hit_miss_share(),
+        static_cast<unsigned long long>(f.layer_mismatch), f.max_depth_error_steps,
+        std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db).c_str(),
+        fj["speedup_samples"].get<double>(), fj["speedup_time"].get<double>());
+    if (!o.diff.empty()) write_png(o.diff, difference_image(frame, ref));
+  }
+  if (!o.stats.empty()) write_text(o.stats, stats.dump(2));
+  return 0;
+}
+
+}  // namespace
+
+Action add_render_command(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* c = app.add_subcommand("render", "Render one frame of a volume's isosurfaces to PNG");
+  c->add_option("--volume", o->volume_spec,
+                "Volume file (NRRD, MetaImage, NIfTI, raw) or builtin:NAME")
+      ->capture_default_str();
+  c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume")
+      ->check(CLI::Range(8, 1024))
+      ->capture_default_str();
+  add_volume_options(*c, o->volume);
+  c->add_option("--iso", o->iso,
+                "Isosurface VALUE[:RRGGBB[:OPACITY]], repeatable; "
+                "default: the built-in's own or a suggested value")
+      ->allow_extra_args(false);
+  c->add_option("--size", o->size, "Image size WxH")->capture_default_str();
+  c->add_option("--view", o->view, "Anatomical view preset")
+      ->check(CLI::IsMember({"anterior", "posterior", "left", "right", "superior", "inferior"}));
+  c->add_option("--azimuth", o->camera.azimuth_deg,
+                "Degrees about the superior axis (0: anterior)");
+  c->add_option("--elevation", o->camera.elevation_deg, "Degrees towards superior")
+      ->check(CLI::Range(-90.0, 90.0));
+  c->add_option("--zoom", o->camera.zoom, "Magnification, 1 frames the volume")
+      ->check(CLI::Range(0.01, 1000.0))
+      ->capture_default_str();
+  c->add_option("--fov", o->camera.fov_deg, "Vertical field of view, degrees")
+      ->check(CLI::Range(1.0, 170.0))
+      ->capture_default_str();
+  c->add_flag("--ortho", o->camera.orthographic, "Orthographic projection");
+  c->add_option("--step", o->settings.step,
+                "Sample step in mm (default: half the smallest spacing)")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--refine", o->settings.refine_iterations, "Bisection steps per crossing")
+      ->check(CLI::Range(0, 30))
+      ->capture_default_str();
+  c->add_option("--background", o->background, "Background colour RRGGBB")->capture_default_str();
+  c->add_option("--method", o->method, "baseline or twopass")
+      ->check(CLI::IsMember({"baseline", "twopass"}))
+      ->capture_default_str();
+  c->add_option("--n", o->settings.n, "Two-pass reduction factor")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  c->add_option("--backend", o->backend, "Rendering backend")
+      ->check(CLI::IsMember({"cpu", "gl"}))
+      ->capture_default_str();
+  c->add_option("--threads", o->settings.threads, "CPU threads (0: all)")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  c->add_option("--out", o->out, "Output PNG")->capture_default_str();
+  c->add_option("--depth", o->depth, "Depth image (.pfm or .nrrd, float, misses +inf)");
+  c->add_option("--stats", o->stats, "Statistics JSON");
+  c->add_option("--classes", o->classes, "Two-pass pixel classes PNG (the paper's Fig. 4)");
+  c->add_option("--aux", o->aux, "Two-pass auxiliary image T as PNG");
+  c->add_flag("--compare-baseline", o->compare_baseline,
+              "Also render the baseline and report the fidelity");
+  c->add_option("--diff", o->diff, "Difference image against the baseline (Fig. 6 e-g)");
+  return [o] { return run(*o); };
+}
+
+}  // namespace isocast::cli

@@ -1,0 +1,73 @@
+#include "volume_source.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "isocast/builtin.h"
+#include "isocast/error.h"
+#include "isocast/histogram.h"
+
+namespace isocast::cli {
+namespace {
+
+double parse_number(const std::string& s, const std::string& what) {
+  double v = 0;
+  const char* end = s.data() + s.size();
+  auto [p, ec] = std::from_chars(s.data(), end, v);
+  if (ec != std::errc() || p != end || !std::isfinite(v))
+    throw InputError(what + ": '" + s + "' is not a number");
+  return v;
+}
+
+}  // namespace
+
+OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size) {
+  OpenedVolume out;
+  const std::string prefix = "builtin:";
+  if (spec.rfind(prefix, 0) == 0) {
+    BuiltinVolume b = make_builtin(spec.substr(prefix.size()), builtin_size);
+    out.volume = std::move(b.volume);
+    out.default_surfaces = std::move(b.surfaces);
+    return out;
+  }
+  out.volume = load_volume(spec, options);
+  const std::vector<double> iso = suggest_isovalues(compute_histogram(out.volume), 1);
+  if (!iso.empty()) out.default_surfaces = {{iso.front(), {0.9f, 0.8f, 0.7f, 1}}};
+  return out;
+}
+
+Rgba parse_rgb(const std::string& text, const std::string& what) {
+  if (text.size() != 6 || text.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+    throw InputError(what + ": colour '" + text + "' is not RRGGBB hex");
+  const unsigned v = std::stoul(text, nullptr, 16);
+  return {((v >> 16) & 255) / 255.0f, ((v >> 8) & 255) / 255.0f, (v & 255) / 255.0f, 1};
+}
+
+Surface parse_surface(const std::string& text) {
+  const std::string what = "--iso " + text;
+  Surface s;
+  const auto c1 = text.find(':');
+  s.value = parse_number(text.substr(0, c1), what);
+  if (c1 == std::string::npos) return s;
+  const auto c2 = text.find(':', c1 + 1);
+  s.color = parse_rgb(text.substr(c1 + 1, c2 == std::string::npos ? c2 : c2 - c1 - 1), what);
+  if (c2 != std::string::npos) {
+    const double a = parse_number(text.substr(c2 + 1), what);
+    if (a <= 0 || a > 1) throw InputError(what + ": opacity must be in (0, 1]");
+    s.color.a = float(a);
+  }
+  return s;
+}
+
+void parse_size(const std::string& text, int& width, int& height) {
+  const auto x = text.find('x');
+  if (x == std::string::npos) throw InputError("--size '" + text + "' is not WxH");
+  const double w = parse_number(text.substr(0, x), "--size"),
+               h = parse_number(text.substr(x + 1), "--size");
+  if (w < 1 || h < 1 || w > 16384 || h > 16384 || w != int(w) || h != int(h))
+    throw InputError("--size '" + text + "': width and height must be integers in 1..16384");
+  width = int(w);
+  height = int(h);
+}
+
+}  // namespace isocast::cli

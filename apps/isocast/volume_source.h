@@ -1,0 +1,26 @@
+// Opens what `--volume` names: a file through the readers, or `builtin:NAME`.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "isocast/io.h"
+#include "isocast/render.h"
+
+namespace isocast::cli {
+
+struct OpenedVolume {
+  Volume volume;
+  std::vector<Surface> default_surfaces;  // built-ins bring theirs; files get a suggested one
+};
+
+OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size);
+
+// "VALUE[:RRGGBB[:OPACITY]]", e.g. "-400:e8c4a8:0.3". Throws InputError naming the bad part.
+Surface parse_surface(const std::string& text);
+// "WxH".
+void parse_size(const std::string& text, int& width, int& height);
+// "RRGGBB" (opaque).
+Rgba parse_rgb(const std::string& text, const std::string& what);
+
+}  // namespace isocast::cli

@@ -1,0 +1,97 @@
+// One renderer interface, several backends (cpu, later gl). The CPU backend is the reference.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "isocast/camera.h"
+#include "isocast/image.h"
+#include "isocast/volume.h"
+
+namespace isocast {
+
+struct Rgba {
+  float r = 1, g = 1, b = 1, a = 1;
+};
+
+// One isosurface: a value in data units and a colour whose alpha is its opacity. An opaque
+// surface (a = 1) ends the ray; a transparent one is composited front to back.
+struct Surface {
+  double value = 0;
+  Rgba color;
+};
+
+enum class Method { Baseline, TwoPass };
+const char* method_name(Method m);
+
+// Blinn-Phong with a headlight (the light sits at the eye), two-sided.
+struct Shading {
+  float ambient = 0.15f, diffuse = 0.75f, specular = 0.3f, shininess = 40.0f;
+};
+
+struct RenderSettings {
+  std::vector<Surface> surfaces;
+  Method method = Method::Baseline;
+  int n = 4;  // two-pass reduction factor of the auxiliary image T
+  // Texels per side that two-pass reads before culling a pixel: 2 is the paper's 2x2; 4 adds
+  // the ring around it, so a surface poking between two missing texels is still traced.
+  int cull_footprint = 4;
+  double step = 0;            // world mm between samples; 0: half the smallest voxel spacing
+  int refine_iterations = 6;  // bisection steps inside the crossing step
+  Rgba background{0, 0, 0, 1};
+  Shading shading;
+  int threads = 0;  // CPU backend: 0 = all hardware threads
+};
+
+// Per-pixel classes of the two-pass algorithm (the paper's Fig. 4); the baseline traces all.
+enum class PixelClass : std::uint8_t { Traced, Culled, Inner, Outline, LayerChange, Count };
+const char* pixel_class_name(PixelClass c);
+inline constexpr int kPixelClassCount = int(PixelClass::Count);
+
+struct FrameStats {
+  std::string backend, method, renderer;  // renderer: e.g. the GL renderer string
+  int width = 0, height = 0, n = 1, threads = 1;
+  double step = 0;
+  // Volume samples (trilinear fetches) spent finding crossings: marching and refinement.
+  std::uint64_t samples = 0, samples_pass1 = 0, samples_pass2 = 0;
+  std::uint64_t samples_shading = 0;  // gradient fetches, the same for every method
+  std::array<std::uint64_t, kPixelClassCount> class_pixels{}, class_samples{};
+  std::uint64_t hit_pixels = 0;
+  double time_ms = 0, time_pass1_ms = 0, time_pass2_ms = 0;
+
+  std::string to_json() const;  // the `--stats` object (keys as the field names)
+};
+
+inline constexpr float kMissDepth = std::numeric_limits<float>::infinity();  // no hit
+inline constexpr std::int8_t kMissLayer = -1;
+
+struct Frame {
+  Image<Rgba8> color;
+  Image<float> depth;               // world distance from the ray origin to the first hit
+  Image<std::int8_t> layer;         // index in RenderSettings::surfaces of the first hit, or -1
+  Image<std::uint8_t> pixel_class;  // PixelClass per pixel
+  // Two-pass only: the auxiliary image T at 1/n resolution (first-hit depth and layer).
+  Image<float> aux_depth;
+  Image<std::int8_t> aux_layer;
+  FrameStats stats;
+};
+
+class Renderer {
+ public:
+  virtual ~Renderer() = default;
+  virtual std::string name() const = 0;
+  // Throws InputError for settings that cannot be rendered (no surfaces, bad n or step).
+  virtual Frame render(const Volume& volume, const Camera& camera,
+                       const RenderSettings& settings) = 0;
+};
+
+std::unique_ptr<Renderer> make_cpu_renderer();
+
+// The sample step the settings resolve to for this volume.
+double resolve_step(const Volume& volume, const RenderSettings& settings);
+
+}  // namespace isocast

@@ -1,0 +1,129 @@
+// The volume model: a 3-D grid of scalars kept in the type the file stores, with its geometry.
+//
+// World space is patient RAS in millimetres (+x right, +y anterior, +z superior), as NIfTI's.
+// Readers of LPS formats (DICOM, NRRD "left-posterior-superior") flip x and y on load.
+// A voxel index (i, j, k) maps to world as  origin + direction * (spacing ⊙ (i, j, k)),
+// with voxel centres at integer indices and i the fastest axis in memory.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "isocast/math.h"
+
+namespace isocast {
+
+enum class ScalarType : std::uint8_t {
+  UInt8,
+  Int8,
+  UInt16,
+  Int16,
+  UInt32,
+  Int32,
+  Float32,
+  Float64
+};
+
+std::size_t scalar_size(ScalarType type);
+const char* scalar_name(ScalarType type);  // "uint8", "int16", "float32", ...
+
+using Dims = std::array<std::int64_t, 3>;
+
+struct Geometry {
+  Vec3 spacing{1, 1, 1};  // mm between voxel centres along each index axis, all > 0
+  Vec3 origin{0, 0, 0};   // world position of voxel (0, 0, 0)
+  Mat3 direction;         // unit columns: world direction of index axes i, j, k
+};
+
+struct ValueRange {
+  double min = 0, max = 0;
+};
+
+class Volume {
+ public:
+  Volume() = default;
+
+  // A zero-filled volume owning its memory. Throws InputError on zero, negative or overflowing
+  // dimensions (`what` names the source for the message).
+  static Volume allocate(Dims dims, ScalarType type, const std::string& what = "volume");
+
+  // Wraps memory owned elsewhere (niftilib's buffer, a numpy array). `owner` keeps it alive.
+  static Volume wrap(Dims dims, ScalarType type, void* data, std::shared_ptr<void> owner);
+
+  // Checks dims > 0 and that the voxel count and byte size fit in 64 bits; returns the byte size.
+  static std::size_t checked_byte_size(Dims dims, ScalarType type, const std::string& what);
+
+  const Dims& dims() const { return dims_; }
+  ScalarType type() const { return type_; }
+  std::size_t voxel_count() const {
+    return static_cast<std::size_t>(dims_[0] * dims_[1] * dims_[2]);
+  }
+  std::size_t byte_size() const { return voxel_count() * scalar_size(type_); }
+  bool empty() const { return data_ == nullptr; }
+
+  const void* data() const { return data_; }
+  void* data() { return data_; }
+  template <class T>
+  const T* as() const {
+    return static_cast<const T*>(data_);
+  }
+  template <class T>
+  T* as() {
+    return static_cast<T*>(data_);
+  }
+
+  const Geometry& geometry() const { return geometry_; }
+  void set_geometry(const Geometry& g);  // validates spacing > 0 and a non-singular direction
+
+  // Generic, slow accessor for tests and tools; renderers use typed samplers.
+  double value(std::int64_t i, std::int64_t j, std::int64_t k) const;
+
+  // Range of the stored values, computed once and cached.
+  ValueRange range() const;
+
+  // index -> world and back (see the header comment).
+  Mat3 index_to_world() const;  // direction * diag(spacing)
+  Vec3 to_world(Vec3 index) const;
+  Vec3 to_index(Vec3 world) const;
+  // World-space bounding box of the voxel centres.
+  void world_bounds(Vec3& lo, Vec3& hi) const;
+
+  std::string source;  // file or built-in name, for messages and stats
+
+ private:
+  Dims dims_{0, 0, 0};
+  ScalarType type_ = ScalarType::UInt8;
+  void* data_ = nullptr;
+  std::shared_ptr<void> owner_;
+  Geometry geometry_;
+  mutable std::shared_ptr<ValueRange> range_;  // shared by copies of the same data
+};
+
+// Calls f(const T* data) with the volume's data as its stored C++ type.
+template <class F>
+decltype(auto) visit_scalar(const Volume& v, F&& f) {
+  switch (v.type()) {
+    case ScalarType::UInt8:
+      return f(v.as<std::uint8_t>());
+    case ScalarType::Int8:
+      return f(v.as<std::int8_t>());
+    case ScalarType::UInt16:
+      return f(v.as<std::uint16_t>());
+    case ScalarType::Int16:
+      return f(v.as<std::int16_t>());
+    case ScalarType::UInt32:
+      return f(v.as<std::uint32_t>());
+    case ScalarType::Int32:
+      return f(v.as<std::int32_t>());
+    case ScalarType::Float32:
+      return f(v.as<float>());
+    case ScalarType::Float64:
+      return f(v.as<double>());
+  }
+  return f(v.as<std::uint8_t>());
+}
+
+}  // namespace isocast

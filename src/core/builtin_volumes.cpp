@@ -1,0 +1,141 @@
+// Procedural test volumes. Fields are signed distances (positive inside) where possible, so the
+// isosurface at 0 is the analytic shape and trilinear interpolation stays close to it.
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "isocast/builtin.h"
+#include "isocast/error.h"
+
+namespace isocast {
+namespace {
+
+// Fills a size^3 float volume centred on the origin with f(world position).
+Volume sample_field(const std::string& name, int size, const std::function<float(Vec3)>& f) {
+  Volume v = Volume::allocate({size, size, size}, ScalarType::Float32, "builtin:" + name);
+  Geometry g;
+  const double c = (size - 1) * 0.5;
+  g.origin = {-c, -c, -c};
+  v.set_geometry(g);
+  float* p = v.as<float>();
+  for (int k = 0; k < size; ++k)
+    for (int j = 0; j < size; ++j)
+      for (int i = 0; i < size; ++i) *p++ = f({i - c, j - c, k - c});
+  return v;
+}
+
+double distance_to_segment(Vec3 p, Vec3 a, Vec3 b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp(dot(p - a, ab) / dot(ab, ab), 0.0, 1.0);
+  return length(p - (a + ab * t));
+}
+
+Rgba rgb(float r, float g, float b, float a = 1) {
+  return {r, g, b, a};
+}
+
+}  // namespace
+
+const std::vector<std::string>& builtin_names() {
+  static const std::vector<std::string> names{"sphere",    "torus", "shells",
+                                              "filaments", "blobs", "noise"};
+  return names;
+}
+
+BuiltinVolume make_builtin(const std::string& name, int size) {
+  if (size < 8 || size > 1024)
+    throw InputError("builtin:" + name + ": size " + std::to_string(size) + " is outside 8..1024");
+  BuiltinVolume b;
+  const double s = size;
+  if (name == "sphere") {
+    b.sphere_radius = 0.35 * s;
+    b.volume = sample_field(name, size, [&](Vec3 p) { return float(b.sphere_radius - length(p)); });
+    b.surfaces = {{0.0, rgb(0.9f, 0.75f, 0.6f)}};
+    b.description = "a sphere of radius 0.35*size; the field is its signed distance";
+  } else if (name == "torus") {
+    const double major = 0.28 * s, minor = 0.1 * s;
+    b.volume = sample_field(name, size, [&](Vec3 p) {
+      const double q = std::hypot(p.x, p.y) - major;
+      return float(minor - std::hypot(q, p.z));
+    });
+    b.surfaces = {{0.0, rgb(0.7f, 0.8f, 0.95f)}};
+    b.description = "a torus about z, radii 0.28*size and 0.1*size; signed distance";
+  } else if (name == "shells") {
+    // Distance from the centre; three nested spheres, two transparent around an opaque core.
+    b.volume = sample_field(name, size, [&](Vec3 p) { return float(length(p)); });
+    b.surfaces = {{0.4 * s, rgb(0.3f, 0.6f, 1.0f, 0.25f)},
+                  {0.28 * s, rgb(1.0f, 0.8f, 0.3f, 0.4f)},
+                  {0.15 * s, rgb(0.9f, 0.3f, 0.2f, 1.0f)}};
+    b.description = "distance from the centre: nested shells at 0.4, 0.28, 0.15 * size";
+  } else if (name == "filaments") {
+    // Thin straight tubes of radius 0.6..2 voxels between random points: features narrower on
+    // screen than a few pixels, the hard case for the two-pass culling.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> pos(-0.42 * s, 0.42 * s), rad(0.6, 2.0);
+    struct Tube {
+      Vec3 a, b;
+      double r;
+    };
+    std::vector<Tube> tubes(24);
+    for (auto& t : tubes)
+      t = {{pos(rng), pos(rng), pos(rng)}, {pos(rng), pos(rng), pos(rng)}, rad(rng)};
+    b.min_feature_radius = 0.6;
+    for (const auto& t : tubes) b.features.push_back({t.a, t.b, t.r});
+    b.volume = sample_field(name, size, [&](Vec3 p) {
+      double f = -1e9;
+      for (const auto& t : tubes) f = std::max(f, t.r - distance_to_segment(p, t.a, t.b));
+      return float(std::max(f, -8.0));
+    });
+    b.surfaces = {{0.0, rgb(0.95f, 0.9f, 0.5f)}};
+    b.description = "24 thin tubes of radius 0.6..2 voxels; signed distance";
+  } else if (name == "blobs") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> pos(-0.45 * s, 0.45 * s), rad(1.0, 4.0);
+    struct Blob {
+      Vec3 c;
+      double r;
+    };
+    std::vector<Blob> blobs(60);
+    for (auto& bl : blobs) bl = {{pos(rng), pos(rng), pos(rng)}, rad(rng)};
+    b.min_feature_radius = 1.0;
+    for (const auto& bl : blobs) b.features.push_back({bl.c, bl.c, bl.r});
+    b.volume = sample_field(name, size, [&](Vec3 p) {
+      double f = -1e9;
+      for (const auto& bl : blobs) f = std::max(f, bl.r - length(p - bl.c));
+      return float(std::max(f, -8.0));
+    });
+    b.surfaces = {{0.0, rgb(0.6f, 0.95f, 0.6f)}};
+    b.description = "60 small isolated spheres of radius 1..4 voxels; signed distance";
+  } else if (name == "noise") {
+    // A smooth band-limited field: the sum of a few fixed sinusoid octaves.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(0, 1);
+    struct Wave {
+      Vec3 k;
+      double phase, amp;
+    };
+    std::vector<Wave> waves;
+    for (int octave = 0; octave < 4; ++octave)
+      for (int i = 0; i < 4; ++i) {
+        Vec3 d = normalize({u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5});
+        const double freq = 2 * 3.14159265358979 * (2 << octave) / s;
+        waves.push_back({d * freq, u(rng) * 6.283, 1.0 / (1 << octave)});
+      }
+    b.volume = sample_field(name, size, [&](Vec3 p) {
+      double f = 0;
+      for (const auto& w : waves) f += w.amp * std::sin(dot(w.k, p) + w.phase);
+      return float(f);
+    });
+    b.surfaces = {{0.8, rgb(0.85f, 0.6f, 0.9f)}};
+    b.description = "a smooth random field (sum of sinusoids), iso 0.8";
+  } else {
+    std::string known;
+    for (const auto& n : builtin_names()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("builtin:" + name + ": unknown built-in volume; known: " + known);
+  }
+  b.volume.source = "builtin:" + name;
+  return b;
+}
+
+}  // namespace isocast

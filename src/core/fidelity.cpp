@@ -1,0 +1,125 @@
+#include "isocast/fidelity.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "isocast/error.h"
+
+namespace isocast {
+
+Fidelity compare_frames(const Frame& test, const Frame& ref, double step) {
+  if (test.color.width != ref.color.width || test.color.height != ref.color.height)
+    throw InputError("cannot compare frames of different sizes");
+  Fidelity f;
+  f.pixels = ref.color.pixels.size();
+  double depth_sum = 0, color_sum = 0, sq_sum = 0;
+  std::uint64_t depth_count = 0;
+  for (std::size_t p = 0; p < f.pixels; ++p) {
+    const bool ht = test.layer.pixels[p] != kMissLayer, hr = ref.layer.pixels[p] != kMissLayer;
+    if (ht != hr) {
+      ++f.hit_miss_mismatch;
+    } else if (ht && test.layer.pixels[p] != ref.layer.pixels[p]) {
+      ++f.layer_mismatch;
+    } else if (ht) {
+      const double e = std::abs(double(test.depth.pixels[p]) - ref.depth.pixels[p]) / step;
+      f.max_depth_error_steps = std::max(f.max_depth_error_steps, e);
+      depth_sum += e;
+      ++depth_count;
+    }
+    const Rgba8 a = test.color.pixels[p], b = ref.color.pixels[p];
+    const int d[3] = {std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)};
+    int dmax = 0;
+    for (int c : d) {
+      dmax = std::max(dmax, c);
+      color_sum += c;
+      sq_sum += double(c) * c;
+    }
+    f.max_color_error = std::max(f.max_color_error, double(dmax));
+    f.pixels_over_2 += dmax > 2;
+  }
+  const double channels = 3.0 * double(std::max<std::uint64_t>(f.pixels, 1));
+  f.mean_depth_error_steps = depth_count ? depth_sum / depth_count : 0;
+  f.mean_color_error = color_sum / channels;
+  const double mse = sq_sum / channels;
+  f.psnr_db =
+      mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : std::numeric_limits<double>::infinity();
+  f.share_over_2 = f.pixels ? double(f.pixels_over_2) / f.pixels : 0;
+  return f;
+}
+
+std::string Fidelity::to_json() const {
+  nlohmann::ordered_json j;
+  j["pixels"] = pixels;
+  j["hit_miss_mismatch"] = hit_miss_mismatch;
+  j["hit_miss_share"] = hit_miss_share();
+  j["layer_mismatch"] = layer_mismatch;
+  j["max_depth_error_steps"] = max_depth_error_steps;
+  j["mean_depth_error_steps"] = mean_depth_error_steps;
+  j["max_color_error"] = max_color_error;
+  j["mean_color_error"] = mean_color_error;
+  j["psnr_db"] =
+      std::isinf(psnr_db) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(psnr_db);
+  j["pixels_over_2"] = pixels_over_2;
+  j["share_over_2"] = share_over_2;
+  return j.dump(2);
+}
+
+Image<Rgba8> difference_image(const Frame& test, const Frame& ref, float gain) {
+  Image<Rgba8> out(ref.color.width, ref.color.height, Rgba8{0, 0, 0, 255});
+  for (std::size_t p = 0; p < out.pixels.size(); ++p) {
+    const bool ht = test.layer.pixels[p] != kMissLayer, hr = ref.layer.pixels[p] != kMissLayer;
+    if (ht != hr) {
+      out.pixels[p] = {255, 0, 255, 255};
+    } else if (test.layer.pixels[p] != ref.layer.pixels[p]) {
+      out.pixels[p] = {255, 255, 0, 255};
+    } else {
+      const Rgba8 a = test.color.pixels[p], b = ref.color.pixels[p];
+      auto amp = [&](int x, int y) {
+        return std::uint8_t(std::min(255.0f, std::abs(x - y) * gain));
+      };
+      out.pixels[p] = {amp(a.r, b.r), amp(a.g, b.g), amp(a.b, b.b), 255};
+    }
+  }
+  return out;
+}
+
+Image<Rgba8> class_image(const Frame& frame) {
+  Image<Rgba8> out = frame.color;
+  for (std::size_t p = 0; p < out.pixels.size(); ++p) {
+    switch (PixelClass(frame.pixel_class.pixels[p])) {
+      case PixelClass::Culled:
+        out.pixels[p] = {40, 60, 230, 255};
+        break;
+      case PixelClass::Outline:
+        out.pixels[p] = {230, 30, 30, 255};
+        break;
+      case PixelClass::LayerChange:
+        out.pixels[p] = {255, 255, 255, 255};
+        break;
+      default:
+        break;
+    }
+  }
+  return out;
+}
+
+Image<Rgba8> aux_image(const Frame& frame) {
+  const Image<float>& d = frame.aux_depth;
+  Image<Rgba8> out(d.width, d.height, Rgba8{0, 0, 0, 255});
+  float lo = std::numeric_limits<float>::max(), hi = 0;
+  for (float v : d.pixels)
+    if (v != kMissDepth) lo = std::min(lo, v), hi = std::max(hi, v);
+  static const Rgba8 tint[4] = {{255, 255, 255}, {255, 200, 120}, {140, 200, 255}, {170, 255, 150}};
+  for (std::size_t p = 0; p < d.pixels.size(); ++p) {
+    if (frame.aux_layer.pixels[p] == kMissLayer) continue;
+    const float near = hi > lo ? 1 - (d.pixels[p] - lo) / (hi - lo) : 1;
+    const Rgba8 t = tint[frame.aux_layer.pixels[p] % 4];
+    const float b = 0.25f + 0.75f * near;
+    out.pixels[p] = {std::uint8_t(t.r * b), std::uint8_t(t.g * b), std::uint8_t(t.b * b), 255};
+  }
+  return out;
+}
+
+}  // namespace isocast

@@ -1,0 +1,35 @@
+// The statistics object every backend fills, as the JSON `--stats` writes.
+#include <nlohmann/json.hpp>
+
+#include "isocast/render.h"
+
+namespace isocast {
+
+std::string FrameStats::to_json() const {
+  nlohmann::ordered_json j;
+  j["backend"] = backend;
+  j["renderer"] = renderer;
+  j["method"] = method;
+  j["width"] = width;
+  j["height"] = height;
+  j["n"] = n;
+  j["threads"] = threads;
+  j["step"] = step;
+  j["samples"] = samples;
+  j["samples_pass1"] = samples_pass1;
+  j["samples_pass2"] = samples_pass2;
+  j["samples_shading"] = samples_shading;
+  j["hit_pixels"] = hit_pixels;
+  j["samples_per_pixel"] = width * height > 0 ? double(samples) / (double(width) * height) : 0.0;
+  nlohmann::ordered_json classes;
+  for (int i = 0; i < kPixelClassCount; ++i)
+    classes[pixel_class_name(PixelClass(i))] = {{"pixels", class_pixels[i]},
+                                                {"samples", class_samples[i]}};
+  j["classes"] = classes;
+  j["time_ms"] = time_ms;
+  j["time_pass1_ms"] = time_pass1_ms;
+  j["time_pass2_ms"] = time_pass2_ms;
+  return j.dump(2);
+}
+
+}  // namespace isocast

@@ -1,0 +1,145 @@
+#include "isocast/volume.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <limits>
+
+#include "isocast/error.h"
+
+namespace isocast {
+
+std::size_t scalar_size(ScalarType type) {
+  switch (type) {
+    case ScalarType::UInt8:
+    case ScalarType::Int8:
+      return 1;
+    case ScalarType::UInt16:
+    case ScalarType::Int16:
+      return 2;
+    case ScalarType::UInt32:
+    case ScalarType::Int32:
+    case ScalarType::Float32:
+      return 4;
+    case ScalarType::Float64:
+      return 8;
+  }
+  return 1;
+}
+
+const char* scalar_name(ScalarType type) {
+  switch (type) {
+    case ScalarType::UInt8:
+      return "uint8";
+    case ScalarType::Int8:
+      return "int8";
+    case ScalarType::UInt16:
+      return "uint16";
+    case ScalarType::Int16:
+      return "int16";
+    case ScalarType::UInt32:
+      return "uint32";
+    case ScalarType::Int32:
+      return "int32";
+    case ScalarType::Float32:
+      return "float32";
+    case ScalarType::Float64:
+      return "float64";
+  }
+  return "?";
+}
+
+std::size_t Volume::checked_byte_size(Dims dims, ScalarType type, const std::string& what) {
+  for (int a = 0; a < 3; ++a) {
+    if (dims[a] <= 0)
+      throw InputError(what + ": dimension " + std::to_string(a) + " is " +
+                       std::to_string(dims[a]) + "; every dimension must be at least 1");
+  }
+  const auto limit = std::numeric_limits<std::int64_t>::max() / std::int64_t(scalar_size(type));
+  std::int64_t count = 1;
+  for (int a = 0; a < 3; ++a) {
+    if (dims[a] > limit / count)
+      throw InputError(what + ": dimensions " + std::to_string(dims[0]) + "x" +
+                       std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+                       " overflow a 64-bit size");
+    count *= dims[a];
+  }
+  return std::size_t(count) * scalar_size(type);
+}
+
+Volume Volume::allocate(Dims dims, ScalarType type, const std::string& what) {
+  const std::size_t bytes = checked_byte_size(dims, type, what);
+  void* p = std::calloc(bytes, 1);
+  if (!p)
+    throw InputError(what + ": cannot allocate " + std::to_string(bytes) + " bytes for the voxels");
+  Volume v = wrap(dims, type, p, std::shared_ptr<void>(p, std::free));
+  v.source = what;
+  return v;
+}
+
+Volume Volume::wrap(Dims dims, ScalarType type, void* data, std::shared_ptr<void> owner) {
+  Volume v;
+  v.dims_ = dims;
+  v.type_ = type;
+  v.data_ = data;
+  v.owner_ = std::move(owner);
+  return v;
+}
+
+void Volume::set_geometry(const Geometry& g) {
+  for (int a = 0; a < 3; ++a) {
+    if (!(g.spacing[a] > 0) || !std::isfinite(g.spacing[a]))
+      throw InputError(source + ": spacing along axis " + std::to_string(a) + " is " +
+                       std::to_string(g.spacing[a]) + "; it must be positive");
+  }
+  if (!(std::abs(determinant(g.direction)) > 1e-6))
+    throw InputError(source + ": the orientation (direction cosines) is singular");
+  geometry_ = g;
+}
+
+double Volume::value(std::int64_t i, std::int64_t j, std::int64_t k) const {
+  const std::size_t idx = std::size_t((k * dims_[1] + j) * dims_[0] + i);
+  return visit_scalar(*this, [&](const auto* p) { return double(p[idx]); });
+}
+
+ValueRange Volume::range() const {
+  if (!range_) {
+    ValueRange r = visit_scalar(*this, [&](const auto* p) {
+      const std::size_t n = voxel_count();
+      if (n == 0) return ValueRange{};
+      auto [lo, hi] = std::minmax_element(p, p + n);
+      return ValueRange{double(*lo), double(*hi)};
+    });
+    range_ = std::make_shared<ValueRange>(r);
+  }
+  return *range_;
+}
+
+Mat3 Volume::index_to_world() const {
+  Mat3 s;
+  s.m = {geometry_.spacing.x, 0, 0, 0, geometry_.spacing.y, 0, 0, 0, geometry_.spacing.z};
+  return geometry_.direction * s;
+}
+
+Vec3 Volume::to_world(Vec3 index) const {
+  return geometry_.origin + index_to_world() * index;
+}
+
+Vec3 Volume::to_index(Vec3 world) const {
+  return inverse(index_to_world()) * (world - geometry_.origin);
+}
+
+void Volume::world_bounds(Vec3& lo, Vec3& hi) const {
+  lo = {1e300, 1e300, 1e300};
+  hi = {-1e300, -1e300, -1e300};
+  for (int c = 0; c < 8; ++c) {
+    Vec3 idx{(c & 1) ? double(dims_[0] - 1) : 0.0, (c & 2) ? double(dims_[1] - 1) : 0.0,
+             (c & 4) ? double(dims_[2] - 1) : 0.0};
+    Vec3 w = to_world(idx);
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], w[a]);
+      hi[a] = std::max(hi[a], w[a]);
+    }
+  }
+}
+
+}  // namespace isocast

@@ -1,0 +1,67 @@
+// Trilinear sampling of a volume in index space, in its stored type, converted to float.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+
+#include "isocast/volume.h"
+
+namespace isocast::cpu {
+
+struct Vec3f {
+  float x = 0, y = 0, z = 0;
+};
+inline Vec3f operator+(Vec3f a, Vec3f b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline Vec3f operator*(Vec3f a, float s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+inline float dot(Vec3f a, Vec3f b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+template <class T>
+class Sampler {
+ public:
+  explicit Sampler(const Volume& v)
+      : data_(v.as<T>()),
+        nx_(int(v.dims()[0])),
+        ny_(int(v.dims()[1])),
+        nz_(int(v.dims()[2])),
+        sy_(std::size_t(nx_)),
+        sz_(std::size_t(nx_) * std::size_t(ny_)) {}
+
+  // Voxel centres sit at integer coordinates; positions are clamped to [0, n-1] per axis.
+  float sample(Vec3f p) const {
+    const float x = std::clamp(p.x, 0.0f, float(nx_ - 1));
+    const float y = std::clamp(p.y, 0.0f, float(ny_ - 1));
+    const float z = std::clamp(p.z, 0.0f, float(nz_ - 1));
+    const int i = int(x), j = int(y), k = int(z);
+    const float fx = x - float(i), fy = y - float(j), fz = z - float(k);
+    const std::size_t di = i + 1 < nx_ ? 1 : 0;
+    const std::size_t dj = j + 1 < ny_ ? sy_ : 0;
+    const std::size_t dk = k + 1 < nz_ ? sz_ : 0;
+    const T* c = data_ + std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i);
+    const float c00 = lerp(float(c[0]), float(c[di]), fx);
+    const float c10 = lerp(float(c[dj]), float(c[dj + di]), fx);
+    const float c01 = lerp(float(c[dk]), float(c[dk + di]), fx);
+    const float c11 = lerp(float(c[dk + dj]), float(c[dk + dj + di]), fx);
+    return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
+  }
+
+  // Central differences one voxel apart, in index space (6 samples).
+  Vec3f gradient(Vec3f p) const {
+    return {sample({p.x + 1, p.y, p.z}) - sample({p.x - 1, p.y, p.z}),
+            sample({p.x, p.y + 1, p.z}) - sample({p.x, p.y - 1, p.z}),
+            sample({p.x, p.y, p.z + 1}) - sample({p.x, p.y, p.z - 1})};
+  }
+
+ private:
+  static float lerp(float a, float b, float t) { return a + (b - a) * t; }
+  const T* data_;
+  int nx_, ny_, nz_;
+  std::size_t sy_, sz_;
+};
+
+}  // namespace isocast::cpu

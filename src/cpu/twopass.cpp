@@ -1,0 +1,199 @@
+// The two-pass algorithm of Belyaev, Smirnov, Shubnikov, Smirnova, "Adaptive Algorithm for
+// Accelerating Direct Isosurface Rendering on GPU", J. Electronic Science and Technology 16(3),
+// 2018, as algorithm.md §2 specifies it.
+//
+// Pass 1 traces the rays of pixels (n*i, n*j) into T, keeping each ray's whole result and the
+// lattice index of every crossing. Pass 2 copies those pixels and classifies the others from the
+// 2x2 texels that bracket them. Every start and step stays on the baseline's lattice, so a pixel
+// whose crossings are the ones its neighbours saw gets exactly the baseline's result.
+#include <chrono>
+
+#include "cpu/methods.h"
+#include "cpu/parallel_tiles.h"
+#include "isocast/error.h"
+
+namespace isocast::cpu {
+namespace {
+
+// Start this many samples before the nearest predicted crossing (the "small margin").
+constexpr int kMarginSamples = 1;
+
+struct AuxImage {
+  int width = 0, height = 0;
+  std::vector<RayResult> texels;
+  const RayResult& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
+};
+
+// Texels cover pixels 0..n*(width-1); one more column/row where the image does not end on one.
+int aux_extent(int pixels, int n) {
+  return (pixels - 1) / n + 1 + ((pixels - 1) % n != 0);
+}
+
+bool same_sequence(const RayResult& a, const RayResult& b) {
+  if (a.crossing_count != b.crossing_count || a.overflow || b.overflow || a.done() != b.done())
+    return false;
+  for (int i = 0; i < a.crossing_count; ++i)
+    if (a.crossings[i].surface != b.crossings[i].surface ||
+        a.crossings[i].rising != b.crossings[i].rising)
+      return false;
+  return true;
+}
+
+template <class T>
+class SecondPass {
+ public:
+  SecondPass(const FrameSetup& f, const RayKernel<T>& k) : f_(f), kernel_(k) {}
+
+  // All four texels saw the same crossings: find each one near its predicted lattice index.
+  void inner(const RayLattice& ray, const RayResult* q[4], RayResult& res, Counters& c) const {
+    const RayResult& first = *q[0];
+    int k_floor = 0;
+    for (int j = 0; j < first.crossing_count; ++j) {
+      int k_pred = q[0]->crossings[j].k;
+      for (int t = 1; t < 4; ++t) k_pred = std::min(k_pred, q[t]->crossings[j].k);
+      const int s = first.crossings[j].surface;
+      const int start = std::clamp(k_pred - 1 - kMarginSamples, k_floor, ray.count - 1);
+      float fk = 0;
+      const int kb =
+          kernel_.back_off(ray, start, k_floor, s, first.crossings[j].rising, fk, c.samples_pass2);
+      if (kb < 0) return march_rest(ray, k_floor, res, c);  // not where T said: march on
+      k_floor = kernel_.march(ray, kb, fk, s, res, c.samples_pass2, c.shading);
+      if (res.done() || k_floor >= ray.count) return;
+    }
+    // The texels' rays went on to an opaque end that this ray has not reached: march on.
+    // Texels that left the volume after their last crossing predict nothing more here.
+    if (first.done()) march_rest(ray, k_floor, res, c);
+  }
+
+  // Outline (some texels missed) and layer change (texels disagree): start before the nearest
+  // predicted crossing and march to the exit as the baseline does.
+  void march_from(const RayLattice& ray, const Crossing& nearest, RayResult& res,
+                  Counters& c) const {
+    const int start = std::clamp(nearest.k - 1 - kMarginSamples, 0, ray.count - 1);
+    float fk = 0;
+    const int kb =
+        kernel_.back_off(ray, start, 0, nearest.surface, nearest.rising, fk, c.samples_pass2);
+    if (kb < 0) return march_rest(ray, 0, res, c);
+    kernel_.march(ray, kb, fk, -1, res, c.samples_pass2, c.shading);
+  }
+
+ private:
+  void march_rest(const RayLattice& ray, int k, RayResult& res, Counters& c) const {
+    if (k >= ray.count || res.done()) return;
+    kernel_.march(ray, k, kernel_.sample(ray, k, c.samples_pass2), -1, res, c.samples_pass2,
+                  c.shading);
+  }
+
+  const FrameSetup& f_;
+  const RayKernel<T>& kernel_;
+};
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
+                    int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times) {
+  if (n < 1 || n > 64)
+    throw InputError("two-pass n must be within 1..64, got " + std::to_string(n));
+  if (cull_footprint != 2 && cull_footprint != 4)
+    throw InputError("the culling footprint must be 2 or 4 texels, got " +
+                     std::to_string(cull_footprint));
+  const int width = frame.color.width, height = frame.color.height;
+  AuxImage aux;
+  aux.width = aux_extent(width, n);
+  aux.height = aux_extent(height, n);
+  aux.texels.resize(std::size_t(aux.width) * aux.height);
+
+  visit_scalar(volume, [&](const auto* data) {
+    using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
+    const Sampler<T> sampler(volume);
+    const RayKernel<T> kernel(setup, sampler);
+
+    // Pass 1: the rays of pixels (n*i, n*j), traced as the baseline traces them.
+    auto t0 = std::chrono::steady_clock::now();
+    parallel_tiles(aux.width, aux.height, 16, threads,
+                   [&](int x0, int y0, int x1, int y1, int thread) {
+                     Counters& c = counters[thread];
+                     for (int j = y0; j < y1; ++j)
+                       for (int i = x0; i < x1; ++i) {
+                         const RayLattice ray = make_ray(setup, double(n) * i, double(n) * j);
+                         RayResult& res = aux.texels[std::size_t(j) * aux.width + i];
+                         if (ray.count > 0)
+                           kernel.march(ray, 0, kernel.sample(ray, 0, c.samples_pass1), -1, res,
+                                        c.samples_pass1, c.shading);
+                       }
+                   });
+    times.pass1_ms = ms_since(t0);
+
+    // Pass 2: every full-resolution pixel from the texels around it.
+    t0 = std::chrono::steady_clock::now();
+    const SecondPass<T> second(setup, kernel);
+    parallel_tiles(width, height, 16, threads, [&](int x0, int y0, int x1, int y1, int thread) {
+      Counters& c = counters[thread];
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x) {
+          const int i = x / n, j = y / n;
+          if (x % n == 0 && y % n == 0) {  // this pixel's ray is a texel of T: reuse it
+            store_pixel(frame, x, y, aux.at(i, j), setup.background, PixelClass::Traced);
+            c.class_pixels[int(PixelClass::Traced)]++;
+            continue;
+          }
+          const int i1 = std::min(i + 1, aux.width - 1), j1 = std::min(j + 1, aux.height - 1);
+          const RayResult* q[4] = {&aux.at(i, j), &aux.at(i1, j), &aux.at(i, j1), &aux.at(i1, j1)};
+          const int hits = q[0]->hit() + q[1]->hit() + q[2]->hit() + q[3]->hit();
+          const Crossing* nearest = nullptr;
+          auto consider = [&](const RayResult& t) {
+            if (t.hit() && (!nearest || t.crossings[0].k < nearest->k)) nearest = &t.crossings[0];
+          };
+          for (const RayResult* t : q) consider(*t);
+          PixelClass cls = PixelClass::Culled;
+          if (hits == 4) {
+            cls = same_sequence(*q[0], *q[1]) && same_sequence(*q[0], *q[2]) &&
+                          same_sequence(*q[0], *q[3])
+                      ? PixelClass::Inner
+                      : PixelClass::LayerChange;
+          } else if (hits > 0) {
+            cls = PixelClass::Outline;
+          }
+          if (cls != PixelClass::Inner && cull_footprint == 4) {
+            // A convex surface can poke between two texels that both miss, by up to
+            // n^2 / (8 * its screen radius) pixels, and a grazing ray can meet a surface in
+            // front of every texel around it: the ring of texels around the cell sees both.
+            for (int jj = std::max(j - 1, 0); jj <= std::min(j + 2, aux.height - 1); ++jj)
+              for (int ii = std::max(i - 1, 0); ii <= std::min(i + 2, aux.width - 1); ++ii)
+                consider(aux.at(ii, jj));
+            if (nearest && cls == PixelClass::Culled) cls = PixelClass::Outline;
+          }
+
+          RayResult res;
+          const std::uint64_t before = c.samples_pass2;
+          if (cls != PixelClass::Culled) {
+            const RayLattice ray = make_ray(setup, x, y);
+            if (ray.count > 0) {
+              if (cls == PixelClass::Inner)
+                second.inner(ray, q, res, c);
+              else
+                second.march_from(ray, *nearest, res, c);
+            }
+          }
+          store_pixel(frame, x, y, res, setup.background, cls);
+          c.class_pixels[int(cls)]++;
+          c.class_samples[int(cls)] += c.samples_pass2 - before;
+        }
+    });
+    times.pass2_ms = ms_since(t0);
+  });
+  frame.aux_depth = Image<float>(aux.width, aux.height);
+  frame.aux_layer = Image<std::int8_t>(aux.width, aux.height);
+  for (std::size_t t = 0; t < aux.texels.size(); ++t) {
+    frame.aux_depth.pixels[t] = aux.texels[t].depth;
+    frame.aux_layer.pixels[t] = aux.texels[t].layer;
+  }
+  // Pass-1 rays are the Traced class's samples.
+  for (auto& c : counters) c.class_samples[int(PixelClass::Traced)] += c.samples_pass1;
+}
+
+}  // namespace isocast::cpu
