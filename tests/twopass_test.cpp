@@ -144,7 +144,9 @@ TEST_P(ThinFeatures, LossesOnlyOnFeaturesNarrowerThanTheGrid) {
             width = std::min(width, 2 * f.radius / pixel);
         EXPECT_LT(width, 2.0 * n) << "pixel " << x << "," << y << " lost at n=" << n;
       }
-    if (n * std::sqrt(2.0) < w_min) EXPECT_EQ(lost, 0u) << "n=" << n << ", w_min=" << w_min;
+    if (n * std::sqrt(2.0) < w_min) {
+      EXPECT_EQ(lost, 0u) << "n=" << n << ", w_min=" << w_min;
+    }
     if (n >= 8) lost_coarse += lost;
   }
   EXPECT_GT(lost_coarse, 0u) << "n = 8..10 should be too coarse for some of these features";

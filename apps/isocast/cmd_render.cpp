@@ -1,5 +1,6 @@
 // `isocast render`: one frame of one volume, to PNG, with statistics and optional fidelity
 // against the baseline.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -39,7 +40,12 @@ int run(RenderOptions& o) {
   rs.background = parse_rgb(o.background, "--background");
   rs.method = o.method == "twopass" ? Method::TwoPass : Method::Baseline;
   parse_size(o.size, o.camera.width, o.camera.height);
-  if (!o.view.empty()) o.camera.apply(*parse_view_preset(o.view));
+  if (!o.view.empty()) {  // --azimuth and --elevation then turn the camera from the preset
+    CameraParams preset = o.camera;
+    preset.apply(*parse_view_preset(o.view));
+    o.camera.azimuth_deg += preset.azimuth_deg;
+    o.camera.elevation_deg = std::clamp(o.camera.elevation_deg + preset.elevation_deg, -90.0, 90.0);
+  }
   if (o.backend != "cpu")
     throw InputError("--backend " + o.backend + ": only the cpu backend is built so far");
 
@@ -104,7 +110,7 @@ Action add_render_command(CLI::App& app) {
                 "default: the built-in's own or a suggested value")
       ->allow_extra_args(false);
   c->add_option("--size", o->size, "Image size WxH")->capture_default_str();
-  c->add_option("--view", o->view, "Anatomical view preset")
+  c->add_option("--view", o->view, "Anatomical view preset; --azimuth/--elevation turn from it")
       ->check(CLI::IsMember({"anterior", "posterior", "left", "right", "superior", "inferior"}));
   c->add_option("--azimuth", o->camera.azimuth_deg,
                 "Degrees about the superior axis (0: anterior)");
@@ -130,6 +136,9 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--n", o->settings.n, "Two-pass reduction factor")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
+  c->add_option("--cull-footprint", o->settings.cull_footprint,
+                "Texels per side read before culling a pixel: 2 (the paper's) or 4")
+      ->check(CLI::IsMember({2, 4}))->capture_default_str();
   c->add_option("--backend", o->backend, "Rendering backend")
       ->check(CLI::IsMember({"cpu", "gl"}))
       ->capture_default_str();

@@ -35,7 +35,8 @@ Fidelity compare_frames(const Frame& test, const Frame& reference, double step);
 // mismatches in magenta and layer mismatches in yellow.
 Image<Rgba8> difference_image(const Frame& test, const Frame& reference, float gain = 8);
 
-// The paper's Fig. 4: culled blue, outline red, layer change white, the rest as rendered.
+// The paper's Fig. 4: culled blue (with texel rays that missed), outline red, layer change
+// white, the rest as rendered.
 Image<Rgba8> class_image(const Frame& frame);
 
 // T as a picture: first-hit depth as brightness (near is bright), tinted by layer; misses black.

@@ -45,6 +45,10 @@ struct RenderSettings {
   Rgba background{0, 0, 0, 1};
   Shading shading;
   int threads = 0;  // CPU backend: 0 = all hardware threads
+  // Count samples per pass and class (FrameStats::samples*, class_samples). The GL backend then
+  // runs its stats variant, with counters the fast path does not pay for; false leaves those
+  // figures 0 there. The CPU backend always counts.
+  bool collect_stats = true;
 };
 
 // Per-pixel classes of the two-pass algorithm (the paper's Fig. 4); the baseline traces all.

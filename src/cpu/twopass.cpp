@@ -39,13 +39,67 @@ bool same_sequence(const RayResult& a, const RayResult& b) {
   return true;
 }
 
+// How the pixels of cell (i, j), between texels i..i+1 and j..j+1, are handled.
+struct CellPlan {
+  PixelClass cls = PixelClass::Culled;
+  const RayResult* q[4];              // the bracketing texels
+  const Crossing* nearest = nullptr;  // the nearest first crossing the footprint saw
+  // Culled cells: sides (1 top, 2 bottom, 4 left, 8 right) whose outer ring of texels hit.
+  int poke_sides = 0;
+};
+
+// Decides how the pixels of cell (i, j), between texels i..i+1 and j..j+1, are handled.
+CellPlan plan_cell(const AuxImage& aux, int i, int j, int cull_footprint) {
+  CellPlan p;
+  const int i1 = std::min(i + 1, aux.width - 1), j1 = std::min(j + 1, aux.height - 1);
+  p.q[0] = &aux.at(i, j), p.q[1] = &aux.at(i1, j), p.q[2] = &aux.at(i, j1),
+  p.q[3] = &aux.at(i1, j1);
+  auto consider = [&](const RayResult& t) {
+    if (!t.hit()) return false;
+    if (!p.nearest || t.crossings[0].k < p.nearest->k) p.nearest = &t.crossings[0];
+    return true;
+  };
+  int hits = 0;
+  for (const RayResult* t : p.q) hits += consider(*t);
+  if (hits == 4) {
+    const bool same = same_sequence(*p.q[0], *p.q[1]) && same_sequence(*p.q[0], *p.q[2]) &&
+                      same_sequence(*p.q[0], *p.q[3]);
+    p.cls = same ? PixelClass::Inner : PixelClass::LayerChange;
+  } else if (hits > 0) {
+    p.cls = PixelClass::Outline;
+  }
+  if (p.cls == PixelClass::Inner || cull_footprint != 4) return p;
+  // The ring of texels around the cell. A grazing ray can meet a surface in front of every
+  // texel of its own cell, so outline pixels start at the ring's nearest crossing too. And a
+  // convex surface whose body lies beyond one side can poke between that side's two missing
+  // texels into a culled cell; poke_sides says which sides to watch.
+  const int jlo = std::max(j - 1, 0), jhi = std::min(j + 2, aux.height - 1);
+  const int ilo = std::max(i - 1, 0), ihi = std::min(i + 2, aux.width - 1);
+  for (int jj = jlo; jj <= jhi; ++jj)
+    for (int ii = ilo; ii <= ihi; ++ii) {
+      if (!consider(aux.at(ii, jj))) continue;
+      p.poke_sides |= (jj == j - 1 ? 1 : 0) | (jj == j + 2 ? 2 : 0) | (ii == i - 1 ? 4 : 0) |
+                      (ii == i + 2 ? 8 : 0);
+    }
+  return p;
+}
+
+// A poke of a surface of screen radius r reaches n^2 / (8 r) pixels past the side it crosses;
+// for every surface at least n pixels across (r >= n / 2) that is at most n / 4.
+bool in_poke_band(const CellPlan& p, int x, int y, int x0, int y0, int n) {
+  const int band = (n + 3) / 4;
+  return ((p.poke_sides & 1) && y - y0 <= band) || ((p.poke_sides & 2) && y0 + n - y <= band) ||
+         ((p.poke_sides & 4) && x - x0 <= band) || ((p.poke_sides & 8) && x0 + n - x <= band);
+}
+
 template <class T>
 class SecondPass {
  public:
   SecondPass(const FrameSetup& f, const RayKernel<T>& k) : f_(f), kernel_(k) {}
 
   // All four texels saw the same crossings: find each one near its predicted lattice index.
-  void inner(const RayLattice& ray, const RayResult* q[4], RayResult& res, Counters& c) const {
+  void inner(const RayLattice& ray, const RayResult* const q[4], RayResult& res,
+             Counters& c) const {
     const RayResult& first = *q[0];
     int k_floor = 0;
     for (int j = 0; j < first.crossing_count; ++j) {
@@ -128,62 +182,51 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
                    });
     times.pass1_ms = ms_since(t0);
 
-    // Pass 2: every full-resolution pixel from the texels around it.
+    // Pass 2: every full-resolution pixel from the texels around it. Pixels of one cell share
+    // their bracketing texels, so each cell is classified once.
     t0 = std::chrono::steady_clock::now();
     const SecondPass<T> second(setup, kernel);
-    parallel_tiles(width, height, 16, threads, [&](int x0, int y0, int x1, int y1, int thread) {
-      Counters& c = counters[thread];
-      for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) {
-          const int i = x / n, j = y / n;
-          if (x % n == 0 && y % n == 0) {  // this pixel's ray is a texel of T: reuse it
-            store_pixel(frame, x, y, aux.at(i, j), setup.background, PixelClass::Traced);
-            c.class_pixels[int(PixelClass::Traced)]++;
-            continue;
-          }
-          const int i1 = std::min(i + 1, aux.width - 1), j1 = std::min(j + 1, aux.height - 1);
-          const RayResult* q[4] = {&aux.at(i, j), &aux.at(i1, j), &aux.at(i, j1), &aux.at(i1, j1)};
-          const int hits = q[0]->hit() + q[1]->hit() + q[2]->hit() + q[3]->hit();
-          const Crossing* nearest = nullptr;
-          auto consider = [&](const RayResult& t) {
-            if (t.hit() && (!nearest || t.crossings[0].k < nearest->k)) nearest = &t.crossings[0];
-          };
-          for (const RayResult* t : q) consider(*t);
-          PixelClass cls = PixelClass::Culled;
-          if (hits == 4) {
-            cls = same_sequence(*q[0], *q[1]) && same_sequence(*q[0], *q[2]) &&
-                          same_sequence(*q[0], *q[3])
-                      ? PixelClass::Inner
-                      : PixelClass::LayerChange;
-          } else if (hits > 0) {
-            cls = PixelClass::Outline;
-          }
-          if (cls != PixelClass::Inner && cull_footprint == 4) {
-            // A convex surface can poke between two texels that both miss, by up to
-            // n^2 / (8 * its screen radius) pixels, and a grazing ray can meet a surface in
-            // front of every texel around it: the ring of texels around the cell sees both.
-            for (int jj = std::max(j - 1, 0); jj <= std::min(j + 2, aux.height - 1); ++jj)
-              for (int ii = std::max(i - 1, 0); ii <= std::min(i + 2, aux.width - 1); ++ii)
-                consider(aux.at(ii, jj));
-            if (nearest && cls == PixelClass::Culled) cls = PixelClass::Outline;
-          }
-
-          RayResult res;
-          const std::uint64_t before = c.samples_pass2;
-          if (cls != PixelClass::Culled) {
-            const RayLattice ray = make_ray(setup, x, y);
-            if (ray.count > 0) {
-              if (cls == PixelClass::Inner)
-                second.inner(ray, q, res, c);
-              else
-                second.march_from(ray, *nearest, res, c);
+    const Rgba8 background = finalize(RayResult{}, setup.background);
+    const int cells_x = (width + n - 1) / n, cells_y = (height + n - 1) / n;
+    const int cell_tile = std::max(1, 32 / n);
+    parallel_tiles(
+        cells_x, cells_y, cell_tile, threads, [&](int i0, int j0, int i1, int j1, int thread) {
+          Counters& c = counters[thread];
+          for (int j = j0; j < j1; ++j)
+            for (int i = i0; i < i1; ++i) {
+              const CellPlan plan = plan_cell(aux, i, j, cull_footprint);
+              const int x_end = std::min(n * i + n, width), y_end = std::min(n * j + n, height);
+              for (int y = n * j; y < y_end; ++y)
+                for (int x = n * i; x < x_end; ++x) {
+                  if (x == n * i && y == n * j) {  // this pixel's ray is a texel of T: reuse it
+                    store_pixel(frame, x, y, aux.at(i, j), setup.background, PixelClass::Traced);
+                    c.class_pixels[int(PixelClass::Traced)]++;
+                    continue;
+                  }
+                  const PixelClass cls = plan.cls == PixelClass::Culled && plan.poke_sides &&
+                                                 in_poke_band(plan, x, y, n * i, n * j, n)
+                                             ? PixelClass::Outline
+                                             : plan.cls;
+                  c.class_pixels[int(cls)]++;
+                  if (cls == PixelClass::Culled) {
+                    frame.color.at(x, y) = background;
+                    frame.pixel_class.at(x, y) = std::uint8_t(PixelClass::Culled);
+                    continue;  // depth and layer already say "miss"
+                  }
+                  RayResult res;
+                  const std::uint64_t before = c.samples_pass2;
+                  const RayLattice ray = make_ray(setup, x, y);
+                  if (ray.count > 0) {
+                    if (cls == PixelClass::Inner)
+                      second.inner(ray, plan.q, res, c);
+                    else
+                      second.march_from(ray, *plan.nearest, res, c);
+                  }
+                  store_pixel(frame, x, y, res, setup.background, cls);
+                  c.class_samples[int(cls)] += c.samples_pass2 - before;
+                }
             }
-          }
-          store_pixel(frame, x, y, res, setup.background, cls);
-          c.class_pixels[int(cls)]++;
-          c.class_samples[int(cls)] += c.samples_pass2 - before;
-        }
-    });
+        });
     times.pass2_ms = ms_since(t0);
   });
   frame.aux_depth = Image<float>(aux.width, aux.height);

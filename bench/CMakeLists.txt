@@ -1,0 +1,5 @@
+# Benchmarks: programs that print tables and write CSV/JSON; never run as tests.
+add_executable(render_bench render_bench.cpp)
+target_compile_options(render_bench PRIVATE ${ISOCAST_WARNINGS})
+target_link_libraries(render_bench PRIVATE isocast CLI11::CLI11)
+set_target_properties(render_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,31 @@
+// The GL backend: OpenGL 4.5 compute shaders, headless through EGL, the same semantics as the
+// CPU reference (src/cpu). Built when ISOCAST_HAS_GL is defined (CMake ISOCAST_WITH_GL).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "isocast/render.h"
+
+namespace isocast {
+
+struct GlOptions {
+  // Trilinear samples by the texture unit (GL_LINEAR) instead of 8 texelFetch and the CPU's
+  // lerps: faster on GPUs, but its 8-bit interpolation weights break bit parity with the CPU.
+  bool hardware_filtering = false;
+};
+
+// True when a headless OpenGL 4.5 core context can be made here (the first call tries, later
+// calls return the cached answer). `info` (may be null) gets the GL renderer string on success
+// and, on failure, what was tried and why each attempt failed.
+bool gl_available(std::string* info = nullptr);
+
+// A renderer with its own headless context (EGL device platform, then Mesa surfaceless, then
+// the default display). Throws InputError, saying what was tried, when no context can be made.
+// The renderer uses its context on whichever thread calls render(), one thread at a time.
+// It uploads each volume once and keeps it while the (data pointer, dims, type) stay the same:
+// a caller that rewrites a volume's voxels in place must render a new Volume.
+// FrameStats::renderer is "GL_RENDERER string, OpenGL GL_VERSION (EGL platform)".
+std::unique_ptr<Renderer> make_gl_renderer(const GlOptions& options = {});
+
+}  // namespace isocast
