@@ -4,8 +4,17 @@ file(GLOB ISOCAST_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)
 add_executable(isocast_tests ${ISOCAST_TEST_SOURCES} test_support.cpp)
 target_compile_options(isocast_tests PRIVATE ${ISOCAST_WARNINGS})
 target_include_directories(isocast_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(isocast_tests PRIVATE isocast GTest::gtest_main nlohmann_json::nlohmann_json)
+# The I/O tests write their fixtures with niftilib and zlib and read PNGs back with libpng.
+target_link_libraries(isocast_tests PRIVATE isocast GTest::gtest_main nlohmann_json::nlohmann_json
+  NiftiLib::nifti2 PNG::PNG ZLIB::ZLIB)
 target_compile_definitions(isocast_tests PRIVATE
   ISOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ISOCAST_CLI="$<TARGET_FILE:isocast_cli>")
+add_dependencies(isocast_tests isocast_cli)  # the CLI tests run the built binary
 gtest_discover_tests(isocast_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# `cmake --install` gives a package that a user's project can build against.
+add_test(NAME install.find_package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)

@@ -1,11 +1,14 @@
 // `isocast render`: one frame of one volume, to PNG, with statistics and optional fidelity
 // against the baseline.
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "backend.h"
 #include "commands.h"
+#include "isocast/adaptive.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
 #include "isocast/io.h"
@@ -20,12 +23,22 @@ struct RenderOptions {
   std::string volume_spec = "builtin:torus";
   int builtin_size = 128;
   std::vector<std::string> iso;
-  std::string size = "512x512", view, background = "000000", method = "baseline", backend = "cpu";
+  std::string size = "512x512", view, background = "000000", method = "baseline", backend = "auto";
   CameraParams camera;
   RenderSettings settings;
   std::string out = "isocast.png", depth, stats, classes, aux, diff;
   bool compare_baseline = false;
+  std::string n_text = "4";
+  int auto_frames = 8;
 };
+
+int parse_n(const std::string& text) {
+  int n = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (ec != std::errc() || end != text.data() + text.size() || n < 1 || n > 64)
+    throw InputError("--n '" + text + "': give an integer in 1..64 or auto");
+  return n;
+}
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream f(path);
@@ -46,12 +59,24 @@ int run(RenderOptions& o) {
     o.camera.azimuth_deg += preset.azimuth_deg;
     o.camera.elevation_deg = std::clamp(o.camera.elevation_deg + preset.elevation_deg, -90.0, 90.0);
   }
-  if (o.backend != "cpu")
-    throw InputError("--backend " + o.backend + ": only the cpu backend is built so far");
 
   const Camera camera = make_orbit_camera(opened.volume, o.camera);
-  auto renderer = make_cpu_renderer();
-  const Frame frame = renderer->render(opened.volume, camera, rs);
+  auto renderer = make_backend(o.backend);
+  Frame frame;
+  std::vector<int> auto_history;  // n of each frame rendered to settle the adaptive choice
+  if (o.n_text == "auto") {
+    AdaptiveRenderer adaptive(*renderer);
+    for (int i = 0; i < o.auto_frames; ++i) {
+      frame = adaptive.render(opened.volume, camera, rs);
+      auto_history.push_back(frame.stats.n);
+      if (frame.stats.next_n == frame.stats.n) break;  // settled
+    }
+    rs.method = Method::TwoPass;
+    rs.n = frame.stats.n;
+  } else {
+    rs.n = parse_n(o.n_text);
+    frame = renderer->render(opened.volume, camera, rs);
+  }
   write_png(o.out, frame.color);
   if (!o.depth.empty()) write_depth(o.depth, frame.depth);
   if (!o.classes.empty()) write_png(o.classes, class_image(frame));
@@ -63,6 +88,7 @@ int run(RenderOptions& o) {
   const FrameStats& s = frame.stats;
   nlohmann::ordered_json stats = nlohmann::ordered_json::parse(s.to_json());
   stats["volume"] = opened.volume.source;
+  if (!auto_history.empty()) stats["auto_history"] = auto_history;
   std::printf("%s: %dx%d %s n=%d, %llu samples (%.1f per pixel), %.1f ms, %d threads -> %s\n",
               opened.volume.source.c_str(), s.width, s.height, s.method.c_str(), s.n,
               static_cast<unsigned long long>(s.samples),
@@ -133,14 +159,17 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--method", o->method, "baseline or twopass")
       ->check(CLI::IsMember({"baseline", "twopass"}))
       ->capture_default_str();
-  c->add_option("--n", o->settings.n, "Two-pass reduction factor")
-      ->check(CLI::Range(1, 64))
+  c->add_option("--n", o->n_text, "Two-pass reduction factor 1..64, or auto (the adaptive "
+                                  "controller, settling over up to --auto-frames frames)")
+      ->capture_default_str();
+  c->add_option("--auto-frames", o->auto_frames, "Frames --n auto may render to settle")
+      ->check(CLI::Range(1, 100))
       ->capture_default_str();
   c->add_option("--cull-footprint", o->settings.cull_footprint,
                 "Texels per side read before culling a pixel: 2 (the paper's) or 4")
       ->check(CLI::IsMember({2, 4}))->capture_default_str();
-  c->add_option("--backend", o->backend, "Rendering backend")
-      ->check(CLI::IsMember({"cpu", "gl"}))
+  c->add_option("--backend", o->backend, "Rendering backend (auto: gl when a context can be made)")
+      ->check(CLI::IsMember({"cpu", "gl", "auto"}))
       ->capture_default_str();
   c->add_option("--threads", o->settings.threads, "CPU threads (0: all)")
       ->check(CLI::Range(0, 1024))

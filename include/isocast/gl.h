@@ -11,7 +11,9 @@ namespace isocast {
 
 struct GlOptions {
   // Trilinear samples by the texture unit (GL_LINEAR) instead of 8 texelFetch and the CPU's
-  // lerps: faster on GPUs, but its 8-bit interpolation weights break bit parity with the CPU.
+  // lerps, isovalues divided by the format's scale. Faster; GPUs (NVIDIA, AMD) interpolate with
+  // 8-bit weights, so it is not the CPU's arithmetic (llvmpipe's filter is float: it matched
+  // the CPU to 90 dB on the CT head, at half the time of texelFetch).
   bool hardware_filtering = false;
 };
 

@@ -49,12 +49,22 @@ struct RenderSettings {
   // runs its stats variant, with counters the fast path does not pay for; false leaves those
   // figures 0 there. The CPU backend always counts.
   bool collect_stats = true;
+  // Two-pass: count T's lone and tooth texels for the adaptive n (FrameStats::aux). The GL
+  // backend does it on the CPU while the GPU runs pass 2.
+  bool analyze_aux = false;
 };
 
 // Per-pixel classes of the two-pass algorithm (the paper's Fig. 4); the baseline traces all.
 enum class PixelClass : std::uint8_t { Traced, Culled, Inner, Outline, LayerChange, Count };
 const char* pixel_class_name(PixelClass c);
 inline constexpr int kPixelClassCount = int(PixelClass::Count);
+
+// T's texels that hold the isosurface (any layer hit). Lone: none of its 4-neighbours does;
+// tooth: exactly one does (neighbours outside T count as empty). algorithm.md §3.
+struct AuxAnalysis {
+  std::uint64_t texels = 0, hits = 0, lone = 0, tooth = 0;
+  double s = 0;  // (lone + tooth) / texels
+};
 
 struct FrameStats {
   std::string backend, method, renderer;  // renderer: e.g. the GL renderer string
@@ -66,6 +76,12 @@ struct FrameStats {
   std::array<std::uint64_t, kPixelClassCount> class_pixels{}, class_samples{};
   std::uint64_t hit_pixels = 0;
   double time_ms = 0, time_pass1_ms = 0, time_pass2_ms = 0;
+  // Set when RenderSettings::analyze_aux: the analysis, its CPU time, and what it cost the
+  // frame (the part of it the frame had to wait for).
+  bool aux_analyzed = false;
+  AuxAnalysis aux;
+  double analysis_ms = 0, analysis_wait_ms = 0;
+  int next_n = 0;  // the n an adaptive controller chose for the next frame; 0 when none
 
   std::string to_json() const;  // the `--stats` object (keys as the field names)
 };

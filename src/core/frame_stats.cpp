@@ -29,6 +29,13 @@ std::string FrameStats::to_json() const {
   j["time_ms"] = time_ms;
   j["time_pass1_ms"] = time_pass1_ms;
   j["time_pass2_ms"] = time_pass2_ms;
+  if (aux_analyzed) {
+    j["aux"] = {{"texels", aux.texels}, {"hits", aux.hits}, {"lone", aux.lone},
+                {"tooth", aux.tooth}, {"S", aux.s}};
+    j["analysis_ms"] = analysis_ms;
+    j["analysis_wait_ms"] = analysis_wait_ms;
+  }
+  if (next_n > 0) j["next_n"] = next_n;
   return j.dump(2);
 }
 

@@ -3,6 +3,7 @@
 
 #include "cpu/methods.h"
 #include "cpu/parallel_tiles.h"
+#include "isocast/adaptive.h"
 #include "isocast/error.h"
 
 namespace isocast {
@@ -56,6 +57,14 @@ class CpuRenderer final : public Renderer {
     }
     s.samples = s.samples_pass1 + s.samples_pass2;
     for (auto l : frame.layer.pixels) s.hit_pixels += l != kMissLayer;
+    if (settings.analyze_aux && settings.method == Method::TwoPass) {
+      // No second processor here to hide it behind pass 2: the frame pays all of it.
+      const auto t0 = std::chrono::steady_clock::now();
+      s.aux = analyze_aux(frame.aux_layer);
+      s.aux_analyzed = true;
+      s.analysis_ms = s.analysis_wait_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    }
     s.time_pass1_ms = times.pass1_ms;
     s.time_pass2_ms = times.pass2_ms;
     s.time_ms =

@@ -1,0 +1,148 @@
+// `isocast info FILE`: what a volume holds (geometry, memory, value statistics, a histogram) and
+// isovalues to start from, as text or JSON.
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "commands.h"
+#include "isocast/histogram.h"
+#include "isocast/io.h"
+#include "volume_options.h"
+
+namespace isocast::cli {
+
+namespace {
+
+constexpr int kBins = 256;
+constexpr int kRows = 32;  // text histogram rows, kBins / kRows bins each
+constexpr int kBarWidth = 50;
+constexpr double kPercentiles[] = {1, 5, 25, 50, 75, 95, 99};
+
+struct Info {
+  Volume volume;
+  Histogram histogram;  // its min and max are the range of the finite values
+  std::vector<double> isovalues;
+  Vec3 size_mm, lo, hi;
+};
+
+Info describe(Volume volume) {
+  Info info;
+  info.histogram = compute_histogram(volume, kBins);
+  info.isovalues = suggest_isovalues(info.histogram);
+  const Dims& d = volume.dims();
+  info.size_mm =
+      hadamard(volume.geometry().spacing, Vec3{double(d[0]), double(d[1]), double(d[2])});
+  volume.world_bounds(info.lo, info.hi);
+  info.volume = std::move(volume);
+  return info;
+}
+
+nlohmann::json to_json(const Vec3& v) {
+  return {v.x, v.y, v.z};
+}
+
+void print_json(const std::string& file, const Info& info) {
+  const Volume& v = info.volume;
+  const Geometry& g = v.geometry();
+  nlohmann::json j;
+  j["file"] = file;
+  j["dims"] = {v.dims()[0], v.dims()[1], v.dims()[2]};
+  j["voxels"] = v.voxel_count();
+  j["type"] = scalar_name(v.type());
+  j["spacing_mm"] = to_json(g.spacing);
+  j["origin_mm"] = to_json(g.origin);
+  j["direction"] = {{"i", to_json(g.direction.column(0))},
+                    {"j", to_json(g.direction.column(1))},
+                    {"k", to_json(g.direction.column(2))}};
+  j["size_mm"] = to_json(info.size_mm);
+  j["bounds_mm"] = {{"min", to_json(info.lo)}, {"max", to_json(info.hi)}};
+  j["memory_bytes"] = v.byte_size();
+  j["range"] = {{"min", info.histogram.min}, {"max", info.histogram.max}};
+  for (double p : kPercentiles)
+    j["percentiles"][std::to_string(int(p))] = info.histogram.percentile(p / 100);
+  j["histogram"] = {
+      {"min", info.histogram.min}, {"max", info.histogram.max}, {"counts", info.histogram.counts}};
+  j["suggested_isovalues"] = info.isovalues;
+  std::printf("%s\n", j.dump(2).c_str());
+}
+
+void print_histogram(const Histogram& h) {
+  const int per_row = int(h.counts.size()) / kRows;
+  std::uint64_t rows[kRows] = {};
+  for (std::size_t i = 0; i < h.counts.size(); ++i)
+    rows[std::min(int(i) / per_row, kRows - 1)] += h.counts[i];
+  // Bars are scaled to the tallest row but the first, when that one (background) towers over
+  // the rest; its bar is then cut short and marked '>'.
+  const std::uint64_t rest = *std::max_element(rows + 1, rows + kRows);
+  const std::uint64_t scale = rest > 0 && rows[0] > 2 * rest ? rest : std::max(rows[0], rest);
+  std::printf("histogram   %d rows of %d bins (value from .. to, voxels)\n", kRows, per_row);
+  for (int r = 0; r < kRows; ++r) {
+    const double from = h.min + r * per_row * h.bin_width();
+    const double to = h.min + (r + 1) * per_row * h.bin_width();
+    const int len = scale ? int(std::min<std::uint64_t>(rows[r], scale) * kBarWidth / scale) : 0;
+    std::printf("  %11.4g .. %-11.4g |%s%s %llu\n", from, to,
+                std::string(std::size_t(len), '#').c_str(), rows[r] > scale ? ">" : "",
+                static_cast<unsigned long long>(rows[r]));
+  }
+}
+
+void print_text(const std::string& file, const Info& info) {
+  const Volume& v = info.volume;
+  const Geometry& g = v.geometry();
+  const Dims& d = v.dims();
+  auto vec = [](Vec3 a) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%g, %g, %g)", a.x, a.y, a.z);
+    return std::string(buf);
+  };
+  std::printf("file        %s\n", file.c_str());
+  std::printf("dimensions  %lld x %lld x %lld (%zu voxels)\n", static_cast<long long>(d[0]),
+              static_cast<long long>(d[1]), static_cast<long long>(d[2]), v.voxel_count());
+  std::printf("type        %s\n", scalar_name(v.type()));
+  std::printf("spacing     %g x %g x %g mm\n", g.spacing.x, g.spacing.y, g.spacing.z);
+  std::printf("origin      %s mm (RAS, voxel 0,0,0)\n", vec(g.origin).c_str());
+  std::printf("direction   i %s  j %s  k %s\n", vec(g.direction.column(0)).c_str(),
+              vec(g.direction.column(1)).c_str(), vec(g.direction.column(2)).c_str());
+  std::printf("size        %g x %g x %g mm\n", info.size_mm.x, info.size_mm.y, info.size_mm.z);
+  std::printf("bounds      %s .. %s mm (voxel centres)\n", vec(info.lo).c_str(),
+              vec(info.hi).c_str());
+  std::printf("memory      %zu bytes (%.1f MiB)\n", v.byte_size(),
+              double(v.byte_size()) / (1 << 20));
+  std::printf("range       %g .. %g\n", info.histogram.min, info.histogram.max);
+  std::printf("percentiles");
+  for (double p : kPercentiles) std::printf("  %g%%: %g", p, info.histogram.percentile(p / 100));
+  std::printf("\n");
+  print_histogram(info.histogram);
+  std::printf("suggested isovalues");
+  for (double iso : info.isovalues) std::printf("  %g", iso);
+  std::printf("%s\n", info.isovalues.empty() ? "  (none: the volume has a single value)" : "");
+}
+
+}  // namespace
+
+Action add_info_command(CLI::App& app) {
+  struct State {
+    std::string file;
+    VolumeOptions volume;
+    bool json = false;
+  };
+  auto state = std::make_shared<State>();
+  CLI::App* cmd = app.add_subcommand(
+      "info", "Describe a volume: geometry, value range, histogram and suggested isovalues");
+  cmd->add_option("file", state->file, "volume file: .nrrd .nhdr .mha .mhd .nii .nii.gz, or raw")
+      ->required();
+  add_volume_options(*cmd, state->volume);
+  cmd->add_flag("--json", state->json, "print JSON instead of text");
+  return [state] {
+    Info info = describe(load_volume(state->file, to_load_options(state->volume)));
+    if (state->json)
+      print_json(state->file, info);
+    else
+      print_text(state->file, info);
+    return 0;
+  };
+}
+
+}  // namespace isocast::cli

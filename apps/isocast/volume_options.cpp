@@ -1,0 +1,89 @@
+// The --raw-* options of the CLI and their translation into LoadOptions.
+#include "volume_options.h"
+
+#include <algorithm>
+
+#include "isocast/error.h"
+
+namespace isocast::cli {
+
+namespace {
+
+constexpr ScalarType kTypes[] = {ScalarType::UInt8,   ScalarType::Int8,   ScalarType::UInt16,
+                                 ScalarType::Int16,   ScalarType::UInt32, ScalarType::Int32,
+                                 ScalarType::Float32, ScalarType::Float64};
+
+std::vector<std::string> type_names() {
+  std::vector<std::string> names;
+  for (ScalarType t : kTypes) names.emplace_back(scalar_name(t));
+  return names;
+}
+
+// CLI11's PositiveNumber and NonNegativeNumber print their range up to DBL_MAX in full; this
+// says it plainly.
+CLI::Validator sign_check(bool zero_allowed) {
+  return CLI::Validator(
+      [zero_allowed](std::string& text) {
+        double v = 0;
+        const bool ok = CLI::detail::lexical_cast(text, v) && (zero_allowed ? v >= 0 : v > 0);
+        return ok ? std::string()
+                  : (zero_allowed ? "must not be negative, not " : "must be positive, not ") + text;
+      },
+      zero_allowed ? "NONNEGATIVE" : "POSITIVE");
+}
+
+}  // namespace
+
+void add_volume_options(CLI::App& app, VolumeOptions& options) {
+  CLI::Option* dims = app.add_option("--raw-dims", options.raw_dims,
+                                     "read FILE as headerless raw voxels of these dimensions "
+                                     "(X,Y,Z; x fastest)")
+                          ->delimiter(',')
+                          ->expected(3)
+                          ->check(sign_check(false))
+                          ->group("Raw volumes");
+  app.add_option("--raw-type", options.raw_type, "raw scalar type")
+      ->check(CLI::IsMember(type_names()))
+      ->capture_default_str()
+      ->needs(dims)
+      ->group("Raw volumes");
+  app.add_option("--raw-endian", options.raw_endian, "raw byte order")
+      ->check(CLI::IsMember({"little", "big"}))
+      ->capture_default_str()
+      ->needs(dims)
+      ->group("Raw volumes");
+  app.add_option("--raw-skip", options.raw_skip, "bytes to skip before the raw voxels")
+      ->check(sign_check(true))
+      ->capture_default_str()
+      ->needs(dims)
+      ->group("Raw volumes");
+  app.add_option("--raw-spacing", options.raw_spacing, "raw voxel spacing in mm (x,y,z)")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(sign_check(false))
+      ->needs(dims)
+      ->group("Raw volumes");
+}
+
+LoadOptions to_load_options(const VolumeOptions& options) {
+  LoadOptions load;
+  if (options.raw_dims.empty()) return load;
+  if (options.raw_dims.size() != 3 || options.raw_spacing.size() != 3)
+    throw InputError("--raw-dims and --raw-spacing take three comma-separated values");
+  RawOptions raw;
+  raw.dims = {options.raw_dims[0], options.raw_dims[1], options.raw_dims[2]};
+  const std::vector<std::string> names = type_names();
+  const auto it = std::find(names.begin(), names.end(), options.raw_type);
+  if (it == names.end())
+    throw InputError("--raw-type: unknown scalar type '" + options.raw_type + "'");
+  raw.type = kTypes[it - names.begin()];
+  if (options.raw_endian != "little" && options.raw_endian != "big")
+    throw InputError("--raw-endian must be little or big, not '" + options.raw_endian + "'");
+  raw.big_endian = options.raw_endian == "big";
+  raw.header_bytes = options.raw_skip;
+  raw.spacing = {options.raw_spacing[0], options.raw_spacing[1], options.raw_spacing[2]};
+  load.raw = raw;
+  return load;
+}
+
+}  // namespace isocast::cli

@@ -1,0 +1,31 @@
+// Command-line options that say how to load a volume (--raw-* for headerless files), shared by
+// the subcommands that take a volume file.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "isocast/io.h"
+
+namespace isocast::cli {
+
+struct VolumeOptions {
+  std::vector<std::int64_t> raw_dims;  // empty: the file has a header
+  std::string raw_type = "uint8";      // a scalar_name(): uint8, int16, float32, ...
+  std::string raw_endian = "little";
+  std::size_t raw_skip = 0;  // header bytes before the voxels
+  std::vector<double> raw_spacing{1, 1, 1};
+};
+
+// Adds --raw-dims X,Y,Z, --raw-type T, --raw-endian little|big, --raw-skip B and
+// --raw-spacing x,y,z to `app`, writing into `options` (which must outlive the parse). CLI11
+// rejects malformed values and --raw-* options without --raw-dims.
+void add_volume_options(CLI::App& app, VolumeOptions& options);
+
+// The LoadOptions they mean; throws InputError for values CLI11 could not check.
+LoadOptions to_load_options(const VolumeOptions& options);
+
+}  // namespace isocast::cli

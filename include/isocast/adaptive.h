@@ -1,0 +1,63 @@
+// The adaptive choice of n (algorithm.md §3): the analysis of T into lone and tooth texels, and
+// the controller that picks the next frame's n from it.
+#pragma once
+
+#include <cstdint>
+
+#include "isocast/image.h"
+#include "isocast/render.h"
+
+namespace isocast {
+
+AuxAnalysis analyze_aux(const Image<std::int8_t>& aux_layer);
+
+struct ControllerParams {
+  int n_min = 1, n_max = 10;
+  int n_start = 4;
+  // Quality band on S (see AdaptiveController): above s_high n drops; n rises only when the S
+  // predicted at n + 1 stays below s_low.
+  double s_high = 2.0e-4, s_low = 1.0e-4;
+};
+
+// Picks frame i+1's n from frame i's T analysis and sample counts:
+//
+//   quality ceiling  c = n - 1                  if S > s_high
+//                        n + 1                  if S * (n + 1) / n < s_low
+//                        n                      otherwise
+//   fastest n        n* = cbrt(2 * P1 * n^2 / (O / n)),  the minimum of
+//                    cost(m) = P1 n^2 / m^2 + I + (O / n) m
+//   next             clamp(min(c, round(n*)), n - 1, n + 1), within [n_min, n_max]
+//
+// S counts features at T's grid scale; for thin features it grows about linearly with n (their
+// length in texels falls as 1/n, the texel count as 1/n^2), hence the predicted S * (n + 1) / n.
+// P1 is pass 1's work (it falls as 1/n^2), O the outline and layer-change work (bands that widen
+// as n), I the inner work (about constant). Work is counted in samples, which are exact on every
+// backend; with measured pass times the same split holds. One step a frame and the gap between
+// s_low and s_high keep a constant input from oscillating.
+class AdaptiveController {
+ public:
+  explicit AdaptiveController(ControllerParams p = {});
+  int n() const { return n_; }
+  // Feeds frame i's results; returns (and keeps) the n for frame i+1.
+  int update(const AuxAnalysis& analysis, const FrameStats& stats);
+  int fastest_n(const FrameStats& stats) const;  // round(n*) within the bounds
+
+ private:
+  ControllerParams p_;
+  int n_;
+};
+
+// Two-pass with the controller's n, frame after frame: each frame is rendered with the n chosen
+// from the frame before, and its stats record T's analysis and the n chosen for the next one.
+class AdaptiveRenderer {
+ public:
+  AdaptiveRenderer(Renderer& renderer, ControllerParams p = {}) : renderer_(renderer), c_(p) {}
+  Frame render(const Volume& volume, const Camera& camera, RenderSettings settings);
+  const AdaptiveController& controller() const { return c_; }
+
+ private:
+  Renderer& renderer_;
+  AdaptiveController c_;
+};
+
+}  // namespace isocast

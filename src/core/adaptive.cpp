@@ -1,0 +1,67 @@
+// The adaptive choice of n: Belyaev et al. 2018, section 3 ("lone" and "tooth" texels); the
+// controller's formula is ours (the paper's is missing from our copy), see adaptive.h.
+#include "isocast/adaptive.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace isocast {
+
+AuxAnalysis analyze_aux(const Image<std::int8_t>& t) {
+  AuxAnalysis a;
+  a.texels = t.pixels.size();
+  auto hit = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < t.width && y < t.height && t.at(x, y) != kMissLayer;
+  };
+  for (int y = 0; y < t.height; ++y)
+    for (int x = 0; x < t.width; ++x) {
+      if (!hit(x, y)) continue;
+      ++a.hits;
+      const int neighbours = hit(x - 1, y) + hit(x + 1, y) + hit(x, y - 1) + hit(x, y + 1);
+      a.lone += neighbours == 0;
+      a.tooth += neighbours == 1;
+    }
+  a.s = a.texels ? double(a.lone + a.tooth) / double(a.texels) : 0;
+  return a;
+}
+
+AdaptiveController::AdaptiveController(ControllerParams p)
+    : p_(p), n_(std::clamp(p.n_start, p.n_min, p.n_max)) {}
+
+int AdaptiveController::fastest_n(const FrameStats& s) const {
+  const double n = s.n;
+  const double pass1 = double(s.samples_pass1) * n * n;
+  const double band = double(s.class_samples[int(PixelClass::Outline)] +
+                             s.class_samples[int(PixelClass::LayerChange)]) / n;
+  if (band <= 0) return p_.n_max;
+  const double best = std::cbrt(2 * pass1 / band);
+  return std::clamp(int(std::lround(best)), p_.n_min, p_.n_max);
+}
+
+int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
+  const int n = n_;
+  int ceiling = n;
+  if (a.s > p_.s_high)
+    ceiling = n - 1;
+  else if (a.s * (n + 1) / n < p_.s_low)
+    ceiling = n + 1;
+  const int target = std::min(ceiling, fastest_n(stats));
+  n_ = std::clamp(std::clamp(target, n - 1, n + 1), p_.n_min, p_.n_max);
+  return n_;
+}
+
+Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
+                               RenderSettings settings) {
+  settings.method = Method::TwoPass;
+  settings.n = c_.n();
+  settings.analyze_aux = true;
+  Frame f = renderer_.render(volume, camera, settings);
+  if (!f.stats.aux_analyzed) {  // a backend that leaves the analysis to us
+    f.stats.aux = analyze_aux(f.aux_layer);
+    f.stats.aux_analyzed = true;
+  }
+  f.stats.next_n = c_.update(f.stats.aux, f.stats);
+  return f;
+}
+
+}  // namespace isocast

@@ -1,0 +1,56 @@
+// A volume as a 3-D texture in a format fitting its stored type, so no voxel is requantised:
+//   uint8 -> R8, int8 -> R8_SNORM, uint16 -> R16, int16 -> R16_SNORM (normalized, so the texture
+//   unit can filter them), each with an integer view (R8UI, R8I, R16UI, R16I) through which
+//   texelFetch reads the exact stored integers, as the CPU's sampler converts them to float;
+//   uint32, int32, float32, float64 -> R32F, converted to float as the CPU sampler does.
+// Isovalues stay in data units; the filtered (normalized) path divides them by value_scale().
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "isocast/volume.h"
+
+namespace isocast::gl {
+
+class VolumeTexture {
+ public:
+  enum class Fetch { UInt, Int, Float };  // what texelFetch on exact() returns
+
+  // Uploads the volume. Throws InputError naming the volume, its size and the limit it breaks:
+  // GL_MAX_3D_TEXTURE_SIZE, the driver's proxy check, known free memory, or GL_OUT_OF_MEMORY.
+  static std::unique_ptr<VolumeTexture> upload(const Volume& volume);
+  ~VolumeTexture();
+  VolumeTexture(const VolumeTexture&) = delete;
+  VolumeTexture& operator=(const VolumeTexture&) = delete;
+
+  // The cache key: (data pointer, dims, type) and a fingerprint of 4096 voxels spread over the
+  // data, since a freed volume's memory is often reused for the next one at the same address.
+  // A volume edited in place at a few voxels still looks the same: render a new Volume then.
+  bool holds(const Volume& volume) const {
+    return volume.data() == data_ && volume.dims() == dims_ && volume.type() == type_ &&
+           fingerprint(volume) == fingerprint_;
+  }
+  static std::uint64_t fingerprint(const Volume& volume);
+  unsigned exact() const { return view_ ? view_ : texture_; }  // GL_NEAREST, for texelFetch
+  unsigned filtered() const { return texture_; }               // GL_LINEAR, normalized
+  Fetch fetch() const { return fetch_; }
+  // Data units per unit of a filtered sample (255 for R8, 32767 for R16_SNORM, 1 for R32F).
+  double value_scale() const { return scale_; }
+  std::size_t bytes() const { return bytes_; }
+
+ private:
+  VolumeTexture() = default;
+  unsigned texture_ = 0, view_ = 0;
+  Fetch fetch_ = Fetch::Float;
+  double scale_ = 1;
+  std::size_t bytes_ = 0;
+  const void* data_ = nullptr;
+  Dims dims_{0, 0, 0};
+  ScalarType type_ = ScalarType::UInt8;
+  std::uint64_t fingerprint_ = 0;
+};
+
+}  // namespace isocast::gl

@@ -1,0 +1,151 @@
+// NIfTI-1 and NIfTI-2 reader (.nii, .nii.gz) through niftilib, which parses the header and
+// inflates the data; this file checks it, takes over its voxel buffer and decodes the geometry.
+#include <nifti2_io.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+
+#include "io/file_util.h"
+#include "io/voxel_data.h"
+#include "isocast/error.h"
+#include "isocast/io.h"
+
+namespace isocast {
+
+namespace {
+
+struct NiftiFree {
+  void operator()(nifti_image* nim) const { nifti_image_free(nim); }
+};
+using NiftiPtr = std::unique_ptr<nifti_image, NiftiFree>;
+
+std::optional<ScalarType> scalar_type(int datatype) {
+  switch (datatype) {
+    case DT_UINT8:
+      return ScalarType::UInt8;
+    case DT_INT8:
+      return ScalarType::Int8;
+    case DT_UINT16:
+      return ScalarType::UInt16;
+    case DT_INT16:
+      return ScalarType::Int16;
+    case DT_UINT32:
+      return ScalarType::UInt32;
+    case DT_INT32:
+      return ScalarType::Int32;
+    case DT_FLOAT32:
+      return ScalarType::Float32;
+    case DT_FLOAT64:
+      return ScalarType::Float64;
+    default:
+      return std::nullopt;
+  }
+}
+
+// sform when set, else qform (niftilib has already turned the quaternion into qto_xyz), else
+// the pixdim scaling of NIfTI's "method 1" (Analyze compatibility).
+Geometry geometry_of(const nifti_image& nim) {
+  nifti_dmat44 m{};
+  if (nim.sform_code > 0) {
+    m = nim.sto_xyz;
+  } else if (nim.qform_code > 0) {
+    m = nim.qto_xyz;
+  } else {
+    const double d[3] = {nim.dx, nim.dy, nim.dz};
+    for (int a = 0; a < 3; ++a) m.m[a][a] = std::isfinite(d[a]) && d[a] > 0 ? d[a] : 1.0;
+  }
+  Geometry g;
+  Vec3 columns[3];
+  for (int a = 0; a < 3; ++a) {
+    const Vec3 c{m.m[0][a], m.m[1][a], m.m[2][a]};
+    g.spacing[a] = length(c);
+    columns[a] = g.spacing[a] > 0 ? c / g.spacing[a] : Vec3{};
+  }
+  g.direction = Mat3::from_columns(columns[0], columns[1], columns[2]);
+  g.origin = {m.m[0][3], m.m[1][3], m.m[2][3]};
+  return g;
+}
+
+// value * slope + inter into float32 (float64 data stays float64): the scaled values are what
+// the file means, and float32 holds any scaled 8- or 16-bit value exactly enough to render.
+template <class T, class U>
+void rescale(const T* in, U* out, std::size_t n, double slope, double inter) {
+  for (std::size_t i = 0; i < n; ++i) out[i] = U(double(in[i]) * slope + inter);
+}
+
+}  // namespace
+
+Volume read_nifti(const std::string& path, const LoadOptions& options) {
+  detail::require_file(path);
+  nifti_set_debug_level(0);       // niftilib would print its own errors; ours name the file instead
+  nifti_set_allow_upper_fext(1);  // load_volume accepts .NII.GZ as well
+  NiftiPtr nim(nifti_image_read(path.c_str(), 0));
+  if (!nim)
+    throw_file_error(path, "not a readable NIfTI-1 or NIfTI-2 file (bad or truncated header)");
+
+  const std::int64_t* dim = nim->dim;
+  bool extra_axes = false;
+  for (std::int64_t a = 4; a <= std::min<std::int64_t>(dim[0], 7); ++a) extra_axes |= dim[a] > 1;
+  if (dim[0] < 3 || dim[0] > 7 || extra_axes)
+    throw_file_error(path, "is not 3-D (dim[0] = " + std::to_string(dim[0]) + ", nt = " +
+                               std::to_string(nim->nt) + "); only 3-D volumes can be loaded");
+  const std::optional<ScalarType> stored = scalar_type(nim->datatype);
+  if (!stored)
+    throw_file_error(path, std::string("unsupported scalar type '") +
+                               nifti_datatype_to_string(nim->datatype) + "'");
+  const Dims dims{nim->nx, nim->ny, nim->nz};
+  const std::size_t bytes = Volume::checked_byte_size(dims, *stored, path);
+
+  const double slope = nim->scl_slope, inter = nim->scl_inter;
+  const bool scaled =
+      std::isfinite(slope) && std::isfinite(inter) && slope != 0 && (slope != 1 || inter != 0);
+  const ScalarType type = scaled && *stored != ScalarType::Float64 ? ScalarType::Float32 : *stored;
+  // Scaling into a new float buffer holds both while converting.
+  const std::size_t out_bytes = Volume::checked_byte_size(dims, type, path);
+  detail::check_memory_limit(path, type == *stored ? bytes : bytes + out_bytes, options);
+
+  // niftilib fails on short data but cannot say by how much, and would first allocate whatever
+  // the header claims; the shared checks report missing data (or compressed data too small to
+  // hold it) before that.
+  if (nim->iname) {
+    detail::DataLayout layout;
+    layout.file = nim->iname;
+    if (detail::to_lower(layout.file).ends_with(".gz")) {
+      layout.compression = detail::Compression::Zlib;
+      layout.skip = std::uint64_t(nim->iname_offset);
+    } else {
+      layout.offset = std::uint64_t(nim->iname_offset);
+    }
+    detail::File in = detail::open_data(path, layout);
+    detail::locate_data(in, layout, bytes);
+  }
+  if (nifti_image_load(nim.get()) < 0 || !nim->data)
+    throw_file_error(path, "truncated or corrupt data: could not read " + std::to_string(bytes) +
+                               " bytes of voxel data");
+
+  // Take over niftilib's calloc'ed buffer instead of copying it.
+  void* data = nim->data;
+  nim->data = nullptr;
+  Volume v = Volume::wrap(dims, *stored, data, std::shared_ptr<void>(data, std::free));
+  v.source = path;
+  if (scaled) {
+    Volume out = type == *stored ? v : Volume::allocate(dims, type, path);
+    visit_scalar(v, [&](const auto* in) {
+      if (type == ScalarType::Float64)
+        rescale(in, out.as<double>(), v.voxel_count(), slope, inter);
+      else
+        rescale(in, out.as<float>(), v.voxel_count(), slope, inter);
+    });
+    v = out;
+  }
+  const Geometry g = geometry_of(*nim);
+  if (!std::isfinite(g.origin.x + g.origin.y + g.origin.z))
+    throw_file_error(path, "the transform's offset (origin) is not finite");
+  v.set_geometry(g);
+  return v;
+}
+
+}  // namespace isocast

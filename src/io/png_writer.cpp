@@ -1,0 +1,26 @@
+// PNG writer for colour images, through libpng's simplified API (8-bit sRGB RGBA).
+#include <png.h>
+
+#include "isocast/error.h"
+#include "isocast/io.h"
+
+namespace isocast {
+
+void write_png(const std::string& path, const Image<Rgba8>& image) {
+  static_assert(sizeof(Rgba8) == 4, "rows are handed to libpng as packed RGBA bytes");
+  if (image.width <= 0 || image.height <= 0 ||
+      image.pixels.size() != std::size_t(image.width) * std::size_t(image.height))
+    throw_file_error(path, "cannot write an empty or inconsistent image");
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  png.width = png_uint_32(image.width);
+  png.height = png_uint_32(image.height);
+  png.format = PNG_FORMAT_RGBA;
+  if (!png_image_write_to_file(&png, path.c_str(), 0, image.pixels.data(), 0, nullptr)) {
+    const std::string why = png.message;
+    png_image_free(&png);
+    throw_file_error(path, "cannot write PNG: " + why);
+  }
+}
+
+}  // namespace isocast

@@ -1,0 +1,89 @@
+// `isocast info` through the built binary: exit status 2 and the file's name for bad input,
+// JSON that parses for good input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+
+#include "io_fixtures.h"
+#include "isocast/io.h"
+
+namespace isocast {
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+Result run_cli(const std::string& args) {
+  const std::string out = test::temp_path("cli.out"), err = test::temp_path("cli.err");
+  const std::string command =
+      std::string("\"") + ISOCAST_CLI + "\" " + args + " >\"" + out + "\" 2>\"" + err + "\"";
+  const int raw = std::system(command.c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = test::read_file(out);
+  r.err = test::read_file(err);
+  return r;
+}
+
+TEST(CliInfo, BadFileExitsTwoNamingIt) {
+  const std::string path = test::temp_path("broken.nrrd");
+  test::write_file(path, "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 9 9 9\nencoding: raw\n\nab");
+  const Result r = run_cli("info \"" + path + "\"");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+
+  const Result missing = run_cli("info \"" + test::temp_path("absent.nii.gz") + "\"");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("absent.nii.gz"), std::string::npos) << missing.err;
+}
+
+TEST(CliInfo, BadRawOptionsExitTwo) {
+  EXPECT_EQ(run_cli("info x.raw --raw-dims 4,4").status, 2);
+  EXPECT_EQ(run_cli("info x.raw --raw-dims 4,4,4 --raw-type complex").status, 2);
+  EXPECT_EQ(run_cli("info x.raw --raw-type uint8").status, 2);  // needs --raw-dims
+}
+
+TEST(CliInfo, JsonDescribesTheVolume) {
+  Volume v = Volume::allocate({6, 5, 4}, ScalarType::Int16);
+  const std::vector<std::int16_t> values = test::pattern<std::int16_t>(v.voxel_count());
+  std::copy(values.begin(), values.end(), v.as<std::int16_t>());
+  Geometry g;
+  g.spacing = {0.5, 1, 2};
+  v.set_geometry(g);
+  const std::string path = test::temp_path("good.nrrd");
+  write_nrrd(v, path);
+  const Result r = run_cli("info --json \"" + path + "\"");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["dims"], nlohmann::json({6, 5, 4}));
+  EXPECT_EQ(j["type"], "int16");
+  EXPECT_EQ(j["spacing_mm"], nlohmann::json({0.5, 1.0, 2.0}));
+  EXPECT_EQ(j["memory_bytes"], 240);
+  EXPECT_EQ(j["histogram"]["counts"].size(), 256u);
+  EXPECT_TRUE(j["percentiles"].contains("50"));
+  EXPECT_TRUE(j["suggested_isovalues"].is_array());
+
+  // The same volume as raw voxels through the --raw-* options.
+  const std::string raw = test::temp_path("good.raw");
+  test::write_file(raw, test::bytes_of(values));
+  const Result rr =
+      run_cli("info --json --raw-dims 6,5,4 --raw-type int16 --raw-spacing 1,2,3 \"" + raw + "\"");
+  ASSERT_EQ(rr.status, 0) << rr.err;
+  const nlohmann::json jr = nlohmann::json::parse(rr.out);
+  EXPECT_EQ(jr["dims"], nlohmann::json({6, 5, 4}));
+  EXPECT_EQ(jr["spacing_mm"], nlohmann::json({1.0, 2.0, 3.0}));
+  EXPECT_EQ(jr["range"], j["range"]);
+
+  const Result text = run_cli("info \"" + path + "\"");
+  ASSERT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("6 x 5 x 4"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("suggested isovalues"), std::string::npos) << text.out;
+}
+
+}  // namespace
+}  // namespace isocast

@@ -1,0 +1,360 @@
+// The GL backend against the CPU reference (issue 4): the same images within float rounding,
+// the same classes and sample counts, and its two-pass at n = 1 equal to its own baseline.
+//
+// Bounds, from measurements on llvmpipe (Mesa 22.3, see the report in the test output):
+// - hit/miss mismatches at most 0.05% of pixels (the issue's bound; measured: none).
+// - colour PSNR at least 50 dB. The rays differ only in float rounding (the CPU builds them in
+//   double, the kernels in float), so a sample moves by ~1e-6 voxel; colours then differ by at
+//   most one 8-bit step (measured 88-92 dB on the built-ins), except where that moves a lattice
+//   crossing across a sample and a grazing ray changes layer or misses: one such pixel in a
+//   128x128 image costs at most 10 log10(16384) = 42 dB, so 50 dB allows a few per mille of
+//   one-step pixels and no full-scale outlier beyond what the hit/miss bound already allows.
+// - samples and class pixel counts within 0.1%: a moved crossing changes one ray's count by a
+//   few samples (measured: usually identical).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "../shaders/shared.h"  // the constants the kernels share with the host
+#include "cpu/ray_kernel.h"
+#include "gl/shader_program.h"
+#include "isocast/builtin.h"
+#include "isocast/error.h"
+#include "isocast/fidelity.h"
+#include "isocast/io.h"
+#include "isocast/render.h"
+#include "test_support.h"
+
+#ifdef ISOCAST_HAS_GL
+#include "isocast/gl.h"
+
+namespace isocast {
+namespace {
+
+constexpr double kMaxHitMissShare = 0.0005;
+constexpr double kMinPsnrDb = 50;
+constexpr double kCountTolerance = 0.001;
+
+static_assert(ISOCAST_MAX_SURFACES == cpu::kMaxSurfaces);
+static_assert(ISOCAST_MAX_CROSSINGS == cpu::kMaxCrossings);
+
+// One renderer for the whole binary: a context and the compiled programs are reused.
+Renderer* gl_renderer(std::string* why) {
+  static std::unique_ptr<Renderer> r;
+  static std::string info;
+  static bool tried = false;
+  if (!tried) {
+    tried = true;
+    if (gl_available(&info)) r = make_gl_renderer();
+  }
+  *why = info;
+  return r.get();
+}
+
+#define REQUIRE_GL(var)               \
+  std::string why_;                   \
+  Renderer* var = gl_renderer(&why_); \
+  if (!var) GTEST_SKIP() << "no OpenGL 4.5 context: " << why_;
+
+CameraParams view(double az, double el, int size, bool ortho = false, double zoom = 1) {
+  CameraParams p;
+  p.azimuth_deg = az;
+  p.elevation_deg = el;
+  p.width = p.height = size;
+  p.orthographic = ortho;
+  p.zoom = zoom;
+  return p;
+}
+
+// Pixels whose first hit lies in a different lattice interval on the two backends: the float
+// differences of the rays moved the crossing across a sample (t_in and h from the CPU's ray).
+std::uint64_t moved_crossings(const Frame& a, const Frame& b, const Volume& v, const Camera& cam,
+                              const RenderSettings& s) {
+  const cpu::FrameSetup setup = cpu::make_frame_setup(v, cam, s);
+  std::uint64_t moved = 0;
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width; ++x) {
+      const float da = a.depth.at(x, y), db = b.depth.at(x, y);
+      if (std::isinf(da) || std::isinf(db)) continue;
+      const cpu::RayLattice ray = cpu::make_ray(setup, x, y);
+      const double ka = std::floor((da - ray.t_in) / ray.h),
+                   kb = std::floor((db - ray.t_in) / ray.h);
+      moved += ka != kb;
+    }
+  return moved;
+}
+
+struct Totals {
+  std::uint64_t pixels = 0, hit_miss = 0, moved = 0, frames = 0;
+  double min_psnr = INFINITY, max_sample_diff = 0;
+  ~Totals() {
+    if (frames)
+      std::printf(
+          "[gl parity] %llu frames, %llu pixels: %llu hit/miss mismatches, %llu first "
+          "hits in another lattice interval (%.4f%%), min PSNR %.1f dB, max sample-count "
+          "difference %.4f%%\n",
+          (unsigned long long)frames, (unsigned long long)pixels, (unsigned long long)hit_miss,
+          (unsigned long long)moved, 100.0 * double(moved) / double(pixels), min_psnr,
+          100 * max_sample_diff);
+  }
+};
+Totals totals;
+
+void expect_close_counts(std::uint64_t a, std::uint64_t b, const std::string& what) {
+  const double diff = std::abs(double(a) - double(b)) / std::max(1.0, double(b));
+  EXPECT_LE(diff, kCountTolerance) << what << ": gl " << a << ", cpu " << b;
+  if (what.find("samples") != std::string::npos)
+    totals.max_sample_diff = std::max(totals.max_sample_diff, diff);
+}
+
+// Renders with both backends and checks the bounds; returns the GL frame.
+Frame check_parity(Renderer& gl, const Volume& v, const Camera& cam, const RenderSettings& s,
+                   const std::string& what) {
+  auto cpu = make_cpu_renderer();
+  const Frame g = gl.render(v, cam, s);
+  const Frame c = cpu->render(v, cam, s);
+  const Fidelity f = compare_frames(g, c, c.stats.step);
+  const std::uint64_t moved = moved_crossings(g, c, v, cam, s);
+  totals.frames++;
+  totals.pixels += f.pixels;
+  totals.hit_miss += f.hit_miss_mismatch;
+  totals.moved += moved;
+  totals.min_psnr = std::min(totals.min_psnr, f.psnr_db);
+  EXPECT_LE(f.hit_miss_share(), kMaxHitMissShare) << what;
+  EXPECT_GE(f.psnr_db, kMinPsnrDb) << what;
+  EXPECT_EQ(g.stats.backend, "gl");
+  EXPECT_FALSE(g.stats.renderer.empty());
+  expect_close_counts(g.stats.samples, c.stats.samples, what + " samples");
+  expect_close_counts(g.stats.samples_shading, c.stats.samples_shading, what + " shading samples");
+  for (int k = 0; k < kPixelClassCount; ++k) {
+    const std::string cls = what + " " + pixel_class_name(PixelClass(k));
+    expect_close_counts(g.stats.class_pixels[k], c.stats.class_pixels[k], cls + " pixels");
+    expect_close_counts(g.stats.class_samples[k], c.stats.class_samples[k], cls + " samples");
+  }
+  if (s.method == Method::TwoPass) {
+    EXPECT_EQ(g.aux_depth.width, c.aux_depth.width) << what;
+    EXPECT_EQ(g.aux_layer.height, c.aux_layer.height) << what;
+  }
+  return g;
+}
+
+void check_methods(Renderer& gl, const Volume& v, const std::vector<Surface>& surfaces,
+                   const CameraParams& p, const std::string& name) {
+  const Camera cam = make_orbit_camera(v, p);
+  RenderSettings s;
+  s.surfaces = surfaces;
+  const std::string where = name + " " + std::to_string(p.width) + "px az " +
+                            std::to_string(int(p.azimuth_deg)) + (p.orthographic ? " ortho" : "");
+  const Frame base = check_parity(gl, v, cam, s, where + " baseline");
+  s.method = Method::TwoPass;
+  for (int n : {1, 3, 5}) {
+    s.n = n;
+    const Frame two = check_parity(gl, v, cam, s, where + " two-pass n=" + std::to_string(n));
+    if (n == 1) {  // GL two-pass at n = 1 is the GL baseline, bit for bit
+      EXPECT_EQ(two.color.pixels, base.color.pixels) << where;
+      EXPECT_EQ(two.depth.pixels, base.depth.pixels) << where;
+      EXPECT_EQ(two.layer.pixels, base.layer.pixels) << where;
+    }
+  }
+}
+
+class GlEveryBuiltin : public testing::TestWithParam<std::string> {};
+
+TEST_P(GlEveryBuiltin, MatchesTheCpuReference) {
+  REQUIRE_GL(gl);
+  const BuiltinVolume b = make_builtin(GetParam(), 56);
+  for (const CameraParams& p : {view(20, 10, 128), view(40, 25, 120, true, 1.2)})
+    check_methods(*gl, b.volume, b.surfaces, p, GetParam());
+}
+
+INSTANTIATE_TEST_SUITE_P(Builtins, GlEveryBuiltin, testing::ValuesIn(builtin_names()));
+
+// Every texture format: the sphere's field in each stored type.
+TEST(GlParity, EveryScalarTypeMatchesTheCpuReference) {
+  REQUIRE_GL(gl);
+  const BuiltinVolume b = make_builtin("sphere", 48);
+  const float* src = b.volume.as<float>();
+  for (ScalarType t : {ScalarType::UInt8, ScalarType::Int8, ScalarType::UInt16, ScalarType::Int16,
+                       ScalarType::UInt32, ScalarType::Int32, ScalarType::Float64}) {
+    Volume v = Volume::allocate(b.volume.dims(), t, std::string("sphere as ") + scalar_name(t));
+    v.set_geometry(b.volume.geometry());
+    const bool is_signed = t == ScalarType::Int8 || t == ScalarType::Int16 ||
+                           t == ScalarType::Int32 || t == ScalarType::Float64;
+    // Signed types straddle 0 (and reach the type's minimum); unsigned ones are offset.
+    const double scale = t == ScalarType::Int8 || t == ScalarType::UInt8 ? 4 : 1000;
+    const double offset = is_signed ? 0 : 128 * scale;
+    double iso = offset;
+    visit_scalar(v, [&](const auto* cdata) {
+      using T = std::remove_cv_t<std::remove_pointer_t<decltype(cdata)>>;
+      T* data = const_cast<T*>(cdata);
+      const double lo = double(std::numeric_limits<T>::lowest()),
+                   hi = double(std::numeric_limits<T>::max());
+      for (std::size_t i = 0; i < v.voxel_count(); ++i)
+        data[i] = T(std::clamp(std::round(src[i] * scale + offset), lo, hi));
+    });
+    RenderSettings s;
+    s.surfaces = {{iso + 0.5, {1, 0.8f, 0.6f, 1}}};
+    const Camera cam = make_orbit_camera(v, view(30, 20, 96));
+    check_parity(*gl, v, cam, s, v.source + " baseline");
+    s.method = Method::TwoPass;
+    s.n = 3;
+    check_parity(*gl, v, cam, s, v.source + " two-pass n=3");
+  }
+}
+
+TEST(GlParity, CtHeadSkinAndBoneMatchTheCpuReference) {
+  REQUIRE_GL(gl);
+  const std::string path = test::data_dir() + "/ct/cranium.nrrd";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (scripts/fetch_data.sh)";
+  const Volume v = load_volume(path);
+  for (double iso : {-400.0, 400.0})
+    for (const CameraParams& p : {view(0, 0, 128), view(120, 30, 128)})
+      check_methods(*gl, v, {{iso, {0.95f, 0.9f, 0.85f, 1}}}, p,
+                    "CT head iso " + std::to_string(int(iso)));
+}
+
+TEST(GlParity, TransparentLayersMatchTheCpuReference) {
+  REQUIRE_GL(gl);
+  const BuiltinVolume b = make_builtin("shells", 64);
+  for (const CameraParams& p : {view(10, 5, 128), view(60, -20, 112, true)})
+    check_methods(*gl, b.volume, b.surfaces, p, "shells 64");
+}
+
+TEST(GlStats, TheFastPathGivesTheSameImagesWithoutCounters) {
+  REQUIRE_GL(gl);
+  const BuiltinVolume b = make_builtin("torus", 48);
+  const Camera cam = make_orbit_camera(b.volume, view(15, 35, 100));
+  RenderSettings s;
+  s.surfaces = b.surfaces;
+  s.method = Method::TwoPass;
+  s.n = 4;
+  const Frame counted = gl->render(b.volume, cam, s);
+  s.collect_stats = false;
+  const Frame fast = gl->render(b.volume, cam, s);
+  EXPECT_EQ(fast.color.pixels, counted.color.pixels);
+  EXPECT_EQ(fast.depth.pixels, counted.depth.pixels);
+  EXPECT_EQ(fast.pixel_class.pixels, counted.pixel_class.pixels);
+  EXPECT_EQ(fast.stats.samples, 0u);
+  EXPECT_GT(counted.stats.samples, 0u);
+  EXPECT_EQ(fast.stats.class_pixels, counted.stats.class_pixels);  // from the class image
+  EXPECT_GE(fast.stats.time_ms, 0.0);
+}
+
+TEST(GlVolume, LargerThanTheMax3dTextureSizeIsAnInputError) {
+  REQUIRE_GL(gl);
+  // The limit, read from the error itself: a 1 x 1 x 2^20 volume exceeds any GPU's.
+  std::string limit_message;
+  {
+    Volume v = Volume::allocate({1, 1, 1 << 20}, ScalarType::UInt8, "tall");
+    RenderSettings s;
+    s.surfaces = {{0.5, {}}};
+    try {
+      gl->render(v, make_orbit_camera(v, view(0, 0, 8)), s);
+      FAIL() << "a 1x1x2^20 volume was accepted";
+    } catch (const InputError& e) {
+      limit_message = e.what();
+    }
+  }
+  const std::string key = "GL_MAX_3D_TEXTURE_SIZE is ";
+  const std::size_t at = limit_message.find(key);
+  ASSERT_NE(at, std::string::npos) << limit_message;
+  const int max = std::stoi(limit_message.substr(at + key.size()));
+  // Just over the limit: refused, naming the volume, its size and the limit.
+  Volume v = Volume::allocate({1, 1, max + 1}, ScalarType::UInt8, "one-too-tall");
+  RenderSettings s;
+  s.surfaces = {{0.5, {}}};
+  try {
+    gl->render(v, make_orbit_camera(v, view(0, 0, 8)), s);
+    FAIL() << "a volume over GL_MAX_3D_TEXTURE_SIZE was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("one-too-tall"), std::string::npos) << m;
+    EXPECT_NE(m.find("1x1x" + std::to_string(max + 1)), std::string::npos) << m;
+    EXPECT_NE(m.find(std::to_string(max)), std::string::npos) << m;
+  }
+  // At the limit it renders.
+  Volume ok = Volume::allocate({1, 1, max}, ScalarType::UInt8, "as-tall-as-allowed");
+  EXPECT_NO_THROW(gl->render(ok, make_orbit_camera(ok, view(0, 0, 8)), s));
+}
+
+TEST(GlSettings, BadSettingsAreInputErrors) {
+  REQUIRE_GL(gl);
+  const BuiltinVolume b = make_builtin("sphere", 16);
+  const Camera cam = make_orbit_camera(b.volume, view(0, 0, 16));
+  RenderSettings s;
+  EXPECT_THROW(gl->render(b.volume, cam, s), InputError);  // no surface
+  s.surfaces = b.surfaces;
+  s.method = Method::TwoPass;
+  s.n = 0;
+  EXPECT_THROW(gl->render(b.volume, cam, s), InputError);
+  s.n = 2;
+  s.cull_footprint = 3;
+  EXPECT_THROW(gl->render(b.volume, cam, s), InputError);
+}
+
+TEST(GlShaders, CompilerLogsNameTheFileAndLine) {
+  const std::vector<std::string> names{"<preamble>", "shaders/shared.h", "shaders/raycast.comp"};
+  EXPECT_EQ(gl::map_log_locations("0:12(3): error: x\n", names), "<preamble>:12(3): error: x\n");
+  EXPECT_EQ(gl::map_log_locations("2:40(7): error: y\n", names),
+            "shaders/raycast.comp:40(7): error: y\n");
+  EXPECT_EQ(gl::map_log_locations("2(40) : error C0000: z\n", names),
+            "shaders/raycast.comp:40 : error C0000: z\n");
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+TEST(GlCli, RenderWithTheGlBackendNamesItAndItsRendererInTheStats) {
+  REQUIRE_GL(gl);
+  const std::string stats = test::temp_path("gl_cli_stats.json"), png = test::temp_path("gl.png");
+  const std::string cmd = std::string(ISOCAST_CLI) +
+                          " render --backend gl --volume builtin:sphere --builtin-size 24 "
+                          "--size 40x32 --method twopass --n 3 --compare-baseline --out " +
+                          png + " --stats " + stats + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const auto j = nlohmann::json::parse(read_text(stats));
+  EXPECT_EQ(j["backend"], "gl");
+  EXPECT_NE(j["renderer"].get<std::string>().find("OpenGL"), std::string::npos);
+  EXPECT_EQ(j["fidelity"]["hit_miss_mismatch"], 0);
+  EXPECT_TRUE(std::filesystem::exists(png));
+}
+
+TEST(GlCli, WithoutAContextGlSaysWhatWasTriedAndAutoFallsBackToCpu) {
+  // glvnd's libEGL loads no vendor library when pointed at a missing one: no EGL at all.
+  const std::string err = test::temp_path("gl_cli_err.txt"), stats = test::temp_path("auto.json");
+  const std::string env = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/none.json ";
+  const std::string args = " --volume builtin:sphere --builtin-size 16 --size 16x16 --out " +
+                           test::temp_path("none.png");
+  const int rc = std::system(
+      (env + ISOCAST_CLI + " render --backend gl" + args + " 2> " + err + " > /dev/null").c_str());
+  if (rc == 0) GTEST_SKIP() << "this EGL does not honour __EGL_VENDOR_LIBRARY_FILENAMES";
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  const std::string msg = read_text(err);
+  EXPECT_NE(msg.find("tried"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--backend cpu"), std::string::npos) << msg;
+  ASSERT_EQ(std::system((env + ISOCAST_CLI + " render --backend auto" + args + " --stats " + stats +
+                         " > /dev/null")
+                            .c_str()),
+            0);
+  EXPECT_EQ(nlohmann::json::parse(read_text(stats))["backend"], "cpu");
+}
+
+}  // namespace
+}  // namespace isocast
+
+#else
+TEST(GlParity, NotBuilt) {
+  GTEST_SKIP() << "built without the GL backend (ISOCAST_WITH_GL=OFF)";
+}
+#endif
