@@ -36,6 +36,9 @@ endif()
 if(ISOCAST_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+if(ISOCAST_PY_WIP AND EXISTS ${PROJECT_SOURCE_DIR}/bindings/python/CMakeLists.txt)  # Python module (issue 9)
+  add_subdirectory(bindings/python)
+endif()
 
 # Installed package: find_package(isocast) gives isocast::isocast.
 include(CMakePackageConfigHelpers)

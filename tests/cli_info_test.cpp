@@ -1,9 +1,7 @@
 // `isocast info` through the built binary: exit status 2 and the file's name for bad input,
 // JSON that parses for good input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "io_fixtures.h"
@@ -12,40 +10,24 @@
 namespace isocast {
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string out, err;
-};
-
-Result run_cli(const std::string& args) {
-  const std::string out = test::temp_path("cli.out"), err = test::temp_path("cli.err");
-  const std::string command =
-      std::string("\"") + ISOCAST_CLI + "\" " + args + " >\"" + out + "\" 2>\"" + err + "\"";
-  const int raw = std::system(command.c_str());
-  Result r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = test::read_file(out);
-  r.err = test::read_file(err);
-  return r;
-}
-
 TEST(CliInfo, BadFileExitsTwoNamingIt) {
   const std::string path = test::temp_path("broken.nrrd");
   test::write_file(path, "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 9 9 9\nencoding: raw\n\nab");
-  const Result r = run_cli("info \"" + path + "\"");
+  const test::CliResult r = test::run_cli("info \"" + path + "\"");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
 
-  const Result missing = run_cli("info \"" + test::temp_path("absent.nii.gz") + "\"");
+  const test::CliResult missing =
+      test::run_cli("info \"" + test::temp_path("absent.nii.gz") + "\"");
   EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.err.find("absent.nii.gz"), std::string::npos) << missing.err;
 }
 
 TEST(CliInfo, BadRawOptionsExitTwo) {
-  EXPECT_EQ(run_cli("info x.raw --raw-dims 4,4").status, 2);
-  EXPECT_EQ(run_cli("info x.raw --raw-dims 4,4,4 --raw-type complex").status, 2);
-  EXPECT_EQ(run_cli("info x.raw --raw-type uint8").status, 2);  // needs --raw-dims
+  EXPECT_EQ(test::run_cli("info x.raw --raw-dims 4,4").status, 2);
+  EXPECT_EQ(test::run_cli("info x.raw --raw-dims 4,4,4 --raw-type complex").status, 2);
+  EXPECT_EQ(test::run_cli("info x.raw --raw-type uint8").status, 2);  // needs --raw-dims
 }
 
 TEST(CliInfo, JsonDescribesTheVolume) {
@@ -57,7 +39,7 @@ TEST(CliInfo, JsonDescribesTheVolume) {
   v.set_geometry(g);
   const std::string path = test::temp_path("good.nrrd");
   write_nrrd(v, path);
-  const Result r = run_cli("info --json \"" + path + "\"");
+  const test::CliResult r = test::run_cli("info --json \"" + path + "\"");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["dims"], nlohmann::json({6, 5, 4}));
@@ -71,15 +53,15 @@ TEST(CliInfo, JsonDescribesTheVolume) {
   // The same volume as raw voxels through the --raw-* options.
   const std::string raw = test::temp_path("good.raw");
   test::write_file(raw, test::bytes_of(values));
-  const Result rr =
-      run_cli("info --json --raw-dims 6,5,4 --raw-type int16 --raw-spacing 1,2,3 \"" + raw + "\"");
+  const test::CliResult rr = test::run_cli(
+      "info --json --raw-dims 6,5,4 --raw-type int16 --raw-spacing 1,2,3 \"" + raw + "\"");
   ASSERT_EQ(rr.status, 0) << rr.err;
   const nlohmann::json jr = nlohmann::json::parse(rr.out);
   EXPECT_EQ(jr["dims"], nlohmann::json({6, 5, 4}));
   EXPECT_EQ(jr["spacing_mm"], nlohmann::json({1.0, 2.0, 3.0}));
   EXPECT_EQ(jr["range"], j["range"]);
 
-  const Result text = run_cli("info \"" + path + "\"");
+  const test::CliResult text = test::run_cli("info \"" + path + "\"");
   ASSERT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find("6 x 5 x 4"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("suggested isovalues"), std::string::npos) << text.out;

@@ -1,19 +1,37 @@
 #include "test_support.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
-#include <unistd.h>
+#include <fstream>
+#include <iterator>
 
 namespace isocast::test {
 
 std::string temp_path(const std::string& name) {
   static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() /
-             ("isocast_tests_" + std::to_string(::getpid()));
+    auto d =
+        std::filesystem::temp_directory_path() / ("isocast_tests_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
   }();
   return (dir / name).string();
+}
+
+CliResult run_cli(const std::string& args) {
+  static int calls = 0;
+  const std::string tag = std::to_string(++calls);
+  const std::string out = temp_path("cli" + tag + ".out"), err = temp_path("cli" + tag + ".err");
+  const std::string command =
+      std::string("\"") + ISOCAST_CLI + "\" " + args + " >\"" + out + "\" 2>\"" + err + "\"";
+  const int raw = std::system(command.c_str());
+  auto slurp = [](const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+  };
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
 }
 
 std::string data_dir() {

@@ -1,0 +1,408 @@
+// Cameras, render settings, renderers (cpu, gl) and frames. Renders release the GIL; frames hand
+// out their images as numpy views.
+#include <sstream>
+
+#include "bindings.h"
+#include "isocast/error.h"
+#include "isocast/fidelity.h"
+#ifdef ISOCAST_HAS_GL
+#include "isocast/gl.h"
+#endif
+
+namespace isocast::python {
+namespace {
+
+std::unique_ptr<PyRenderer> wrap_renderer(std::unique_ptr<Renderer> r, bool exclusive) {
+  auto out = std::make_unique<PyRenderer>();
+  out->impl = std::move(r);
+  out->exclusive = exclusive;
+  return out;
+}
+
+std::unique_ptr<PyRenderer> gl_renderer(bool hardware_filtering) {
+#ifdef ISOCAST_HAS_GL
+  GlOptions o;
+  o.hardware_filtering = hardware_filtering;
+  return wrap_renderer(make_gl_renderer(o), true);
+#else
+  (void)hardware_filtering;
+  throw InputError(
+      "the GL backend: this isocast was built without it (ISOCAST_WITH_GL=OFF); use the cpu "
+      "backend");
+#endif
+}
+
+py::tuple gl_probe() {
+#ifdef ISOCAST_HAS_GL
+  std::string info;
+  const bool ok = gl_available(&info);
+  return py::make_tuple(ok, info);
+#else
+  return py::make_tuple(false, std::string("built without the GL backend (ISOCAST_WITH_GL=OFF)"));
+#endif
+}
+
+std::unique_ptr<PyRenderer> backend(const std::string& name) {
+  if (name == "cpu") return wrap_renderer(make_cpu_renderer(), false);
+  if (name != "gl" && name != "auto")
+    throw InputError("backend '" + name + "': expected 'cpu', 'gl' or 'auto'");
+#ifdef ISOCAST_HAS_GL
+  std::string why;
+  if (gl_available(&why)) return gl_renderer(false);
+  if (name == "auto") return wrap_renderer(make_cpu_renderer(), false);
+  throw InputError("backend 'gl': " + why + "; use backend 'cpu'");
+#else
+  if (name == "auto") return wrap_renderer(make_cpu_renderer(), false);
+  throw InputError(
+      "backend 'gl': this isocast was built without the GL backend (ISOCAST_WITH_GL=OFF); use "
+      "backend 'cpu'");
+#endif
+}
+
+PyFrame render(PyRenderer& r, const PyVolume& v, const Camera& camera,
+               const RenderSettings& settings) {
+  // Copies made under the GIL; the Volume copy shares the voxels.
+  const Volume volume = v.volume;
+  const RenderSettings s = settings;
+  PyFrame out;
+  out.volume_source = volume.source;
+  {
+    py::gil_scoped_release nogil;
+    std::unique_lock<std::mutex> lock(r.mutex, std::defer_lock);
+    if (r.exclusive) lock.lock();
+    out.frame = r.impl->render(volume, camera, s);
+  }
+  return out;
+}
+
+py::dict stats_dict(const PyFrame& f) {
+  py::dict d = py::module_::import("json").attr("loads")(f.frame.stats.to_json());
+  d["volume"] = f.volume_source;
+  return d;
+}
+
+py::dict fidelity_dict(const Fidelity& f) {
+  py::dict d;
+  d["pixels"] = f.pixels;
+  d["hit_miss_mismatch"] = f.hit_miss_mismatch;
+  d["hit_miss_share"] = f.hit_miss_share();
+  d["layer_mismatch"] = f.layer_mismatch;
+  d["max_depth_error_steps"] = f.max_depth_error_steps;
+  d["mean_depth_error_steps"] = f.mean_depth_error_steps;
+  d["max_color_error"] = f.max_color_error;
+  d["mean_color_error"] = f.mean_color_error;
+  d["psnr_db"] = f.psnr_db;
+  d["pixels_over_2"] = f.pixels_over_2;
+  d["share_over_2"] = f.share_over_2;
+  d["identical"] = f.identical();
+  return d;
+}
+
+template <class T>
+py::object view_or_none(const Image<T>& image, py::handle self) {
+  if (image.empty()) return py::none();
+  return image_view(py::dtype::of<T>(), image.width, image.height, 1, image.pixels.data(), self);
+}
+
+}  // namespace
+
+void bind_render(py::module_& m) {
+  py::enum_<ViewPreset>(m, "ViewPreset",
+                        "Anatomical viewpoints in RAS world: Anterior puts the viewer in front of "
+                        "the face.")
+      .value("Anterior", ViewPreset::Anterior)
+      .value("Posterior", ViewPreset::Posterior)
+      .value("Left", ViewPreset::Left)
+      .value("Right", ViewPreset::Right)
+      .value("Superior", ViewPreset::Superior)
+      .value("Inferior", ViewPreset::Inferior);
+
+  py::class_<CameraParams>(m, "CameraParams",
+                           "The orbit camera's parameters; make_orbit_camera turns them into a "
+                           "Camera that frames a volume.")
+      .def(py::init([](double azimuth, double elevation, double zoom, double fov,
+                       bool orthographic, int width, int height) {
+             CameraParams p;
+             p.azimuth_deg = azimuth;
+             p.elevation_deg = elevation;
+             p.zoom = zoom;
+             p.fov_deg = fov;
+             p.orthographic = orthographic;
+             p.width = width;
+             p.height = height;
+             return p;
+           }),
+           py::arg("azimuth_deg") = 0.0, py::arg("elevation_deg") = 0.0, py::arg("zoom") = 1.0,
+           py::arg("fov_deg") = 30.0, py::arg("orthographic") = false, py::arg("width") = 512,
+           py::arg("height") = 512)
+      .def_readwrite("azimuth_deg", &CameraParams::azimuth_deg,
+                     "Degrees about the superior axis (+z): 0 anterior (viewer at +y), 90 the "
+                     "patient's left, 180 posterior.")
+      .def_readwrite("elevation_deg", &CameraParams::elevation_deg,
+                     "Degrees towards superior; +90 looks down from above.")
+      .def_readwrite("zoom", &CameraParams::zoom,
+                     "Magnification; 1 fits the volume's bounding sphere to the image height.")
+      .def_readwrite("fov_deg", &CameraParams::fov_deg, "Vertical field of view (perspective).")
+      .def_readwrite("orthographic", &CameraParams::orthographic)
+      .def_readwrite("width", &CameraParams::width, "Image width in pixels.")
+      .def_readwrite("height", &CameraParams::height, "Image height in pixels.")
+      .def("apply", &CameraParams::apply, py::arg("preset"),
+           "Sets azimuth and elevation to a ViewPreset's.")
+      .def(
+          "apply",
+          [](CameraParams& p, const std::string& name) {
+            const auto preset = parse_view_preset(name);
+            if (!preset)
+              throw InputError("view '" + name +
+                               "': expected anterior, posterior, left, right, superior or "
+                               "inferior");
+            p.apply(*preset);
+          },
+          py::arg("preset"), "Sets azimuth and elevation to a view's, by name ('anterior', ...).")
+      .def("__repr__", [](const CameraParams& p) {
+        std::ostringstream o;
+        o << "CameraParams(azimuth_deg=" << p.azimuth_deg << ", elevation_deg=" << p.elevation_deg
+          << ", zoom=" << p.zoom << ", fov_deg=" << p.fov_deg
+          << ", orthographic=" << (p.orthographic ? "True" : "False") << ", width=" << p.width
+          << ", height=" << p.height << ")";
+        return o.str();
+      });
+
+  py::class_<Camera>(m, "Camera",
+                     "A camera in world space: every backend builds the same rays from it.")
+      .def(py::init<>())
+      .def_readwrite("eye", &Camera::eye)
+      .def_readwrite("forward", &Camera::forward, "Unit view direction.")
+      .def_readwrite("right", &Camera::right)
+      .def_readwrite("up", &Camera::up)
+      .def_readwrite("half_height", &Camera::half_height,
+                     "tan(fov/2)/zoom (perspective) or the world half-height (orthographic).")
+      .def_readwrite("orthographic", &Camera::orthographic)
+      .def_readwrite("width", &Camera::width)
+      .def_readwrite("height", &Camera::height)
+      .def(
+          "ray",
+          [](const Camera& c, double px, double py) {
+            Vec3 o, d;
+            c.ray(px, py, o, d);
+            return py::make_tuple(o, d);
+          },
+          py::arg("px"), py::arg("py"),
+          "(origin, direction) of the ray through the centre of pixel (px, py); row 0 is the "
+          "top.");
+  m.def(
+      "make_orbit_camera",
+      [](const PyVolume& v, const CameraParams& p) { return make_orbit_camera(v.volume, p); },
+      py::arg("volume"), py::arg("params"),
+      "The Camera for `params` that frames the volume (its bounding sphere fills the image "
+      "height at zoom 1).");
+
+  py::class_<Surface>(m, "Surface",
+                      "An isosurface: a value in data units and an RGBA colour (0..1) whose "
+                      "alpha is its opacity. Opaque ends the ray; transparent is composited "
+                      "front to back.")
+      .def(py::init([](double value, Rgba color) { return Surface{value, color}; }),
+           py::arg("value") = 0.0, py::arg("color") = Rgba{},
+           "color: (r, g, b) or (r, g, b, a), each in 0..1.")
+      .def_readwrite("value", &Surface::value)
+      .def_readwrite("color", &Surface::color, "(r, g, b, a) in 0..1; a is the opacity.")
+      .def("__repr__", [](const Surface& s) {
+        std::ostringstream o;
+        o << "Surface(" << s.value << ", (" << s.color.r << ", " << s.color.g << ", " << s.color.b
+          << ", " << s.color.a << "))";
+        return o.str();
+      });
+
+  py::enum_<Method>(m, "Method", "How rays find the surfaces.")
+      .value("Baseline", Method::Baseline, "The plain ray caster: every pixel marched.")
+      .value("TwoPass", Method::TwoPass,
+             "Belyaev et al. 2018: a 1/n pass finds where rays meet the surface, the full pass "
+             "starts next to it and skips empty pixels.");
+
+  py::class_<Shading>(m, "Shading", "Blinn-Phong with a headlight, two-sided.")
+      .def(py::init<>())
+      .def_readwrite("ambient", &Shading::ambient)
+      .def_readwrite("diffuse", &Shading::diffuse)
+      .def_readwrite("specular", &Shading::specular)
+      .def_readwrite("shininess", &Shading::shininess);
+
+  py::class_<RenderSettings>(m, "RenderSettings",
+                             "What to render and how. `surfaces` is copied in and out: assign a "
+                             "whole list (settings.surfaces = [...]), appending to it does not "
+                             "change the settings.")
+      .def(py::init([](std::vector<Surface> surfaces, Method method, int n, int cull_footprint,
+                       double step, int refine_iterations, Rgba background, int threads,
+                       bool collect_stats) {
+             RenderSettings s;
+             s.surfaces = std::move(surfaces);
+             s.method = method;
+             s.n = n;
+             s.cull_footprint = cull_footprint;
+             s.step = step;
+             s.refine_iterations = refine_iterations;
+             s.background = background;
+             s.threads = threads;
+             s.collect_stats = collect_stats;
+             return s;
+           }),
+           py::arg("surfaces") = std::vector<Surface>{}, py::arg("method") = Method::Baseline,
+           py::arg("n") = 4, py::arg("cull_footprint") = 4, py::arg("step") = 0.0,
+           py::arg("refine_iterations") = 6, py::arg("background") = Rgba{0, 0, 0, 1},
+           py::arg("threads") = 0, py::arg("collect_stats") = true)
+      .def_readwrite("surfaces", &RenderSettings::surfaces, "List of Surface, front to back order "
+                                                            "does not matter.")
+      .def_readwrite("method", &RenderSettings::method)
+      .def_readwrite("n", &RenderSettings::n, "Two-pass reduction factor of the auxiliary image.")
+      .def_readwrite("cull_footprint", &RenderSettings::cull_footprint,
+                     "Texels per side two-pass reads before culling a pixel: 2 (the paper's) or "
+                     "4 (adds the ring around it).")
+      .def_readwrite("step", &RenderSettings::step,
+                     "World mm between samples; 0: half the smallest voxel spacing.")
+      .def_readwrite("refine_iterations", &RenderSettings::refine_iterations,
+                     "Bisection steps inside the crossing step.")
+      .def_readwrite("background", &RenderSettings::background, "(r, g, b, a) in 0..1.")
+      .def_readwrite("shading", &RenderSettings::shading)
+      .def_readwrite("threads", &RenderSettings::threads, "CPU backend: 0 = all hardware threads.")
+      .def_readwrite("collect_stats", &RenderSettings::collect_stats,
+                     "Count samples per pass and class (the GL backend then runs its slower "
+                     "stats variant).");
+
+  py::class_<PyFrame>(m, "Frame",
+                      "A rendered frame. The image properties are numpy views into the frame "
+                      "(no copy), valid while any of them or the Frame lives.")
+      .def_property_readonly(
+          "color",
+          [](py::object self) {
+            const auto& img = self.cast<const PyFrame&>().frame.color;
+            return image_view(py::dtype::of<std::uint8_t>(), img.width, img.height, 4,
+                              img.pixels.data(), self);
+          },
+          "(H, W, 4) uint8 RGBA, row 0 at the top.")
+      .def_property_readonly(
+          "depth",
+          [](py::object self) { return view_or_none(self.cast<const PyFrame&>().frame.depth, self); },
+          "(H, W) float32: world distance from the ray origin to the first hit; +inf on a miss.")
+      .def_property_readonly(
+          "layer",
+          [](py::object self) { return view_or_none(self.cast<const PyFrame&>().frame.layer, self); },
+          "(H, W) int8: index in settings.surfaces of the first surface hit, -1 on a miss.")
+      .def_property_readonly(
+          "pixel_class",
+          [](py::object self) {
+            return view_or_none(self.cast<const PyFrame&>().frame.pixel_class, self);
+          },
+          "(H, W) uint8 pixel classes of the two-pass algorithm (pixel_class_names() gives their "
+          "names by value); the baseline traces every pixel.")
+      .def_property_readonly(
+          "aux_depth",
+          [](py::object self) {
+            return view_or_none(self.cast<const PyFrame&>().frame.aux_depth, self);
+          },
+          "Two-pass: the auxiliary image T's first-hit depth at 1/n resolution; None otherwise.")
+      .def_property_readonly(
+          "aux_layer",
+          [](py::object self) {
+            return view_or_none(self.cast<const PyFrame&>().frame.aux_layer, self);
+          },
+          "Two-pass: T's first-hit layer (int8, -1 miss); None otherwise.")
+      .def_property_readonly(
+          "width", [](const PyFrame& f) { return f.frame.color.width; })
+      .def_property_readonly(
+          "height", [](const PyFrame& f) { return f.frame.color.height; })
+      .def_property_readonly("stats", &stats_dict,
+                             "The CLI's --stats object as a dict: samples by pass and pixel "
+                             "class, times (ms), backend, method, step, and the volume's source.")
+      .def(
+          "class_image", [](const PyFrame& f) { return rgba_array(class_image(f.frame)); },
+          "The pixel classes as the paper's Fig. 4 colours: (H, W, 4) uint8.")
+      .def(
+          "aux_image",
+          [](const PyFrame& f) {
+            if (f.frame.aux_depth.empty())
+              throw InputError("aux_image needs a two-pass frame (Method.TwoPass)");
+            return rgba_array(aux_image(f.frame));
+          },
+          "The auxiliary image T as a picture (near is bright, tinted by layer): (h, w, 4) "
+          "uint8.")
+      .def("__repr__", [](const PyFrame& f) {
+        return "<isocast.Frame " + std::to_string(f.frame.color.width) + "x" +
+               std::to_string(f.frame.color.height) + " " + f.frame.stats.backend + " " +
+               f.frame.stats.method + ">";
+      });
+
+  py::class_<PyRenderer>(m, "Renderer",
+                         "A rendering backend (make_cpu_renderer, make_gl_renderer, "
+                         "make_backend).")
+      .def_property_readonly(
+          "name", [](const PyRenderer& r) { return r.impl->name(); }, "'cpu' or 'gl'.")
+      .def(
+          "render",
+          [](PyRenderer& r, const PyVolume& v, const CameraParams& p, const RenderSettings& s) {
+            return render(r, v, make_orbit_camera(v.volume, p), s);
+          },
+          py::arg("volume"), py::arg("camera"), py::arg("settings"),
+          R"(Renders `volume` and returns a Frame.
+
+camera: CameraParams (an orbit camera that frames the volume) or a Camera.
+The GIL is released while rendering, so other Python threads run meanwhile; a CPU renderer
+renders concurrently from several threads, a GL renderer one render at a time.
+Raises InputError for settings that cannot be rendered (no surfaces, bad n or step, a size
+outside 1..16384).)")
+      .def("render", &render, py::arg("volume"), py::arg("camera"), py::arg("settings"))
+      .def("__repr__",
+           [](const PyRenderer& r) { return "<isocast.Renderer '" + r.impl->name() + "'>"; });
+
+  m.def(
+      "make_cpu_renderer", [] { return wrap_renderer(make_cpu_renderer(), false); },
+      "The CPU reference backend (all hardware threads unless settings.threads says otherwise).");
+  m.def("make_gl_renderer", &gl_renderer, py::arg("hardware_filtering") = false,
+        "The OpenGL 4.5 compute backend with its own headless EGL context. hardware_filtering: "
+        "trilinear samples by the texture unit (faster, not bit-identical to the CPU). Raises "
+        "InputError, saying what was tried, when no context can be made or the build has no GL. "
+        "It keeps each volume uploaded while its memory, dims and type stay the same: after "
+        "changing voxels in place, render a copy or use a new renderer.");
+  m.def("make_backend", &backend, py::arg("name"),
+        "'cpu', 'gl', or 'auto' (gl when a context can be made and the build has it, else cpu), "
+        "as the CLI's --backend.");
+  m.def("gl_available", &gl_probe,
+        "(ok, info): whether a headless OpenGL 4.5 context can be made here; info is the GL "
+        "renderer string, or what was tried and why it failed.");
+
+  m.def(
+      "resolve_step",
+      [](const PyVolume& v, const RenderSettings& s) { return resolve_step(v.volume, s); },
+      py::arg("volume"), py::arg("settings"), "The sample step (mm) the settings resolve to.");
+  m.def(
+      "pixel_class_names",
+      [] {
+        std::vector<std::string> names;
+        for (int i = 0; i < kPixelClassCount; ++i) names.push_back(pixel_class_name(PixelClass(i)));
+        return names;
+      },
+      "Names of the pixel classes by value: traced, culled, inner, outline, layer_change.");
+
+  m.def(
+      "compare_frames",
+      [](const PyFrame& test, const PyFrame& reference, std::optional<double> step) {
+        const double h = step.value_or(reference.frame.stats.step);
+        if (!(h > 0)) throw InputError("compare_frames: step must be positive");
+        return fidelity_dict(compare_frames(test.frame, reference.frame, h));
+      },
+      py::arg("test"), py::arg("reference"), py::arg("step") = py::none(),
+      "Fidelity of `test` against `reference` (same camera and size) as a dict: hit/miss and "
+      "layer mismatches, depth errors in steps (step: the reference's by default), colour "
+      "errors, psnr_db (inf when identical), identical.");
+  m.def(
+      "difference_image",
+      [](const PyFrame& test, const PyFrame& reference, float gain) {
+        if (test.frame.color.width != reference.frame.color.width ||
+            test.frame.color.height != reference.frame.color.height)
+          throw InputError("difference_image: frames of different sizes");
+        return rgba_array(difference_image(test.frame, reference.frame, gain));
+      },
+      py::arg("test"), py::arg("reference"), py::arg("gain") = 8.0f,
+      "The paper's Fig. 6 difference image, (H, W, 4) uint8: black where equal, colour "
+      "differences times `gain`, hit/miss mismatches magenta, layer mismatches yellow.");
+}
+
+}  // namespace isocast::python

@@ -1,0 +1,151 @@
+"""isocast: isosurfaces of volume data by ray casting.
+
+The plain ray caster (Method.Baseline) and the two-pass adaptive method of Belyaev et al.
+(2018) (Method.TwoPass), with the C++ library's names. Volumes wrap numpy arrays without a copy
+(Volume.from_numpy) or come from the C++ readers (load); renders return Frames whose images are
+numpy arrays and whose stats are the CLI's --stats JSON as a dict.
+
+    import numpy as np, isocast
+    vol = isocast.Volume.from_numpy(array, spacing=(0.7, 0.7, 1.25))   # array[z, y, x]
+    frame = isocast.render(vol, iso=[300], size=(512, 512), view="anterior")
+    isocast.write_png("out.png", frame.color)
+
+Bad input raises isocast.InputError (a ValueError) with the C++ message.
+"""
+
+import threading as _threading
+
+from ._isocast import (  # noqa: F401
+    HAS_GL,
+    BuiltinVolume,
+    Camera,
+    CameraParams,
+    CopyWarning,
+    Frame,
+    InputError,
+    Method,
+    Renderer,
+    RenderSettings,
+    Shading,
+    Surface,
+    ViewPreset,
+    Volume,
+    __version__,
+    builtin_names,
+    compare_frames,
+    difference_image,
+    gl_available,
+    load,
+    make_backend,
+    make_builtin,
+    make_cpu_renderer,
+    make_gl_renderer,
+    make_orbit_camera,
+    pixel_class_names,
+    read_depth,
+    resolve_step,
+    suggest_isovalues,
+    write_depth,
+    write_nrrd,
+    write_png,
+)
+
+__all__ = [
+    "HAS_GL", "BuiltinVolume", "Camera", "CameraParams", "CopyWarning", "Frame", "InputError",
+    "Method", "Renderer", "RenderSettings", "Shading", "Surface", "ViewPreset", "Volume",
+    "builtin_names", "compare_frames", "difference_image", "gl_available", "load",
+    "make_backend", "make_builtin", "make_cpu_renderer", "make_gl_renderer", "make_orbit_camera",
+    "pixel_class_names", "read_depth", "render", "resolve_step", "suggest_isovalues",
+    "write_depth", "write_nrrd", "write_png",
+]
+
+# The CLI's colour for a suggested isovalue, and for numbers given without a colour.
+_DEFAULT_COLOR = (0.9, 0.8, 0.7, 1.0)
+
+_renderers = {}  # one per backend name: a GL renderer keeps its context and uploaded volume
+_renderers_lock = _threading.Lock()
+
+
+def _renderer(backend):
+    if isinstance(backend, Renderer):
+        return backend
+    with _renderers_lock:
+        r = _renderers.get(backend)
+        if r is None:
+            r = _renderers[backend] = make_backend(backend)
+        return r
+
+
+def _surface(item):
+    if isinstance(item, Surface):
+        return item
+    if isinstance(item, (int, float)):
+        return Surface(float(item), _DEFAULT_COLOR)
+    try:
+        value, color = item
+    except (TypeError, ValueError):
+        raise InputError(
+            f"iso {item!r}: expected a number, a Surface or a (value, (r, g, b[, a])) pair"
+        ) from None
+    return Surface(float(value), color)
+
+
+def _method(method):
+    if isinstance(method, Method):
+        return method
+    names = {"baseline": Method.Baseline, "twopass": Method.TwoPass, "two-pass": Method.TwoPass}
+    if method not in names:
+        raise InputError(f"method {method!r}: expected 'baseline' or 'twopass'")
+    return names[method]
+
+
+def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=0.0, zoom=1.0,
+           fov=30.0, orthographic=False, method="twopass", n=5, step=0.0, cull_footprint=4,
+           refine_iterations=6, background=(0, 0, 0), threads=0, backend="cpu"):
+    """Renders one view of `volume` as `isocast render` does, and returns the Frame.
+
+    volume: a Volume, or a BuiltinVolume (its own surfaces are the default).
+    iso: isosurfaces, each a number (data units), a Surface, or (value, (r, g, b[, a]));
+      None: the built-in's surfaces, or the first suggested isovalue as the CLI picks it.
+    size: (width, height) in pixels.
+    view: 'anterior', 'posterior', 'left', 'right', 'superior', 'inferior' or None; azimuth and
+      elevation (degrees) then turn from it, as the CLI's --view, --azimuth, --elevation.
+    zoom, fov, orthographic: the orbit camera (CameraParams).
+    method: 'twopass' or 'baseline' (or a Method); n, cull_footprint: two-pass parameters.
+    step: mm between samples (0: half the smallest spacing); refine_iterations: bisection steps.
+    background: (r, g, b[, a]) in 0..1.
+    threads: CPU threads (0: all).
+    backend: 'cpu', 'gl', 'auto' or a Renderer; renderers are made once per name and reused.
+    """
+    surfaces = None
+    if isinstance(volume, BuiltinVolume):
+        if iso is None:
+            surfaces = list(volume.surfaces)
+        volume = volume.volume
+    if not isinstance(volume, Volume):
+        raise InputError(f"render: expected an isocast.Volume, got {type(volume).__name__}")
+    if surfaces is None:
+        if iso is None:
+            suggested = suggest_isovalues(volume, 1)
+            surfaces = [Surface(suggested[0], _DEFAULT_COLOR)] if suggested else []
+        else:
+            if isinstance(iso, (int, float, Surface)):
+                iso = [iso]
+            surfaces = [_surface(s) for s in iso]
+
+    width, height = size
+    params = CameraParams(zoom=zoom, fov_deg=fov, orthographic=orthographic, width=int(width),
+                          height=int(height))
+    params.azimuth_deg, params.elevation_deg = azimuth, elevation
+    if view is not None:  # the CLI's order: the preset, then the turn from it
+        preset = CameraParams()
+        preset.apply(view)
+        params.azimuth_deg = azimuth + preset.azimuth_deg
+        params.elevation_deg = min(90.0, max(-90.0, elevation + preset.elevation_deg))
+
+    bg = tuple(background)
+    settings = RenderSettings(
+        surfaces=surfaces, method=_method(method), n=n, cull_footprint=cull_footprint, step=step,
+        refine_iterations=refine_iterations, background=bg if len(bg) == 4 else bg + (1.0,),
+        threads=threads)
+    return _renderer(backend).render(volume, params, settings)
