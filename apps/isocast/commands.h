@@ -10,5 +10,6 @@ namespace isocast::cli {
 using Action = std::function<int()>;
 Action add_render_command(CLI::App& app);
 Action add_info_command(CLI::App& app);
+Action add_sequence_command(CLI::App& app);
 
 }  // namespace isocast::cli

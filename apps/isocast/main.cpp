@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   };
   add(isocast::cli::add_render_command);
   add(isocast::cli::add_info_command);
+  add(isocast::cli::add_sequence_command);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     std::string names;

@@ -29,8 +29,10 @@ struct BuiltinVolume {
   std::vector<Capsule> features;
 };
 
-const std::vector<std::string>& builtin_names();  // sphere, torus, shells, filaments, blobs, noise
+// sphere, torus, shells, filaments, blobs, noise, metaballs
+const std::vector<std::string>& builtin_names();
 // `size` voxels along each axis. Throws InputError for an unknown name (listing the known ones).
-BuiltinVolume make_builtin(const std::string& name, int size = 128);
+// `time` animates the volumes that move (metaballs: one period is time 0..1); the others ignore it.
+BuiltinVolume make_builtin(const std::string& name, int size = 128, double time = 0);
 
 }  // namespace isocast

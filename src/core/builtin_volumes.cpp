@@ -43,7 +43,7 @@ const std::vector<std::string>& builtin_names() {
   return names;
 }
 
-BuiltinVolume make_builtin(const std::string& name, int size) {
+BuiltinVolume make_builtin(const std::string& name, int size, double time) {
   if (size < 8 || size > 1024)
     throw InputError("builtin:" + name + ": size " + std::to_string(size) + " is outside 8..1024");
   BuiltinVolume b;
@@ -129,6 +129,28 @@ BuiltinVolume make_builtin(const std::string& name, int size) {
     });
     b.surfaces = {{0.8, rgb(0.85f, 0.6f, 0.9f)}};
     b.description = "a smooth random field (sum of sinusoids), iso 0.8";
+  } else if (name == "metaballs") {
+    // Five Gaussian blobs on Lissajous paths that merge and split: a volume that changes every
+    // frame, so nothing computed from an earlier frame can be reused.
+    constexpr double kTau = 6.283185307179586;
+    struct Ball { Vec3 c; double sigma; };
+    std::vector<Ball> balls;
+    for (int i = 0; i < 5; ++i) {
+      const double ph = kTau * (time + 0.2 * i);
+      balls.push_back({Vec3{std::sin(ph * (1 + i % 2)), std::cos(ph * (2 - i % 2) + i),
+                            std::sin(ph + 2.0 * i)} * (0.28 * s),
+                       (0.07 + 0.015 * i) * s});
+    }
+    b.volume = sample_field(name, size, [&](Vec3 p) {
+      double f = 0;
+      for (const auto& bl : balls) {
+        const Vec3 d = p - bl.c;
+        f += std::exp(-dot(d, d) / (2 * bl.sigma * bl.sigma));
+      }
+      return float(f);
+    });
+    b.surfaces = {{0.5, rgb(0.95f, 0.55f, 0.4f)}};
+    b.description = "five moving Gaussian blobs (iso 0.5); animated by time";
   } else {
     std::string known;
     for (const auto& n : builtin_names()) known += (known.empty() ? "" : ", ") + n;

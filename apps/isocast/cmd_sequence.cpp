@@ -1,0 +1,171 @@
+// `isocast sequence`: renders a frame sequence (orbit, zoom, isovalue sweep, animated volume)
+// with a fixed n or the adaptive controller, and records every frame against its baseline.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "backend.h"
+#include "commands.h"
+#include "isocast/builtin.h"
+#include "isocast/error.h"
+#include "isocast/io.h"
+#include "isocast/sequence.h"
+#include "volume_options.h"
+#include "volume_source.h"
+
+namespace isocast::cli {
+namespace {
+
+struct SequenceCliOptions {
+  VolumeOptions volume;
+  std::string volume_spec = "builtin:metaballs", kind = "orbit", size = "512x512", view;
+  std::string n_text = "auto", backend = "auto", csv, json, frames_dir;
+  int builtin_size = 96, frames = 72;
+  std::vector<std::string> iso;
+  std::vector<double> sweep;  // iso from, to
+  double zoom_max = 3;
+  bool no_compare = false;
+  CameraParams camera;
+  RenderSettings settings;
+};
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!(f << text)) throw InputError(path + ": cannot write the file");
+}
+
+int run(SequenceCliOptions& o) {
+  SequenceSpec spec;
+  spec.kind = *parse_sequence_kind(o.kind);
+  spec.frames = o.frames;
+  spec.zoom_max = o.zoom_max;
+  parse_size(o.size, o.camera.width, o.camera.height);
+  if (!o.view.empty()) {
+    CameraParams preset = o.camera;
+    preset.apply(*parse_view_preset(o.view));
+    o.camera.azimuth_deg += preset.azimuth_deg;
+    o.camera.elevation_deg = std::clamp(o.camera.elevation_deg + preset.elevation_deg, -90.0, 90.0);
+  }
+  spec.camera = o.camera;
+
+  OpenedVolume opened = open_volume(o.volume_spec, to_load_options(o.volume), o.builtin_size);
+  for (const auto& text : o.iso) spec.surfaces.push_back(parse_surface(text));
+  if (spec.surfaces.empty()) spec.surfaces = opened.default_surfaces;
+  if (spec.kind == SequenceKind::Animated) {
+    const std::string prefix = "builtin:";
+    if (o.volume_spec.rfind(prefix, 0) != 0)
+      throw InputError("--kind animated needs an animated built-in, e.g. builtin:metaballs");
+    const std::string name = o.volume_spec.substr(prefix.size());
+    spec.animated_volume = [&, name](int i) {
+      return make_builtin(name, o.builtin_size, double(i) / o.frames).volume;
+    };
+  } else {
+    spec.volume = &opened.volume;
+  }
+  if (spec.kind == SequenceKind::IsoSweep) {
+    if (o.sweep.size() == 2) {
+      spec.iso_from = o.sweep[0], spec.iso_to = o.sweep[1];
+    } else {  // the volume's inner 5..95% of values
+      spec.iso_from = spec.surfaces[0].value;
+      const ValueRange r = opened.volume.range();
+      spec.iso_to = spec.iso_from + 0.25 * (r.max - spec.iso_from);
+    }
+  }
+
+  SequenceOptions opts;
+  opts.settings = o.settings;
+  opts.compare_baseline = !o.no_compare;
+  opts.n = o.n_text == "auto" ? 0 : std::stoi(o.n_text);
+  if (o.n_text != "auto" && (opts.n < 1 || opts.n > 64))
+    throw InputError("--n '" + o.n_text + "': give an integer in 1..64 or auto");
+  if (!o.frames_dir.empty()) std::filesystem::create_directories(o.frames_dir);
+  opts.on_frame = [&](const SequenceFrame& r, const Frame& f) {
+    std::fprintf(stderr, "\rframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu samples  hit/miss %llu ",
+                 r.index + 1, o.frames, r.stats.n, r.stats.aux.s, r.stats.time_ms,
+                 static_cast<unsigned long long>(r.stats.samples),
+                 static_cast<unsigned long long>(r.fidelity.hit_miss_mismatch));
+    if (!o.frames_dir.empty()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/frame_%04d.png", r.index);
+      write_png(o.frames_dir + name, f.color);
+    }
+  };
+
+  auto renderer = make_backend(o.backend);
+  const std::vector<SequenceFrame> frames = run_sequence(*renderer, spec, opts);
+  std::fprintf(stderr, "\n");
+  const SequenceSummary sum = summarize(frames);
+  std::printf("%s %s, %d frames %s, n=%s (mean %.2f): %.0f ms total, %llu samples, hit/miss "
+              "mismatches %llu total, %llu in the worst frame\n",
+              opened.volume.source.c_str(), o.kind.c_str(), o.frames, o.size.c_str(),
+              o.n_text.c_str(), sum.mean_n, sum.time_ms,
+              static_cast<unsigned long long>(sum.samples),
+              static_cast<unsigned long long>(sum.hit_miss_total),
+              static_cast<unsigned long long>(sum.hit_miss_worst));
+  if (!o.csv.empty()) write_text(o.csv, sequence_csv(frames));
+  if (!o.json.empty()) {
+    nlohmann::ordered_json j;
+    j["volume"] = opened.volume.source;
+    j["kind"] = o.kind;
+    j["n"] = o.n_text;
+    j["backend"] = frames.front().stats.backend;
+    j["summary"] = {{"time_ms", sum.time_ms}, {"samples", sum.samples},
+                    {"hit_miss_total", sum.hit_miss_total},
+                    {"hit_miss_worst", sum.hit_miss_worst}, {"mean_n", sum.mean_n}};
+    for (const auto& f : frames) {
+      nlohmann::ordered_json fr = nlohmann::ordered_json::parse(f.stats.to_json());
+      fr["frame"] = f.index;
+      fr["iso"] = f.iso;
+      fr["azimuth"] = f.azimuth;
+      fr["zoom"] = f.zoom;
+      if (f.compared) fr["fidelity"] = nlohmann::ordered_json::parse(f.fidelity.to_json());
+      j["frames"].push_back(fr);
+    }
+    write_text(o.json, j.dump(2) + "\n");
+  }
+  return 0;
+}
+
+}  // namespace
+
+Action add_sequence_command(CLI::App& app) {
+  auto o = std::make_shared<SequenceCliOptions>();
+  CLI::App* c = app.add_subcommand(
+      "sequence", "Render a frame sequence with fixed or adaptive n, each frame against its baseline");
+  c->add_option("--volume", o->volume_spec, "Volume file or builtin:NAME")->capture_default_str();
+  c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume")
+      ->check(CLI::Range(8, 1024))
+      ->capture_default_str();
+  add_volume_options(*c, o->volume);
+  c->add_option("--kind", o->kind, "orbit, zoom, isosweep or animated")
+      ->check(CLI::IsMember({"orbit", "zoom", "isosweep", "animated"}))
+      ->capture_default_str();
+  c->add_option("--frames", o->frames, "Frames")->check(CLI::Range(1, 100000))->capture_default_str();
+  c->add_option("--iso", o->iso, "Isosurface VALUE[:RRGGBB[:OPACITY]], repeatable");
+  c->add_option("--sweep", o->sweep, "Isovalue sweep: FROM TO (surface 1 goes there and back)")
+      ->expected(2);
+  c->add_option("--zoom-max", o->zoom_max, "Zoom sequence: largest zoom")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
+  c->add_option("--size", o->size, "Image size WxH")->capture_default_str();
+  c->add_option("--view", o->view, "Anatomical view preset to start from")
+      ->check(CLI::IsMember({"anterior", "posterior", "left", "right", "superior", "inferior"}));
+  c->add_option("--azimuth", o->camera.azimuth_deg, "Start azimuth, degrees");
+  c->add_option("--elevation", o->camera.elevation_deg, "Elevation, degrees")
+      ->check(CLI::Range(-90.0, 90.0));
+  c->add_option("--n", o->n_text, "Fixed n 1..64, or auto")->capture_default_str();
+  c->add_option("--step", o->settings.step, "Sample step in mm")->check(CLI::PositiveNumber);
+  c->add_option("--threads", o->settings.threads, "CPU threads (0: all)")
+      ->check(CLI::Range(0, 1024));
+  c->add_option("--backend", o->backend, "cpu, gl or auto")
+      ->check(CLI::IsMember({"cpu", "gl", "auto"}))
+      ->capture_default_str();
+  c->add_flag("--no-compare", o->no_compare, "Skip the baseline render of every frame");
+  c->add_option("--csv", o->csv, "Per-frame CSV");
+  c->add_option("--json", o->json, "Per-frame JSON with a summary");
+  c->add_option("--frames-dir", o->frames_dir, "Also write every frame as PNG here");
+  return [o] { return run(*o); };
+}
+
+}  // namespace isocast::cli

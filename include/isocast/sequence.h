@@ -1,0 +1,65 @@
+// Frame sequences for the adaptive n (algorithm.md §3): an orbit, a zoom in and out, an
+// isovalue sweep and a volume that changes every frame, each rendered with a fixed n or the
+// controller, with per-frame statistics and fidelity against the baseline of the same frame.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "isocast/adaptive.h"
+#include "isocast/fidelity.h"
+#include "isocast/render.h"
+
+namespace isocast {
+
+enum class SequenceKind { Orbit, Zoom, IsoSweep, Animated };
+std::optional<SequenceKind> parse_sequence_kind(const std::string& name);
+const char* sequence_kind_name(SequenceKind k);
+
+struct SequenceSpec {
+  SequenceKind kind = SequenceKind::Orbit;
+  int frames = 72;
+  CameraParams camera;             // the start; orbit turns azimuth through 360 degrees
+  std::vector<Surface> surfaces;   // iso sweep moves surfaces[0] from iso_from to iso_to and back
+  double iso_from = 0, iso_to = 0;
+  double zoom_max = 3;             // zoom goes 1 -> zoom_max -> 1
+  // Animated: the volume of frame i (e.g. a built-in at time i / frames). Others use `volume`.
+  std::function<Volume(int frame)> animated_volume;
+  const Volume* volume = nullptr;
+};
+
+struct SequenceFrame {
+  int index = 0;
+  double iso = 0, azimuth = 0, zoom = 1;
+  FrameStats stats;
+  bool compared = false;
+  Fidelity fidelity;  // against the baseline of the same frame, when compared
+  FrameStats baseline;
+};
+
+struct SequenceOptions {
+  int n = 0;  // fixed n >= 1, or 0 for the adaptive controller
+  ControllerParams controller;
+  bool compare_baseline = true;
+  RenderSettings settings;  // step, threads, shading... (method and n are set per frame)
+  // Called after each frame with its result and image (for progress and saving frames).
+  std::function<void(const SequenceFrame&, const Frame&)> on_frame;
+};
+
+std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& spec,
+                                        const SequenceOptions& options);
+
+// Totals over a sequence, for comparing runs with different n.
+struct SequenceSummary {
+  double time_ms = 0;  // sum of frame times (two-pass, analysis included)
+  std::uint64_t samples = 0, hit_miss_total = 0, hit_miss_worst = 0;
+  double mean_n = 0;
+};
+SequenceSummary summarize(const std::vector<SequenceFrame>& frames);
+
+// CSV with a header line, one row a frame.
+std::string sequence_csv(const std::vector<SequenceFrame>& frames);
+
+}  // namespace isocast

@@ -1,0 +1,121 @@
+#include "isocast/sequence.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "isocast/error.h"
+
+namespace isocast {
+
+std::optional<SequenceKind> parse_sequence_kind(const std::string& name) {
+  if (name == "orbit") return SequenceKind::Orbit;
+  if (name == "zoom") return SequenceKind::Zoom;
+  if (name == "isosweep") return SequenceKind::IsoSweep;
+  if (name == "animated") return SequenceKind::Animated;
+  return std::nullopt;
+}
+
+const char* sequence_kind_name(SequenceKind k) {
+  switch (k) {
+    case SequenceKind::Orbit: return "orbit";
+    case SequenceKind::Zoom: return "zoom";
+    case SequenceKind::IsoSweep: return "isosweep";
+    case SequenceKind::Animated: return "animated";
+  }
+  return "?";
+}
+
+std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& spec,
+                                        const SequenceOptions& options) {
+  if (spec.frames < 1) throw InputError("a sequence needs at least one frame");
+  if (spec.surfaces.empty()) throw InputError("a sequence needs an isosurface");
+  if (spec.kind == SequenceKind::Animated ? !spec.animated_volume : !spec.volume)
+    throw InputError(std::string("the ") + sequence_kind_name(spec.kind) +
+                     " sequence has no volume to render");
+  AdaptiveRenderer adaptive(renderer, options.controller);
+  std::vector<SequenceFrame> out;
+  Volume animated;
+  for (int i = 0; i < spec.frames; ++i) {
+    // Phase 0..1 over the sequence; the zoom and the sweep go there and back.
+    const double u = spec.frames > 1 ? double(i) / (spec.frames - 1) : 0;
+    const double there_and_back = std::sin(std::numbers::pi * u);
+    SequenceFrame rec;
+    rec.index = i;
+    CameraParams cam = spec.camera;
+    RenderSettings s = options.settings;
+    s.surfaces = spec.surfaces;
+    const Volume* volume = spec.volume;
+    switch (spec.kind) {
+      case SequenceKind::Orbit: cam.azimuth_deg += 360.0 * i / spec.frames; break;
+      case SequenceKind::Zoom: cam.zoom *= std::pow(spec.zoom_max, there_and_back); break;
+      case SequenceKind::IsoSweep:
+        s.surfaces[0].value = spec.iso_from + (spec.iso_to - spec.iso_from) * there_and_back;
+        break;
+      case SequenceKind::Animated:
+        animated = spec.animated_volume(i);
+        volume = &animated;
+        break;
+    }
+    rec.iso = s.surfaces[0].value;
+    rec.azimuth = cam.azimuth_deg;
+    rec.zoom = cam.zoom;
+    const Camera camera = make_orbit_camera(*volume, cam);
+    Frame f;
+    if (options.n == 0) {
+      f = adaptive.render(*volume, camera, s);
+    } else {
+      s.method = Method::TwoPass;
+      s.n = options.n;
+      s.analyze_aux = true;  // S is recorded for fixed n too, to compare with the controller's
+      f = renderer.render(*volume, camera, s);
+    }
+    rec.stats = f.stats;
+    if (options.compare_baseline) {
+      RenderSettings base = s;
+      base.method = Method::Baseline;
+      base.analyze_aux = false;
+      const Frame ref = renderer.render(*volume, camera, base);
+      rec.fidelity = compare_frames(f, ref, ref.stats.step);
+      rec.baseline = ref.stats;
+      rec.compared = true;
+    }
+    if (options.on_frame) options.on_frame(rec, f);
+    out.push_back(std::move(rec));
+  }
+  return out;
+}
+
+SequenceSummary summarize(const std::vector<SequenceFrame>& frames) {
+  SequenceSummary s;
+  for (const auto& f : frames) {
+    s.time_ms += f.stats.time_ms;
+    s.samples += f.stats.samples;
+    s.hit_miss_total += f.fidelity.hit_miss_mismatch;
+    s.hit_miss_worst = std::max(s.hit_miss_worst, f.fidelity.hit_miss_mismatch);
+    s.mean_n += f.stats.n;
+  }
+  if (!frames.empty()) s.mean_n /= double(frames.size());
+  return s;
+}
+
+std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
+  std::ostringstream o;
+  o << "frame,iso,azimuth,zoom,n,next_n,S,lone,tooth,samples,samples_pass1,samples_pass2,"
+       "time_ms,time_pass1_ms,time_pass2_ms,analysis_ms,analysis_wait_ms,hit_miss,layer_mismatch,"
+       "psnr_db,baseline_samples,baseline_time_ms\n";
+  for (const auto& f : frames) {
+    const FrameStats& s = f.stats;
+    o << f.index << "," << f.iso << "," << f.azimuth << "," << f.zoom << "," << s.n << ","
+      << s.next_n << "," << s.aux.s << "," << s.aux.lone << "," << s.aux.tooth << ","
+      << s.samples << "," << s.samples_pass1 << "," << s.samples_pass2 << "," << s.time_ms << ","
+      << s.time_pass1_ms << "," << s.time_pass2_ms << "," << s.analysis_ms << ","
+      << s.analysis_wait_ms << "," << f.fidelity.hit_miss_mismatch << ","
+      << f.fidelity.layer_mismatch << ","
+      << (std::isinf(f.fidelity.psnr_db) ? 999.0 : f.fidelity.psnr_db) << ","
+      << f.baseline.samples << "," << f.baseline.time_ms << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace isocast

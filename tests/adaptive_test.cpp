@@ -1,0 +1,133 @@
+// The adaptive choice of n (algorithm.md §3): lone and tooth counts on hand-made T images, and
+// the controller's behaviour on synthetic inputs and on the filament volume.
+#include <gtest/gtest.h>
+
+#include "isocast/adaptive.h"
+#include "isocast/builtin.h"
+#include "isocast/fidelity.h"
+
+namespace isocast {
+namespace {
+
+// '#' a texel that hit, '.' a miss; rows top to bottom.
+Image<std::int8_t> texels(const std::vector<std::string>& rows) {
+  Image<std::int8_t> t(int(rows[0].size()), int(rows.size()), kMissLayer);
+  for (int y = 0; y < t.height; ++y)
+    for (int x = 0; x < t.width; ++x) t.at(x, y) = rows[y][x] == '#' ? 0 : kMissLayer;
+  return t;
+}
+
+TEST(AuxAnalysis, CountsLoneAndToothTexels) {
+  const AuxAnalysis a = analyze_aux(texels({"#....",   // lone (corner: outside is empty)
+                                            "...#.",   // tooth (its neighbour below)
+                                            "...#.",   // 2 neighbours: neither
+                                            "...#.",   // tooth (its neighbour above)
+                                            "#.#.#"}));  // three lone
+  EXPECT_EQ(a.texels, 25u);
+  EXPECT_EQ(a.hits, 7u);
+  EXPECT_EQ(a.lone, 4u);
+  EXPECT_EQ(a.tooth, 2u);
+  EXPECT_DOUBLE_EQ(a.s, 6.0 / 25.0);
+}
+
+TEST(AuxAnalysis, SolidAndDiagonalShapes) {
+  const AuxAnalysis solid = analyze_aux(texels({"###", "###", "###"}));
+  EXPECT_EQ(solid.lone + solid.tooth, 0u);
+  const AuxAnalysis diagonal = analyze_aux(texels({"#...", ".#..", "..#.", "...#"}));
+  EXPECT_EQ(diagonal.lone, 4u) << "a diagonal line one texel wide is all lone texels";
+  const AuxAnalysis bar = analyze_aux(texels({"....", "####", "...."}));
+  EXPECT_EQ(bar.tooth, 2u) << "a horizontal bar's two ends";
+  EXPECT_EQ(bar.lone, 0u);
+}
+
+// Stats as a two-pass frame at n would report them: pass-1 and outline work chosen so that the
+// fastest n of the cost model is `best`.
+FrameStats stats_at(int n, int best) {
+  FrameStats s;
+  s.n = n;
+  // n* = n cbrt(2 P1 / O): with O = 2 P1 n^3 / best^3.
+  s.samples_pass1 = 1'000'000;
+  s.class_samples[int(PixelClass::Outline)] =
+      std::uint64_t(2.0 * 1e6 * n * n * n / (double(best) * best * best));
+  return s;
+}
+
+AuxAnalysis with_s(double s) {
+  AuxAnalysis a;
+  a.s = s;
+  return a;
+}
+
+TEST(Controller, LowersNWhenSRisesAndRaisesItWhenSFalls) {
+  ControllerParams p;
+  p.n_start = 6;
+  AdaptiveController c(p);
+  EXPECT_EQ(c.update(with_s(10 * p.s_high), stats_at(6, 10)), 5);
+  EXPECT_EQ(c.update(with_s(10 * p.s_high), stats_at(5, 10)), 4);
+  EXPECT_EQ(c.update(with_s(0), stats_at(4, 10)), 5);
+  EXPECT_EQ(c.update(with_s(0), stats_at(5, 10)), 6);
+}
+
+TEST(Controller, StaysWithinItsBounds) {
+  ControllerParams p;
+  p.n_min = 2;
+  p.n_max = 7;
+  p.n_start = 3;
+  AdaptiveController c(p);
+  for (int i = 0; i < 20; ++i) c.update(with_s(1.0), stats_at(c.n(), 10));
+  EXPECT_EQ(c.n(), 2);
+  for (int i = 0; i < 20; ++i) c.update(with_s(0), stats_at(c.n(), 20));
+  EXPECT_EQ(c.n(), 7);
+}
+
+TEST(Controller, DoesNotOscillateOnAConstantInput) {
+  // A constant scene: S grows linearly with n, crossing s_high between n = 4 and n = 5.
+  ControllerParams p;
+  p.n_start = 9;
+  AdaptiveController c(p);
+  std::vector<int> ns;
+  for (int i = 0; i < 30; ++i) {
+    const int n = c.n();
+    ns.push_back(c.update(with_s(p.s_high * n / 4.5), stats_at(n, 8)));
+  }
+  for (int i = 15; i < 30; ++i) EXPECT_EQ(ns[i], ns[14]) << "frame " << i;
+  EXPECT_EQ(ns.back(), 4);
+  // And the speed term alone settles where the cost model has its minimum.
+  AdaptiveController fast(p);
+  for (int i = 0; i < 30; ++i) fast.update(with_s(0), stats_at(fast.n(), 6));
+  EXPECT_EQ(fast.n(), 6);
+}
+
+TEST(Controller, SettlesOnTheFilamentsWhereN2IsAsExact) {
+  const BuiltinVolume b = make_builtin("filaments", 64);
+  CameraParams cp;
+  cp.orthographic = true;
+  cp.zoom = 1.5;
+  cp.width = cp.height = 256;
+  const Camera cam = make_orbit_camera(b.volume, cp);
+  auto cpu = make_cpu_renderer();
+  RenderSettings s;
+  s.surfaces = b.surfaces;
+  const Frame base = cpu->render(b.volume, cam, s);
+  s.method = Method::TwoPass;
+  s.n = 2;
+  const std::uint64_t at_n2 = compare_frames(cpu->render(b.volume, cam, s), base, base.stats.step)
+                                  .hit_miss_mismatch;
+  ControllerParams p;
+  p.n_start = 10;
+  AdaptiveRenderer adaptive(*cpu, p);
+  Frame f;
+  int previous = 0, stable = 0;
+  for (int i = 0; i < 20 && stable < 3; ++i) {
+    f = adaptive.render(b.volume, cam, s);
+    stable = f.stats.n == previous ? stable + 1 : 0;
+    previous = f.stats.n;
+  }
+  EXPECT_EQ(stable, 3) << "settled";
+  EXPECT_LE(f.stats.n, 3);
+  EXPECT_LE(compare_frames(f, base, base.stats.step).hit_miss_mismatch, at_n2)
+      << "settled at n=" << f.stats.n;
+}
+
+}  // namespace
+}  // namespace isocast
