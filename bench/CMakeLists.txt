@@ -11,3 +11,8 @@ if(ISOCAST_WITH_GL)
   target_link_libraries(gl_bench PRIVATE isocast CLI11::CLI11)
   set_target_properties(gl_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 endif()
+
+add_executable(adaptive_bench adaptive_bench.cpp)
+target_compile_options(adaptive_bench PRIVATE ${ISOCAST_WARNINGS})
+target_link_libraries(adaptive_bench PRIVATE isocast CLI11::CLI11)
+set_target_properties(adaptive_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -24,7 +24,8 @@ bool gl_available(std::string* info = nullptr);
 
 // A renderer with its own headless context (EGL device platform, then Mesa surfaceless, then
 // the default display). Throws InputError, saying what was tried, when no context can be made.
-// The renderer uses its context on whichever thread calls render(), one thread at a time.
+// render() may be called from any thread; calls are serialised, and the context is current on
+// the calling thread only during the call.
 // It uploads each volume once and keeps it while the (data pointer, dims, type) stay the same:
 // a caller that rewrites a volume's voxels in place must render a new Volume.
 // FrameStats::renderer is "GL_RENDERER string, OpenGL GL_VERSION (EGL platform)".

@@ -75,6 +75,9 @@ struct FrameStats {
   std::uint64_t samples_shading = 0;  // gradient fetches, the same for every method
   std::array<std::uint64_t, kPixelClassCount> class_pixels{}, class_samples{};
   std::uint64_t hit_pixels = 0;
+  // Two-pass: pixels that hit although none of their cell's four texels did (traced only
+  // because the ring around the cell saw a surface). Each shows a surface finer than T's grid.
+  std::uint64_t rescued_pixels = 0;
   double time_ms = 0, time_pass1_ms = 0, time_pass2_ms = 0;
   // Set when RenderSettings::analyze_aux: the analysis, its CPU time, and what it cost the
   // frame (the part of it the frame had to wait for).

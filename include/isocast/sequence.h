@@ -48,6 +48,13 @@ struct SequenceOptions {
   std::function<void(const SequenceFrame&, const Frame&)> on_frame;
 };
 
+// Frame i's camera and surfaces (and its place in the sequence).
+struct SequenceStep {
+  CameraParams camera;
+  std::vector<Surface> surfaces;
+};
+SequenceStep sequence_step(const SequenceSpec& spec, int i);
+
 std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& spec,
                                         const SequenceOptions& options);
 

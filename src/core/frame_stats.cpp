@@ -20,6 +20,7 @@ std::string FrameStats::to_json() const {
   j["samples_pass2"] = samples_pass2;
   j["samples_shading"] = samples_shading;
   j["hit_pixels"] = hit_pixels;
+  j["rescued_pixels"] = rescued_pixels;
   j["samples_per_pixel"] = width * height > 0 ? double(samples) / (double(width) * height) : 0.0;
   nlohmann::ordered_json classes;
   for (int i = 0; i < kPixelClassCount; ++i)

@@ -26,6 +26,22 @@ const char* sequence_kind_name(SequenceKind k) {
   return "?";
 }
 
+SequenceStep sequence_step(const SequenceSpec& spec, int i) {
+  // Phase 0..1 over the sequence; the zoom and the sweep go there and back.
+  const double u = spec.frames > 1 ? double(i) / (spec.frames - 1) : 0;
+  const double there_and_back = std::sin(std::numbers::pi * u);
+  SequenceStep step{spec.camera, spec.surfaces};
+  switch (spec.kind) {
+    case SequenceKind::Orbit: step.camera.azimuth_deg += 360.0 * i / spec.frames; break;
+    case SequenceKind::Zoom: step.camera.zoom *= std::pow(spec.zoom_max, there_and_back); break;
+    case SequenceKind::IsoSweep:
+      step.surfaces[0].value = spec.iso_from + (spec.iso_to - spec.iso_from) * there_and_back;
+      break;
+    case SequenceKind::Animated: break;
+  }
+  return step;
+}
+
 std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& spec,
                                         const SequenceOptions& options) {
   if (spec.frames < 1) throw InputError("a sequence needs at least one frame");
@@ -37,30 +53,20 @@ std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& 
   std::vector<SequenceFrame> out;
   Volume animated;
   for (int i = 0; i < spec.frames; ++i) {
-    // Phase 0..1 over the sequence; the zoom and the sweep go there and back.
-    const double u = spec.frames > 1 ? double(i) / (spec.frames - 1) : 0;
-    const double there_and_back = std::sin(std::numbers::pi * u);
+    const SequenceStep step = sequence_step(spec, i);
     SequenceFrame rec;
     rec.index = i;
-    CameraParams cam = spec.camera;
     RenderSettings s = options.settings;
-    s.surfaces = spec.surfaces;
+    s.surfaces = step.surfaces;
     const Volume* volume = spec.volume;
-    switch (spec.kind) {
-      case SequenceKind::Orbit: cam.azimuth_deg += 360.0 * i / spec.frames; break;
-      case SequenceKind::Zoom: cam.zoom *= std::pow(spec.zoom_max, there_and_back); break;
-      case SequenceKind::IsoSweep:
-        s.surfaces[0].value = spec.iso_from + (spec.iso_to - spec.iso_from) * there_and_back;
-        break;
-      case SequenceKind::Animated:
-        animated = spec.animated_volume(i);
-        volume = &animated;
-        break;
+    if (spec.kind == SequenceKind::Animated) {
+      animated = spec.animated_volume(i);
+      volume = &animated;
     }
     rec.iso = s.surfaces[0].value;
-    rec.azimuth = cam.azimuth_deg;
-    rec.zoom = cam.zoom;
-    const Camera camera = make_orbit_camera(*volume, cam);
+    rec.azimuth = step.camera.azimuth_deg;
+    rec.zoom = step.camera.zoom;
+    const Camera camera = make_orbit_camera(*volume, step.camera);
     Frame f;
     if (options.n == 0) {
       f = adaptive.render(*volume, camera, s);

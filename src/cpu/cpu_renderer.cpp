@@ -50,6 +50,7 @@ class CpuRenderer final : public Renderer {
       s.samples_pass1 += c.samples_pass1;
       s.samples_pass2 += c.samples_pass2;
       s.samples_shading += c.shading;
+      s.rescued_pixels += c.rescued;
       for (int i = 0; i < kPixelClassCount; ++i) {
         s.class_pixels[i] += c.class_pixels[i];
         s.class_samples[i] += c.class_samples[i];

@@ -14,6 +14,7 @@ namespace isocast::cpu {
 struct alignas(64) Counters {
   std::uint64_t samples_pass1 = 0, samples_pass2 = 0, shading = 0;
   std::array<std::uint64_t, kPixelClassCount> class_pixels{}, class_samples{};
+  std::uint64_t rescued = 0;
 };
 
 inline void store_pixel(Frame& frame, int x, int y, const RayResult& r, const Rgba& bg,

@@ -223,6 +223,8 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
                       second.march_from(ray, *plan.nearest, res, c);
                   }
                   store_pixel(frame, x, y, res, setup.background, cls);
+                  // A hit no texel of its cell saw: the grid is coarser than this surface.
+                  c.rescued += plan.cls == PixelClass::Culled && res.hit();
                   c.class_samples[int(cls)] += c.samples_pass2 - before;
                 }
             }
