@@ -186,7 +186,11 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
     // their bracketing texels, so each cell is classified once.
     t0 = std::chrono::steady_clock::now();
     const SecondPass<T> second(setup, kernel);
-    const Rgba8 background = finalize(RayResult{}, setup.background);
+    // Culled is the common case: the frame starts out culled, so those pixels cost no write.
+    std::fill(frame.color.pixels.begin(), frame.color.pixels.end(),
+              finalize(RayResult{}, setup.background));
+    std::fill(frame.pixel_class.pixels.begin(), frame.pixel_class.pixels.end(),
+              std::uint8_t(PixelClass::Culled));
     const int cells_x = (width + n - 1) / n, cells_y = (height + n - 1) / n;
     const int cell_tile = std::max(1, 32 / n);
     parallel_tiles(
@@ -196,6 +200,13 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
             for (int i = i0; i < i1; ++i) {
               const CellPlan plan = plan_cell(aux, i, j, cull_footprint);
               const int x_end = std::min(n * i + n, width), y_end = std::min(n * j + n, height);
+              if (plan.cls == PixelClass::Culled && !plan.poke_sides) {
+                // The texel's own pixel missed too: it only changes class.
+                frame.pixel_class.at(n * i, n * j) = std::uint8_t(PixelClass::Traced);
+                c.class_pixels[int(PixelClass::Traced)]++;
+                c.class_pixels[int(PixelClass::Culled)] += (x_end - n * i) * (y_end - n * j) - 1;
+                continue;
+              }
               for (int y = n * j; y < y_end; ++y)
                 for (int x = n * i; x < x_end; ++x) {
                   if (x == n * i && y == n * j) {  // this pixel's ray is a texel of T: reuse it
@@ -208,11 +219,7 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
                                              ? PixelClass::Outline
                                              : plan.cls;
                   c.class_pixels[int(cls)]++;
-                  if (cls == PixelClass::Culled) {
-                    frame.color.at(x, y) = background;
-                    frame.pixel_class.at(x, y) = std::uint8_t(PixelClass::Culled);
-                    continue;  // depth and layer already say "miss"
-                  }
+                  if (cls == PixelClass::Culled) continue;  // the frame says so already
                   RayResult res;
                   const std::uint64_t before = c.samples_pass2;
                   const RayLattice ray = make_ray(setup, x, y);

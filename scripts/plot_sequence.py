@@ -1,0 +1,48 @@
+#!/usr/bin/env python3
+"""Plots an `isocast sequence --csv` file: n, S and frame time over the sequence, and the
+hit/miss mismatches against the baseline of each frame. Uses Debian's python3-matplotlib.
+
+    scripts/plot_sequence.py SEQUENCE.csv OUT.png [--title TEXT]
+"""
+import argparse
+import csv
+
+import matplotlib
+
+matplotlib.use("Agg")  # headless
+import matplotlib.pyplot as plt
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("csv")
+    ap.add_argument("png")
+    ap.add_argument("--title", default="")
+    a = ap.parse_args()
+    with open(a.csv) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        raise SystemExit(f"{a.csv}: no frames")
+    frame = [int(r["frame"]) for r in rows]
+    col = lambda k: [float(r[k]) for r in rows]
+
+    fig, axes = plt.subplots(4, 1, figsize=(8, 8), sharex=True)
+    axes[0].step(frame, col("n"), where="mid", color="tab:blue")
+    axes[0].set_ylabel("n")
+    axes[1].plot(frame, col("S"), color="tab:orange")
+    axes[1].set_ylabel("S (lone+tooth)")
+    axes[2].plot(frame, col("time_ms"), label="two-pass", color="tab:green")
+    if any(float(r["baseline_time_ms"]) > 0 for r in rows):
+        axes[2].plot(frame, col("baseline_time_ms"), label="baseline", color="tab:gray")
+    axes[2].set_ylabel("frame ms")
+    axes[2].legend(loc="upper right")
+    axes[3].bar(frame, col("hit_miss"), color="tab:red")
+    axes[3].set_ylabel("hit/miss px")
+    axes[3].set_xlabel("frame")
+    fig.suptitle(a.title or a.csv)
+    fig.tight_layout()
+    fig.savefig(a.png, dpi=90)
+
+
+if __name__ == "__main__":
+    main()
