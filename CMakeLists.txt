@@ -12,6 +12,7 @@ endif()
 option(ISOCAST_WERROR "Treat warnings as errors (CI)" OFF)
 option(ISOCAST_BUILD_TESTS "Build the test suite" ON)
 option(ISOCAST_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" OFF)
+option(ISOCAST_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
@@ -19,12 +20,25 @@ find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(NiftiLib REQUIRED)       # Debian libnifti2-dev: NIfTI-1 and NIfTI-2
+find_package(GDCM 3 REQUIRED CONFIG)  # Debian libgdcm-dev: DICOM (targets gdcmMSFF, ...)
 find_package(CLI11 REQUIRED CONFIG)   # command-line parsing, header-only
 find_package(nlohmann_json 3 REQUIRED)
 
 set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
 if(ISOCAST_WERROR)
   list(APPEND ISOCAST_WARNINGS -Werror)
+endif()
+
+# Fuzzers: the library is instrumented for libFuzzer's coverage and with ASan + UBSan, so a
+# finding anywhere in the readers stops the run (fuzz/, scripts/fuzz.sh).
+if(ISOCAST_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ISOCAST_BUILD_FUZZERS needs clang (CXX=clang++), not "
+                        "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 add_subdirectory(src)
@@ -36,7 +50,10 @@ endif()
 if(ISOCAST_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
-if(ISOCAST_PY_WIP AND EXISTS ${PROJECT_SOURCE_DIR}/bindings/python/CMakeLists.txt)  # Python module (issue 9)
+if(ISOCAST_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+if(EXISTS ${PROJECT_SOURCE_DIR}/bindings/python/CMakeLists.txt)  # Python module (issue 9)
   add_subdirectory(bindings/python)
 endif()
 

@@ -7,7 +7,7 @@
 //
 // Per configuration: a 16x16 render of each variant (drivers that compile on first dispatch),
 // one full render of the stats variant (its samples; it also warms up), `warmup - 1` more
-// untimed renders and `reps` timed ones of the fast path (no counters); the median time is
+// untimed renders and `reps` timed ones of the fast path (no counters); the fastest is
 // reported. With --reps 0 the stats render's own time is reported.
 // Time is FrameStats::time_ms: GPU timer queries per pass plus the readback (on llvmpipe the
 // host clock around glFinish, as its timer queries read ~0).
@@ -50,14 +50,15 @@ std::vector<Model> models(const std::string& data) {
 
 struct Timed {
   Frame frame;      // the stats render (samples, classes, images)
-  double ms = 0;    // median FrameStats::time_ms of the timed renders
-  double wall = 0;  // median host wall time of render() (upload excluded: warm)
+  double ms = 0;    // fastest FrameStats::time_ms of the timed renders
+  double wall = 0;  // fastest host wall time of render() (upload excluded: warm)
   double p1 = 0, p2 = 0;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
+// The fastest of the timed renders, as bench/render_bench.cpp: on a shared machine the noise
+// only ever adds time.
+double fastest(const std::vector<double>& v) {
+  return v.empty() ? 0 : *std::min_element(v.begin(), v.end());
 }
 
 Timed measure(Renderer& r, const Volume& v, const Camera& c, RenderSettings s, int warmup,
@@ -92,10 +93,10 @@ Timed measure(Renderer& r, const Volume& v, const Camera& c, RenderSettings s, i
     p1 = {t.frame.stats.time_pass1_ms};
     p2 = {t.frame.stats.time_pass2_ms};
   }
-  t.ms = median(ms);
-  t.wall = median(wall);
-  t.p1 = median(p1);
-  t.p2 = median(p2);
+  t.ms = fastest(ms);
+  t.wall = fastest(wall);
+  t.p1 = fastest(p1);
+  t.p2 = fastest(p2);
   return t;
 }
 
@@ -115,7 +116,7 @@ int main(int argc, char** argv) {
                  "samples)")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
-  app.add_option("--reps", reps, "Timed renders per configuration (median)")
+  app.add_option("--reps", reps, "Timed renders per configuration (the fastest is kept)")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
   app.add_option("--csv", csv_path, "CSV output")->capture_default_str();
@@ -154,7 +155,7 @@ int main(int argc, char** argv) {
       s.surfaces = m.surfaces;
       const Timed base = measure(*renderer, v, cam, s, warmup, reps);
       if (!header) {
-        std::printf("GL renderer: %s; %dx%d, %s filtering, warm-up %d, %d timed reps (median)\n\n",
+        std::printf("GL renderer: %s; %dx%d, %s filtering, warm-up %d, %d timed reps (fastest)\n\n",
                     base.frame.stats.renderer.c_str(), width, height,
                     hw ? "hardware" : "texelFetch", warmup, reps);
         std::printf(

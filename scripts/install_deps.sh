@@ -6,9 +6,13 @@ pkgs=(
   build-essential cmake pkg-config git ca-certificates # toolchain
   libgtest-dev libgmock-dev libbenchmark-dev           # tests, benchmarks
   libnifti2-dev zlib1g-dev libpng-dev libcli11-dev nlohmann-json3-dev
+  libgdcm-dev                                          # DICOM (GDCM and its codecs)
+  clang libclang-rt-dev                                # libFuzzer targets (scripts/fuzz.sh)
   libepoxy-dev libegl-dev libgl-dev                    # GL loader and headers
   libegl1 libegl-mesa0 libgl1-mesa-dri                 # headless EGL on llvmpipe
   python3 xz-utils tar gzip                            # fetch_data.sh, inv3_to_nrrd.py
+  pybind11-dev python3-dev python3-numpy python3-pytest # the Python module and its tests
+  python3-nibabel                                      # docs/python_example.py
 )
 # npm for `npm pack` in fetch_data.sh. Debian's npm is fine, but skip it when an npm is
 # already on PATH: NodeSource's nodejs bundles npm and conflicts with Debian's.

@@ -1,8 +1,21 @@
 #!/usr/bin/env bash
-# Installs deps, fetches the real data (so the real-data tests run), builds, runs the tests.
+# Installs deps, fetches the real data (so the real-data tests run), builds, runs the tests;
+# then the same suite under ASan + UBSan and each reader's fuzzer for a bounded time.
+# ISOCAST_FUZZ_SECONDS (default 30) is the time per fuzzer; 0 skips the fuzzers.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-scripts/install_deps.sh
-scripts/fetch_data.sh
-scripts/build.sh
-ctest --test-dir build --output-on-failure -j2
+step() { # name, command...: runs it and says how long it took
+  local name=$1 start=$SECONDS
+  shift
+  "$@"
+  echo "test.sh: $name took $((SECONDS - start)) s"
+}
+step install_deps scripts/install_deps.sh
+step fetch_data scripts/fetch_data.sh
+step build scripts/build.sh
+step ctest ctest --test-dir build --output-on-failure -j2
+step sanitizers scripts/test_sanitizers.sh
+fuzz_seconds=${ISOCAST_FUZZ_SECONDS:-30}
+if [[ $fuzz_seconds -gt 0 ]]; then
+  step fuzzers scripts/fuzz.sh "$fuzz_seconds"
+fi

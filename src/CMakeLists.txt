@@ -11,8 +11,11 @@ target_include_directories(isocast
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(isocast PRIVATE ${ISOCAST_WARNINGS})
+# GDCM (found at the top) reads DICOM and decodes its compressed transfer syntaxes; its config
+# defines plain target names (gdcmMSFF, ...) and isocastConfig.cmake finds it again.
 target_link_libraries(isocast PUBLIC Threads::Threads
-  PRIVATE ZLIB::ZLIB PNG::PNG NiftiLib::nifti2 $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  PRIVATE ZLIB::ZLIB PNG::PNG NiftiLib::nifti2 gdcmMSFF
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 install(TARGETS isocast EXPORT isocastTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 

@@ -1,16 +1,19 @@
 // The GL backend against the CPU reference (issue 4): the same images within float rounding,
 // the same classes and sample counts, and its two-pass at n = 1 equal to its own baseline.
 //
-// Bounds, from measurements on llvmpipe (Mesa 22.3, see the report in the test output):
-// - hit/miss mismatches at most 0.05% of pixels (the issue's bound; measured: none).
+// Bounds, from measurements on llvmpipe (Mesa 22.3; the totals print as "[gl parity]"):
+// - hit/miss mismatches at most 0.05% of pixels (the issue's bound). Measured over 86 frames
+//   (1.25 M pixels: 6 built-ins, 7 scalar types, the CT head at -400 and 400, transparent
+//   shells; baseline and two-pass n = 1, 3, 5; perspective and ortho): none.
 // - colour PSNR at least 50 dB. The rays differ only in float rounding (the CPU builds them in
-//   double, the kernels in float), so a sample moves by ~1e-6 voxel; colours then differ by at
-//   most one 8-bit step (measured 88-92 dB on the built-ins), except where that moves a lattice
-//   crossing across a sample and a grazing ray changes layer or misses: one such pixel in a
-//   128x128 image costs at most 10 log10(16384) = 42 dB, so 50 dB allows a few per mille of
-//   one-step pixels and no full-scale outlier beyond what the hit/miss bound already allows.
-// - samples and class pixel counts within 0.1%: a moved crossing changes one ray's count by a
-//   few samples (measured: usually identical).
+//   double, the kernels in float), so samples move by ~1e-6 voxel and colours by at most one
+//   8-bit step: measured 88.5 dB at worst. Such a difference moves a crossing to the next
+//   lattice interval only when the surface passes within ~1e-3 step of a sample: measured in 8
+//   of 1.25 M first hits (0.0006%). Where that flips a grazing ray to a miss or another layer,
+//   one full-scale pixel in a 128x128 image alone gives 10 log10(16384) = 42 dB; 50 dB allows
+//   a few per mille of one-step pixels but no such outlier, which the hit/miss bound covers.
+// - samples, shading samples and per-class pixel and sample counts within 0.1% of the CPU's:
+//   a moved crossing changes one ray's count by a few samples (measured: at most 0.0011%).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -24,6 +27,7 @@
 
 #include "../shaders/shared.h"  // the constants the kernels share with the host
 #include "cpu/ray_kernel.h"
+#include "gl/egl_context.h"
 #include "gl/shader_program.h"
 #include "isocast/builtin.h"
 #include "isocast/error.h"
@@ -299,13 +303,31 @@ TEST(GlSettings, BadSettingsAreInputErrors) {
   EXPECT_THROW(gl->render(b.volume, cam, s), InputError);
 }
 
+TEST(GlShaders, ACompileErrorNamesTheShaderFileAndLine) {
+  REQUIRE_GL(gl);
+  auto ctx = gl::EglContext::create();
+  ctx->make_current();
+  // raycast.comp without ray_common.glsl: its first use of FrameParams P fails to compile.
+  try {
+    gl::ShaderProgram::compute({"ISOCAST_METHOD_BASELINE 1"}, {"shared.h", "raycast.comp"});
+    ADD_FAILURE() << "an incomplete shader compiled";
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("shaders/raycast.comp:"), std::string::npos) << m;
+    EXPECT_NE(m.find("OpenGL"), std::string::npos) << m;
+  }
+  ctx->release();
+}
+
 TEST(GlShaders, CompilerLogsNameTheFileAndLine) {
-  const std::vector<std::string> names{"<preamble>", "shaders/shared.h", "shaders/raycast.comp"};
-  EXPECT_EQ(gl::map_log_locations("0:12(3): error: x\n", names), "<preamble>:12(3): error: x\n");
-  EXPECT_EQ(gl::map_log_locations("2:40(7): error: y\n", names),
-            "shaders/raycast.comp:40(7): error: y\n");
-  EXPECT_EQ(gl::map_log_locations("2(40) : error C0000: z\n", names),
-            "shaders/raycast.comp:40 : error C0000: z\n");
+  const std::vector<gl::SourceSpan> spans{
+      {"<preamble>", 1, 3}, {"shaders/shared.h", 4, 100}, {"shaders/raycast.comp", 104, 50}};
+  EXPECT_EQ(gl::map_log_locations("0:2(3): error: x\n", spans), "<preamble>:2(3): error: x\n");
+  EXPECT_EQ(gl::map_log_locations("0:140(7): error: y\n", spans),
+            "shaders/raycast.comp:37(7): error: y\n");
+  EXPECT_EQ(gl::map_log_locations("0(104) : error C0000: z\n", spans),
+            "shaders/raycast.comp:1 : error C0000: z\n");
+  EXPECT_EQ(gl::map_log_locations("no location\n", spans), "no location\n");
 }
 
 std::string read_text(const std::string& path) {

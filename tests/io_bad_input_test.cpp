@@ -128,12 +128,17 @@ TEST(BadInput, ZeroNegativeAndOverflowingDims) {
   // Too large for 64 bits even as a number.
   write_file(temp_path("digits.nrrd"), nrrd_header("4 4 99999999999999999999") + kRaw);
   expect_load_error(temp_path("digits.nrrd"), "invalid 'sizes'");
-  // Large but representable: refused for the missing data before any allocation.
+  // Large but representable: refused before any allocation, by the (default) memory limit and,
+  // without a limit, for the missing data.
+  LoadOptions unlimited;
+  unlimited.memory_limit = SIZE_MAX;
   write_file(temp_path("big.nrrd"), nrrd_header("100000 100000 100000") + kRaw + "abc");
-  expect_load_error(temp_path("big.nrrd"), "truncated");
+  expect_load_error(temp_path("big.nrrd"), "over the memory limit");
+  expect_load_error(temp_path("big.nrrd"), "truncated", unlimited);
   write_file(temp_path("big_gz.nrrd"),
              nrrd_header("100000 100000 100000", "encoding: gzip\n\n") + compress("abc", true));
-  expect_load_error(temp_path("big_gz.nrrd"), "truncated");
+  expect_load_error(temp_path("big_gz.nrrd"), "over the memory limit");
+  expect_load_error(temp_path("big_gz.nrrd"), "truncated", unlimited);
 }
 
 TEST(BadInput, CorruptGzip) {

@@ -65,6 +65,7 @@ void print_json(const std::string& file, const Info& info) {
   j["histogram"] = {
       {"min", info.histogram.min}, {"max", info.histogram.max}, {"counts", info.histogram.counts}};
   j["suggested_isovalues"] = info.isovalues;
+  if (!v.metadata.empty()) j["metadata"] = v.metadata;  // e.g. "dicom.series_uid"
   std::printf("%s\n", j.dump(2).c_str());
 }
 
@@ -88,6 +89,26 @@ void print_histogram(const Histogram& h) {
   }
 }
 
+// What a DICOM series says about itself, from Volume::metadata ("dicom.*" keys).
+void print_metadata(const Volume& v) {
+  const auto get = [&](const char* key) {
+    const auto it = v.metadata.find(key);
+    return it == v.metadata.end() ? std::string() : it->second;
+  };
+  if (get("dicom.series_uid").empty() && get("dicom.modality").empty()) return;
+  std::string series = get("dicom.series_uid");
+  if (!get("dicom.series_description").empty())
+    series += " '" + get("dicom.series_description") + "'";
+  std::printf("series      %s\n", series.c_str());
+  std::printf("modality    %s\n", get("dicom.modality").c_str());
+  std::printf("dicom       %s files, %s, stored %s%s%s\n", get("dicom.files").c_str(),
+              get("dicom.transfer_syntax").c_str(), get("dicom.stored_type").c_str(),
+              get("dicom.rescale").empty() ? "" : ", rescaled: ", get("dicom.rescale").c_str());
+  if (!get("dicom.slice_thickness_mm").empty())
+    std::printf("thickness   %s mm (slice thickness; the spacing is the slice distance)\n",
+                get("dicom.slice_thickness_mm").c_str());
+}
+
 void print_text(const std::string& file, const Info& info) {
   const Volume& v = info.volume;
   const Geometry& g = v.geometry();
@@ -98,6 +119,7 @@ void print_text(const std::string& file, const Info& info) {
     return std::string(buf);
   };
   std::printf("file        %s\n", file.c_str());
+  print_metadata(v);
   std::printf("dimensions  %lld x %lld x %lld (%zu voxels)\n", static_cast<long long>(d[0]),
               static_cast<long long>(d[1]), static_cast<long long>(d[2]), v.voxel_count());
   std::printf("type        %s\n", scalar_name(v.type()));
@@ -131,7 +153,8 @@ Action add_info_command(CLI::App& app) {
   auto state = std::make_shared<State>();
   CLI::App* cmd = app.add_subcommand(
       "info", "Describe a volume: geometry, value range, histogram and suggested isovalues");
-  cmd->add_option("file", state->file, "volume file: .nrrd .nhdr .mha .mhd .nii .nii.gz, or raw")
+  cmd->add_option("file", state->file,
+                  "volume file (.nrrd .nhdr .mha .mhd .nii .nii.gz .dcm, or raw) or a DICOM folder")
       ->required();
   add_volume_options(*cmd, state->volume);
   cmd->add_flag("--json", state->json, "print JSON instead of text");

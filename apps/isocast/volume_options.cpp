@@ -1,7 +1,8 @@
-// The --raw-* options of the CLI and their translation into LoadOptions.
+// The --raw-* and --memory-limit options of the CLI and their translation into LoadOptions.
 #include "volume_options.h"
 
 #include <algorithm>
+#include <cstdint>
 
 #include "isocast/error.h"
 
@@ -35,6 +36,9 @@ CLI::Validator sign_check(bool zero_allowed) {
 }  // namespace
 
 void add_volume_options(CLI::App& app, VolumeOptions& options) {
+  app.add_option("--memory-limit", options.memory_limit,
+                 "refuse volumes needing more memory than this (e.g. 512M, 8G, none; default: "
+                 "this machine's memory)");
   CLI::Option* dims = app.add_option("--raw-dims", options.raw_dims,
                                      "read FILE as headerless raw voxels of these dimensions "
                                      "(X,Y,Z; x fastest)")
@@ -65,8 +69,30 @@ void add_volume_options(CLI::App& app, VolumeOptions& options) {
       ->group("Raw volumes");
 }
 
+// "4G", "512M", "1000000", "none": bytes, with a binary suffix.
+std::size_t parse_memory_limit(const std::string& text) {
+  if (text.empty()) return 0;  // LoadOptions' default: the machine's memory
+  if (text == "none") return SIZE_MAX;
+  std::size_t digits = 0;
+  while (digits < text.size() && text[digits] >= '0' && text[digits] <= '9') ++digits;
+  const std::string suffix = text.substr(digits);
+  int shift = -1;
+  if (suffix.empty() || suffix == "B") shift = 0;
+  if (suffix == "K" || suffix == "KiB") shift = 10;
+  if (suffix == "M" || suffix == "MiB") shift = 20;
+  if (suffix == "G" || suffix == "GiB") shift = 30;
+  if (suffix == "T" || suffix == "TiB") shift = 40;
+  if (digits == 0 || digits > 15 || shift < 0)
+    throw InputError("--memory-limit '" + text + "' is not a size (e.g. 512M, 8G, or none)");
+  const std::size_t value = std::stoull(text.substr(0, digits));
+  if (value == 0 || value > (SIZE_MAX >> shift))
+    throw InputError("--memory-limit '" + text + "' is out of range");
+  return value << shift;
+}
+
 LoadOptions to_load_options(const VolumeOptions& options) {
   LoadOptions load;
+  load.memory_limit = parse_memory_limit(options.memory_limit);
   if (options.raw_dims.empty()) return load;
   if (options.raw_dims.size() != 3 || options.raw_spacing.size() != 3)
     throw InputError("--raw-dims and --raw-spacing take three comma-separated values");

@@ -18,11 +18,12 @@ struct VolumeOptions {
   std::string raw_endian = "little";
   std::size_t raw_skip = 0;  // header bytes before the voxels
   std::vector<double> raw_spacing{1, 1, 1};
+  std::string memory_limit;  // "" : the machine's memory; "none", or bytes with K/M/G/T suffix
 };
 
 // Adds --raw-dims X,Y,Z, --raw-type T, --raw-endian little|big, --raw-skip B and
-// --raw-spacing x,y,z to `app`, writing into `options` (which must outlive the parse). CLI11
-// rejects malformed values and --raw-* options without --raw-dims.
+// --raw-spacing x,y,z, and --memory-limit SIZE to `app`, writing into `options` (which must outlive
+// the parse). CLI11 rejects malformed values and --raw-* options without --raw-dims.
 void add_volume_options(CLI::App& app, VolumeOptions& options);
 
 // The LoadOptions they mean; throws InputError for values CLI11 could not check.

@@ -19,8 +19,12 @@ endif()
 option(ISOCAST_BUILD_PYTHON "Build the Python module (needs pybind11 and numpy)"
   ${_isocast_python_default})
 if(NOT ISOCAST_BUILD_PYTHON)
-  message(STATUS "isocast: Python module skipped (Python3 with NumPy: ${Python3_FOUND}, "
-                 "pybind11: ${pybind11_FOUND}; Debian: pybind11-dev python3-numpy)")
+  if(_isocast_python_default)
+    message(STATUS "isocast: Python module skipped (ISOCAST_BUILD_PYTHON=OFF)")
+  else()
+    message(STATUS "isocast: Python module skipped: it needs ${Python3_EXECUTABLE} with its "
+                   "headers and numpy, and pybind11 (Debian: pybind11-dev python3-numpy)")
+  endif()
   return()
 endif()
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
@@ -58,6 +62,14 @@ set_property(TARGET isocast_python APPEND PROPERTY LINK_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/isocast/__init__.py)
 
 if(ISOCAST_BUILD_TESTS)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _isocast_pytest
+    OUTPUT_QUIET ERROR_QUIET)
+  if(NOT _isocast_pytest EQUAL 0)
+    message(STATUS "isocast: no pytest for ${Python3_EXECUTABLE}: the Python tests are left out "
+                   "(Debian: python3-pytest)")
+  endif()
+endif()
+if(ISOCAST_BUILD_TESTS AND _isocast_pytest EQUAL 0)
   # pytest through the built package, from the source tree (no cache or bytecode written there).
   add_test(NAME python.pytest
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider

@@ -10,9 +10,9 @@ namespace isocast::python {
 namespace {
 
 ScalarType parse_scalar_type(const std::string& name) {
-  for (ScalarType t : {ScalarType::UInt8, ScalarType::Int8, ScalarType::UInt16, ScalarType::Int16,
-                       ScalarType::UInt32, ScalarType::Int32, ScalarType::Float32,
-                       ScalarType::Float64})
+  for (ScalarType t :
+       {ScalarType::UInt8, ScalarType::Int8, ScalarType::UInt16, ScalarType::Int16,
+        ScalarType::UInt32, ScalarType::Int32, ScalarType::Float32, ScalarType::Float64})
     if (name == scalar_name(t)) return t;
   throw InputError("raw_dtype '" + name +
                    "': expected uint8, int8, uint16, int16, uint32, int32, float32 or float64");

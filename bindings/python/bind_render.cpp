@@ -1,6 +1,12 @@
 // Cameras, render settings, renderers (cpu, gl) and frames. Renders release the GIL; frames hand
 // out their images as numpy views.
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
+#include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "bindings.h"
 #include "isocast/error.h"
@@ -12,10 +18,85 @@
 namespace isocast::python {
 namespace {
 
-std::unique_ptr<PyRenderer> wrap_renderer(std::unique_ptr<Renderer> r, bool exclusive) {
+// Runs jobs one at a time on its own thread, so that a GL renderer's context is made, used and
+// destroyed on one thread whichever Python threads call render().
+class RenderThread {
+ public:
+  RenderThread() : thread_([this] { loop(); }) {}
+  ~RenderThread() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    ready_.notify_all();
+    thread_.join();
+  }
+  RenderThread(const RenderThread&) = delete;
+  RenderThread& operator=(const RenderThread&) = delete;
+
+  // Blocks until `job` has run there; rethrows what it threw.
+  void run(std::function<void()> job) {
+    std::packaged_task<void()> task(std::move(job));
+    std::future<void> done = task.get_future();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(std::move(task));
+    }
+    ready_.notify_one();
+    done.get();
+  }
+
+ private:
+  void loop() {
+    for (;;) {
+      std::packaged_task<void()> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ready_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+        if (queue_.empty()) return;
+        task = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      task();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable ready_;
+  std::deque<std::packaged_task<void()>> queue_;
+  bool stop_ = false;
+  std::thread thread_;  // last: starts once the members it uses exist
+};
+
+}  // namespace
+
+// A renderer. The CPU backend keeps no state between renders and runs concurrent ones side by
+// side; the GL backend's renders queue on its own thread.
+struct PyRenderer {
+  std::unique_ptr<Renderer> impl;
+  std::unique_ptr<RenderThread> thread;  // set: impl lives and renders there
+
+  PyRenderer() = default;
+  PyRenderer(const PyRenderer&) = delete;
+  PyRenderer& operator=(const PyRenderer&) = delete;
+  ~PyRenderer() {
+    if (thread) thread->run([this] { impl.reset(); });
+  }
+
+  // Call without the GIL.
+  Frame render(const Volume& volume, const Camera& camera, const RenderSettings& settings) {
+    if (!thread) return impl->render(volume, camera, settings);
+    Frame frame;
+    thread->run([&] { frame = impl->render(volume, camera, settings); });
+    return frame;
+  }
+};
+
+namespace {
+
+std::unique_ptr<PyRenderer> wrap_renderer(std::unique_ptr<Renderer> r) {
   auto out = std::make_unique<PyRenderer>();
   out->impl = std::move(r);
-  out->exclusive = exclusive;
   return out;
 }
 
@@ -23,7 +104,11 @@ std::unique_ptr<PyRenderer> gl_renderer(bool hardware_filtering) {
 #ifdef ISOCAST_HAS_GL
   GlOptions o;
   o.hardware_filtering = hardware_filtering;
-  return wrap_renderer(make_gl_renderer(o), true);
+  auto out = std::make_unique<PyRenderer>();
+  out->thread = std::make_unique<RenderThread>();
+  py::gil_scoped_release nogil;  // making a context can take a while
+  out->thread->run([&] { out->impl = make_gl_renderer(o); });
+  return out;
 #else
   (void)hardware_filtering;
   throw InputError(
@@ -43,16 +128,16 @@ py::tuple gl_probe() {
 }
 
 std::unique_ptr<PyRenderer> backend(const std::string& name) {
-  if (name == "cpu") return wrap_renderer(make_cpu_renderer(), false);
+  if (name == "cpu") return wrap_renderer(make_cpu_renderer());
   if (name != "gl" && name != "auto")
     throw InputError("backend '" + name + "': expected 'cpu', 'gl' or 'auto'");
 #ifdef ISOCAST_HAS_GL
   std::string why;
   if (gl_available(&why)) return gl_renderer(false);
-  if (name == "auto") return wrap_renderer(make_cpu_renderer(), false);
+  if (name == "auto") return wrap_renderer(make_cpu_renderer());
   throw InputError("backend 'gl': " + why + "; use backend 'cpu'");
 #else
-  if (name == "auto") return wrap_renderer(make_cpu_renderer(), false);
+  if (name == "auto") return wrap_renderer(make_cpu_renderer());
   throw InputError(
       "backend 'gl': this isocast was built without the GL backend (ISOCAST_WITH_GL=OFF); use "
       "backend 'cpu'");
@@ -68,9 +153,7 @@ PyFrame render(PyRenderer& r, const PyVolume& v, const Camera& camera,
   out.volume_source = volume.source;
   {
     py::gil_scoped_release nogil;
-    std::unique_lock<std::mutex> lock(r.mutex, std::defer_lock);
-    if (r.exclusive) lock.lock();
-    out.frame = r.impl->render(volume, camera, s);
+    out.frame = r.render(volume, camera, s);
   }
   return out;
 }
@@ -120,8 +203,8 @@ void bind_render(py::module_& m) {
   py::class_<CameraParams>(m, "CameraParams",
                            "The orbit camera's parameters; make_orbit_camera turns them into a "
                            "Camera that frames a volume.")
-      .def(py::init([](double azimuth, double elevation, double zoom, double fov,
-                       bool orthographic, int width, int height) {
+      .def(py::init([](double azimuth, double elevation, double zoom, double fov, bool orthographic,
+                       int width, int height) {
              CameraParams p;
              p.azimuth_deg = azimuth;
              p.elevation_deg = elevation;
@@ -143,7 +226,8 @@ void bind_render(py::module_& m) {
       .def_readwrite("zoom", &CameraParams::zoom,
                      "Magnification; 1 fits the volume's bounding sphere to the image height.")
       .def_readwrite("fov_deg", &CameraParams::fov_deg, "Vertical field of view (perspective).")
-      .def_readwrite("orthographic", &CameraParams::orthographic)
+      .def_readwrite("orthographic", &CameraParams::orthographic,
+                     "Orthographic projection instead of perspective.")
       .def_readwrite("width", &CameraParams::width, "Image width in pixels.")
       .def_readwrite("height", &CameraParams::height, "Image height in pixels.")
       .def("apply", &CameraParams::apply, py::arg("preset"),
@@ -171,15 +255,18 @@ void bind_render(py::module_& m) {
   py::class_<Camera>(m, "Camera",
                      "A camera in world space: every backend builds the same rays from it.")
       .def(py::init<>())
-      .def_readwrite("eye", &Camera::eye)
+      .def_readwrite("eye", &Camera::eye,
+                     "World position of the eye (perspective) or of the image centre's ray origin "
+                     "(orthographic).")
       .def_readwrite("forward", &Camera::forward, "Unit view direction.")
-      .def_readwrite("right", &Camera::right)
-      .def_readwrite("up", &Camera::up)
+      .def_readwrite("right", &Camera::right, "Unit world direction of the image's +x.")
+      .def_readwrite("up", &Camera::up,
+                     "Unit world direction of the image's up (row 0 is the top).")
       .def_readwrite("half_height", &Camera::half_height,
                      "tan(fov/2)/zoom (perspective) or the world half-height (orthographic).")
-      .def_readwrite("orthographic", &Camera::orthographic)
-      .def_readwrite("width", &Camera::width)
-      .def_readwrite("height", &Camera::height)
+      .def_readwrite("orthographic", &Camera::orthographic, "Parallel rays along forward.")
+      .def_readwrite("width", &Camera::width, "Image width in pixels.")
+      .def_readwrite("height", &Camera::height, "Image height in pixels.")
       .def(
           "ray",
           [](const Camera& c, double px, double py) {
@@ -201,10 +288,12 @@ void bind_render(py::module_& m) {
                       "An isosurface: a value in data units and an RGBA colour (0..1) whose "
                       "alpha is its opacity. Opaque ends the ray; transparent is composited "
                       "front to back.")
-      .def(py::init([](double value, Rgba color) { return Surface{value, color}; }),
+      .def(py::init([](double value, Rgba color) {
+             return Surface{value, color};
+           }),
            py::arg("value") = 0.0, py::arg("color") = Rgba{},
            "color: (r, g, b) or (r, g, b, a), each in 0..1.")
-      .def_readwrite("value", &Surface::value)
+      .def_readwrite("value", &Surface::value, "The isovalue in data units (HU for CT).")
       .def_readwrite("color", &Surface::color, "(r, g, b, a) in 0..1; a is the opacity.")
       .def("__repr__", [](const Surface& s) {
         std::ostringstream o;
@@ -221,10 +310,10 @@ void bind_render(py::module_& m) {
 
   py::class_<Shading>(m, "Shading", "Blinn-Phong with a headlight, two-sided.")
       .def(py::init<>())
-      .def_readwrite("ambient", &Shading::ambient)
-      .def_readwrite("diffuse", &Shading::diffuse)
-      .def_readwrite("specular", &Shading::specular)
-      .def_readwrite("shininess", &Shading::shininess);
+      .def_readwrite("ambient", &Shading::ambient, "Ambient coefficient.")
+      .def_readwrite("diffuse", &Shading::diffuse, "Diffuse coefficient.")
+      .def_readwrite("specular", &Shading::specular, "Specular coefficient.")
+      .def_readwrite("shininess", &Shading::shininess, "Blinn-Phong exponent.");
 
   py::class_<RenderSettings>(m, "RenderSettings",
                              "What to render and how. `surfaces` is copied in and out: assign a "
@@ -249,9 +338,10 @@ void bind_render(py::module_& m) {
            py::arg("n") = 4, py::arg("cull_footprint") = 4, py::arg("step") = 0.0,
            py::arg("refine_iterations") = 6, py::arg("background") = Rgba{0, 0, 0, 1},
            py::arg("threads") = 0, py::arg("collect_stats") = true)
-      .def_readwrite("surfaces", &RenderSettings::surfaces, "List of Surface, front to back order "
-                                                            "does not matter.")
-      .def_readwrite("method", &RenderSettings::method)
+      .def_readwrite("surfaces", &RenderSettings::surfaces,
+                     "List of Surface, front to back order "
+                     "does not matter.")
+      .def_readwrite("method", &RenderSettings::method, "Method.Baseline or Method.TwoPass.")
       .def_readwrite("n", &RenderSettings::n, "Two-pass reduction factor of the auxiliary image.")
       .def_readwrite("cull_footprint", &RenderSettings::cull_footprint,
                      "Texels per side two-pass reads before culling a pixel: 2 (the paper's) or "
@@ -261,7 +351,8 @@ void bind_render(py::module_& m) {
       .def_readwrite("refine_iterations", &RenderSettings::refine_iterations,
                      "Bisection steps inside the crossing step.")
       .def_readwrite("background", &RenderSettings::background, "(r, g, b, a) in 0..1.")
-      .def_readwrite("shading", &RenderSettings::shading)
+      .def_readwrite("shading", &RenderSettings::shading,
+                     "Shading coefficients (copied in and out).")
       .def_readwrite("threads", &RenderSettings::threads, "CPU backend: 0 = all hardware threads.")
       .def_readwrite("collect_stats", &RenderSettings::collect_stats,
                      "Count samples per pass and class (the GL backend then runs its slower "
@@ -280,11 +371,15 @@ void bind_render(py::module_& m) {
           "(H, W, 4) uint8 RGBA, row 0 at the top.")
       .def_property_readonly(
           "depth",
-          [](py::object self) { return view_or_none(self.cast<const PyFrame&>().frame.depth, self); },
+          [](py::object self) {
+            return view_or_none(self.cast<const PyFrame&>().frame.depth, self);
+          },
           "(H, W) float32: world distance from the ray origin to the first hit; +inf on a miss.")
       .def_property_readonly(
           "layer",
-          [](py::object self) { return view_or_none(self.cast<const PyFrame&>().frame.layer, self); },
+          [](py::object self) {
+            return view_or_none(self.cast<const PyFrame&>().frame.layer, self);
+          },
           "(H, W) int8: index in settings.surfaces of the first surface hit, -1 on a miss.")
       .def_property_readonly(
           "pixel_class",
@@ -306,9 +401,9 @@ void bind_render(py::module_& m) {
           },
           "Two-pass: T's first-hit layer (int8, -1 miss); None otherwise.")
       .def_property_readonly(
-          "width", [](const PyFrame& f) { return f.frame.color.width; })
+          "width", [](const PyFrame& f) { return f.frame.color.width; }, "Width in pixels.")
       .def_property_readonly(
-          "height", [](const PyFrame& f) { return f.frame.color.height; })
+          "height", [](const PyFrame& f) { return f.frame.color.height; }, "Height in pixels.")
       .def_property_readonly("stats", &stats_dict,
                              "The CLI's --stats object as a dict: samples by pass and pixel "
                              "class, times (ms), backend, method, step, and the volume's source.")
@@ -353,7 +448,7 @@ outside 1..16384).)")
            [](const PyRenderer& r) { return "<isocast.Renderer '" + r.impl->name() + "'>"; });
 
   m.def(
-      "make_cpu_renderer", [] { return wrap_renderer(make_cpu_renderer(), false); },
+      "make_cpu_renderer", [] { return wrap_renderer(make_cpu_renderer()); },
       "The CPU reference backend (all hardware threads unless settings.threads says otherwise).");
   m.def("make_gl_renderer", &gl_renderer, py::arg("hardware_filtering") = false,
         "The OpenGL 4.5 compute backend with its own headless EGL context. hardware_filtering: "

@@ -57,8 +57,10 @@ PyVolume from_numpy(py::object object, Vec3 spacing, Vec3 origin, std::optional<
   py::array a = py::isinstance<py::array>(object) ? py::reinterpret_borrow<py::array>(object)
                                                   : py::array(np.attr("asarray")(object));
   if (a.ndim() != 3)
-    throw InputError(name + ": expected a 3-D array ([z, y, x] in C order or [x, y, z] in "
-                            "Fortran order), got shape " + shape_string(a));
+    throw InputError(name +
+                     ": expected a 3-D array ([z, y, x] in C order or [x, y, z] in "
+                     "Fortran order), got shape " +
+                     shape_string(a));
   const auto type = scalar_type_of(a.dtype());
   if (!type)
     throw InputError(name + ": dtype " + py::str(a.dtype()).cast<std::string>() +
@@ -79,8 +81,8 @@ PyVolume from_numpy(py::object object, Vec3 spacing, Vec3 origin, std::optional<
     if (!c_order && !f_order) fortran = std::abs(a.strides(0)) < std::abs(a.strides(2));
     std::string why = !(c_order || f_order)
                           ? "its strides " + strides_string(a) + " are neither C nor Fortran order"
-                          : !aligned ? "its data is not aligned"
-                                     : "its byte order is not the machine's";
+                      : !aligned ? "its data is not aligned"
+                                 : "its byte order is not the machine's";
     warn_copy(name + ": copied the array once (" + std::to_string(a.nbytes()) + " bytes) into " +
               (fortran ? "Fortran order, indexed [x, y, z]" : "C order, indexed [z, y, x]") +
               ", because " + why);
@@ -88,8 +90,8 @@ PyVolume from_numpy(py::object object, Vec3 spacing, Vec3 origin, std::optional<
         a, py::arg("dtype") = a.dtype().attr("newbyteorder")("="));
   }
 
-  const Dims dims = fortran ? Dims{a.shape(0), a.shape(1), a.shape(2)}
-                            : Dims{a.shape(2), a.shape(1), a.shape(0)};
+  const Dims dims =
+      fortran ? Dims{a.shape(0), a.shape(1), a.shape(2)} : Dims{a.shape(2), a.shape(1), a.shape(0)};
   Volume::checked_byte_size(dims, *type, name);
   Geometry g;
   g.spacing = spacing;
@@ -152,7 +154,7 @@ py::array affine(const Volume& v) {
   auto w = a.mutable_unchecked<2>();
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) w(r, c) = r == 3 ? (c == 3 ? 1 : 0) : c == 3 ? o[r] : m(r, c);
-  return std::move(a);
+  return a;
 }
 
 }  // namespace
@@ -163,9 +165,9 @@ void bind_volume(py::module_& m) {
                        "is patient RAS in mm; voxel (i, j, k) = (x, y, z) lies at origin + "
                        "direction @ (spacing * (i, j, k)), x fastest in memory. Copies of a "
                        "Volume share the voxels.")
-      .def_static("from_numpy", &from_numpy, py::arg("array"),
-                  py::arg("spacing") = Vec3{1, 1, 1}, py::arg("origin") = Vec3{0, 0, 0},
-                  py::arg("orientation") = py::none(), py::arg("name") = "numpy array",
+      .def_static("from_numpy", &from_numpy, py::arg("array"), py::arg("spacing") = Vec3{1, 1, 1},
+                  py::arg("origin") = Vec3{0, 0, 0}, py::arg("orientation") = py::none(),
+                  py::arg("name") = "numpy array",
                   R"(Wraps a 3-D numpy array as a Volume, without a copy where it can.
 
 A C-order array is indexed [z, y, x] (as SimpleITK's GetArrayFromImage gives), a Fortran-order
@@ -189,9 +191,10 @@ order: 'C' gives shape (z, y, x), 'F' gives shape (x, y, z); None (default) the 
 Volume was made from ('F' for a Fortran array, else 'C'). The view keeps the memory alive and is
 read-only when the array the Volume wraps was.)")
       .def_property_readonly(
-          "dims", [](const PyVolume& v) { return py::make_tuple(v.volume.dims()[0],
-                                                               v.volume.dims()[1],
-                                                               v.volume.dims()[2]); },
+          "dims",
+          [](const PyVolume& v) {
+            return py::make_tuple(v.volume.dims()[0], v.volume.dims()[1], v.volume.dims()[2]);
+          },
           "Voxels along x, y, z (index axes i, j, k; x fastest in memory).")
       .def_property_readonly(
           "dtype", [](const PyVolume& v) { return dtype_of(v.volume.type()); },
@@ -255,10 +258,13 @@ read-only when the array the Volume wraps was.)")
   py::class_<BuiltinVolume>(m, "BuiltinVolume",
                             "A procedural float32 volume with known answers (make_builtin).")
       .def_property_readonly(
-          "volume", [](const BuiltinVolume& b) { return PyVolume{b.volume, false, true}; },
+          "volume",
+          [](const BuiltinVolume& b) {
+            return PyVolume{b.volume, false, true};
+          },
           "The Volume (unit spacing, centred on the world origin).")
       .def_readonly("surfaces", &BuiltinVolume::surfaces, "Sensible default isosurfaces.")
-      .def_readonly("description", &BuiltinVolume::description)
+      .def_readonly("description", &BuiltinVolume::description, "What it is, in words.")
       .def_readonly("sphere_center", &BuiltinVolume::sphere_center,
                     "Sphere: the exact isosurface's centre (world mm).")
       .def_readonly("sphere_radius", &BuiltinVolume::sphere_radius,
@@ -270,10 +276,11 @@ read-only when the array the Volume wraps was.)")
       });
 
   m.def("make_builtin", &make_builtin, py::arg("name"), py::arg("size") = 128,
-        "A procedural volume with `size` voxels per axis: one of builtin_names(). Raises "
-        "InputError for an unknown name.");
-  m.def("builtin_names", &builtin_names,
-        "The built-in volumes: sphere, torus, shells, filaments, blobs, noise.");
+        py::arg("time") = 0.0,
+        "A procedural volume with `size` voxels per axis: one of builtin_names(). `time` "
+        "animates the ones that move (metaballs: one period is 0..1). Raises InputError for an "
+        "unknown name.");
+  m.def("builtin_names", &builtin_names, "The built-in volumes' names (sphere, torus, ...).");
   m.def(
       "suggest_isovalues",
       [](const PyVolume& v, int count) {

@@ -7,7 +7,6 @@
 #include <pybind11/stl.h>
 
 #include <memory>
-#include <mutex>
 #include <string>
 
 #include "isocast/math.h"
@@ -31,14 +30,6 @@ struct PyVolume {
 struct PyFrame {
   Frame frame;
   std::string volume_source;  // the CLI's stats key "volume"
-};
-
-// A renderer. The GL backend uses its context from one thread at a time, so its renders are
-// serialised; the CPU backend keeps no state between renders and runs them concurrently.
-struct PyRenderer {
-  std::unique_ptr<Renderer> impl;
-  bool exclusive = false;
-  std::mutex mutex;
 };
 
 // A shared_ptr owner that holds a Python reference and drops it under the GIL, whichever thread

@@ -60,11 +60,11 @@ py::array image_view(py::dtype dtype, int width, int height, int channels, const
 
 py::array rgba_array(const Image<Rgba8>& image) {
   static_assert(sizeof(Rgba8) == 4);
-  py::array_t<std::uint8_t> a({py::ssize_t(image.height), py::ssize_t(image.width),
-                               py::ssize_t(4)});
+  py::array_t<std::uint8_t> a(
+      {py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)});
   if (!image.pixels.empty())
     std::memcpy(a.mutable_data(), image.pixels.data(), image.pixels.size() * sizeof(Rgba8));
-  return std::move(a);
+  return a;
 }
 
 }  // namespace isocast::python
@@ -78,7 +78,8 @@ PYBIND11_MODULE(_isocast, m) {
       "names; volumes wrap numpy arrays without a copy and frames come back as numpy arrays.";
   m.attr("__version__") = ISOCAST_VERSION;
 
-  auto& input_error = py::register_exception<isocast::InputError>(m, "InputError", PyExc_ValueError);
+  auto& input_error =
+      py::register_exception<isocast::InputError>(m, "InputError", PyExc_ValueError);
   input_error.attr("__module__") = "isocast";
   input_error.attr("__doc__") =
       "Bad input (a file, an argument, an array, a resource limit): the C++ library's "

@@ -22,17 +22,31 @@ struct RawOptions {
 
 struct LoadOptions {
   std::optional<RawOptions> raw;  // set: read the file as raw, whatever its extension
-  // Refuse, before allocating, a volume that needs more bytes than this (0: no limit).
+  // Refuse, before allocating, a volume that needs more bytes than this. 0: the machine's
+  // physical memory (default_memory_limit()); SIZE_MAX: no limit.
   std::size_t memory_limit = 0;
 };
 
-// Picks the reader from the extension (.nrrd .nhdr .mhd .mha .nii .nii.gz .raw) or raw options.
+// The memory limit when LoadOptions gives none: the machine's physical memory (MemTotal in
+// /proc/meminfo, else sysconf), or SIZE_MAX when neither can be read.
+std::size_t default_memory_limit();
+
+// Picks the reader from the extension (.nrrd .nhdr .mhd .mha .nii .nii.gz .raw .dcm) or raw
+// options; a folder, or a file with the DICOM "DICM" marker, is read as DICOM.
 Volume load_volume(const std::string& path, const LoadOptions& options = {});
 
 Volume read_nrrd(const std::string& path, const LoadOptions& options = {});
 Volume read_metaimage(const std::string& path, const LoadOptions& options = {});
 Volume read_nifti(const std::string& path, const LoadOptions& options = {});
 Volume read_raw(const std::string& path, const RawOptions& raw, const LoadOptions& options = {});
+// DICOM through GDCM: `path` is a folder holding one series (one file per slice; other files
+// that are not DICOM are ignored), or one file (a single slice or a multi-frame image). Slices
+// are sorted by position along the slice normal; the rescale slope and intercept are applied
+// (result int16 when exact, else float32; the stored type when there is no rescale). Throws
+// InputError for a folder of several series (naming their SeriesInstanceUIDs), unevenly spaced
+// slices (a missing slice), colour images and anything GDCM cannot decode. Fills
+// Volume::metadata with "dicom.series_uid", "dicom.series_description", "dicom.modality", ...
+Volume read_dicom(const std::string& path, const LoadOptions& options = {});
 
 // NRRD with attached header; gzip encoding when `gzip`. Geometry written as RAS space directions.
 void write_nrrd(const Volume& volume, const std::string& path, bool gzip = true);

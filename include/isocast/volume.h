@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -92,6 +93,9 @@ class Volume {
   void world_bounds(Vec3& lo, Vec3& hi) const;
 
   std::string source;  // file or built-in name, for messages and stats
+  // What the file says about itself beyond the voxels, for `isocast info` and tools: keys are
+  // "FORMAT.name", e.g. "dicom.series_uid", "dicom.modality". Empty for most formats.
+  std::map<std::string, std::string> metadata;
 
  private:
   Dims dims_{0, 0, 0};

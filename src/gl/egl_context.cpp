@@ -182,4 +182,9 @@ void EglContext::make_current() const {
                      egl_error_name(eglGetError()) + ")");
 }
 
+void EglContext::release() const {
+  if (eglGetCurrentContext() == context_)
+    eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+}
+
 }  // namespace isocast::gl

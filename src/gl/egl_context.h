@@ -18,7 +18,8 @@ class EglContext {
   EglContext(const EglContext&) = delete;
   EglContext& operator=(const EglContext&) = delete;
 
-  void make_current() const;                                 // on the calling thread
+  void make_current() const;  // on the calling thread
+  void release() const;       // makes no context current on the calling thread
   const std::string& platform() const { return platform_; }  // e.g. "EGL device 0"
 
  private:

@@ -61,9 +61,11 @@ class GlRenderer final : public Renderer {
     glNamedBufferStorage(counters_, 2 * ISOCAST_COUNTER_COUNT * sizeof(std::uint32_t), nullptr,
                          GL_DYNAMIC_STORAGE_BIT);
     glCreateQueries(GL_TIME_ELAPSED, 2, queries_);
+    context_->release();
   }
 
   ~GlRenderer() override {
+    std::lock_guard<std::mutex> lock(mutex_);
     context_->make_current();
     programs_.clear();
     volume_.reset();
@@ -82,7 +84,13 @@ class GlRenderer final : public Renderer {
     if (camera.width < 1 || camera.height < 1 || camera.width > 16384 || camera.height > 16384)
       throw InputError("image size " + std::to_string(camera.width) + "x" +
                        std::to_string(camera.height) + " is outside 1..16384");
+    // One frame at a time, from any thread: the context is current only inside render().
+    std::lock_guard<std::mutex> lock(mutex_);
     context_->make_current();
+    struct Release {
+      const gl::EglContext& c;
+      ~Release() { c.release(); }
+    } release{*context_};
     const gl::VolumeTexture& vt = texture_for(volume);
     const bool hw = options_.hardware_filtering;
     const FrameParams fp =
@@ -272,6 +280,7 @@ class GlRenderer final : public Renderer {
   }
 
   std::unique_ptr<gl::EglContext> context_;  // first member: destroyed last
+  std::mutex mutex_;
   GlOptions options_;
   std::string renderer_;
   std::map<std::string, gl::ShaderProgram> programs_;

@@ -2,6 +2,7 @@
 
 #include <epoxy/gl.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <regex>
 #include <sstream>
@@ -11,18 +12,19 @@
 
 namespace isocast::gl {
 
-std::string map_log_locations(const std::string& log, const std::vector<std::string>& names) {
-  // Each file goes in as its own source string, so the string number names the file and the
-  // line numbers are the file's own.
+std::string map_log_locations(const std::string& log, const std::vector<SourceSpan>& spans) {
   static const std::regex location(R"(^(ERROR: |WARNING: )?(\d+)(?::|\()(\d+)\)?)");
   std::istringstream in(log);
   std::string line, out;
   while (std::getline(in, line)) {
     std::smatch m;
     if (std::regex_search(line, m, location)) {
-      const std::size_t s = std::stoul(m[2].str());
-      const std::string name = s < names.size() ? names[s] : "string " + m[2].str();
-      line = m[1].str() + name + ":" + m[3].str() + m.suffix().str();
+      const int global = std::stoi(m[3].str());
+      std::string where = "line " + m[3].str();
+      for (const auto& s : spans)
+        if (global >= s.first_line && global < s.first_line + s.lines)
+          where = s.name + ":" + std::to_string(global - s.first_line + 1);
+      line = m[1].str() + where + m.suffix().str();
     }
     out += line + "\n";
   }
@@ -44,30 +46,32 @@ ShaderProgram& ShaderProgram::operator=(ShaderProgram&& o) noexcept {
 
 ShaderProgram ShaderProgram::compute(const std::vector<std::string>& defines,
                                      const std::vector<std::string>& files) {
-  std::string preamble = "#version 450 core\n";
-  for (const auto& d : defines) preamble += "#define " + d + "\n";
-  std::vector<std::string> names{"<preamble>"};
-  std::vector<std::string> texts{preamble};
+  std::string source = "#version 450 core\n";
+  for (const auto& d : defines) source += "#define " + d + "\n";
+  auto count_lines = [](std::string_view t) {
+    return int(std::count(t.begin(), t.end(), '\n')) + (t.empty() || t.back() == '\n' ? 0 : 1);
+  };
+  std::vector<SourceSpan> spans{{"<preamble>", 1, count_lines(source)}};
   for (const auto& f : files) {
-    names.push_back("shaders/" + f);
-    // #line resets the numbering to the file's own; string numbers stay the file index.
-    texts.push_back("#line 1 " + std::to_string(names.size() - 1) + "\n" +
-                    std::string(shader_source(f)));
+    const std::string_view text = shader_source(f);
+    spans.push_back(
+        {"shaders/" + f, spans.back().first_line + spans.back().lines, count_lines(text)});
+    source += text;
+    if (!text.empty() && text.back() != '\n') source += '\n';
   }
-  std::vector<const char*> ptrs;
-  for (const auto& t : texts) ptrs.push_back(t.c_str());
+  const char* ptr = source.c_str();
 
   auto fail = [&](const std::string& what, const std::string& log) {
     const std::string msg = what + " (OpenGL " +
                             reinterpret_cast<const char*>(glGetString(GL_VERSION)) + ", " +
                             reinterpret_cast<const char*>(glGetString(GL_RENDERER)) + "):\n" +
-                            map_log_locations(log, names);
+                            map_log_locations(log, spans);
     std::fprintf(stderr, "isocast: %s", msg.c_str());
     throw std::runtime_error(msg);
   };
 
   const GLuint shader = glCreateShader(GL_COMPUTE_SHADER);
-  glShaderSource(shader, GLsizei(ptrs.size()), ptrs.data(), nullptr);
+  glShaderSource(shader, 1, &ptr, nullptr);
   glCompileShader(shader);
   GLint ok = 0, len = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);

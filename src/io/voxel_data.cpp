@@ -1,6 +1,10 @@
 // Locating, checking and reading the voxel bytes that a header describes.
 #include "io/voxel_data.h"
 
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <system_error>
 
@@ -73,20 +77,50 @@ void read_data(File& in, const DataLayout& layout, std::uint64_t offset, void* d
 }
 
 void check_memory_limit(const std::string& path, std::uint64_t bytes, const LoadOptions& options) {
-  if (options.memory_limit != 0 && bytes > options.memory_limit)
-    throw_file_error(path, "the voxels need " + size_text(bytes) + ", over the memory limit of " +
-                               size_text(options.memory_limit));
+  const std::size_t limit =
+      options.memory_limit != 0 ? options.memory_limit : default_memory_limit();
+  if (bytes > limit)
+    throw_file_error(path,
+                     "the voxels need " + size_text(bytes) + ", over the memory limit of " +
+                         size_text(limit) +
+                         (options.memory_limit != 0 ? std::string() : " (this machine's memory)"));
 }
 
 Volume load_voxels(const std::string& header_path, Dims dims, ScalarType type,
                    const DataLayout& layout, const LoadOptions& options) {
   const std::size_t bytes = Volume::checked_byte_size(dims, type, header_path);
+  // The limit first: a header claiming terabytes is told the size it needs, not just that the
+  // file is short.
+  check_memory_limit(header_path, bytes, options);
   File in = open_data(header_path, layout);
   const std::uint64_t offset = locate_data(in, layout, bytes);
-  check_memory_limit(header_path, bytes, options);
   Volume v = Volume::allocate(dims, type, header_path);
   read_data(in, layout, offset, v.data(), bytes, scalar_size(type));
   return v;
 }
 
 }  // namespace isocast::detail
+
+namespace isocast {
+
+std::size_t default_memory_limit() {
+  static const std::size_t limit = [] {
+    // MemTotal (kB) is what the kernel can hand out; cgroup limits are not consulted.
+    std::FILE* f = std::fopen("/proc/meminfo", "r");
+    if (f) {
+      char line[256];
+      unsigned long long kb = 0;
+      while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "MemTotal: %llu kB", &kb) == 1) break;
+      std::fclose(f);
+      if (kb > 0 && kb < SIZE_MAX / 1024) return std::size_t(kb) * 1024;
+    }
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    if (pages > 0 && page > 0 && std::size_t(pages) < SIZE_MAX / std::size_t(page))
+      return std::size_t(pages) * std::size_t(page);
+    return SIZE_MAX;
+  }();
+  return limit;
+}
+
+}  // namespace isocast

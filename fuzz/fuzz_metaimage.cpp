@@ -1,0 +1,9 @@
+// libFuzzer target: the MetaImage reader (.mha, LOCAL data).
+#include "fuzz_common.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string path = isocast::fuzz::write_input("input.mha", data, size);
+  isocast::fuzz::expect_volume_or_input_error(
+      [&] { return isocast::read_metaimage(path, isocast::fuzz::fuzz_options()); });
+  return 0;
+}

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (fuzz/, clang, ASan + UBSan) into build-fuzz and runs each for a
+# bounded time from its seed corpus (fuzz/corpus/<reader>/). Exits non-zero on the first crash,
+# leak, sanitizer report or timeout; the finding is left as build-fuzz/findings/<reader>/crash-*
+# (keep it as tests/data/regressions/<reader>-<what>.<ext> with a test once fixed).
+# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 60)] [READER...]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+seconds=${1:-60}
+shift || true
+readers=("$@")
+[[ ${#readers[@]} -gt 0 ]] || readers=(nrrd metaimage nifti dicom raw)
+
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DISOCAST_BUILD_FUZZERS=ON -DISOCAST_BUILD_TESTS=OFF -DISOCAST_WITH_GL=OFF \
+  -DISOCAST_BUILD_PYTHON=OFF -DISOCAST_WERROR=ON >/dev/null
+cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-2}" --target "${readers[@]/#/fuzz_}"
+
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+status=0
+for r in "${readers[@]}"; do
+  work=build-fuzz/findings/$r
+  mkdir -p "$work" build-fuzz/corpus/$r
+  # New inputs go to build-fuzz/corpus (not the checked-in seeds); both are read.
+  echo "fuzz: $r for ${seconds}s"
+  start=$(date +%s)
+  if ! (cd "$work" && TMPDIR=$PWD "../../fuzz/fuzz_$r" -max_total_time="$seconds" -timeout=10 \
+      -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+      ../../corpus/$r ../../../fuzz/corpus/$r >log.txt 2>&1); then
+    tail -n 60 "$work/log.txt"
+    echo "fuzz: $r FAILED after $(($(date +%s) - start))s; inputs: $(ls "$work"/crash-* "$work"/leak-* "$work"/timeout-* "$work"/oom-* 2>/dev/null | tr '\n' ' ')"
+    status=1
+    continue
+  fi
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' || true)
+  echo "fuzz: $r ok: ${execs:-?} runs in $(($(date +%s) - start))s, corpus $(ls build-fuzz/corpus/$r | wc -l) files"
+done
+exit $status

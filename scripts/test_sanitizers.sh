@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds the whole test suite with AddressSanitizer + UndefinedBehaviorSanitizer into build-asan
+# and runs it with ctest; incremental on re-runs. Leaks inside the GL driver (Mesa) are
+# suppressed by tests/lsan.supp, nothing else. The Python module is left out: it would need
+# libasan preloaded into python3.
+# Usage: scripts/test_sanitizers.sh [extra ctest arguments]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+# GCC 12 gives false -Wmaybe-uninitialized warnings inside <functional>/<regex> under ASan.
+flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+flags+=" -Wno-maybe-uninitialized"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISOCAST_WERROR=ON \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DISOCAST_BUILD_PYTHON=OFF >/dev/null
+cmake --build build-asan -j2
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_suppressions=0}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+ctest --test-dir build-asan --output-on-failure -j2 "$@"
