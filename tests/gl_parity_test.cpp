@@ -29,6 +29,7 @@
 #include "cpu/ray_kernel.h"
 #include "gl/egl_context.h"
 #include "gl/shader_program.h"
+#include "isocast/adaptive.h"
 #include "isocast/builtin.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
@@ -249,6 +250,30 @@ TEST(GlStats, TheFastPathGivesTheSameImagesWithoutCounters) {
   EXPECT_GT(counted.stats.samples, 0u);
   EXPECT_EQ(fast.stats.class_pixels, counted.stats.class_pixels);  // from the class image
   EXPECT_GE(fast.stats.time_ms, 0.0);
+}
+
+TEST(GlAdaptive, TheAsynchronousAnalysisOfTMatchesTheCpuAnalysis) {
+  REQUIRE_GL(gl);
+  const BuiltinVolume b = make_builtin("blobs", 56);
+  const Camera cam = make_orbit_camera(b.volume, view(20, 10, 120));
+  RenderSettings s;
+  s.surfaces = b.surfaces;
+  s.method = Method::TwoPass;
+  s.n = 5;
+  s.analyze_aux = true;
+  s.collect_stats = false;  // the analysis is part of the fast path
+  const Frame f = gl->render(b.volume, cam, s);
+  ASSERT_TRUE(f.stats.aux_analyzed);
+  const AuxAnalysis cpu_side = analyze_aux(f.aux_layer);  // T as read back with the frame
+  EXPECT_EQ(f.stats.aux.lone, cpu_side.lone);
+  EXPECT_EQ(f.stats.aux.tooth, cpu_side.tooth);
+  EXPECT_EQ(f.stats.aux.hits, cpu_side.hits);
+  EXPECT_GT(f.stats.aux.lone + f.stats.aux.tooth, 0u) << "small blobs make lone and tooth texels";
+  // And the controller runs on the GL backend as on the CPU.
+  AdaptiveRenderer adaptive(*gl);
+  const Frame a = adaptive.render(b.volume, cam, s);
+  EXPECT_TRUE(a.stats.aux_analyzed);
+  EXPECT_GE(a.stats.next_n, 1);
 }
 
 TEST(GlVolume, LargerThanTheMax3dTextureSizeIsAnInputError) {

@@ -16,6 +16,7 @@
 #include <epoxy/gl.h>
 
 #include <chrono>
+#include <future>
 #include <map>
 #include <mutex>
 #include <vector>
@@ -24,6 +25,7 @@
 #include "gl/frame_params.h"
 #include "gl/shader_program.h"
 #include "gl/volume_texture.h"
+#include "isocast/adaptive.h"
 #include "isocast/error.h"
 #include "isocast/gl.h"
 
@@ -42,6 +44,14 @@ GLuint groups(int items) {
 std::string gl_string(GLenum name) {
   const GLubyte* s = glGetString(name);
   return s ? reinterpret_cast<const char*>(s) : "?";
+}
+
+// T's texels hold their first layer + 1 in the header's low 4 bits (shaders/shared.h).
+AuxAnalysis analyze_texels(const AuxTexel* t, int width, int height) {
+  Image<std::int8_t> layers(width, height);
+  for (std::size_t i = 0; i < layers.pixels.size(); ++i)
+    layers.pixels[i] = std::int8_t(int(t[i].header & 0xFu) - 1);
+  return analyze_aux(layers);
 }
 
 class GlRenderer final : public Renderer {
@@ -71,6 +81,7 @@ class GlRenderer final : public Renderer {
     volume_.reset();
     release_images();
     if (aux_) glDeleteBuffers(1, &aux_);
+    if (aux_stage_) glDeleteBuffers(1, &aux_stage_);
     glDeleteBuffers(1, &params_);
     glDeleteBuffers(1, &counters_);
     glDeleteQueries(2, queries_);
@@ -97,6 +108,7 @@ class GlRenderer final : public Renderer {
         gl::make_frame_params(volume, camera, settings, hw ? vt.value_scale() : 1.0);
     const bool twopass = settings.method == Method::TwoPass;
     const bool stats = settings.collect_stats;
+    const bool analyze = twopass && settings.analyze_aux;
     const int width = camera.width, height = camera.height;
     const int aw = fp.image.z, ah = fp.image.w;
 
@@ -134,7 +146,16 @@ class GlRenderer final : public Renderer {
       glUseProgram(pass1);
       glDispatchCompute(groups(aw), groups(ah), 1);
       glEndQuery(GL_TIME_ELAPSED);
-      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT);
+      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+      if (analyze) {
+        // The adaptive n's readback (algorithm.md §3): T is copied on the GPU into a persistently
+        // mapped buffer (the buffer-object form of a PBO) behind a fence, so the CPU can read it
+        // as soon as pass 1 is done, while pass 2 still runs.
+        glCopyNamedBufferSubData(aux_, aux_stage_, 0, 0,
+                                 GLsizeiptr(std::size_t(aw) * ah * sizeof(AuxTexel)));
+        aux_fence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+        glFlush();
+      }
       if (host_timing_) glFinish(), ns[0] = host_ns(t0), t0 = Clock::now();
     }
     glBeginQuery(GL_TIME_ELAPSED, queries_[1]);
@@ -142,6 +163,23 @@ class GlRenderer final : public Renderer {
     glDispatchCompute(groups(width), groups(height), 1);
     glEndQuery(GL_TIME_ELAPSED);
     glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glFlush();
+    // The analysis runs on a worker thread while the GPU draws pass 2 and this thread waits for
+    // it and reads the frame back; the frame pays only for what is left when both are done.
+    std::future<AuxAnalysis> analysis;
+    double analysis_ms = 0;
+    if (analyze) {
+      glClientWaitSync(aux_fence_, GL_SYNC_FLUSH_COMMANDS_BIT, GLuint64(60) * 1000000000);
+      glDeleteSync(aux_fence_);
+      const auto* staged = static_cast<const AuxTexel*>(aux_stage_map_);
+      analysis = std::async(std::launch::async, [staged, aw, ah, &analysis_ms] {
+        const auto a0 = std::chrono::steady_clock::now();
+        AuxAnalysis a = analyze_texels(staged, aw, ah);
+        analysis_ms = std::chrono::duration<double, std::milli>(
+                          std::chrono::steady_clock::now() - a0).count();
+        return a;
+      });
+    }
     if (host_timing_) {
       glFinish();
       ns[1] = host_ns(t0);
@@ -207,12 +245,20 @@ class GlRenderer final : public Renderer {
     // Pixel counts come from the class image, so they cost the GPU nothing.
     for (auto c : frame.pixel_class.pixels) s.class_pixels[c < kPixelClassCount ? c : 0]++;
     for (auto l : frame.layer.pixels) s.hit_pixels += l != kMissLayer;
+    if (analyze) {
+      const auto w0 = std::chrono::steady_clock::now();
+      s.aux = analysis.get();
+      s.analysis_wait_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
+      s.analysis_ms = analysis_ms;
+      s.aux_analyzed = true;
+    }
     s.time_pass1_ms = double(ns[0]) * 1e-6;
     s.time_pass2_ms = double(ns[1]) * 1e-6;
     // time_ms: the GPU time of the passes (timer queries; host clock around glFinish on Mesa's
     // software rasterisers) plus the host's readback time; not
     // the upload of a new volume nor shader compilation, which happen once.
-    s.time_ms = s.time_pass1_ms + s.time_pass2_ms + read_ms;
+    s.time_ms = s.time_pass1_ms + s.time_pass2_ms + read_ms + s.analysis_wait_ms;
     return frame;
   }
 
@@ -274,8 +320,15 @@ class GlRenderer final : public Renderer {
   void ensure_aux(std::size_t texels) {
     if (texels <= aux_texels_) return;
     if (aux_) glDeleteBuffers(1, &aux_);
+    if (aux_stage_) glDeleteBuffers(1, &aux_stage_);
+    const auto bytes = GLsizeiptr(texels * sizeof(AuxTexel));
     glCreateBuffers(1, &aux_);
-    glNamedBufferStorage(aux_, GLsizeiptr(texels * sizeof(AuxTexel)), nullptr, 0);
+    glNamedBufferStorage(aux_, bytes, nullptr, 0);
+    // Coherent and persistent: the worker reads it while this thread goes on issuing GL calls.
+    const GLbitfield flags = GL_MAP_READ_BIT | GL_MAP_PERSISTENT_BIT | GL_MAP_COHERENT_BIT;
+    glCreateBuffers(1, &aux_stage_);
+    glNamedBufferStorage(aux_stage_, bytes, nullptr, flags | GL_CLIENT_STORAGE_BIT);
+    aux_stage_map_ = glMapNamedBufferRange(aux_stage_, 0, bytes, flags);
     aux_texels_ = texels;
   }
 
@@ -286,6 +339,9 @@ class GlRenderer final : public Renderer {
   std::map<std::string, gl::ShaderProgram> programs_;
   std::unique_ptr<gl::VolumeTexture> volume_;
   GLuint params_ = 0, counters_ = 0, aux_ = 0, queries_[2] = {0, 0};
+  GLuint aux_stage_ = 0;  // T's copy for the CPU analysis, mapped at aux_stage_map_
+  void* aux_stage_map_ = nullptr;
+  GLsync aux_fence_ = nullptr;
   GLuint color_ = 0, depth_ = 0, layer_ = 0, class_ = 0;
   int image_w_ = 0, image_h_ = 0;
   bool host_timing_ = false;
