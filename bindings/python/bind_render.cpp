@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "bindings.h"
+#include "isocast/adaptive.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
 #ifdef ISOCAST_HAS_GL
@@ -90,6 +91,22 @@ struct PyRenderer {
     thread->run([&] { frame = impl->render(volume, camera, settings); });
     return frame;
   }
+};
+
+// The adaptive n over a PyRenderer: the C++ AdaptiveRenderer, driving the PyRenderer (whose GL
+// renderer may live on a thread of its own) through a forwarding Renderer.
+struct PyAdaptive {
+  struct Forward final : Renderer {
+    PyRenderer* r;
+    explicit Forward(PyRenderer* p) : r(p) {}
+    std::string name() const override { return r->impl->name(); }
+    Frame render(const Volume& v, const Camera& c, const RenderSettings& s) override {
+      return r->render(v, c, s);
+    }
+  };
+  Forward forward;
+  AdaptiveRenderer adaptive;
+  PyAdaptive(PyRenderer* r, const ControllerParams& p) : forward(r), adaptive(forward, p) {}
 };
 
 namespace {
@@ -446,6 +463,56 @@ outside 1..16384).)")
       .def("render", &render, py::arg("volume"), py::arg("camera"), py::arg("settings"))
       .def("__repr__",
            [](const PyRenderer& r) { return "<isocast.Renderer '" + r.impl->name() + "'>"; });
+
+  py::class_<ControllerParams>(m, "ControllerParams",
+                               "Bounds and S thresholds of the adaptive n (docs/design.md).")
+      .def(py::init<>())
+      .def_readwrite("n_min", &ControllerParams::n_min)
+      .def_readwrite("n_max", &ControllerParams::n_max)
+      .def_readwrite("n_start", &ControllerParams::n_start)
+      .def_readwrite("s_high", &ControllerParams::s_high)
+      .def_readwrite("s_low", &ControllerParams::s_low);
+  py::class_<PyAdaptive>(m, "AdaptiveRenderer",
+                         R"(Two-pass with the adaptive n, frame after frame (the CLI's --n auto).
+
+Each render uses the n chosen from the frame before; the Frame's stats record T's lone and
+tooth counts, S and next_n. On the GL backend T is analysed on a worker thread while the GPU
+draws pass 2.)")
+      .def(py::init([](PyRenderer& r, const ControllerParams& p) {
+             return std::make_unique<PyAdaptive>(&r, p);
+           }),
+           py::arg("renderer"), py::arg("params") = ControllerParams{},
+           py::keep_alive<1, 2>())
+      .def_property_readonly(
+          "n", [](const PyAdaptive& a) { return a.adaptive.controller().n(); },
+          "The n the next render will use.")
+      .def(
+          "render",
+          [](PyAdaptive& a, const PyVolume& v, const CameraParams& p, const RenderSettings& s) {
+            const Volume volume = v.volume;
+            const RenderSettings settings = s;
+            PyFrame out;
+            out.volume_source = volume.source;
+            py::gil_scoped_release nogil;
+            out.frame = a.adaptive.render(volume, make_orbit_camera(volume, p), settings);
+            return out;
+          },
+          py::arg("volume"), py::arg("camera"), py::arg("settings"),
+          "Renders with the controller's n (method and n of `settings` are ignored).");
+  m.def(
+      "analyze_aux",
+      [](py::array_t<std::int8_t, py::array::c_style | py::array::forcecast> layers) {
+        if (layers.ndim() != 2) throw InputError("analyze_aux: expected a 2-D (H, W) array");
+        Image<std::int8_t> t(int(layers.shape(1)), int(layers.shape(0)));
+        std::copy(layers.data(), layers.data() + layers.size(), t.pixels.begin());
+        const AuxAnalysis a = analyze_aux(t);
+        py::dict d;
+        d["texels"] = a.texels, d["hits"] = a.hits, d["lone"] = a.lone, d["tooth"] = a.tooth;
+        d["S"] = a.s;
+        return d;
+      },
+      py::arg("aux_layer"),
+      "Lone and tooth texels of T's layer image (-1 = miss) and S, as a dict.");
 
   m.def(
       "make_cpu_renderer", [] { return wrap_renderer(make_cpu_renderer()); },

@@ -17,6 +17,9 @@ import threading as _threading
 
 from ._isocast import (  # noqa: F401
     HAS_GL,
+    AdaptiveRenderer,
+    ControllerParams,
+    analyze_aux,
     BuiltinVolume,
     Camera,
     CameraParams,
@@ -51,7 +54,7 @@ from ._isocast import (  # noqa: F401
 )
 
 __all__ = [
-    "HAS_GL", "BuiltinVolume", "Camera", "CameraParams", "CopyWarning", "Frame", "InputError",
+    "HAS_GL", "AdaptiveRenderer", "ControllerParams", "analyze_aux", "BuiltinVolume", "Camera", "CameraParams", "CopyWarning", "Frame", "InputError",
     "Method", "Renderer", "RenderSettings", "Shading", "Surface", "ViewPreset", "Volume",
     "builtin_names", "compare_frames", "difference_image", "gl_available", "load",
     "make_backend", "make_builtin", "make_cpu_renderer", "make_gl_renderer", "make_orbit_camera",
@@ -101,7 +104,7 @@ def _method(method):
 
 def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=0.0, zoom=1.0,
            fov=30.0, orthographic=False, method="twopass", n=5, step=0.0, cull_footprint=4,
-           refine_iterations=6, background=(0, 0, 0), threads=0, backend="cpu"):
+           refine_iterations=6, background=(0, 0, 0), threads=0, backend="cpu", auto_frames=8):
     """Renders one view of `volume` as `isocast render` does, and returns the Frame.
 
     volume: a Volume, or a BuiltinVolume (its own surfaces are the default).
@@ -112,6 +115,8 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
       elevation (degrees) then turn from it, as the CLI's --view, --azimuth, --elevation.
     zoom, fov, orthographic: the orbit camera (CameraParams).
     method: 'twopass' or 'baseline' (or a Method); n, cull_footprint: two-pass parameters.
+      n='auto': the adaptive controller, settling over up to `auto_frames` frames of this view
+      (as the CLI's --n auto); the frame's stats then hold S, the lone and tooth counts, next_n.
     step: mm between samples (0: half the smallest spacing); refine_iterations: bisection steps.
     background: (r, g, b[, a]) in 0..1.
     threads: CPU threads (0: all).
@@ -144,8 +149,16 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
         params.elevation_deg = min(90.0, max(-90.0, elevation + preset.elevation_deg))
 
     bg = tuple(background)
+    auto = n == "auto"
     settings = RenderSettings(
-        surfaces=surfaces, method=_method(method), n=n, cull_footprint=cull_footprint, step=step,
-        refine_iterations=refine_iterations, background=bg if len(bg) == 4 else bg + (1.0,),
-        threads=threads)
-    return _renderer(backend).render(volume, params, settings)
+        surfaces=surfaces, method=Method.TwoPass if auto else _method(method), n=4 if auto else n,
+        cull_footprint=cull_footprint, step=step, refine_iterations=refine_iterations,
+        background=bg if len(bg) == 4 else bg + (1.0,), threads=threads)
+    if not auto:
+        return _renderer(backend).render(volume, params, settings)
+    adaptive = AdaptiveRenderer(_renderer(backend))
+    for _ in range(max(1, auto_frames)):
+        frame = adaptive.render(volume, params, settings)
+        if frame.stats["next_n"] == frame.stats["n"]:
+            break
+    return frame

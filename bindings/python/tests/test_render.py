@@ -240,3 +240,19 @@ def test_gl_backend_against_cpu(sphere):
     assert gl.stats["backend"] == "gl"
     f = isocast.compare_frames(gl, cpu)
     assert f["hit_miss_share"] < 0.01 and f["layer_mismatch"] == 0
+
+
+def test_adaptive_n_records_the_analysis_and_settles(sphere):
+    frame = isocast.render(sphere, size=(96, 96), n="auto", backend="cpu")
+    stats = frame.stats
+    assert stats["method"] == "twopass"
+    assert {"lone", "tooth", "S"} <= set(stats["aux"])
+    assert stats["next_n"] == stats["n"], "settled within auto_frames"
+    # The controller object itself, and T's analysis from numpy.
+    adaptive = isocast.AdaptiveRenderer(isocast.make_cpu_renderer())
+    assert adaptive.n == isocast.ControllerParams().n_start
+    t = np.full((5, 5), -1, dtype=np.int8)
+    t[0, 0] = 0           # lone
+    t[2, 2] = t[2, 3] = 0  # two tooth texels
+    a = isocast.analyze_aux(t)
+    assert (a["lone"], a["tooth"], a["hits"]) == (1, 2, 3)
