@@ -2,6 +2,8 @@
 // the controller's behaviour on synthetic inputs and on the filament volume.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "isocast/adaptive.h"
 #include "isocast/builtin.h"
 #include "isocast/fidelity.h"
@@ -52,8 +54,11 @@ FrameStats stats_at(int n, int best) {
   return s;
 }
 
+// T of 10^6 texels with S = s, all of them lone texels.
 AuxAnalysis with_s(double s) {
   AuxAnalysis a;
+  a.texels = 1'000'000;
+  a.lone = std::uint64_t(std::llround(s * 1e6));
   a.s = s;
   return a;
 }
@@ -66,6 +71,17 @@ TEST(Controller, LowersNWhenSRisesAndRaisesItWhenSFalls) {
   EXPECT_EQ(c.update(with_s(10 * p.s_high), stats_at(5, 10)), 4);
   EXPECT_EQ(c.update(with_s(0), stats_at(4, 10)), 5);
   EXPECT_EQ(c.update(with_s(0), stats_at(5, 10)), 6);
+}
+
+TEST(Controller, AFewLoneTexelsAreNotEvidence) {
+  ControllerParams p;
+  p.n_start = 5;
+  AdaptiveController c(p);
+  AuxAnalysis two_in_a_small_t;
+  two_in_a_small_t.texels = 2000;
+  two_in_a_small_t.lone = 2;
+  two_in_a_small_t.s = 1e-3;  // above s_high, but only two texels
+  EXPECT_EQ(c.update(two_in_a_small_t, stats_at(5, 5)), 5);
 }
 
 TEST(Controller, StaysWithinItsBounds) {

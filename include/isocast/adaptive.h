@@ -17,12 +17,13 @@ struct ControllerParams {
   // Quality band on S (see AdaptiveController): above s_high n drops; n rises only when the S
   // predicted at n + 1 stays below s_low.
   double s_high = 2.0e-4, s_low = 1.0e-4;
+  int min_count = 3;  // lone + tooth texels needed before S may lower n
 };
 
 // Picks frame i+1's n from frame i's T analysis and sample counts:
 //
-//   quality ceiling  c = n - 1                  if S > s_high
-//                        n + 1                  if S * (n + 1) / n < s_low
+//   quality ceiling  c = n - 1                  if S > s_high and lone + tooth >= min_count
+//                        n + 1                  if S * (n + 1) / n < s_low or lone + tooth = 0
 //                        n                      otherwise
 //   fastest n        n* = cbrt(2 * P1 * n^2 / (O / n)),  the minimum of
 //                    cost(m) = P1 n^2 / m^2 + I + (O / n) m
