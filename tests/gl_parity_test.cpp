@@ -68,15 +68,7 @@ Renderer* gl_renderer(std::string* why) {
   Renderer* var = gl_renderer(&why_); \
   if (!var) GTEST_SKIP() << "no OpenGL 4.5 context: " << why_;
 
-CameraParams view(double az, double el, int size, bool ortho = false, double zoom = 1) {
-  CameraParams p;
-  p.azimuth_deg = az;
-  p.elevation_deg = el;
-  p.width = p.height = size;
-  p.orthographic = ortho;
-  p.zoom = zoom;
-  return p;
-}
+using test::view;
 
 // Pixels whose first hit lies in a different lattice interval on the two backends: the float
 // differences of the rays moved the crossing across a sample (t_in and h from the CPU's ray).

@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include "isocast/camera.h"
+
 namespace isocast::test {
 
 // A path for a scratch file, in a folder of this test binary's own (created on first use).
@@ -14,6 +16,17 @@ struct CliResult {
   std::string out, err;
 };
 CliResult run_cli(const std::string& args);
+
+// An orbit camera at azimuth `az`, elevation `el` (degrees), size x size pixels.
+inline CameraParams view(double az, double el, int size, bool ortho = false, double zoom = 1) {
+  CameraParams p;
+  p.azimuth_deg = az;
+  p.elevation_deg = el;
+  p.width = p.height = size;
+  p.orthographic = ortho;
+  p.zoom = zoom;
+  return p;
+}
 
 // Where the sample data lives: $ISOCAST_DATA_DIR, else <source>/data.
 std::string data_dir();

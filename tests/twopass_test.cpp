@@ -7,6 +7,7 @@
 #include "isocast/builtin.h"
 #include "isocast/fidelity.h"
 #include "isocast/render.h"
+#include "test_support.h"
 
 namespace isocast {
 namespace {
@@ -31,15 +32,7 @@ Pair render_pair(const BuiltinVolume& b, const CameraParams& p, int n,
   return out;
 }
 
-CameraParams view(double az, double el, int size, bool ortho = false, double zoom = 1) {
-  CameraParams p;
-  p.azimuth_deg = az;
-  p.elevation_deg = el;
-  p.width = p.height = size;
-  p.orthographic = ortho;
-  p.zoom = zoom;
-  return p;
-}
+using test::view;
 
 class EveryBuiltin : public testing::TestWithParam<std::string> {};
 

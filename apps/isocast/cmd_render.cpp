@@ -53,12 +53,7 @@ int run(RenderOptions& o) {
   rs.background = parse_rgb(o.background, "--background");
   rs.method = o.method == "twopass" ? Method::TwoPass : Method::Baseline;
   parse_size(o.size, o.camera.width, o.camera.height);
-  if (!o.view.empty()) {  // --azimuth and --elevation then turn the camera from the preset
-    CameraParams preset = o.camera;
-    preset.apply(*parse_view_preset(o.view));
-    o.camera.azimuth_deg += preset.azimuth_deg;
-    o.camera.elevation_deg = std::clamp(o.camera.elevation_deg + preset.elevation_deg, -90.0, 90.0);
-  }
+  apply_view(o.camera, o.view);
 
   const Camera camera = make_orbit_camera(opened.volume, o.camera);
   auto renderer = make_backend(o.backend);
@@ -159,15 +154,17 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--method", o->method, "baseline or twopass")
       ->check(CLI::IsMember({"baseline", "twopass"}))
       ->capture_default_str();
-  c->add_option("--n", o->n_text, "Two-pass reduction factor 1..64, or auto (the adaptive "
-                                  "controller, settling over up to --auto-frames frames)")
+  c->add_option("--n", o->n_text,
+                "Two-pass reduction factor 1..64, or auto (the adaptive "
+                "controller, settling over up to --auto-frames frames)")
       ->capture_default_str();
   c->add_option("--auto-frames", o->auto_frames, "Frames --n auto may render to settle")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   c->add_option("--cull-footprint", o->settings.cull_footprint,
                 "Texels per side read before culling a pixel: 2 (the paper's) or 4")
-      ->check(CLI::IsMember({2, 4}))->capture_default_str();
+      ->check(CLI::IsMember({2, 4}))
+      ->capture_default_str();
   c->add_option("--backend", o->backend, "Rendering backend (auto: gl when a context can be made)")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}))
       ->capture_default_str();

@@ -41,12 +41,7 @@ int run(SequenceCliOptions& o) {
   spec.frames = o.frames;
   spec.zoom_max = o.zoom_max;
   parse_size(o.size, o.camera.width, o.camera.height);
-  if (!o.view.empty()) {
-    CameraParams preset = o.camera;
-    preset.apply(*parse_view_preset(o.view));
-    o.camera.azimuth_deg += preset.azimuth_deg;
-    o.camera.elevation_deg = std::clamp(o.camera.elevation_deg + preset.elevation_deg, -90.0, 90.0);
-  }
+  apply_view(o.camera, o.view);
   spec.camera = o.camera;
 
   OpenedVolume opened = open_volume(o.volume_spec, to_load_options(o.volume), o.builtin_size);
@@ -96,13 +91,13 @@ int run(SequenceCliOptions& o) {
   const std::vector<SequenceFrame> frames = run_sequence(*renderer, spec, opts);
   std::fprintf(stderr, "\n");
   const SequenceSummary sum = summarize(frames);
-  std::printf("%s %s, %d frames %s, n=%s (mean %.2f): %.0f ms total, %llu samples, hit/miss "
-              "mismatches %llu total, %llu in the worst frame\n",
-              opened.volume.source.c_str(), o.kind.c_str(), o.frames, o.size.c_str(),
-              o.n_text.c_str(), sum.mean_n, sum.time_ms,
-              static_cast<unsigned long long>(sum.samples),
-              static_cast<unsigned long long>(sum.hit_miss_total),
-              static_cast<unsigned long long>(sum.hit_miss_worst));
+  std::printf(
+      "%s %s, %d frames %s, n=%s (mean %.2f): %.0f ms total, %llu samples, hit/miss "
+      "mismatches %llu total, %llu in the worst frame\n",
+      opened.volume.source.c_str(), o.kind.c_str(), o.frames, o.size.c_str(), o.n_text.c_str(),
+      sum.mean_n, sum.time_ms, static_cast<unsigned long long>(sum.samples),
+      static_cast<unsigned long long>(sum.hit_miss_total),
+      static_cast<unsigned long long>(sum.hit_miss_worst));
   if (!o.csv.empty()) write_text(o.csv, sequence_csv(frames));
   if (!o.json.empty()) {
     nlohmann::ordered_json j;
@@ -110,9 +105,11 @@ int run(SequenceCliOptions& o) {
     j["kind"] = o.kind;
     j["n"] = o.n_text;
     j["backend"] = frames.front().stats.backend;
-    j["summary"] = {{"time_ms", sum.time_ms}, {"samples", sum.samples},
+    j["summary"] = {{"time_ms", sum.time_ms},
+                    {"samples", sum.samples},
                     {"hit_miss_total", sum.hit_miss_total},
-                    {"hit_miss_worst", sum.hit_miss_worst}, {"mean_n", sum.mean_n}};
+                    {"hit_miss_worst", sum.hit_miss_worst},
+                    {"mean_n", sum.mean_n}};
     for (const auto& f : frames) {
       nlohmann::ordered_json fr = nlohmann::ordered_json::parse(f.stats.to_json());
       fr["frame"] = f.index;
@@ -132,7 +129,8 @@ int run(SequenceCliOptions& o) {
 Action add_sequence_command(CLI::App& app) {
   auto o = std::make_shared<SequenceCliOptions>();
   CLI::App* c = app.add_subcommand(
-      "sequence", "Render a frame sequence with fixed or adaptive n, each frame against its baseline");
+      "sequence",
+      "Render a frame sequence with fixed or adaptive n, each frame against its baseline");
   c->add_option("--volume", o->volume_spec, "Volume file or builtin:NAME")->capture_default_str();
   c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume")
       ->check(CLI::Range(8, 1024))
@@ -141,7 +139,9 @@ Action add_sequence_command(CLI::App& app) {
   c->add_option("--kind", o->kind, "orbit, zoom, isosweep or animated")
       ->check(CLI::IsMember({"orbit", "zoom", "isosweep", "animated"}))
       ->capture_default_str();
-  c->add_option("--frames", o->frames, "Frames")->check(CLI::Range(1, 100000))->capture_default_str();
+  c->add_option("--frames", o->frames, "Frames")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   c->add_option("--iso", o->iso, "Isosurface VALUE[:RRGGBB[:OPACITY]], repeatable");
   c->add_option("--sweep", o->sweep, "Isovalue sweep: FROM TO (surface 1 goes there and back)")
       ->expected(2);

@@ -1,5 +1,6 @@
 #include "volume_source.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -57,6 +58,14 @@ Surface parse_surface(const std::string& text) {
     s.color.a = float(a);
   }
   return s;
+}
+
+void apply_view(CameraParams& camera, const std::string& preset) {
+  if (preset.empty()) return;
+  CameraParams p = camera;
+  p.apply(*parse_view_preset(preset));  // CLI11 has checked the name
+  camera.azimuth_deg += p.azimuth_deg;
+  camera.elevation_deg = std::clamp(camera.elevation_deg + p.elevation_deg, -90.0, 90.0);
 }
 
 void parse_size(const std::string& text, int& width, int& height) {

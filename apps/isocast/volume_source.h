@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "isocast/camera.h"
 #include "isocast/io.h"
 #include "isocast/render.h"
 
@@ -18,6 +19,8 @@ OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, in
 
 // "VALUE[:RRGGBB[:OPACITY]]", e.g. "-400:e8c4a8:0.3". Throws InputError naming the bad part.
 Surface parse_surface(const std::string& text);
+// --view PRESET then --azimuth/--elevation: the preset's angles plus the ones given.
+void apply_view(CameraParams& camera, const std::string& preset);
 // "WxH".
 void parse_size(const std::string& text, int& width, int& height);
 // "RRGGBB" (opaque).

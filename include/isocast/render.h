@@ -114,6 +114,9 @@ class Renderer {
 
 std::unique_ptr<Renderer> make_cpu_renderer();
 
+// Every backend's first check: a volume to render and an image size within 1..16384.
+void check_render_inputs(const Volume& volume, const Camera& camera);
+
 // The sample step the settings resolve to for this volume.
 double resolve_step(const Volume& volume, const RenderSettings& settings);
 

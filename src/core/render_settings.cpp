@@ -29,6 +29,13 @@ const char* pixel_class_name(PixelClass c) {
   return "?";
 }
 
+void check_render_inputs(const Volume& volume, const Camera& camera) {
+  if (volume.empty()) throw InputError("no volume to render");
+  if (camera.width < 1 || camera.height < 1 || camera.width > 16384 || camera.height > 16384)
+    throw InputError("image size " + std::to_string(camera.width) + "x" +
+                     std::to_string(camera.height) + " is outside 1..16384");
+}
+
 double resolve_step(const Volume& volume, const RenderSettings& settings) {
   const Vec3& sp = volume.geometry().spacing;
   const double smallest = std::min({sp.x, sp.y, sp.z});

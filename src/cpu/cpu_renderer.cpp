@@ -15,10 +15,7 @@ class CpuRenderer final : public Renderer {
 
   Frame render(const Volume& volume, const Camera& camera,
                const RenderSettings& settings) override {
-    if (volume.empty()) throw InputError("no volume to render");
-    if (camera.width < 1 || camera.height < 1 || camera.width > 16384 || camera.height > 16384)
-      throw InputError("image size " + std::to_string(camera.width) + "x" +
-                       std::to_string(camera.height) + " is outside 1..16384");
+    check_render_inputs(volume, camera);
     const auto start = std::chrono::steady_clock::now();
     const cpu::FrameSetup setup = cpu::make_frame_setup(volume, camera, settings);
     const int threads = cpu::resolve_threads(settings.threads);

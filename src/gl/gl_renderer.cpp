@@ -91,10 +91,7 @@ class GlRenderer final : public Renderer {
 
   Frame render(const Volume& volume, const Camera& camera,
                const RenderSettings& settings) override {
-    if (volume.empty()) throw InputError("no volume to render");
-    if (camera.width < 1 || camera.height < 1 || camera.width > 16384 || camera.height > 16384)
-      throw InputError("image size " + std::to_string(camera.width) + "x" +
-                       std::to_string(camera.height) + " is outside 1..16384");
+    check_render_inputs(volume, camera);
     // One frame at a time, from any thread: the context is current only inside render().
     std::lock_guard<std::mutex> lock(mutex_);
     context_->make_current();
