@@ -18,6 +18,7 @@ cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-2}" --target "${readers[@]/#/fuzz
 
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0}
 status=0
 for r in "${readers[@]}"; do
   work=build-fuzz/findings/$r
@@ -33,7 +34,7 @@ for r in "${readers[@]}"; do
     status=1
     continue
   fi
-  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' || true)
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' | tail -n 1 || true)
   echo "fuzz: $r ok: ${execs:-?} runs in $(($(date +%s) - start))s, corpus $(ls build-fuzz/corpus/$r | wc -l) files"
 done
 exit $status

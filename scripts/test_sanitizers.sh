@@ -18,4 +18,6 @@ cmake --build build-asan -j2
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --test-dir build-asan --output-on-failure -j2 "$@"
+# The install test builds a consumer project without the sanitizer flags, which cannot link an
+# instrumented library; the normal build runs it.
+ctest --test-dir build-asan --output-on-failure -j2 -E '^install\.' "$@"

@@ -92,9 +92,9 @@ TEST(MemoryLimit, CliRefusesHugeHeaderUnderLowAddressSpaceLimit) {
 #endif
 }
 
-// Every input a fuzzer found (fuzz/, scripts/fuzz.sh) once crashed, leaked or
-// hung a reader; now each must be refused with an InputError. Named
-// <reader>-<what>.<ext>.
+// Every input a fuzzer found (fuzz/, scripts/fuzz.sh) once crashed, leaked or hung a reader;
+// now each must be refused with an InputError naming the file, or, where the fix made it a
+// readable file ("-loads" in its name), load. Named <reader>-<what>[-loads].<ext>.
 TEST(Regressions, FuzzerFindingsAreInputErrors) {
   const fs::path dir = fs::path(ISOCAST_SOURCE_DIR) / "tests/data/regressions";
   int count = 0;
@@ -117,8 +117,9 @@ TEST(Regressions, FuzzerFindingsAreInputErrors) {
         read_dicom(path, options);
       else
         ADD_FAILURE() << "unknown reader prefix in " << name;
-      ADD_FAILURE() << name << " loaded; it should be refused";
+      EXPECT_NE(name.find("-loads"), std::string::npos) << name << " loaded; it should be refused";
     } catch (const InputError& ex) {
+      EXPECT_EQ(name.find("-loads"), std::string::npos) << ex.what();
       EXPECT_NE(std::string(ex.what()).find(path), std::string::npos) << ex.what();
     }
     ++count;

@@ -67,7 +67,7 @@ void bind_io(py::module_& m) {
         R"(Reads a volume with the C++ readers: NRRD (.nrrd, .nhdr), MetaImage (.mha, .mhd),
 NIfTI-1/2 (.nii, .nii.gz), or raw when raw_dims=(x, y, z) is given (with raw_dtype, raw_spacing,
 raw_big_endian and raw_header_bytes, the bytes to skip). World space is RAS: LPS formats are
-converted on load. memory_limit: refuse volumes over this many bytes (0: no limit).
+converted on load. memory_limit: refuse volumes over this many bytes (0: the machine's memory).
 Raises InputError naming the file and the problem (missing, truncated, corrupt).)");
   m.def(
       "write_nrrd",

@@ -166,8 +166,12 @@ class GlRenderer final : public Renderer {
     std::future<AuxAnalysis> analysis;
     double analysis_ms = 0;
     if (analyze) {
-      glClientWaitSync(aux_fence_, GL_SYNC_FLUSH_COMMANDS_BIT, GLuint64(60) * 1000000000);
+      GLenum waited = GL_TIMEOUT_EXPIRED;
+      while (waited == GL_TIMEOUT_EXPIRED)  // pass 1 and the copy, however long they take
+        waited = glClientWaitSync(aux_fence_, GL_SYNC_FLUSH_COMMANDS_BIT, 1000000000);
       glDeleteSync(aux_fence_);
+      if (waited == GL_WAIT_FAILED)
+        throw std::runtime_error("OpenGL: waiting for T's copy failed");
       const auto* staged = static_cast<const AuxTexel*>(aux_stage_map_);
       analysis = std::async(std::launch::async, [staged, aw, ah, &analysis_ms] {
         const auto a0 = std::chrono::steady_clock::now();
