@@ -110,7 +110,8 @@ int run_twopass(const std::string& data, const std::vector<int>& sizes, int n_ma
   std::ofstream csv(csv_path);
   csv << "model,size,view,n,baseline_samples,samples,samples_pass1,samples_pass2,baseline_ms,ms,"
          "pass1_ms,pass2_ms,speedup_samples,speedup_time,hit_miss,hit_miss_share,layer_mismatch,"
-         "max_depth_steps,psnr_db,share_over_2,outline_pixels,culled_pixels\n";
+         "max_depth_steps,psnr_db,share_over_2,outline_pixels,culled_pixels,baseline_shading,"
+         "shading,speedup_fetches\n";
   std::printf("| model | size | view | n | speed-up samples | speed-up time | hit/miss | "
               "hit/miss %% | layer | max depth (steps) | PSNR dB |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -152,7 +153,11 @@ int run_twopass(const std::string& data, const std::vector<int>& sizes, int n_ma
               << fid.layer_mismatch << "," << fid.max_depth_error_steps << ","
               << (std::isinf(fid.psnr_db) ? 999.0 : fid.psnr_db) << "," << fid.share_over_2
               << "," << st.class_pixels[int(PixelClass::Outline)] << ","
-              << st.class_pixels[int(PixelClass::Culled)] << "\n";
+              << st.class_pixels[int(PixelClass::Culled)] << "," << base.stats.samples_shading
+              << "," << st.samples_shading << ","
+              << double(base.stats.samples + base.stats.samples_shading) /
+                     double(st.samples + st.samples_shading)
+              << "\n";
         }
       }
   }

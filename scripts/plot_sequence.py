@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Plots an `isocast sequence --csv` file: n, S and frame time over the sequence, and the
 hit/miss mismatches against the baseline of each frame. Uses Debian's python3-matplotlib.
 
