@@ -15,7 +15,9 @@ render() { # name, isocast render flags...
   local name=$1; shift
   echo "demo: $out/$name.png"
   # --iso=VALUE form, so a negative isovalue is not taken for an option.
+  # Two-pass (n = 5) with the baseline rendered too, so the stats carry the speed-up and fidelity.
   build/bin/isocast render --volume data/ct/cranium.nrrd --size 512x512 \
+    --method twopass --n 5 --compare-baseline \
     --out "$out/$name.png" --stats "$out/$name.json" "$@"
 }
 for v in anterior left oblique; do
@@ -28,20 +30,16 @@ for v in anterior left oblique; do
 done
 render transparent_anterior --iso="$skin:0.3" --iso="$bone" --view anterior
 
-# Key numbers from each render's stats JSON.
+# Key numbers from each render's stats JSON: two-pass against the baseline of the same view.
 python3 - "$out"/*.json <<'PY'
 import json, os, sys
-def find(d, key):  # the key at any depth, so the stats layout may nest it
-    if isinstance(d, dict):
-        if key in d:
-            return d[key]
-        for v in d.values():
-            if (r := find(v, key)) is not None:
-                return r
-    return None
-print(f"\n{'image':36} {'samples':>14} {'time_ms':>10}")
+print(f"\n{'image':34} {'backend':8} {'samples':>10} {'ms':>8} {'x samples':>9} {'x time':>7} "
+      f"{'hit/miss':>8}")
 for p in sys.argv[1:]:
     s = json.load(open(p))
-    print(f"{os.path.splitext(p)[0] + '.png':36} {str(find(s, 'samples')):>14} {str(find(s, 'time_ms')):>10}")
+    f = s["fidelity"]
+    print(f"{os.path.splitext(p)[0] + '.png':34} {s['backend']:8} {s['samples']:>10} "
+          f"{s['time_ms']:>8.1f} {f['speedup_samples']:>9.2f} {f['speedup_time']:>7.2f} "
+          f"{f['hit_miss_mismatch']:>8}")
 PY
 echo "demo: images and stats in $PWD/$out/"

@@ -84,10 +84,12 @@ int run(RenderOptions& o) {
   nlohmann::ordered_json stats = nlohmann::ordered_json::parse(s.to_json());
   stats["volume"] = opened.volume.source;
   if (!auto_history.empty()) stats["auto_history"] = auto_history;
-  std::printf("%s: %dx%d %s n=%d, %llu samples (%.1f per pixel), %.1f ms, %d threads -> %s\n",
+  const std::string where =
+      s.backend == "cpu" ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
+  std::printf("%s: %dx%d %s n=%d, %llu samples (%.1f per pixel), %.1f ms on %s -> %s\n",
               opened.volume.source.c_str(), s.width, s.height, s.method.c_str(), s.n,
               static_cast<unsigned long long>(s.samples),
-              double(s.samples) / (double(s.width) * s.height), s.time_ms, s.threads,
+              double(s.samples) / (double(s.width) * s.height), s.time_ms, where.c_str(),
               o.out.c_str());
 
   if (o.compare_baseline || !o.diff.empty()) {
