@@ -127,15 +127,7 @@ void write_shuffled(const std::string& dir, const std::vector<SliceSpec>& slices
     write_dicom(dir + "/IM" + std::to_string(1000 + i), slices[order[i]]);
 }
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using test::error_of;
 
 TEST(Dicom, SortsSlicesByPositionNotName) {
   const std::string dir = fresh_dir("dicom_sorted");

@@ -16,9 +16,21 @@
 #include <type_traits>
 #include <vector>
 
+#include "isocast/error.h"
 #include "test_support.h"
 
 namespace isocast::test {
+
+// The message of the InputError that `f` throws, or "(no InputError)".
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no InputError)";
+}
 
 inline void write_file(const std::string& path, const std::string& bytes) {
   std::ofstream f(path, std::ios::binary);

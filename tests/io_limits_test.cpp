@@ -18,15 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using test::error_of;
 
 // 60000^3 uint8 voxels: 216 TB, far beyond any machine this runs on.
 const char kHugeNrrd[] =
