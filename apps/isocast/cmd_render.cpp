@@ -1,7 +1,6 @@
 // `isocast render`: one frame of one volume, to PNG, with statistics and optional fidelity
 // against the baseline.
 #include <algorithm>
-#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -31,14 +30,6 @@ struct RenderOptions {
   std::string n_text = "4";
   int auto_frames = 8;
 };
-
-int parse_n(const std::string& text) {
-  int n = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
-  if (ec != std::errc() || end != text.data() + text.size() || n < 1 || n > 64)
-    throw InputError("--n '" + text + "': give an integer in 1..64 or auto");
-  return n;
-}
 
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream f(path);

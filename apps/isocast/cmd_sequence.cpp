@@ -61,7 +61,7 @@ int run(SequenceCliOptions& o) {
   if (spec.kind == SequenceKind::IsoSweep) {
     if (o.sweep.size() == 2) {
       spec.iso_from = o.sweep[0], spec.iso_to = o.sweep[1];
-    } else {  // the volume's inner 5..95% of values
+    } else {  // from the isovalue a quarter of the way to the volume's maximum
       spec.iso_from = spec.surfaces[0].value;
       const ValueRange r = opened.volume.range();
       spec.iso_to = spec.iso_from + 0.25 * (r.max - spec.iso_from);
@@ -71,9 +71,7 @@ int run(SequenceCliOptions& o) {
   SequenceOptions opts;
   opts.settings = o.settings;
   opts.compare_baseline = !o.no_compare;
-  opts.n = o.n_text == "auto" ? 0 : std::stoi(o.n_text);
-  if (o.n_text != "auto" && (opts.n < 1 || opts.n > 64))
-    throw InputError("--n '" + o.n_text + "': give an integer in 1..64 or auto");
+  opts.n = parse_n(o.n_text);  // 0: the adaptive controller
   if (!o.frames_dir.empty()) std::filesystem::create_directories(o.frames_dir);
   opts.on_frame = [&](const SequenceFrame& r, const Frame& f) {
     std::fprintf(stderr, "\rframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu samples  hit/miss %llu ",

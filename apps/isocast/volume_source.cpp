@@ -68,6 +68,15 @@ void apply_view(CameraParams& camera, const std::string& preset) {
   camera.elevation_deg = std::clamp(camera.elevation_deg + p.elevation_deg, -90.0, 90.0);
 }
 
+int parse_n(const std::string& text) {
+  if (text == "auto") return 0;
+  int n = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
+  if (ec != std::errc() || end != text.data() + text.size() || n < 1 || n > 64)
+    throw InputError("--n '" + text + "': give an integer in 1..64 or auto");
+  return n;
+}
+
 void parse_size(const std::string& text, int& width, int& height) {
   const auto x = text.find('x');
   if (x == std::string::npos) throw InputError("--size '" + text + "' is not WxH");

@@ -21,6 +21,8 @@ OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, in
 Surface parse_surface(const std::string& text);
 // --view PRESET then --azimuth/--elevation: the preset's angles plus the ones given.
 void apply_view(CameraParams& camera, const std::string& preset);
+// --n: an integer in 1..64, or "auto" (returned as 0).
+int parse_n(const std::string& text);
 // "WxH".
 void parse_size(const std::string& text, int& width, int& height);
 // "RRGGBB" (opaque).
