@@ -2,7 +2,6 @@
 // against the baseline.
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "backend.h"
@@ -31,11 +30,6 @@ struct RenderOptions {
   int auto_frames = 8;
 };
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream f(path);
-  if (!(f << text << "\n")) throw InputError(path + ": cannot write the file");
-}
-
 int run(RenderOptions& o) {
   OpenedVolume opened = open_volume(o.volume_spec, to_load_options(o.volume), o.builtin_size);
   RenderSettings& rs = o.settings;
@@ -52,11 +46,7 @@ int run(RenderOptions& o) {
   std::vector<int> auto_history;  // n of each frame rendered to settle the adaptive choice
   if (o.n_text == "auto") {
     AdaptiveRenderer adaptive(*renderer);
-    for (int i = 0; i < o.auto_frames; ++i) {
-      frame = adaptive.render(opened.volume, camera, rs);
-      auto_history.push_back(frame.stats.n);
-      if (frame.stats.next_n == frame.stats.n) break;  // settled
-    }
+    frame = adaptive.settle(opened.volume, camera, rs, o.auto_frames, &auto_history);
     rs.method = Method::TwoPass;
     rs.n = frame.stats.n;
   } else {
@@ -103,7 +93,7 @@ int run(RenderOptions& o) {
         fj["speedup_samples"].get<double>(), fj["speedup_time"].get<double>());
     if (!o.diff.empty()) write_png(o.diff, difference_image(frame, ref));
   }
-  if (!o.stats.empty()) write_text(o.stats, stats.dump(2));
+  if (!o.stats.empty()) write_text(o.stats, stats.dump(2) + "\n");
   return 0;
 }
 

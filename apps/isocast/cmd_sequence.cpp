@@ -2,7 +2,6 @@
 // with a fixed n or the adaptive controller, and records every frame against its baseline.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "backend.h"
@@ -29,11 +28,6 @@ struct SequenceCliOptions {
   CameraParams camera;
   RenderSettings settings;
 };
-
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream f(path);
-  if (!(f << text)) throw InputError(path + ": cannot write the file");
-}
 
 int run(SequenceCliOptions& o) {
   SequenceSpec spec;

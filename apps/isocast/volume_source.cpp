@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 
 #include "isocast/builtin.h"
 #include "isocast/error.h"
@@ -35,6 +36,11 @@ OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, in
   const std::vector<double> iso = suggest_isovalues(compute_histogram(out.volume), 1);
   if (!iso.empty()) out.default_surfaces = {{iso.front(), {0.9f, 0.8f, 0.7f, 1}}};
   return out;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!(f << text)) throw InputError(path + ": cannot write the file");
 }
 
 Rgba parse_rgb(const std::string& text, const std::string& what) {

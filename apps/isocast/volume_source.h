@@ -25,6 +25,8 @@ void apply_view(CameraParams& camera, const std::string& preset);
 int parse_n(const std::string& text);
 // "WxH".
 void parse_size(const std::string& text, int& width, int& height);
+// Writes an output file (stats, CSV, JSON); InputError naming the path when it cannot.
+void write_text(const std::string& path, const std::string& text);
 // "RRGGBB" (opaque).
 Rgba parse_rgb(const std::string& text, const std::string& what);
 

@@ -481,8 +481,7 @@ draws pass 2.)")
       .def(py::init([](PyRenderer& r, const ControllerParams& p) {
              return std::make_unique<PyAdaptive>(&r, p);
            }),
-           py::arg("renderer"), py::arg("params") = ControllerParams{},
-           py::keep_alive<1, 2>())
+           py::arg("renderer"), py::arg("params") = ControllerParams{}, py::keep_alive<1, 2>())
       .def_property_readonly(
           "n", [](const PyAdaptive& a) { return a.adaptive.controller().n(); },
           "The n the next render will use.")
@@ -498,7 +497,23 @@ draws pass 2.)")
             return out;
           },
           py::arg("volume"), py::arg("camera"), py::arg("settings"),
-          "Renders with the controller's n (method and n of `settings` are ignored).");
+          "Renders with the controller's n (method and n of `settings` are ignored).")
+      .def(
+          "settle",
+          [](PyAdaptive& a, const PyVolume& v, const CameraParams& p, const RenderSettings& s,
+             int max_frames) {
+            const Volume volume = v.volume;
+            const RenderSettings settings = s;
+            PyFrame out;
+            out.volume_source = volume.source;
+            py::gil_scoped_release nogil;
+            out.frame =
+                a.adaptive.settle(volume, make_orbit_camera(volume, p), settings, max_frames);
+            return out;
+          },
+          py::arg("volume"), py::arg("camera"), py::arg("settings"), py::arg("max_frames") = 8,
+          "Renders the same view until the controller keeps its n (at most max_frames times) "
+          "and returns the last Frame, as the CLI's --n auto does.");
   m.def(
       "analyze_aux",
       [](py::array_t<std::int8_t, py::array::c_style | py::array::forcecast> layers) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "isocast/image.h"
 #include "isocast/render.h"
@@ -54,6 +55,10 @@ class AdaptiveRenderer {
  public:
   AdaptiveRenderer(Renderer& renderer, ControllerParams p = {}) : renderer_(renderer), c_(p) {}
   Frame render(const Volume& volume, const Camera& camera, RenderSettings settings);
+  // Renders the same view until the controller keeps its n (or max_frames); returns the last
+  // frame, and the n of each frame in `history` when given. `--n auto` for a still image.
+  Frame settle(const Volume& volume, const Camera& camera, const RenderSettings& settings,
+               int max_frames, std::vector<int>* history = nullptr);
   const AdaptiveController& controller() const { return c_; }
 
  private:

@@ -32,7 +32,8 @@ int AdaptiveController::fastest_n(const FrameStats& s) const {
   const double n = s.n;
   const double pass1 = double(s.samples_pass1) * n * n;
   const double band = double(s.class_samples[int(PixelClass::Outline)] +
-                             s.class_samples[int(PixelClass::LayerChange)]) / n;
+                             s.class_samples[int(PixelClass::LayerChange)]) /
+                      n;
   if (band <= 0) return p_.n_max;
   const double best = std::cbrt(2 * pass1 / band);
   return std::clamp(int(std::lround(best)), p_.n_min, p_.n_max);
@@ -64,6 +65,18 @@ Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
     f.stats.aux_analyzed = true;
   }
   f.stats.next_n = c_.update(f.stats.aux, f.stats);
+  return f;
+}
+
+Frame AdaptiveRenderer::settle(const Volume& volume, const Camera& camera,
+                               const RenderSettings& settings, int max_frames,
+                               std::vector<int>* history) {
+  Frame f;
+  for (int i = 0; i < std::max(1, max_frames); ++i) {
+    f = render(volume, camera, settings);
+    if (history) history->push_back(f.stats.n);
+    if (f.stats.next_n == f.stats.n) break;
+  }
   return f;
 }
 

@@ -156,9 +156,4 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
         background=bg if len(bg) == 4 else bg + (1.0,), threads=threads)
     if not auto:
         return _renderer(backend).render(volume, params, settings)
-    adaptive = AdaptiveRenderer(_renderer(backend))
-    for _ in range(max(1, auto_frames)):
-        frame = adaptive.render(volume, params, settings)
-        if frame.stats["next_n"] == frame.stats["n"]:
-            break
-    return frame
+    return AdaptiveRenderer(_renderer(backend)).settle(volume, params, settings, auto_frames)
