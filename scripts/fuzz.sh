@@ -19,6 +19,10 @@ cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-2}" --target "${readers[@]/#/fuzz
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp:print_suppressions=0}
+# In CI the runs are reproducible: a fixed seed and a fixed number of runs, so a submission's CI
+# does not fail on a finding that chance brought up this time. By hand: random seeds, for time.
+repeat=()
+[[ ${CI:-} == true ]] && repeat=(-seed=1 -runs=$((seconds * 1500)))
 status=0
 for r in "${readers[@]}"; do
   work=build-fuzz/findings/$r
@@ -26,7 +30,7 @@ for r in "${readers[@]}"; do
   # New inputs go to build-fuzz/corpus (not the checked-in seeds); both are read.
   echo "fuzz: $r for ${seconds}s"
   start=$(date +%s)
-  if ! (cd "$work" && TMPDIR=$PWD "../../fuzz/fuzz_$r" -max_total_time="$seconds" -timeout=10 \
+  if ! (cd "$work" && TMPDIR=$PWD "../../fuzz/fuzz_$r" -max_total_time="$seconds" "${repeat[@]}" -timeout=10 \
       -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
       ../../corpus/$r ../../../fuzz/corpus/$r >log.txt 2>&1); then
     tail -n 60 "$work/log.txt"

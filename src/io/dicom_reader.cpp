@@ -544,8 +544,8 @@ void check_slice(const SliceInfo& s) {
     fail("unsupported pixel format: BitsAllocated " + std::to_string(s.bits_allocated) +
          ", PixelRepresentation " + std::to_string(s.pixel_representation) +
          " (8, 16 or 32 bits, unsigned or signed, can be loaded)");
-  if (s.bits_stored < 1 || s.bits_stored > s.bits_allocated || s.high_bit >= s.bits_allocated ||
-      s.high_bit + 1 < s.bits_stored)
+  // PS3.3 C.7.6.3.1.1: High Bit is one less than Bits Stored (and GDCM asserts on the rest).
+  if (s.bits_stored < 1 || s.bits_stored > s.bits_allocated || s.high_bit + 1 != s.bits_stored)
     fail("inconsistent BitsStored " + std::to_string(s.bits_stored) + " / HighBit " +
          std::to_string(s.high_bit) + " for BitsAllocated " + std::to_string(s.bits_allocated));
   for (double sp : s.pixel_spacing)
