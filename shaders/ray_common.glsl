@@ -6,12 +6,14 @@
 //
 // Variants (#define in front, src/gl/gl_renderer.cpp): ISOCAST_STATS (sample counters),
 // ISOCAST_VOLUME_UINT / _INT / _FLOAT (how texelFetch reads the volume), ISOCAST_HW_LINEAR
-// (hardware trilinear filtering instead of the 8 texelFetch), ISOCAST_RECORD_CROSSINGS (pass 1).
+// (hardware trilinear filtering instead of the 8 texelFetch), ISOCAST_RECORD_CROSSINGS (pass 1),
+// ISOCAST_BRICKED (the volume in bricks in an atlas, src/gl/volume_texture.h).
 
 layout(std140, binding = 0) uniform FrameBlock {
   FrameParams P;
 };
 
+// The volume; bricked, the atlas its bricks are packed into.
 #if defined(ISOCAST_HW_LINEAR)
 layout(binding = 0) uniform sampler3D u_volume;  // normalized view, GL_LINEAR
 #elif defined(ISOCAST_VOLUME_UINT)
@@ -20,6 +22,12 @@ layout(binding = 0) uniform usampler3D u_volume;  // integer view of R8 / R16: e
 layout(binding = 0) uniform isampler3D u_volume;  // integer view of R8_SNORM / R16_SNORM
 #else
 layout(binding = 0) uniform sampler3D u_volume;  // R32F
+#endif
+
+#ifdef ISOCAST_BRICKED
+layout(std430, binding = 2) readonly buffer BrickBuffer {
+  ivec4 brick_offset[];  // per brick: atlas minus volume coordinates of its voxels
+};
 #endif
 
 #ifdef ISOCAST_STATS
@@ -33,16 +41,31 @@ const float kFloatMax = uintBitsToFloat(0x7F7FFFFFu);
 
 // ---------------------------------------------------------------- sampling (cpu/sampler.h)
 
-float fetch(int i, int j, int k) {
-  return float(texelFetch(u_volume, ivec3(i, j, k), 0).r);
+float fetch(ivec3 v) {
+  return float(texelFetch(u_volume, v, 0).r);
 }
+
+#ifdef ISOCAST_BRICKED
+// Where cell c's voxels are in the atlas, minus c: the brick that holds the cell whole (bricks
+// overlap by one voxel) is the one it starts in, the last brick for the volume's far faces.
+ivec3 atlas_offset(ivec3 c) {
+  const ivec3 b = min(c / P.brick_stride.xyz, P.bricks.xyz - 1);
+  return brick_offset[b.x + P.bricks.x * (b.y + P.bricks.y * b.z)].xyz;
+}
+#endif
 
 // Voxel centres at integer coordinates; positions clamped to [0, n-1] per axis.
 float sample_volume(vec3 p) {
 #ifdef ISOCAST_HW_LINEAR
   // The texture's own filter (8-bit fractions on most GPUs): fast, not bit-exact.
   const vec3 hi = P.box_hi.xyz;
-  return texture(u_volume, (clamp(p, vec3(0), hi) + 0.5) / (hi + 1.0)).r;
+  const vec3 q = clamp(p, vec3(0), hi);
+#ifdef ISOCAST_BRICKED
+  const vec3 a = q + vec3(atlas_offset(ivec3(q)));
+  return texture(u_volume, (a + 0.5) / vec3(textureSize(u_volume, 0))).r;
+#else
+  return texture(u_volume, (q + 0.5) / (hi + 1.0)).r;
+#endif
 #else
   const float x = clamp(p.x, 0.0, P.box_hi.x);
   const float y = clamp(p.y, 0.0, P.box_hi.y);
@@ -52,10 +75,15 @@ float sample_volume(vec3 p) {
   const int i1 = i + 1 < P.dims.x ? i + 1 : i;
   const int j1 = j + 1 < P.dims.y ? j + 1 : j;
   const int k1 = k + 1 < P.dims.z ? k + 1 : k;
-  const float a000 = fetch(i, j, k), a100 = fetch(i1, j, k);
-  const float a010 = fetch(i, j1, k), a110 = fetch(i1, j1, k);
-  const float a001 = fetch(i, j, k1), a101 = fetch(i1, j, k1);
-  const float a011 = fetch(i, j1, k1), a111 = fetch(i1, j1, k1);
+#ifdef ISOCAST_BRICKED
+  const ivec3 o = atlas_offset(ivec3(i, j, k));  // the same voxels, where the atlas holds them
+#else
+  const ivec3 o = ivec3(0);
+#endif
+  const float a000 = fetch(ivec3(i, j, k) + o), a100 = fetch(ivec3(i1, j, k) + o);
+  const float a010 = fetch(ivec3(i, j1, k) + o), a110 = fetch(ivec3(i1, j1, k) + o);
+  const float a001 = fetch(ivec3(i, j, k1) + o), a101 = fetch(ivec3(i1, j, k1) + o);
+  const float a011 = fetch(ivec3(i, j1, k1) + o), a111 = fetch(ivec3(i1, j1, k1) + o);
   precise const float c00 = a000 + (a100 - a000) * fx;
   precise const float c10 = a010 + (a110 - a010) * fx;
   precise const float c01 = a001 + (a101 - a001) * fx;

@@ -74,6 +74,8 @@ struct FrameParams {
   ivec4 dims;    // volume nx, ny, nz; w: surface count
   ivec4 config;  // x: refine iterations, y: orthographic, z: n, w: cull footprint (2 or 4)
   ivec4 image;   // width, height, T width, T height
+  ivec4 bricks;        // bricked variant: bricks per axis (x fastest in the brick index)
+  ivec4 brick_stride;  // bricked variant: brick b of an axis starts at voxel b * stride
 };
 
 // One texel of the auxiliary image T (storage buffer, std430, binding 1): everything pass 2

@@ -268,42 +268,7 @@ TEST(GlAdaptive, TheAsynchronousAnalysisOfTMatchesTheCpuAnalysis) {
   EXPECT_GE(a.stats.next_n, 1);
 }
 
-TEST(GlVolume, LargerThanTheMax3dTextureSizeIsAnInputError) {
-  REQUIRE_GL(gl);
-  // The limit, read from the error itself: a 1 x 1 x 2^20 volume exceeds any GPU's.
-  std::string limit_message;
-  {
-    Volume v = Volume::allocate({1, 1, 1 << 20}, ScalarType::UInt8, "tall");
-    RenderSettings s;
-    s.surfaces = {{0.5, {}}};
-    try {
-      gl->render(v, make_orbit_camera(v, view(0, 0, 8)), s);
-      FAIL() << "a 1x1x2^20 volume was accepted";
-    } catch (const InputError& e) {
-      limit_message = e.what();
-    }
-  }
-  const std::string key = "GL_MAX_3D_TEXTURE_SIZE is ";
-  const std::size_t at = limit_message.find(key);
-  ASSERT_NE(at, std::string::npos) << limit_message;
-  const int max = std::stoi(limit_message.substr(at + key.size()));
-  // Just over the limit: refused, naming the volume, its size and the limit.
-  Volume v = Volume::allocate({1, 1, max + 1}, ScalarType::UInt8, "one-too-tall");
-  RenderSettings s;
-  s.surfaces = {{0.5, {}}};
-  try {
-    gl->render(v, make_orbit_camera(v, view(0, 0, 8)), s);
-    FAIL() << "a volume over GL_MAX_3D_TEXTURE_SIZE was accepted";
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("one-too-tall"), std::string::npos) << m;
-    EXPECT_NE(m.find("1x1x" + std::to_string(max + 1)), std::string::npos) << m;
-    EXPECT_NE(m.find(std::to_string(max)), std::string::npos) << m;
-  }
-  // At the limit it renders.
-  Volume ok = Volume::allocate({1, 1, max}, ScalarType::UInt8, "as-tall-as-allowed");
-  EXPECT_NO_THROW(gl->render(ok, make_orbit_camera(ok, view(0, 0, 8)), s));
-}
+// Volumes beyond GL_MAX_3D_TEXTURE_SIZE: tests/gl_bricking_test.cpp.
 
 TEST(GlSettings, BadSettingsAreInputErrors) {
   REQUIRE_GL(gl);

@@ -69,6 +69,7 @@ struct AuxAnalysis {
 struct FrameStats {
   std::string backend, method, renderer;  // renderer: e.g. the GL renderer string
   int width = 0, height = 0, n = 1, threads = 1;
+  int bricks = 0;  // GL: the 3-D textures holding the volume (1 when unbricked); 0 on the CPU
   double step = 0;
   // Volume samples (trilinear fetches) spent finding crossings: marching and refinement.
   std::uint64_t samples = 0, samples_pass1 = 0, samples_pass2 = 0;

@@ -14,6 +14,7 @@ std::string FrameStats::to_json() const {
   j["height"] = height;
   j["n"] = n;
   j["threads"] = threads;
+  if (bricks > 0) j["bricks"] = bricks;
   j["step"] = step;
   j["samples"] = samples;
   j["samples_pass1"] = samples_pass1;

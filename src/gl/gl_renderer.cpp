@@ -15,6 +15,7 @@
 //   colour may differ by one 8-bit step (PSNR 88-94 dB against the CPU).
 #include <epoxy/gl.h>
 
+#include <array>
 #include <chrono>
 #include <future>
 #include <map>
@@ -101,8 +102,11 @@ class GlRenderer final : public Renderer {
     } release{*context_};
     const gl::VolumeTexture& vt = texture_for(volume);
     const bool hw = options_.hardware_filtering;
-    const FrameParams fp =
-        gl::make_frame_params(volume, camera, settings, hw ? vt.value_scale() : 1.0);
+    FrameParams fp = gl::make_frame_params(volume, camera, settings, hw ? vt.value_scale() : 1.0);
+    const std::array<int, 3>& grid = vt.brick_grid();
+    const std::array<int, 3>& stride = vt.brick_stride();
+    fp.bricks = {grid[0], grid[1], grid[2], 0};
+    fp.brick_stride = {stride[0], stride[1], stride[2], 0};
     const bool twopass = settings.method == Method::TwoPass;
     const bool stats = settings.collect_stats;
     const bool analyze = twopass && settings.analyze_aux;
@@ -118,6 +122,7 @@ class GlRenderer final : public Renderer {
     }
     glBindBufferBase(GL_UNIFORM_BUFFER, 0, params_);
     glBindTextureUnit(0, hw ? vt.filtered() : vt.exact());
+    if (vt.brick_count() > 1) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, vt.brick_offsets());
     glBindImageTexture(0, color_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
     glBindImageTexture(1, depth_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
     glBindImageTexture(2, layer_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8I);
@@ -230,6 +235,7 @@ class GlRenderer final : public Renderer {
     s.n = twopass ? settings.n : 1;
     s.threads = 1;
     s.step = fp.box_hi.w;
+    s.bricks = vt.brick_count();
     auto counter = [&](int c) {
       return std::uint64_t(words[2 * c]) | (std::uint64_t(words[2 * c + 1]) << 32);
     };
@@ -267,7 +273,7 @@ class GlRenderer final : public Renderer {
   const gl::VolumeTexture& texture_for(const Volume& volume) {
     if (!volume_ || !volume_->holds(volume)) {
       volume_.reset();  // free the old one first: two large volumes may not fit together
-      volume_ = gl::VolumeTexture::upload(volume);
+      volume_ = gl::VolumeTexture::upload(volume, options_.max_brick_size);
     }
     return *volume_;
   }
@@ -287,6 +293,7 @@ class GlRenderer final : public Renderer {
       defines.push_back("ISOCAST_VOLUME_INT 1");
     else
       defines.push_back("ISOCAST_VOLUME_FLOAT 1");
+    if (vt.brick_count() > 1) defines.push_back("ISOCAST_BRICKED 1");
     std::string key;
     for (const auto& d : defines) key += d + ";";
     auto it = programs_.find(key);
@@ -370,6 +377,9 @@ bool gl_available(std::string* info) {
 }
 
 std::unique_ptr<Renderer> make_gl_renderer(const GlOptions& options) {
+  if (options.max_brick_size < 0 || options.max_brick_size == 1)
+    throw InputError("GL brick size " + std::to_string(options.max_brick_size) +
+                     ": expected 0 (the GL limit) or at least 2 voxels");
   return std::make_unique<GlRenderer>(gl::EglContext::create(), options);
 }
 
