@@ -36,4 +36,27 @@ void render_baseline(const Volume& volume, const FrameSetup& setup, int threads,
 void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
                     int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times);
 
+// The two passes tile by tile, as render_twopass runs them (and the micro-benchmarks time them).
+// T, pass 1's auxiliary image: texel (i, j) keeps the whole result of pixel (n*i, n*j)'s ray.
+struct AuxImage {
+  int width = 0, height = 0;
+  std::vector<RayResult> texels;
+  RayResult& at(int i, int j) { return texels[std::size_t(j) * width + i]; }
+  const RayResult& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
+};
+// T for an image of width x height pixels, every texel empty.
+AuxImage make_aux_image(int width, int height, int n);
+// Pass 1: traces the texels [i0, i1) x [j0, j1) of T, which must be empty. `kernel` is built
+// on `setup`. Instantiated for every scalar type.
+template <class T>
+void trace_aux_tile(const RayKernel<T>& kernel, const FrameSetup& setup, int n, int i0, int j0,
+                    int i1, int j1, AuxImage& aux, Counters& c);
+// Pass 2: the pixels of cells [i0, i1) x [j0, j1), cell (i, j) being pixels n*i .. n*i + n - 1
+// by n*j .. n*j + n - 1 (clipped to the frame). Culled pixels are not written: the frame must
+// start out with the background colour and the Culled class.
+template <class T>
+void shade_cell_tile(const RayKernel<T>& kernel, const FrameSetup& setup, const AuxImage& aux,
+                     int n, int cull_footprint, int i0, int j0, int i1, int j1, Frame& frame,
+                     Counters& c);
+
 }  // namespace isocast::cpu

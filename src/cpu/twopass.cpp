@@ -18,12 +18,6 @@ namespace {
 // Start this many samples before the nearest predicted crossing (the "small margin").
 constexpr int kMarginSamples = 1;
 
-struct AuxImage {
-  int width = 0, height = 0;
-  std::vector<RayResult> texels;
-  const RayResult& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
-};
-
 // Texels cover pixels 0..n*(width-1); one more column/row where the image does not end on one.
 int aux_extent(int pixels, int n) {
   return (pixels - 1) / n + 1 + ((pixels - 1) % n != 0);
@@ -148,6 +142,93 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+AuxImage make_aux_image(int width, int height, int n) {
+  AuxImage aux;
+  aux.width = aux_extent(width, n);
+  aux.height = aux_extent(height, n);
+  aux.texels.resize(std::size_t(aux.width) * aux.height);
+  return aux;
+}
+
+// The tile loops are flattened: GCC otherwise leaves the sampler out of line in them (12% more
+// instructions in pass 1 on the CT head than when the loops sat inside render_twopass); flat,
+// both passes run 7-9% fewer.
+template <class T>
+[[gnu::flatten]] void trace_aux_tile(const RayKernel<T>& kernel, const FrameSetup& setup, int n,
+                                     int i0, int j0, int i1, int j1, AuxImage& aux, Counters& c) {
+  for (int j = j0; j < j1; ++j)
+    for (int i = i0; i < i1; ++i) {
+      const RayLattice ray = make_ray(setup, double(n) * i, double(n) * j);
+      RayResult& res = aux.at(i, j);
+      if (ray.count > 0)
+        kernel.march(ray, 0, kernel.sample(ray, 0, c.samples_pass1), -1, res, c.samples_pass1,
+                     c.shading);
+    }
+}
+
+template <class T>
+[[gnu::flatten]] void shade_cell_tile(const RayKernel<T>& kernel, const FrameSetup& setup,
+                                      const AuxImage& aux, int n, int cull_footprint, int i0,
+                                      int j0, int i1, int j1, Frame& frame, Counters& c) {
+  const int width = frame.color.width, height = frame.color.height;
+  const SecondPass<T> second(setup, kernel);
+  for (int j = j0; j < j1; ++j)
+    for (int i = i0; i < i1; ++i) {
+      const CellPlan plan = plan_cell(aux, i, j, cull_footprint);
+      const int x_end = std::min(n * i + n, width), y_end = std::min(n * j + n, height);
+      if (plan.cls == PixelClass::Culled && !plan.poke_sides) {
+        // The texel's own pixel missed too: it only changes class.
+        frame.pixel_class.at(n * i, n * j) = std::uint8_t(PixelClass::Traced);
+        c.class_pixels[int(PixelClass::Traced)]++;
+        c.class_pixels[int(PixelClass::Culled)] += (x_end - n * i) * (y_end - n * j) - 1;
+        continue;
+      }
+      for (int y = n * j; y < y_end; ++y)
+        for (int x = n * i; x < x_end; ++x) {
+          if (x == n * i && y == n * j) {  // this pixel's ray is a texel of T: reuse it
+            store_pixel(frame, x, y, aux.at(i, j), setup.background, PixelClass::Traced);
+            c.class_pixels[int(PixelClass::Traced)]++;
+            continue;
+          }
+          const PixelClass cls = plan.cls == PixelClass::Culled && plan.poke_sides &&
+                                         in_poke_band(plan, x, y, n * i, n * j, n)
+                                     ? PixelClass::Outline
+                                     : plan.cls;
+          c.class_pixels[int(cls)]++;
+          if (cls == PixelClass::Culled) continue;  // the frame says so already
+          RayResult res;
+          const std::uint64_t before = c.samples_pass2;
+          const RayLattice ray = make_ray(setup, x, y);
+          if (ray.count > 0) {
+            if (cls == PixelClass::Inner)
+              second.inner(ray, plan.q, res, c);
+            else
+              second.march_from(ray, *plan.nearest, res, c);
+          }
+          store_pixel(frame, x, y, res, setup.background, cls);
+          // A hit no texel of its cell saw: the grid is coarser than this surface.
+          c.rescued += plan.cls == PixelClass::Culled && res.hit();
+          c.class_samples[int(cls)] += c.samples_pass2 - before;
+        }
+    }
+}
+
+// Every scalar type's tile calls, for callers outside this file (the micro-benchmarks).
+#define ISOCAST_TWOPASS_TILES(T)                                                                   \
+  template void trace_aux_tile(const RayKernel<T>&, const FrameSetup&, int, int, int, int, int,    \
+                               AuxImage&, Counters&);                                              \
+  template void shade_cell_tile(const RayKernel<T>&, const FrameSetup&, const AuxImage&, int, int, \
+                                int, int, int, int, Frame&, Counters&);
+ISOCAST_TWOPASS_TILES(std::uint8_t)
+ISOCAST_TWOPASS_TILES(std::int8_t)
+ISOCAST_TWOPASS_TILES(std::uint16_t)
+ISOCAST_TWOPASS_TILES(std::int16_t)
+ISOCAST_TWOPASS_TILES(std::uint32_t)
+ISOCAST_TWOPASS_TILES(std::int32_t)
+ISOCAST_TWOPASS_TILES(float)
+ISOCAST_TWOPASS_TILES(double)
+#undef ISOCAST_TWOPASS_TILES
+
 void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
                     int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times) {
   if (n < 1 || n > 64)
@@ -156,10 +237,7 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
     throw InputError("the culling footprint must be 2 or 4 texels, got " +
                      std::to_string(cull_footprint));
   const int width = frame.color.width, height = frame.color.height;
-  AuxImage aux;
-  aux.width = aux_extent(width, n);
-  aux.height = aux_extent(height, n);
-  aux.texels.resize(std::size_t(aux.width) * aux.height);
+  AuxImage aux = make_aux_image(width, height, n);
 
   visit_scalar(volume, [&](const auto* data) {
     using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
@@ -169,73 +247,25 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
     // Pass 1: the rays of pixels (n*i, n*j), traced as the baseline traces them.
     auto t0 = std::chrono::steady_clock::now();
     parallel_tiles(aux.width, aux.height, 16, threads,
-                   [&](int x0, int y0, int x1, int y1, int thread) {
-                     Counters& c = counters[thread];
-                     for (int j = y0; j < y1; ++j)
-                       for (int i = x0; i < x1; ++i) {
-                         const RayLattice ray = make_ray(setup, double(n) * i, double(n) * j);
-                         RayResult& res = aux.texels[std::size_t(j) * aux.width + i];
-                         if (ray.count > 0)
-                           kernel.march(ray, 0, kernel.sample(ray, 0, c.samples_pass1), -1, res,
-                                        c.samples_pass1, c.shading);
-                       }
+                   [&](int i0, int j0, int i1, int j1, int thread) {
+                     trace_aux_tile(kernel, setup, n, i0, j0, i1, j1, aux, counters[thread]);
                    });
     times.pass1_ms = ms_since(t0);
 
     // Pass 2: every full-resolution pixel from the texels around it. Pixels of one cell share
     // their bracketing texels, so each cell is classified once.
     t0 = std::chrono::steady_clock::now();
-    const SecondPass<T> second(setup, kernel);
     // Culled is the common case: the frame starts out culled, so those pixels cost no write.
     std::fill(frame.color.pixels.begin(), frame.color.pixels.end(),
               finalize(RayResult{}, setup.background));
     std::fill(frame.pixel_class.pixels.begin(), frame.pixel_class.pixels.end(),
               std::uint8_t(PixelClass::Culled));
     const int cells_x = (width + n - 1) / n, cells_y = (height + n - 1) / n;
-    const int cell_tile = std::max(1, 32 / n);
-    parallel_tiles(
-        cells_x, cells_y, cell_tile, threads, [&](int i0, int j0, int i1, int j1, int thread) {
-          Counters& c = counters[thread];
-          for (int j = j0; j < j1; ++j)
-            for (int i = i0; i < i1; ++i) {
-              const CellPlan plan = plan_cell(aux, i, j, cull_footprint);
-              const int x_end = std::min(n * i + n, width), y_end = std::min(n * j + n, height);
-              if (plan.cls == PixelClass::Culled && !plan.poke_sides) {
-                // The texel's own pixel missed too: it only changes class.
-                frame.pixel_class.at(n * i, n * j) = std::uint8_t(PixelClass::Traced);
-                c.class_pixels[int(PixelClass::Traced)]++;
-                c.class_pixels[int(PixelClass::Culled)] += (x_end - n * i) * (y_end - n * j) - 1;
-                continue;
-              }
-              for (int y = n * j; y < y_end; ++y)
-                for (int x = n * i; x < x_end; ++x) {
-                  if (x == n * i && y == n * j) {  // this pixel's ray is a texel of T: reuse it
-                    store_pixel(frame, x, y, aux.at(i, j), setup.background, PixelClass::Traced);
-                    c.class_pixels[int(PixelClass::Traced)]++;
-                    continue;
-                  }
-                  const PixelClass cls = plan.cls == PixelClass::Culled && plan.poke_sides &&
-                                                 in_poke_band(plan, x, y, n * i, n * j, n)
-                                             ? PixelClass::Outline
-                                             : plan.cls;
-                  c.class_pixels[int(cls)]++;
-                  if (cls == PixelClass::Culled) continue;  // the frame says so already
-                  RayResult res;
-                  const std::uint64_t before = c.samples_pass2;
-                  const RayLattice ray = make_ray(setup, x, y);
-                  if (ray.count > 0) {
-                    if (cls == PixelClass::Inner)
-                      second.inner(ray, plan.q, res, c);
-                    else
-                      second.march_from(ray, *plan.nearest, res, c);
-                  }
-                  store_pixel(frame, x, y, res, setup.background, cls);
-                  // A hit no texel of its cell saw: the grid is coarser than this surface.
-                  c.rescued += plan.cls == PixelClass::Culled && res.hit();
-                  c.class_samples[int(cls)] += c.samples_pass2 - before;
-                }
-            }
-        });
+    parallel_tiles(cells_x, cells_y, std::max(1, 32 / n), threads,
+                   [&](int i0, int j0, int i1, int j1, int thread) {
+                     shade_cell_tile(kernel, setup, aux, n, cull_footprint, i0, j0, i1, j1, frame,
+                                     counters[thread]);
+                   });
     times.pass2_ms = ms_since(t0);
   });
   frame.aux_depth = Image<float>(aux.width, aux.height);
