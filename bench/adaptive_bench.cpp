@@ -3,6 +3,7 @@
 // Prints a Markdown table per sequence and the targets, writes CSV.
 //
 //   adaptive_bench [--data DIR] [--backend cpu|gl] [--size 512] [--frames 24] [--csv FILE]
+//                  [--frames-csv FILE]  (every frame of every config: to calibrate the controller)
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -55,7 +56,7 @@ struct Totals {
 
 int main(int argc, char** argv) {
   CLI::App app{"isocast adaptive-n benchmark over frame sequences"};
-  std::string data = "data", backend = "cpu", csv_path = "adaptive_bench.csv", only;
+  std::string data = "data", backend = "cpu", csv_path = "adaptive_bench.csv", only, frames_path;
   int size = 512, frames = 24;
   app.add_option("--data", data, "Sample data folder")->capture_default_str();
   app.add_option("--backend", backend, "cpu or gl")->capture_default_str();
@@ -63,6 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("--frames", frames, "Frames per sequence")->capture_default_str();
   app.add_option("--csv", csv_path, "CSV output")->capture_default_str();
   app.add_option("--only", only, "Run only this model");
+  app.add_option("--frames-csv", frames_path, "Per-frame CSV of every config (T analysis too)");
   CLI11_PARSE(app, argc, argv);
 
   std::unique_ptr<Renderer> renderer;
@@ -73,11 +75,19 @@ int main(int argc, char** argv) {
   std::ofstream csv(csv_path);
   csv << "model,sequence,config,time_ms,samples,hit_miss_total,hit_miss_worst,mean_n,"
          "analysis_ms\n";
+  std::ofstream frames_csv;
+  if (!frames_path.empty()) {
+    frames_csv.open(frames_path);
+    frames_csv << "model,sequence,frame,config,n,next_n,time_ms,pass1_ms,pass2_ms,samples,"
+                  "samples_pass1,samples_outline,samples_layer_change,samples_inner,hit_pixels,"
+                  "rescued,texels,aux_hits,lone,tooth,s,hit_miss\n";
+  }
   std::map<std::string, Volume> volumes;
   std::printf("# adaptive n, backend %s, %dx%d, %d frames a sequence\n\n", renderer->name().c_str(),
               size, size, frames);
-  std::printf("| model | sequence | auto ms | n=3 ms | best fixed (ms) | auto/best | samples auto/n=3 | "
-              "hit/miss auto (worst) | n=3 (worst) | mean n | analysis %% | targets |\n");
+  std::printf(
+      "| model | sequence | auto ms | n=3 ms | best fixed (ms) | auto/best | samples auto/n=3 | "
+      "hit/miss auto (worst) | n=3 (worst) | mean n | analysis %% | targets |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Case& c : cases(data)) {
     if (!only.empty() && c.model != only) continue;
@@ -95,7 +105,9 @@ int main(int argc, char** argv) {
     spec.iso_from = c.sweep_from;
     spec.iso_to = c.sweep_to;
     if (c.file.empty())
-      spec.animated_volume = [&](int i) { return make_builtin(c.model, 96, double(i) / frames).volume; };
+      spec.animated_volume = [&](int i) {
+        return make_builtin(c.model, 96, double(i) / frames).volume;
+      };
     else
       spec.volume = &volumes[c.file];
 
@@ -121,9 +133,25 @@ int main(int argc, char** argv) {
           RenderSettings t = s;
           t.method = Method::TwoPass;
           t.n = configs[k];
+          t.analyze_aux = frames_csv.is_open();
           f = renderer->render(v, cam, t);
         }
         const std::uint64_t m = compare_frames(f, base, base.stats.step).hit_miss_mismatch;
+        if (frames_csv.is_open()) {
+          const FrameStats& fs = f.stats;
+          frames_csv << c.model << "," << sequence_kind_name(c.kind) << "," << i << ",";
+          if (configs[k])
+            frames_csv << "n" << configs[k];
+          else
+            frames_csv << "auto";
+          frames_csv << "," << fs.n << "," << fs.next_n << "," << fs.time_ms << ","
+                     << fs.time_pass1_ms << "," << fs.time_pass2_ms << "," << fs.samples << ","
+                     << fs.samples_pass1 << "," << fs.class_samples[int(PixelClass::Outline)] << ","
+                     << fs.class_samples[int(PixelClass::LayerChange)] << ","
+                     << fs.class_samples[int(PixelClass::Inner)] << "," << fs.hit_pixels << ","
+                     << fs.rescued_pixels << "," << fs.aux.texels << "," << fs.aux.hits << ","
+                     << fs.aux.lone << "," << fs.aux.tooth << "," << fs.aux.s << "," << m << "\n";
+        }
         Totals& tot = totals[k];
         tot.time_ms += f.stats.time_ms;
         tot.samples += f.stats.samples;
@@ -143,23 +171,23 @@ int main(int argc, char** argv) {
     }
     const Totals& a = totals[0];
     const Totals& n3 = totals[3];
-    csv << c.model << "," << sequence_kind_name(c.kind) << ",auto," << a.time_ms << ","
-        << a.samples << "," << a.mism_total << "," << a.mism_worst << "," << a.n_sum / frames
-        << "," << a.analysis_ms << "\n";
-    const bool fast = a.time_ms <= n3.time_ms, exact = a.mism_total <= n3.mism_total &&
-                                                       a.mism_worst <= n3.mism_worst;
+    csv << c.model << "," << sequence_kind_name(c.kind) << ",auto," << a.time_ms << "," << a.samples
+        << "," << a.mism_total << "," << a.mism_worst << "," << a.n_sum / frames << ","
+        << a.analysis_ms << "\n";
+    const bool fast = a.time_ms <= n3.time_ms,
+               exact = a.mism_total <= n3.mism_total && a.mism_worst <= n3.mism_worst;
     const bool near_best = a.time_ms <= 1.15 * totals[best].time_ms;
-    std::printf("| %s | %s | %.0f | %.0f | n=%d (%.0f) | %.2f | %.2f | %llu (%llu) | %llu (%llu) | "
-                "%.1f | %.2f | %s%s%s |\n",
-                c.model.c_str(), sequence_kind_name(c.kind), a.time_ms, n3.time_ms,
-                configs[best], totals[best].time_ms, a.time_ms / totals[best].time_ms,
-                double(a.samples) / double(n3.samples),
-                static_cast<unsigned long long>(a.mism_total),
-                static_cast<unsigned long long>(a.mism_worst),
-                static_cast<unsigned long long>(n3.mism_total),
-                static_cast<unsigned long long>(n3.mism_worst), a.n_sum / frames,
-                100 * a.analysis_ms / a.time_ms, fast ? "fast " : "SLOW ",
-                exact ? "exact " : "LESS-EXACT ", near_best ? "near-best" : "FAR");
+    std::printf(
+        "| %s | %s | %.0f | %.0f | n=%d (%.0f) | %.2f | %.2f | %llu (%llu) | %llu (%llu) | "
+        "%.1f | %.2f | %s%s%s |\n",
+        c.model.c_str(), sequence_kind_name(c.kind), a.time_ms, n3.time_ms, configs[best],
+        totals[best].time_ms, a.time_ms / totals[best].time_ms,
+        double(a.samples) / double(n3.samples), static_cast<unsigned long long>(a.mism_total),
+        static_cast<unsigned long long>(a.mism_worst),
+        static_cast<unsigned long long>(n3.mism_total),
+        static_cast<unsigned long long>(n3.mism_worst), a.n_sum / frames,
+        100 * a.analysis_ms / a.time_ms, fast ? "fast " : "SLOW ", exact ? "exact " : "LESS-EXACT ",
+        near_best ? "near-best" : "FAR");
     std::fflush(stdout);
   }
   return 0;

@@ -1,10 +1,11 @@
 // The adaptive choice of n (algorithm.md §3): lone and tooth counts on hand-made T images, and
 // the controller's behaviour on synthetic inputs and on the filament volume.
+#include "isocast/adaptive.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "isocast/adaptive.h"
 #include "isocast/builtin.h"
 #include "isocast/fidelity.h"
 
@@ -20,10 +21,10 @@ Image<std::int8_t> texels(const std::vector<std::string>& rows) {
 }
 
 TEST(AuxAnalysis, CountsLoneAndToothTexels) {
-  const AuxAnalysis a = analyze_aux(texels({"#....",   // lone (corner: outside is empty)
-                                            "...#.",   // tooth (its neighbour below)
-                                            "...#.",   // 2 neighbours: neither
-                                            "...#.",   // tooth (its neighbour above)
+  const AuxAnalysis a = analyze_aux(texels({"#....",     // lone (corner: outside is empty)
+                                            "...#.",     // tooth (its neighbour below)
+                                            "...#.",     // 2 neighbours: neither
+                                            "...#.",     // tooth (its neighbour above)
                                             "#.#.#"}));  // three lone
   EXPECT_EQ(a.texels, 25u);
   EXPECT_EQ(a.hits, 7u);
@@ -65,23 +66,15 @@ AuxAnalysis with_s(double s) {
 
 TEST(Controller, LowersNWhenSRisesAndRaisesItWhenSFalls) {
   ControllerParams p;
-  p.n_start = 6;
+  p.n_start = 8;
   AdaptiveController c(p);
-  EXPECT_EQ(c.update(with_s(10 * p.s_high), stats_at(6, 10)), 5);
-  EXPECT_EQ(c.update(with_s(10 * p.s_high), stats_at(5, 10)), 4);
+  // S at twice s_high: straight to the n where S, falling as n, meets s_high.
+  EXPECT_EQ(c.update(with_s(2 * p.s_high), stats_at(8, 10)), 4);
+  EXPECT_EQ(c.update(with_s(1.2 * p.s_high), stats_at(4, 10)), 3);
+  EXPECT_EQ(c.update(with_s(0), stats_at(3, 10)), 4) << "rises one step a frame";
   EXPECT_EQ(c.update(with_s(0), stats_at(4, 10)), 5);
-  EXPECT_EQ(c.update(with_s(0), stats_at(5, 10)), 6);
-}
-
-TEST(Controller, AFewLoneTexelsAreNotEvidence) {
-  ControllerParams p;
-  p.n_start = 5;
-  AdaptiveController c(p);
-  AuxAnalysis two_in_a_small_t;
-  two_in_a_small_t.texels = 2000;
-  two_in_a_small_t.lone = 2;
-  two_in_a_small_t.s = 1e-3;  // above s_high, but only two texels
-  EXPECT_EQ(c.update(two_in_a_small_t, stats_at(5, 5)), 5);
+  // Inside the band (S predicted at n + 1 above s_low, S below s_high) n holds.
+  EXPECT_EQ(c.update(with_s(0.9 * p.s_low), stats_at(5, 10)), 5);
 }
 
 TEST(Controller, StaysWithinItsBounds) {
@@ -127,8 +120,8 @@ TEST(Controller, SettlesOnTheFilamentsWhereN2IsAsExact) {
   const Frame base = cpu->render(b.volume, cam, s);
   s.method = Method::TwoPass;
   s.n = 2;
-  const std::uint64_t at_n2 = compare_frames(cpu->render(b.volume, cam, s), base, base.stats.step)
-                                  .hit_miss_mismatch;
+  const std::uint64_t at_n2 =
+      compare_frames(cpu->render(b.volume, cam, s), base, base.stats.step).hit_miss_mismatch;
   ControllerParams p;
   p.n_start = 10;
   AdaptiveRenderer adaptive(*cpu, p);

@@ -13,29 +13,32 @@ namespace isocast {
 AuxAnalysis analyze_aux(const Image<std::int8_t>& aux_layer);
 
 struct ControllerParams {
-  int n_min = 1, n_max = 10;
-  int n_start = 4;
+  // n_min is a quality floor: below 3 two-pass still loses what T cannot see, and costs 1.5-2x
+  // more (docs/benchmarks.md), so the controller never buys exactness that way by default.
+  int n_min = 3, n_max = 10;
+  int n_start = 3;
   // Quality band on S (see AdaptiveController): above s_high n drops; n rises only when the S
-  // predicted at n + 1 stays below s_low.
+  // predicted at n + 1 stays below s_low. Calibrated on 24-frame sequences at 256² and 512².
   double s_high = 2.0e-4, s_low = 1.0e-4;
-  int min_count = 3;  // lone + tooth texels needed before S may lower n
 };
 
 // Picks frame i+1's n from frame i's T analysis and sample counts:
 //
-//   quality ceiling  c = n - 1                  if S > s_high and lone + tooth >= min_count
-//                        n + 1                  if S * (n + 1) / n < s_low or lone + tooth = 0
-//                        n                      otherwise
+//   quality ceiling  c = max(n_min, min(n - 1, floor(n * s_high / S)))   if S > s_high
+//                        n + 1                                          if S * (n + 1) / n < s_low
+//                        n                                              otherwise
 //   fastest n        n* = cbrt(2 * P1 * n^2 / (O / n)),  the minimum of
 //                    cost(m) = P1 n^2 / m^2 + I + (O / n) m
-//   next             clamp(min(c, round(n*)), n - 1, n + 1), within [n_min, n_max]
+//   next             min(c, round(n*), n + 1), within [n_min, n_max]
 //
 // S counts features at T's grid scale; for thin features it grows about linearly with n (their
-// length in texels falls as 1/n, the texel count as 1/n^2), hence the predicted S * (n + 1) / n.
-// P1 is pass 1's work (it falls as 1/n^2), O the outline and layer-change work (bands that widen
-// as n), I the inner work (about constant). Work is counted in samples, which are exact on every
-// backend; with measured pass times the same split holds. One step a frame and the gap between
-// s_low and s_high keep a constant input from oscillating.
+// length in texels falls as 1/n, the texel count as 1/n^2), hence the predicted S * (n + 1) / n
+// and, when S is too high, the drop straight to the n where S would meet s_high: a view that
+// turns thin features towards the camera is answered in one frame, not one step a frame.
+// P1 is pass 1's work (it falls as 1/n^2), O the outline and layer-change work (bands that
+// widen as n), I the inner work (about constant). Work is counted in samples, which are exact
+// on every backend; with measured pass times the same split holds. Rising one step a frame and
+// the gap between s_low and s_high keep a constant input from oscillating.
 class AdaptiveController {
  public:
   explicit AdaptiveController(ControllerParams p = {});

@@ -41,16 +41,13 @@ int AdaptiveController::fastest_n(const FrameStats& s) const {
 
 int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
   const int n = n_;
-  // A couple of lone or tooth texels in a small T is noise, not evidence: S only lowers n
-  // once `min_count` of them are seen, and never keeps n from rising when there are none.
-  const std::uint64_t count = a.lone + a.tooth;
   int ceiling = n;
-  if (a.s > p_.s_high && count >= std::uint64_t(p_.min_count))
-    ceiling = n - 1;
-  else if (count == 0 || a.s * (n + 1) / n < p_.s_low)
+  if (a.s > p_.s_high)
+    ceiling = std::min(n - 1, int(std::floor(n * p_.s_high / a.s)));
+  else if (a.s * (n + 1) / n < p_.s_low)
     ceiling = n + 1;
-  const int target = std::min(ceiling, fastest_n(stats));
-  n_ = std::clamp(std::clamp(target, n - 1, n + 1), p_.n_min, p_.n_max);
+  const int target = std::min({ceiling, fastest_n(stats), n + 1});
+  n_ = std::clamp(target, p_.n_min, p_.n_max);
   return n_;
 }
 
