@@ -1,20 +1,18 @@
 #!/usr/bin/env bash
-# The GL benchmark on a real GPU (issue 4): builds Release with the benchmarks, checks GL parity
-# with the CPU reference, and runs the baseline against two-pass n = 1..10 at 1920x1080 on the
-# CT head (skin -400, bone 400) and the MRI brain. No network: the dependencies
-# (scripts/install_deps.sh) and the data (data/ct/cranium.nrrd, data/mri/ch2better.nii.gz, or
-# ISOCAST_DATA_DIR) must already be there. Writes gl_bench.csv and the logs to $OUT if set,
-# else to out/gpu_bench/.
+# The benchmark suite on a real GPU (issues 4 and 6): builds Release, checks GL parity with the
+# CPU reference, and runs `isocast bench` with bench/manifests/gpu.json on the GL backend
+# (1920x1080, n = 1..10 and auto, the scaling study up to 3840x2160, the VTK peers when VTK is
+# there). No network: the dependencies (scripts/install_deps.sh) and the data (data/, or
+# ISOCAST_DATA_DIR) must already be there. Writes the suite's outputs and the logs to $OUT if
+# set, else to out/gpu_bench/.
 #
-#   scripts/gpu_bench.sh [--size 1920x1080] [--reps 5] [--warmup 2] [--no-tests]
+#   scripts/gpu_bench.sh [--manifest FILE] [--no-tests]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-size=1920x1080 reps=5 warmup=2 tests=1
+manifest=bench/manifests/gpu.json tests=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
-    --size) size="$2"; shift 2 ;;
-    --reps) reps="$2"; shift 2 ;;
-    --warmup) warmup="$2"; shift 2 ;;
+    --manifest) manifest="$2"; shift 2 ;;
     --no-tests) tests=0; shift ;;
     *) echo "gpu_bench.sh: unknown option $1" >&2; exit 2 ;;
   esac
@@ -31,7 +29,7 @@ log="$out/gpu_bench.log"
 
 build=build-gpu-bench
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DISOCAST_WITH_GL=ON \
-  -DISOCAST_BUILD_BENCHMARKS=ON -DISOCAST_BUILD_TESTS=$([[ $tests == 1 ]] && echo ON || echo OFF) \
+  -DISOCAST_BUILD_TESTS=$([[ $tests == 1 ]] && echo ON || echo OFF) \
   >> "$log" 2>&1
 cmake --build "$build" -j"$(nproc)" >> "$log" 2>&1 || { tail -40 "$log"; exit 1; }
 
@@ -43,7 +41,9 @@ if [[ $tests == 1 ]]; then
   grep -E '^\[gl parity\]|FAILED' "$out/gl_parity.log" | tee -a "$log" || true
 fi
 
-"$build/bin/gl_bench" --data "$data" --size "$size" --n-max 10 --warmup "$warmup" \
-  --reps "$reps" --csv "$out/gl_bench.csv" 2>&1 | tee -a "$log"
-grep -q "GL renderer: llvmpipe" "$log" && echo "WARNING: the benchmark ran on llvmpipe, not a GPU" | tee -a "$log"
-echo "wrote $out/gl_bench.csv and $log"
+# The manifest's relative data paths resolve under $data.
+sed "s|\"data/|\"$data/|g" "$manifest" > "$out/manifest.json"
+"$build/bin/isocast" bench --manifest "$out/manifest.json" --backend gl --out "$out" 2>&1 |
+  tee -a "$log"
+grep -q "llvmpipe" "$out/results.csv" && echo "WARNING: the benchmark ran on llvmpipe, not a GPU" | tee -a "$log"
+echo "wrote $out/results.csv, table1.md and $log"

@@ -52,6 +52,7 @@ Volume read_dicom(const std::string& path, const LoadOptions& options = {});
 void write_nrrd(const Volume& volume, const std::string& path, bool gzip = true);
 
 void write_png(const std::string& path, const Image<Rgba8>& image);
+Image<Rgba8> read_png(const std::string& path);  // any PNG, as 8-bit RGBA
 // Float depth image; the format follows the extension: .pfm or .nrrd. Misses are +inf.
 void write_depth(const std::string& path, const Image<float>& depth);
 Image<float> read_depth(const std::string& path);  // for round-trip tests and tools

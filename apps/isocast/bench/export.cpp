@@ -1,0 +1,176 @@
+// CSV and JSON of a run: every measured figure, so that any table can be recomputed.
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "writers.h"
+
+namespace isocast::bench {
+namespace {
+
+std::string csv_text(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string history_text(const std::vector<int>& h) {
+  std::string s;
+  for (int n : h) {
+    if (!s.empty()) s += ' ';
+    s += std::to_string(n);
+  }
+  return s;
+}
+
+constexpr PixelClass kClasses[] = {PixelClass::Traced, PixelClass::Culled, PixelClass::Inner,
+                                   PixelClass::Outline, PixelClass::LayerChange};
+
+}  // namespace
+
+std::string rows_csv(const Results& r) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "model,paper,backend,renderer,view,width,height,method,n,auto_history,reps,min_ms,"
+       "median_ms,pass1_ms,pass2_ms,samples,samples_pass1,samples_pass2,samples_shading";
+  for (PixelClass c : kClasses) o << ",pixels_" << pixel_class_name(c);
+  for (PixelClass c : kClasses) o << ",samples_" << pixel_class_name(c);
+  o << ",hit_pixels,covered_pixels,limit_samples,efficiency,accel_time,accel_time_median,"
+       "accel_samples,hit_miss,hit_miss_share,layer_mismatch,max_depth_steps,mean_depth_steps,"
+       "max_color_error,mean_color_error,psnr_db,share_over_2,aux_s\n";
+  for (const Row& x : r.rows) {
+    const FrameStats& s = x.stats;
+    const Fidelity& f = x.fidelity;
+    o << csv_text(x.model) << "," << csv_text(x.paper) << "," << x.backend << ","
+      << csv_text(x.renderer) << "," << csv_text(x.view) << "," << x.width << "," << x.height << ","
+      << x.method << "," << x.n << "," << history_text(x.auto_history) << "," << x.time.ms.size()
+      << "," << x.time.min_ms << "," << x.time.median_ms << "," << s.time_pass1_ms << ","
+      << s.time_pass2_ms << "," << s.samples << "," << s.samples_pass1 << "," << s.samples_pass2
+      << "," << s.samples_shading;
+    for (PixelClass c : kClasses) o << "," << s.class_pixels[int(c)];
+    for (PixelClass c : kClasses) o << "," << s.class_samples[int(c)];
+    o << "," << s.hit_pixels << "," << x.covered_pixels << "," << x.limit_samples << ","
+      << x.efficiency << "," << x.accel_time << "," << x.accel_time_median << "," << x.accel_samples
+      << "," << f.hit_miss_mismatch << "," << f.hit_miss_share() << "," << f.layer_mismatch << ","
+      << f.max_depth_error_steps << "," << f.mean_depth_error_steps << "," << f.max_color_error
+      << "," << f.mean_color_error << ","
+      << (std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db)) << "," << f.share_over_2 << ","
+      << (s.aux_analyzed ? s.aux.s : 0.0) << "\n";
+  }
+  return o.str();
+}
+
+std::string scaling_csv(const Results& r) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "axis,model,backend,width,height,dim_x,dim_y,dim_z,voxels,n,covered_pixels,baseline_ms,"
+       "twopass_ms,baseline_samples,twopass_samples,pass1_samples,pass2_samples,hit_miss\n";
+  for (const ScalingRow& x : r.scaling)
+    o << x.axis << "," << csv_text(x.model) << "," << x.backend << "," << x.width << "," << x.height
+      << "," << x.dims[0] << "," << x.dims[1] << "," << x.dims[2] << ","
+      << x.dims[0] * x.dims[1] * x.dims[2] << "," << x.n << "," << x.covered_pixels << ","
+      << x.baseline_ms << "," << x.twopass_ms << "," << x.baseline_samples << ","
+      << x.twopass_samples << "," << x.pass1_samples << "," << x.pass2_samples << "," << x.hit_miss
+      << "\n";
+  return o.str();
+}
+
+std::string peers_csv(const Results& r) {
+  std::ostringstream o;
+  o.precision(10);
+  o << "model,view,mode,width,height,available,reason,vtk_version,renderer,min_ms,median_ms,"
+       "extract_ms,triangles,mismatch_share,ours_auto_ms,ours_baseline_ms\n";
+  for (const PeerRow& x : r.peers)
+    o << csv_text(x.model) << "," << csv_text(x.view) << "," << x.mode << "," << x.width << ","
+      << x.height << "," << (x.available ? 1 : 0) << "," << csv_text(x.reason) << ","
+      << csv_text(x.vtk_version) << "," << csv_text(x.renderer) << "," << x.min_ms << ","
+      << x.median_ms << "," << x.extract_ms << "," << x.triangles << "," << x.mismatch_share << ","
+      << x.ours_auto_ms << "," << x.ours_baseline_ms << "\n";
+  return o.str();
+}
+
+std::string results_json(const Results& r) {
+  nlohmann::ordered_json j;
+  j["manifest"] = r.manifest;
+  j["name"] = r.manifest_name;
+  j["command"] = r.command;
+  j["date"] = r.date;
+  j["machine"] = r.machine;
+  j["renderers"] = r.renderers;
+  j["wall_s"] = r.wall_s;
+  j["skipped"] = r.skipped;
+  j["rows"] = nlohmann::ordered_json::array();
+  for (const Row& x : r.rows) {
+    nlohmann::ordered_json e;
+    e["model"] = x.model;
+    e["paper"] = x.paper;
+    e["backend"] = x.backend;
+    e["renderer"] = x.renderer;
+    e["view"] = x.view;
+    e["width"] = x.width;
+    e["height"] = x.height;
+    e["method"] = x.method;
+    e["n"] = x.n;
+    if (!x.auto_history.empty()) e["auto_history"] = x.auto_history;
+    e["time_ms"] = {{"all", x.time.ms}, {"min", x.time.min_ms}, {"median", x.time.median_ms}};
+    e["stats"] = nlohmann::ordered_json::parse(x.stats.to_json());
+    e["covered_pixels"] = x.covered_pixels;
+    e["limit_samples"] = x.limit_samples;
+    e["efficiency"] = x.efficiency;
+    e["accel_time"] = x.accel_time;
+    e["accel_time_median"] = x.accel_time_median;
+    e["accel_samples"] = x.accel_samples;
+    e["fidelity"] = nlohmann::ordered_json::parse(x.fidelity.to_json());
+    j["rows"].push_back(e);
+  }
+  j["scaling"] = nlohmann::ordered_json::array();
+  for (const ScalingRow& x : r.scaling)
+    j["scaling"].push_back({{"axis", x.axis},
+                            {"model", x.model},
+                            {"backend", x.backend},
+                            {"width", x.width},
+                            {"height", x.height},
+                            {"dims", {x.dims[0], x.dims[1], x.dims[2]}},
+                            {"n", x.n},
+                            {"covered_pixels", x.covered_pixels},
+                            {"baseline_ms", x.baseline_ms},
+                            {"twopass_ms", x.twopass_ms},
+                            {"baseline_samples", x.baseline_samples},
+                            {"twopass_samples", x.twopass_samples},
+                            {"pass1_samples", x.pass1_samples},
+                            {"pass2_samples", x.pass2_samples},
+                            {"hit_miss", x.hit_miss}});
+  j["peers"] = nlohmann::ordered_json::array();
+  for (const PeerRow& x : r.peers) {
+    nlohmann::ordered_json e{{"model", x.model}, {"view", x.view},     {"mode", x.mode},
+                             {"width", x.width}, {"height", x.height}, {"available", x.available}};
+    if (x.available) {
+      e["vtk_version"] = x.vtk_version;
+      e["renderer"] = x.renderer;
+      e["min_ms"] = x.min_ms;
+      e["median_ms"] = x.median_ms;
+      e["extract_ms"] = x.extract_ms;
+      e["triangles"] = x.triangles;
+      e["mismatch_share"] = x.mismatch_share < 0 ? nlohmann::ordered_json(nullptr)
+                                                 : nlohmann::ordered_json(x.mismatch_share);
+    } else {
+      e["reason"] = x.reason;
+    }
+    e["ours_auto_ms"] = x.ours_auto_ms;
+    e["ours_baseline_ms"] = x.ours_baseline_ms;
+    j["peers"].push_back(e);
+  }
+  j["targets"] = nlohmann::ordered_json::array();
+  for (const Targets& t : targets(r))
+    j["targets"].push_back({{"backend", t.backend},
+                            {"size", t.size},
+                            {"mean_auto_accel", t.mean_auto_accel},
+                            {"models", t.models},
+                            {"accel_met", t.accel_met},
+                            {"vtk", t.vtk}});
+  j["sheets"] = r.sheets;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace isocast::bench

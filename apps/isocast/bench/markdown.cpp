@@ -1,0 +1,338 @@
+// The Markdown tables: the paper's Table 1 (acceleration against n, one row per model) with the
+// fidelity beside it, per backend and image size; samples; auto and efficiency; the targets;
+// scaling; peers. Per model and n a cell is the mean over the views (fidelity: the worst view).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "writers.h"
+
+namespace isocast::bench {
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string size_text(int w, int h) {
+  return std::to_string(w) + "x" + std::to_string(h);
+}
+
+// The rows of one backend and image size, by model (in run order) and configuration.
+struct Group {
+  std::string backend, size;
+  std::vector<std::string> models;
+  std::vector<int> ns;
+  std::map<std::string, std::string> paper;
+  // model -> "baseline" | "n=K" | "auto" -> rows (one per view)
+  std::map<std::string, std::map<std::string, std::vector<const Row*>>> cells;
+};
+
+std::string key_of(const Row& r) {
+  return r.method == "twopass" ? "n=" + std::to_string(r.n) : r.method;
+}
+
+std::vector<Group> groups(const Results& r) {
+  std::vector<Group> out;
+  for (const Row& x : r.rows) {
+    const std::string size = size_text(x.width, x.height);
+    auto g = std::find_if(out.begin(), out.end(),
+                          [&](const Group& y) { return y.backend == x.backend && y.size == size; });
+    if (g == out.end()) {
+      out.push_back({x.backend, size, {}, {}, {}, {}});
+      g = out.end() - 1;
+    }
+    if (std::find(g->models.begin(), g->models.end(), x.model) == g->models.end())
+      g->models.push_back(x.model);
+    if (x.method == "twopass" && std::find(g->ns.begin(), g->ns.end(), x.n) == g->ns.end())
+      g->ns.push_back(x.n);
+    g->paper[x.model] = x.paper;
+    g->cells[x.model][key_of(x)].push_back(&x);
+  }
+  return out;
+}
+
+template <class F>
+double mean(const std::vector<const Row*>& rows, F f) {
+  double s = 0;
+  for (const Row* x : rows) s += f(*x);
+  return rows.empty() ? 0 : s / double(rows.size());
+}
+
+template <class F>
+double worst(const std::vector<const Row*>& rows, F f) {
+  double s = 0;
+  for (const Row* x : rows) s = std::max(s, f(*x));
+  return s;
+}
+
+double min_psnr(const std::vector<const Row*>& rows) {
+  double p = INFINITY;
+  for (const Row* x : rows) p = std::min(p, x->fidelity.psnr_db);
+  return p;
+}
+
+std::string psnr_text(double p) {
+  return std::isinf(p) ? "identical" : fmt("%.1f", p);
+}
+
+std::string views_of(const Group& g) {
+  std::string v;
+  for (const Row* x : g.cells.at(g.models.front()).at("baseline"))
+    v += (v.empty() ? "" : ", ") + x->view;
+  return v;
+}
+
+// One table with a column per n (and auto): `cell` formats the rows of one model and config.
+template <class Cell>
+void n_table(std::ostringstream& o, const Group& g, const std::string& title, Cell cell,
+             bool with_mean) {
+  const bool has_auto = g.cells.at(g.models.front()).count("auto") > 0;
+  o << title << "\n\n| model | paper's model |";
+  for (int n : g.ns) o << " n=" << n << " |";
+  if (has_auto) o << " auto |";
+  o << "\n|---|---|";
+  for (std::size_t i = 0; i < g.ns.size() + (has_auto ? 1 : 0); ++i) o << "---|";
+  o << "\n";
+  std::vector<double> sums(g.ns.size() + 1, 0);
+  for (const std::string& m : g.models) {
+    const auto& c = g.cells.at(m);
+    o << "| " << m << " | " << g.paper.at(m) << " |";
+    for (std::size_t i = 0; i < g.ns.size(); ++i) {
+      const auto it = c.find("n=" + std::to_string(g.ns[i]));
+      o << " " << (it == c.end() ? "" : cell(it->second, sums[i])) << " |";
+    }
+    if (has_auto) o << " " << cell(c.at("auto"), sums.back()) << " |";
+    o << "\n";
+  }
+  if (with_mean) {
+    o << "| **mean** | |";
+    for (std::size_t i = 0; i < g.ns.size(); ++i)
+      o << " **" << fmt("%.2f", sums[i] / double(g.models.size())) << "** |";
+    if (has_auto) o << " **" << fmt("%.2f", sums.back() / double(g.models.size())) << "** |";
+    o << "\n";
+  }
+  o << "\n";
+}
+
+}  // namespace
+
+std::vector<Targets> targets(const Results& r) {
+  std::vector<Targets> out;
+  const std::vector<Group> gs = groups(r);
+  for (const Group& g : gs) {
+    // The largest image size of this backend.
+    int pixels = 0;
+    for (const Group& h : gs)
+      if (h.backend == g.backend) {
+        int w = 0, hh = 0;
+        std::sscanf(h.size.c_str(), "%dx%d", &w, &hh);
+        pixels = std::max(pixels, w * hh);
+      }
+    int w = 0, h = 0;
+    std::sscanf(g.size.c_str(), "%dx%d", &w, &h);
+    if (w * h != pixels) continue;
+    Targets t;
+    t.backend = g.backend;
+    t.size = g.size;
+    double sum = 0;
+    for (const std::string& m : g.models) {
+      const auto& c = g.cells.at(m);
+      if (!c.count("auto")) continue;
+      sum += mean(c.at("auto"), [](const Row& x) { return x.accel_time; });
+      ++t.models;
+    }
+    if (t.models == 0) continue;
+    t.mean_auto_accel = sum / t.models;
+    t.accel_met = t.mean_auto_accel >= 8;
+    // VTK: our auto against VTK's ray cast isosurface at the peer's size, on every model.
+    int compared = 0, faster = 0;
+    std::string why, sizes;
+    for (const PeerRow& p : r.peers) {
+      if (p.mode != "raycast" || p.ours_auto_ms <= 0) continue;
+      if (!p.available) {
+        why = p.reason;
+        continue;
+      }
+      ++compared;
+      faster += p.ours_auto_ms < p.min_ms;
+      const std::string s = size_text(p.width, p.height);
+      if (sizes.find(s) == std::string::npos) sizes += (sizes.empty() ? "" : ", ") + s;
+    }
+    if (compared == 0)
+      t.vtk = r.peers.empty() ? "not run (peers off)" : "unverified (" + why + ")";
+    else
+      t.vtk = std::string(faster == compared ? "met" : "not met") + " (" + std::to_string(faster) +
+              " of " + std::to_string(compared) + " models faster, at " + sizes + ")";
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::string table1_markdown(const Results& r) {
+  std::ostringstream o;
+  for (const Group& g : groups(r)) {
+    const std::string where = "backend " + g.backend + ", " + g.size + ", views " + views_of(g);
+    n_table(
+        o, g,
+        "**Table 1: acceleration in time** (baseline / two-pass, fastest of the repetitions; " +
+            where + ")",
+        [](const std::vector<const Row*>& rows, double& sum) {
+          const double v = mean(rows, [](const Row& x) { return x.accel_time; });
+          sum += v;
+          return fmt("%.2f", v);
+        },
+        true);
+    n_table(
+        o, g,
+        "**Fidelity beside it: hit/miss mismatches, % of pixels** (worst view; " + where + ")",
+        [](const std::vector<const Row*>& rows, double&) {
+          return fmt("%.4f",
+                     100 * worst(rows, [](const Row& x) { return x.fidelity.hit_miss_share(); }));
+        },
+        false);
+    n_table(
+        o, g, "**Acceleration in samples** (baseline / two-pass volume samples; " + where + ")",
+        [](const std::vector<const Row*>& rows, double& sum) {
+          const double v = mean(rows, [](const Row& x) { return x.accel_samples; });
+          sum += v;
+          return fmt("%.2f", v);
+        },
+        true);
+    const bool has_auto = g.cells.at(g.models.front()).count("auto") > 0;
+    o << "**Per model** (" << where
+      << "): baseline cost, the adaptive n, fidelity, efficiency against the limit "
+         "(samples / (covered pixels x (1 + refinement steps)))\n\n"
+         "| model | baseline ms (min / median) | baseline samples/px | auto n | auto ms (min / "
+         "median) | auto speed-up time (median) | hit/miss px | layer px | max depth steps | "
+         "PSNR dB | efficiency baseline | efficiency auto | best fixed n (speed-up) |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const std::string& m : g.models) {
+      const auto& c = g.cells.at(m);
+      const auto& base = c.at("baseline");
+      std::string best = "";
+      double best_v = 0;
+      for (int n : g.ns) {
+        const auto it = c.find("n=" + std::to_string(n));
+        if (it == c.end()) continue;
+        const double v = mean(it->second, [](const Row& x) { return x.accel_time; });
+        if (v > best_v) best_v = v, best = std::to_string(n);
+      }
+      const double px = double(base.front()->width) * base.front()->height;
+      o << "| " << m << " | " << fmt("%.1f", mean(base, [](const Row& x) { return x.time.min_ms; }))
+        << " / " << fmt("%.1f", mean(base, [](const Row& x) { return x.time.median_ms; })) << " | "
+        << fmt("%.1f", mean(base, [&](const Row& x) { return double(x.stats.samples) / px; }))
+        << " | ";
+      if (has_auto) {
+        const auto& a = c.at("auto");
+        std::string ns;
+        for (const Row* x : a) {
+          if (!ns.empty()) ns += ", ";
+          ns += std::to_string(x->n);
+        }
+        o << ns << " | " << fmt("%.1f", mean(a, [](const Row& x) { return x.time.min_ms; }))
+          << " / " << fmt("%.1f", mean(a, [](const Row& x) { return x.time.median_ms; })) << " | "
+          << fmt("%.2f", mean(a, [](const Row& x) { return x.accel_time_median; })) << " | "
+          << fmt("%.0f",
+                 worst(a, [](const Row& x) { return double(x.fidelity.hit_miss_mismatch); }))
+          << " | "
+          << fmt("%.0f", worst(a, [](const Row& x) { return double(x.fidelity.layer_mismatch); }))
+          << " | "
+          << fmt("%.2f", worst(a, [](const Row& x) { return x.fidelity.max_depth_error_steps; }))
+          << " | " << psnr_text(min_psnr(a)) << " | "
+          << fmt("%.2f", mean(base, [](const Row& x) { return x.efficiency; })) << " | "
+          << fmt("%.2f", mean(a, [](const Row& x) { return x.efficiency; })) << " | ";
+      } else {
+        o << "| | | | | | | " << fmt("%.2f", mean(base, [](const Row& x) { return x.efficiency; }))
+          << " |  | ";
+      }
+      o << best << " (" << fmt("%.2f", best_v) << ") |\n";
+    }
+    o << "\n";
+  }
+  for (const Targets& t : targets(r))
+    o << "**Targets** (" << t.backend << ", " << t.size << "): two-pass auto "
+      << fmt("%.2f", t.mean_auto_accel) << "x faster than the baseline on average over " << t.models
+      << " models (target 8x: " << (t.accel_met ? "met" : "not met")
+      << "); faster than VTK's isosurface ray casting on every model: " << t.vtk << ".\n\n";
+  return o.str();
+}
+
+std::string scaling_markdown(const Results& r) {
+  if (r.scaling.empty()) return "";
+  std::ostringstream o;
+  for (const char* axis : {"image", "volume"}) {
+    std::vector<const ScalingRow*> rows;
+    for (const ScalingRow& x : r.scaling)
+      if (x.axis == axis) rows.push_back(&x);
+    if (rows.empty()) continue;
+    const ScalingRow& first = *rows.front();
+    o << "**Scaling with " << (std::string(axis) == "image" ? "image size" : "volume size")
+      << "** (" << first.model << ", backend " << first.backend << ", two-pass n = " << first.n
+      << "; growth is against the first row)\n\n"
+      << "| image | volume | covered px | baseline ms | baseline samples | two-pass ms | "
+         "two-pass samples (pass 1 + pass 2) | two-pass samples / covered px | growth: "
+         "covered px | voxels | baseline ms | two-pass ms | two-pass samples | hit/miss px |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    const double v0 = double(first.dims[0]) * first.dims[1] * first.dims[2];
+    for (const ScalingRow* x : rows) {
+      const double vox = double(x->dims[0]) * x->dims[1] * x->dims[2];
+      o << "| " << size_text(x->width, x->height) << " | " << x->dims[0] << "x" << x->dims[1] << "x"
+        << x->dims[2] << " | " << x->covered_pixels << " | " << fmt("%.1f", x->baseline_ms) << " | "
+        << x->baseline_samples << " | " << fmt("%.1f", x->twopass_ms) << " | " << x->twopass_samples
+        << " (" << x->pass1_samples << " + " << x->pass2_samples << ") | "
+        << fmt("%.1f", x->covered_pixels ? double(x->twopass_samples) / x->covered_pixels : 0)
+        << " | "
+        << fmt("%.2f", double(x->covered_pixels) / std::max<double>(1, first.covered_pixels))
+        << " | " << fmt("%.2f", vox / v0) << " | "
+        << fmt("%.2f", x->baseline_ms / std::max(first.baseline_ms, 1e-9)) << " | "
+        << fmt("%.2f", x->twopass_ms / std::max(first.twopass_ms, 1e-9)) << " | "
+        << fmt("%.2f", double(x->twopass_samples) / std::max<double>(1, first.twopass_samples))
+        << " | " << x->hit_miss << " |\n";
+    }
+    const ScalingRow& last = *rows.back();
+    auto growth = [](double a, double b) { return fmt("%.2f", b / std::max(a, 1e-9)); };
+    o << "\nFrom the first row to the last: "
+      << growth(v0, double(last.dims[0]) * last.dims[1] * last.dims[2]) << "x the voxels, "
+      << growth(double(first.width) * first.height, double(last.width) * last.height)
+      << "x the pixels, " << growth(first.covered_pixels, last.covered_pixels)
+      << "x the covered pixels; the baseline's samples grew "
+      << growth(first.baseline_samples, last.baseline_samples) << "x (time "
+      << growth(first.baseline_ms, last.baseline_ms) << "x), two-pass's "
+      << growth(first.twopass_samples, last.twopass_samples) << "x (pass 1 "
+      << growth(first.pass1_samples, last.pass1_samples) << "x, pass 2 "
+      << growth(first.pass2_samples, last.pass2_samples) << "x; time "
+      << growth(first.twopass_ms, last.twopass_ms) << "x).\n\n";
+  }
+  return o.str();
+}
+
+std::string peers_markdown(const Results& r) {
+  if (r.peers.empty()) return "";
+  std::ostringstream o;
+  o << "**Peers** (VTK through scripts/vtk_peer.py; hit/miss against our baseline)\n\n"
+       "| model | view | size | VTK mode | VTK ms (min / median) | extract ms | triangles | "
+       "hit/miss % | our auto ms | our baseline ms | note |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const PeerRow& p : r.peers) {
+    o << "| " << p.model << " | " << p.view << " | " << size_text(p.width, p.height) << " | "
+      << p.mode << " | ";
+    if (p.available)
+      o << fmt("%.1f", p.min_ms) << " / " << fmt("%.1f", p.median_ms) << " | "
+        << (p.mode == "contour" ? fmt("%.1f", p.extract_ms) : "") << " | "
+        << (p.mode == "contour" ? std::to_string(p.triangles) : "") << " | "
+        << (p.mismatch_share < 0 ? "size differs" : fmt("%.3f", 100 * p.mismatch_share)) << " | ";
+    else
+      o << " | | | | ";
+    o << fmt("%.1f", p.ours_auto_ms) << " | " << fmt("%.1f", p.ours_baseline_ms) << " | "
+      << (p.available ? p.vtk_version + ", " + p.renderer : "skipped: " + p.reason) << " |\n";
+  }
+  o << "\n";
+  return o.str();
+}
+
+}  // namespace isocast::bench

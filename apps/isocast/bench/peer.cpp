@@ -1,0 +1,163 @@
+#include "peer.h"
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "isocast/error.h"
+#include "isocast/io.h"
+
+namespace isocast::bench {
+namespace {
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+std::string triple(Vec3 v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.9g,%.9g,%.9g", v.x, v.y, v.z);
+  return buf;
+}
+
+// The last line of the peer's log, for a failure message.
+std::string last_line(const std::string& path) {
+  std::ifstream f(path);
+  std::string line, last;
+  while (std::getline(f, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+}  // namespace
+
+VtkCamera vtk_camera(const Volume& volume, const Camera& c) {
+  const Vec3 s = volume.geometry().spacing;
+  auto point = [&](Vec3 w) { return hadamard(s, volume.to_index(w)); };
+  // Directions map by the linear part only: the difference of two mapped points.
+  auto direction = [&](Vec3 d) { return point(c.eye + d) - point(c.eye); };
+  Vec3 lo, hi;
+  volume.world_bounds(lo, hi);
+  const double distance = std::max(dot((lo + hi) * 0.5 - c.eye, c.forward), 1e-6);
+  VtkCamera v;
+  v.eye = point(c.eye);
+  v.focal = point(c.eye + c.forward * distance);
+  v.up = normalize(direction(c.up));
+  v.orthographic = c.orthographic;
+  v.view_angle_deg = 2 * std::atan(c.half_height) * 180 / 3.14159265358979323846;
+  v.parallel_scale = c.half_height;
+  v.mirrored = determinant(volume.geometry().direction) < 0;
+  return v;
+}
+
+std::string write_peer_raw(const Volume& volume, const std::string& path) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw InputError(path + ": cannot write the peer's raw volume");
+  const ScalarType t = volume.type();
+  const bool native = t == ScalarType::UInt8 || t == ScalarType::Int8 || t == ScalarType::UInt16 ||
+                      t == ScalarType::Int16 || t == ScalarType::Float32;
+  if (native) {
+    f.write(static_cast<const char*>(volume.data()), std::streamsize(volume.byte_size()));
+  } else {
+    visit_scalar(volume, [&](const auto* src) {
+      std::vector<float> chunk;
+      const std::size_t count = volume.voxel_count(), step = std::size_t(1) << 20;
+      for (std::size_t p = 0; p < count; p += step) {
+        chunk.assign(src + p, src + std::min(count, p + step));
+        f.write(reinterpret_cast<const char*>(chunk.data()),
+                std::streamsize(chunk.size() * sizeof(float)));
+      }
+    });
+  }
+  if (!f) throw InputError(path + ": cannot write the peer's raw volume");
+  return native ? scalar_name(t) : "float32";
+}
+
+double hit_miss_share(const Image<Rgba8>& peer, const Frame& ours, bool mirrored) {
+  const int w = ours.color.width, h = ours.color.height;
+  if (peer.width != w || peer.height != h) return -1;
+  std::uint64_t differ = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Rgba8 p = peer.at(mirrored ? w - 1 - x : x, y);
+      const bool peer_hit = p.r != 0 || p.g != 0 || p.b != 0;
+      differ += peer_hit != (ours.layer.at(x, y) != kMissLayer);
+    }
+  return double(differ) / (double(w) * h);
+}
+
+PeerRow run_peer(const PeerJob& job, const Volume& volume, const Camera& camera,
+                 const std::vector<Surface>& surfaces, const Frame& ours) {
+  PeerRow row;
+  row.mode = job.mode;
+  row.width = camera.width;
+  row.height = camera.height;
+  if (!std::filesystem::exists(job.script)) {
+    row.reason = job.script + " not found";
+    row.unavailable = true;
+    return row;
+  }
+  const VtkCamera vc = vtk_camera(volume, camera);
+  const Dims d = volume.dims();
+  const Vec3 s = volume.geometry().spacing;
+  const std::string png = job.work_prefix + ".png", json = job.work_prefix + ".json",
+                    log = job.work_prefix + ".log";
+  // Every value as --option=VALUE: argparse takes "-12.5,3,4" after a space for an option.
+  std::ostringstream cmd;
+  cmd << quote(job.python) << " " << quote(job.script) << " --mode=" << job.mode
+      << " --raw=" << quote(job.raw_path) << " --dims=" << d[0] << "," << d[1] << "," << d[2]
+      << " --type=" << job.raw_type << " --spacing=" << triple(s);
+  for (const Surface& sf : surfaces) cmd << " --isovalue=" << sf.value;
+  cmd << " --eye=" << triple(vc.eye) << " --focal=" << triple(vc.focal)
+      << " --up=" << triple(vc.up);
+  if (vc.orthographic)
+    cmd << " --parallel-scale=" << vc.parallel_scale;
+  else
+    cmd << " --view-angle=" << vc.view_angle_deg;
+  cmd << " --size=" << camera.width << "x" << camera.height << " --frames=" << job.frames
+      << " --warmup=" << job.warmup << " --png=" << quote(png) << " --json=" << quote(json) << " > "
+      << quote(log) << " 2>&1";
+  std::filesystem::remove(json);
+  const int status = std::system(cmd.str().c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  nlohmann::json j;
+  if (std::ifstream f(json); f) {
+    try {
+      f >> j;
+    } catch (const nlohmann::json::exception&) {
+      j = nullptr;
+    }
+  }
+  if (code != 0 || !j.is_object() || !j.value("available", false)) {
+    row.unavailable = code == 3;
+    const std::string said = j.is_object() ? j.value("reason", "") : "";
+    row.reason = !said.empty() ? said
+                 : code == 3   ? "VTK or a display is unavailable"
+                               : "exit status " + std::to_string(code) + ": " + last_line(log);
+    return row;
+  }
+  try {
+    row.vtk_version = j.value("vtk_version", "");
+    row.renderer = j.value("renderer", "");
+    row.min_ms = j.value("min_ms", 0.0);
+    row.median_ms = j.value("median_ms", 0.0);
+    row.extract_ms = j.value("extract_ms", 0.0);
+    row.triangles = j.value("triangles", std::uint64_t(0));
+  } catch (const nlohmann::json::exception& e) {
+    row.reason = json + ": " + e.what();
+    return row;
+  }
+  row.available = true;
+  if (std::filesystem::exists(png))
+    row.mismatch_share = hit_miss_share(read_png(png), ours, vc.mirrored);
+  return row;
+}
+
+}  // namespace isocast::bench

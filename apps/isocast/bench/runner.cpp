@@ -1,0 +1,453 @@
+#include "runner.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "../backend.h"
+#include "../volume_source.h"
+#include "isocast/adaptive.h"
+#include "isocast/error.h"
+#include "isocast/fidelity.h"
+#ifdef ISOCAST_HAS_GL
+#include "isocast/gl.h"
+#endif
+#include "isocast/io.h"
+#include "machine.h"
+#include "peer.h"
+#include "progress.h"
+#include "resample.h"
+#include "sheet.h"
+
+namespace isocast::bench {
+namespace {
+
+bool is_builtin(const std::string& file) {
+  return file.rfind("builtin:", 0) == 0;
+}
+
+bool wanted(const RunOptions& o, const ModelSpec& m) {
+  return o.only.empty() || std::find(o.only.begin(), o.only.end(), m.name) != o.only.end();
+}
+
+std::vector<std::string> backends_of(const Manifest& m, const RunOptions& o) {
+  return o.backend ? std::vector<std::string>{*o.backend} : m.backends;
+}
+
+const std::vector<ViewSpec>& views_of(const Manifest& m, const ModelSpec& model) {
+  return model.views.empty() ? m.views : model.views;
+}
+
+bool peers_on(const Manifest& m, const RunOptions& o) {
+  return o.peers.value_or(m.peers.enabled);
+}
+
+bool peer_size(const Manifest& m, const ImageSize& s) {
+  return m.peers.sizes.empty() ||
+         std::find(m.peers.sizes.begin(), m.peers.sizes.end(), s) != m.peers.sizes.end();
+}
+
+// Relative cost of one configuration, for the ETA: pixels times renders, two-pass at n >= 2
+// counted at a quarter of a full march (the measured speed-ups are 3-10x).
+double cost(const ImageSize& s, int renders, bool full_march) {
+  return double(s.width) * s.height * renders * (full_march ? 1.0 : 0.25);
+}
+
+Camera camera_for(const Volume& v, const ViewSpec& view, const ModelSpec& model, ImageSize size) {
+  CameraParams p = view.camera;
+  p.width = size.width;
+  p.height = size.height;
+  p.zoom *= model.zoom;
+  return make_orbit_camera(v, p);
+}
+
+Volume load_model(const ModelSpec& m) {
+  if (is_builtin(m.file)) return cli::open_volume(m.file, {}, m.builtin_size).volume;
+  LoadOptions load;
+  load.raw = m.raw;
+  return load_volume(m.file, load);
+}
+
+struct Measured {
+  Frame frame;  // the counting render
+  Timing time;
+};
+
+// The first render counts samples (RenderSettings::collect_stats) and warms up; `warmup - 1`
+// more are untimed; `reps` timed renders of the fast path follow. With warmup 0 the counting
+// render is the first timed one. GL drivers that compile on first dispatch do it on a 16x16
+// frame of both variants first.
+Measured measure(Renderer& r, bool gl, const Volume& v, const Camera& c, RenderSettings s,
+                 int warmup, int reps) {
+  if (gl) {
+    Camera tiny = c;
+    tiny.width = tiny.height = 16;
+    for (bool stats : {false, true}) {
+      s.collect_stats = stats;
+      r.render(v, tiny, s);
+    }
+  }
+  Measured m;
+  s.collect_stats = true;
+  m.frame = r.render(v, c, s);
+  std::vector<double> ms;
+  if (warmup == 0) ms.push_back(m.frame.stats.time_ms);
+  s.collect_stats = false;
+  for (int i = 1; i < warmup; ++i) r.render(v, c, s);
+  while (int(ms.size()) < reps) ms.push_back(r.render(v, c, s).stats.time_ms);
+  m.time = make_timing(ms);
+  return m;
+}
+
+Row make_row(const ModelSpec& model, const std::string& backend, const ViewSpec& view,
+             const std::string& method, const Measured& m, const Measured& base, int refine) {
+  Row row;
+  row.model = model.name;
+  row.paper = model.paper;
+  row.backend = backend;
+  row.renderer = renderer_description(m.frame.stats);
+  row.view = view.name;
+  row.width = m.frame.stats.width;
+  row.height = m.frame.stats.height;
+  row.method = method;
+  row.n = method == "baseline" ? 0 : m.frame.stats.n;
+  row.time = m.time;
+  row.stats = m.frame.stats;
+  row.covered_pixels = base.frame.stats.hit_pixels;
+  row.limit_samples = double(row.covered_pixels) * (1 + refine);
+  row.efficiency = row.limit_samples > 0 ? double(row.stats.samples) / row.limit_samples : 0;
+  row.accel_time = row.time.min_ms > 0 ? base.time.min_ms / row.time.min_ms : 0;
+  row.accel_time_median = row.time.median_ms > 0 ? base.time.median_ms / row.time.median_ms : 0;
+  row.accel_samples =
+      row.stats.samples ? double(base.frame.stats.samples) / double(row.stats.samples) : 0;
+  row.fidelity = compare_frames(m.frame, base.frame, base.frame.stats.step);
+  return row;
+}
+
+// The steps of a run, in order; run_suite walks the same list.
+struct Step {
+  enum Kind { Config, Sheet, ImageScaling, VolumeScaling, Peer } kind;
+  const ModelSpec* model = nullptr;
+  std::string backend;
+  ImageSize size;
+  const ViewSpec* view = nullptr;
+  int volume_n = 0;
+  double work = 0;
+};
+
+// A GL backend on a GPU (not a software rasteriser): the scaling study adds its GPU sizes.
+bool on_gpu(const std::string& backend) {
+#ifdef ISOCAST_HAS_GL
+  std::string info;
+  return backend != "cpu" && gl_available(&info) && info.find("llvmpipe") == std::string::npos &&
+         info.find("softpipe") == std::string::npos;
+#else
+  (void)backend;
+  return false;
+#endif
+}
+
+std::vector<Step> steps_of(const Manifest& m, const RunOptions& o) {
+  std::vector<Step> steps;
+  const int per = std::max(m.warmup, 1) + m.reps - (m.warmup == 0 ? 1 : 0);
+  const std::vector<std::string> backends = backends_of(m, o);
+  for (const ModelSpec& model : m.models) {
+    if (!wanted(o, model)) continue;
+    for (const std::string& b : backends)
+      for (const ImageSize& size : m.sizes)
+        for (const ViewSpec& view : views_of(m, model)) {
+          // The baseline, each n, auto: one step for the lot, as they share the baseline.
+          double w = cost(size, per, true);
+          for (int n : m.n) w += cost(size, per, n == 1);
+          if (m.n_auto) w += cost(size, per + m.auto_frames / 2, false);
+          steps.push_back({Step::Config, &model, b, size, &view, 0, w});
+          if (b == backends.front() && &view == &views_of(m, model).front() && peers_on(m, o) &&
+              peer_size(m, size))
+            steps.push_back({Step::Peer, &model, b, size, &view, 0,
+                             cost(size, int(m.peers.modes.size()) * m.peers.frames, true)});
+        }
+    if (!m.sheet_n.empty())
+      steps.push_back(
+          {Step::Sheet, &model, backends.front(), m.sheet_size, &views_of(m, model).front(), 0,
+           cost(m.sheet_size, 1, true) + cost(m.sheet_size, int(m.sheet_n.size()), false)});
+  }
+  if (m.scaling && o.scaling) {
+    const ScalingSpec& sc = *m.scaling;
+    const ModelSpec* model = nullptr;
+    for (const ModelSpec& x : m.models)
+      if (x.name == sc.model) model = &x;
+    const int per_s = std::max(m.warmup, 1) + sc.reps;
+    std::vector<ImageSize> sizes = sc.image_sizes;
+    if (on_gpu(backends.front()))
+      sizes.insert(sizes.end(), sc.gpu_image_sizes.begin(), sc.gpu_image_sizes.end());
+    for (const ImageSize& size : sizes)
+      steps.push_back({Step::ImageScaling, model, backends.front(), size,
+                       &views_of(m, *model).front(), 0,
+                       cost(size, per_s, true) + cost(size, per_s, false)});
+    for (int n : sc.volume_sizes)
+      steps.push_back({Step::VolumeScaling, model, backends.front(), sc.volume_image_size,
+                       &views_of(m, *model).front(), n,
+                       cost(sc.volume_image_size, per_s, true) * n / 256.0});
+  }
+  return steps;
+}
+
+void check_files(const Manifest& m, const RunOptions& o, std::vector<std::string>& skipped,
+                 std::vector<const ModelSpec*>& missing) {
+  for (const ModelSpec& model : m.models) {
+    if (!wanted(o, model) || is_builtin(model.file) || std::filesystem::exists(model.file))
+      continue;
+    if (!model.optional)
+      throw InputError(m.path + ": model '" + model.name + "': " + model.file +
+                       " not found (scripts/fetch_data.sh fetches the sample scans; mark a "
+                       "model \"optional\": true to skip it when its file is missing)");
+    skipped.push_back(model.name + ": " + model.file + " not found");
+    missing.push_back(&model);
+  }
+  for (const std::string& name : o.only)
+    if (std::none_of(m.models.begin(), m.models.end(),
+                     [&](const ModelSpec& x) { return x.name == name; }))
+      throw InputError("--only " + name + ": " + m.path + " has no such model");
+}
+
+}  // namespace
+
+std::string slug(const std::string& name) {
+  std::string s;
+  for (char c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      s += char(std::tolower(static_cast<unsigned char>(c)));
+    else if (!s.empty() && s.back() != '-')
+      s += '-';
+  }
+  while (!s.empty() && s.back() == '-') s.pop_back();
+  return s.empty() ? "model" : s;
+}
+
+Plan plan_suite(const Manifest& m, const RunOptions& o) {
+  Plan p;
+  std::vector<const ModelSpec*> missing;
+  std::vector<std::string> skipped;
+  check_files(m, o, skipped, missing);
+  for (const std::string& s : skipped) p.lines.push_back("skipped: " + s);
+  const int per = std::max(m.warmup, 1) + m.reps - (m.warmup == 0 ? 1 : 0);
+  for (const Step& s : steps_of(m, o)) {
+    ++p.steps;
+    if (s.kind == Step::Config)
+      p.renders += per * (1 + int(m.n.size())) + (m.n_auto ? m.auto_frames + m.reps : 0);
+  }
+  const std::vector<std::string> backends = backends_of(m, o);
+  for (const ModelSpec& model : m.models) {
+    if (!wanted(o, model)) continue;
+    std::string line = model.name + " (" + model.paper + "): " + model.file + ", " +
+                       std::to_string(model.surfaces.size()) + " surface(s), views";
+    for (const ViewSpec& v : views_of(m, model)) line += " " + v.name;
+    p.lines.push_back(line);
+  }
+  std::string cfg = "backends";
+  for (const auto& b : backends) cfg += " " + b;
+  cfg += "; sizes";
+  for (const auto& s : m.sizes) cfg += " " + s.text();
+  cfg += "; n";
+  for (int n : m.n) cfg += " " + std::to_string(n);
+  if (m.n_auto) cfg += " auto";
+  cfg += "; reps " + std::to_string(m.reps) + ", warm-up " + std::to_string(m.warmup);
+  p.lines.push_back(cfg);
+  if (m.scaling && o.scaling) p.lines.push_back("scaling: " + m.scaling->model);
+  p.lines.push_back(std::string("peers: ") + (peers_on(m, o) ? "on" : "off"));
+  return p;
+}
+
+Results run_suite(const Manifest& m, const RunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Results res;
+  res.manifest = m.path;
+  res.manifest_name = m.name;
+  res.command = o.command;
+  res.date = utc_now();
+  res.machine = describe_machine();
+  res.sheet_n = m.sheet_n;
+  std::vector<const ModelSpec*> missing;
+  check_files(m, o, res.skipped, missing);
+  for (const std::string& s : res.skipped) std::fprintf(stderr, "bench: skipping %s\n", s.c_str());
+  auto is_missing = [&](const ModelSpec* x) {
+    return std::find(missing.begin(), missing.end(), x) != missing.end();
+  };
+
+  std::vector<Step> steps = steps_of(m, o);
+  double total = 0;
+  for (const Step& s : steps) total += s.work;
+  Progress progress(int(steps.size()), total, stderr_is_tty());
+  std::filesystem::create_directories(o.out_dir);
+
+  std::map<std::string, std::unique_ptr<Renderer>> renderers;
+  auto renderer = [&](const std::string& name) -> Renderer& {
+    auto& r = renderers[name];
+    if (!r) r = cli::make_backend(name);
+    return *r;
+  };
+  const ModelSpec* loaded_model = nullptr;
+  Volume volume;
+  auto volume_of = [&](const ModelSpec& model) -> const Volume& {
+    const bool same = loaded_model && loaded_model->file == model.file &&
+                      loaded_model->builtin_size == model.builtin_size;
+    if (!same) {
+      volume = Volume();  // free the last one first
+      volume = load_model(model);
+    }
+    loaded_model = &model;
+    return volume;
+  };
+  auto settings_of = [&](const ModelSpec& model) {
+    RenderSettings s;
+    s.surfaces = model.surfaces;
+    s.threads = o.threads.value_or(m.threads);
+    s.refine_iterations = m.refine_iterations;
+    return s;
+  };
+  const int refine = m.refine_iterations;
+  std::string peer_unavailable;                 // set once the peer said it cannot run here
+  std::map<std::string, std::string> peer_raw;  // model -> raw file written for the peer
+
+  for (const Step& step : steps) {
+    const ModelSpec& model = *step.model;
+    std::string what = model.name + " " + step.size.text();
+    if (step.view) what += " " + step.view->name;
+    if (is_missing(&model)) {
+      progress.advance(step.work, what + " (skipped)");
+      continue;
+    }
+    progress.note(what);
+    const Volume& v = volume_of(model);
+    Renderer& r = renderer(step.backend);
+    const bool gl = r.name() != "cpu";
+    RenderSettings s = settings_of(model);
+
+    if (step.kind == Step::Config) {
+      const Camera cam = camera_for(v, *step.view, model, step.size);
+      const Measured base = measure(r, gl, v, cam, s, m.warmup, m.reps);
+      const std::string desc = step.backend + ": " + renderer_description(base.frame.stats);
+      if (std::find(res.renderers.begin(), res.renderers.end(), desc) == res.renderers.end())
+        res.renderers.push_back(desc);
+      res.rows.push_back(make_row(model, step.backend, *step.view, "baseline", base, base, refine));
+      RenderSettings t = s;
+      t.method = Method::TwoPass;
+      for (int n : m.n) {
+        progress.note(what + " n=" + std::to_string(n));
+        t.n = n;
+        res.rows.push_back(make_row(model, step.backend, *step.view, "twopass",
+                                    measure(r, gl, v, cam, t, m.warmup, m.reps), base, refine));
+      }
+      if (m.n_auto) {
+        progress.note(what + " n=auto");
+        AdaptiveRenderer adaptive(r);
+        std::vector<int> history;
+        Measured a;
+        a.frame = adaptive.settle(v, cam, s, m.auto_frames, &history);
+        // Timed at the settled n with T's analysis, as the controller runs it frame by frame.
+        t.n = a.frame.stats.n;
+        t.analyze_aux = true;
+        t.collect_stats = false;
+        std::vector<double> ms;
+        for (int i = 0; i < m.reps; ++i) ms.push_back(r.render(v, cam, t).stats.time_ms);
+        a.time = make_timing(ms);
+        Row row = make_row(model, step.backend, *step.view, "auto", a, base, refine);
+        row.auto_history = history;
+        res.rows.push_back(std::move(row));
+      }
+    } else if (step.kind == Step::Peer) {
+      const Camera cam = camera_for(v, *step.view, model, step.size);
+      const Frame ours = r.render(v, cam, s);
+      double auto_ms = 0, base_ms = 0;  // ours, from this step's configuration
+      for (const Row& row : res.rows) {
+        if (row.model != model.name || row.backend != step.backend || row.view != step.view->name ||
+            row.width != step.size.width || row.height != step.size.height)
+          continue;
+        if (row.method == "auto") auto_ms = row.time.min_ms;
+        if (row.method == "baseline") base_ms = row.time.min_ms;
+      }
+      for (const std::string& mode : m.peers.modes) {
+        PeerRow pr;
+        if (peer_unavailable.empty()) {
+          std::filesystem::create_directories(o.out_dir + "/peers");
+          PeerJob job;
+          job.python = o.python;
+          job.script = o.peer_script;
+          job.mode = mode;
+          job.frames = m.peers.frames;
+          job.warmup = m.peers.warmup;
+          job.raw_path = o.out_dir + "/peers/" + slug(model.name) + ".raw";
+          if (!peer_raw.count(model.name)) peer_raw[model.name] = write_peer_raw(v, job.raw_path);
+          job.raw_type = peer_raw[model.name];
+          job.work_prefix =
+              o.out_dir + "/peers/" + slug(model.name) + "_" + step.size.text() + "_" + mode;
+          progress.note(what + " VTK " + mode);
+          pr = run_peer(job, v, cam, model.surfaces, ours);
+          if (pr.unavailable) {
+            peer_unavailable = pr.reason;
+            std::fprintf(stderr, "\nbench: VTK peers skipped: %s\n", pr.reason.c_str());
+          } else if (!pr.available) {
+            std::fprintf(stderr, "\nbench: VTK %s failed on %s: %s\n", mode.c_str(),
+                         model.name.c_str(), pr.reason.c_str());
+          }
+        } else {
+          pr.mode = mode;
+          pr.width = step.size.width;
+          pr.height = step.size.height;
+          pr.reason = peer_unavailable;
+          pr.unavailable = true;
+        }
+        pr.model = model.name;
+        pr.view = step.view->name;
+        pr.ours_auto_ms = auto_ms;
+        pr.ours_baseline_ms = base_ms;
+        res.peers.push_back(pr);
+      }
+    } else if (step.kind == Step::Sheet) {
+      const Camera cam = camera_for(v, *step.view, model, step.size);
+      const std::string path = o.out_dir + "/sheets/" + slug(model.name) + ".png";
+      std::filesystem::create_directories(o.out_dir + "/sheets");
+      write_png(path, image_sheet(r, v, cam, s, m.sheet_n));
+      res.sheets.push_back(path);
+    } else {  // scaling
+      const ScalingSpec& sc = *m.scaling;
+      Volume resampled;
+      if (step.kind == Step::VolumeScaling) resampled = resample_cube(v, step.volume_n, s.threads);
+      const Volume& sv = step.kind == Step::VolumeScaling ? resampled : v;
+      const Camera cam = camera_for(sv, *step.view, model, step.size);
+      const Measured base = measure(r, gl, sv, cam, s, m.warmup, sc.reps);
+      RenderSettings t = s;
+      t.method = Method::TwoPass;
+      t.n = sc.n;
+      const Measured two = measure(r, gl, sv, cam, t, m.warmup, sc.reps);
+      ScalingRow row;
+      row.axis = step.kind == Step::VolumeScaling ? "volume" : "image";
+      row.model = model.name;
+      row.backend = step.backend;
+      row.width = step.size.width;
+      row.height = step.size.height;
+      for (int a = 0; a < 3; ++a) row.dims[a] = sv.dims()[a];
+      row.n = sc.n;
+      row.covered_pixels = base.frame.stats.hit_pixels;
+      row.baseline_ms = base.time.min_ms;
+      row.twopass_ms = two.time.min_ms;
+      row.baseline_samples = base.frame.stats.samples;
+      row.twopass_samples = two.frame.stats.samples;
+      row.pass1_samples = two.frame.stats.samples_pass1;
+      row.pass2_samples = two.frame.stats.samples_pass2;
+      row.hit_miss = compare_frames(two.frame, base.frame, base.frame.stats.step).hit_miss_mismatch;
+      res.scaling.push_back(row);
+    }
+    progress.advance(step.work, what);
+  }
+  for (const auto& [name, raw] : peer_raw)
+    std::filesystem::remove(o.out_dir + "/peers/" + slug(name) + ".raw");
+  progress.finish();
+  res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return res;
+}
+
+}  // namespace isocast::bench
