@@ -20,12 +20,12 @@ std::string temp_path(const std::string& name) {
   return (dir / name).string();
 }
 
-CliResult run_cli(const std::string& args) {
+CliResult run_cli(const std::string& args, const std::string& prefix) {
   static int calls = 0;
   const std::string tag = std::to_string(++calls);
   const std::string out = temp_path("cli" + tag + ".out"), err = temp_path("cli" + tag + ".err");
-  const std::string command =
-      std::string("\"") + ISOCAST_CLI + "\" " + args + " >\"" + out + "\" 2>\"" + err + "\"";
+  const std::string command = prefix + (prefix.empty() ? "" : " ") + "\"" + ISOCAST_CLI + "\" " +
+                              args + " >\"" + out + "\" 2>\"" + err + "\"";
   const int raw = std::system(command.c_str());
   auto slurp = [](const std::string& path) {
     std::ifstream f(path, std::ios::binary);

@@ -10,12 +10,13 @@ namespace isocast::test {
 // A path for a scratch file, in a folder of this test binary's own (created on first use).
 std::string temp_path(const std::string& name);
 
-// Runs the built `isocast` binary with `args` (already quoted as a shell would need).
+// Runs the built `isocast` binary with `args` (already quoted as a shell would need), under
+// `prefix` when given (a command that runs another, e.g. "xvfb-run -a").
 struct CliResult {
   int status = -1;  // exit status, -1 when it did not exit normally
   std::string out, err;
 };
-CliResult run_cli(const std::string& args);
+CliResult run_cli(const std::string& args, const std::string& prefix = "");
 
 // An orbit camera at azimuth `az`, elevation `el` (degrees), size x size pixels.
 inline CameraParams view(double az, double el, int size, bool ortho = false, double zoom = 1) {

@@ -1,0 +1,38 @@
+// Renders what the viewer's state asks for with one of the library's renderers: a fixed n, or
+// the adaptive controller for n auto (AdaptiveRenderer, which carries n from frame to frame),
+// and the baseline of the same view when the difference overlay needs it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "isocast/adaptive.h"
+#include "isocast/fidelity.h"
+#include "isocast/view.h"
+#include "overlay.h"
+
+namespace isocast::cli {
+
+struct ViewFrame {
+  Frame frame;
+  std::optional<Frame> baseline;     // rendered for the difference overlay
+  std::optional<Fidelity> fidelity;  // frame against baseline
+  Image<Rgba8> picture;              // what the window shows
+};
+
+class ViewRenderer {
+ public:
+  // `backend` as `--backend`: auto falls back to the CPU reference, and note() says why.
+  explicit ViewRenderer(const std::string& backend);
+  // Throws InputError for what cannot be rendered (e.g. more surfaces than a backend takes).
+  ViewFrame render(const Volume& volume, const SavedView& view, Overlay overlay);
+  const std::string& note() const { return note_; }  // "" or why the CPU renders
+
+ private:
+  std::unique_ptr<Renderer> renderer_;
+  AdaptiveRenderer adaptive_;
+  std::string note_;
+};
+
+}  // namespace isocast::cli

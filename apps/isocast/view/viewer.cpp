@@ -1,0 +1,223 @@
+// The viewer's loop: input and script steps change the state; a frame is rendered when the
+// state differs from the one on screen (or every frame when asked), so a change shows on the
+// next frame with nothing to preprocess.
+#include "viewer.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "frame_texture.h"
+#include "isocast/error.h"
+#include "isocast/histogram.h"
+#include "isocast/io.h"
+#include "panels.h"
+#include "script.h"
+#include "state.h"
+#include "stats_history.h"
+#include "view_input.h"
+#include "view_renderer.h"
+#include "volume_source.h"
+#include "window.h"
+
+namespace isocast::cli {
+namespace {
+
+constexpr int kDefaultWidth = 960, kDefaultHeight = 640;
+constexpr double kIdleWait_s = 0.25;  // how long an idle viewer sleeps waiting for events
+
+// The volume on screen and what the panels show of it.
+struct Shown {
+  OpenedVolume opened;
+  std::string spec;  // as given, for the saved view (files as an absolute path)
+  Histogram histogram;
+};
+
+Shown open_shown(const std::string& spec, const LoadOptions& load, int builtin_size) {
+  Shown s;
+  s.opened = open_volume(spec, load, builtin_size);
+  s.spec = spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::absolute(spec).string();
+  s.histogram = compute_histogram(s.opened.volume);
+  return s;
+}
+
+// The state a run starts from: the view file, then the options given.
+ViewerState initial_state(const ViewerOptions& o, const SavedView* file, const Shown& shown) {
+  ViewerState st;
+  if (file) st.view = *file;
+  st.view.volume = shown.spec;
+  st.view.builtin_size = o.builtin_size ? o.builtin_size : file ? file->builtin_size : 128;
+  if (!o.iso.empty()) st.view.surfaces.clear();
+  for (const std::string& text : o.iso) st.view.surfaces.push_back(parse_surface(text));
+  if (st.view.surfaces.empty()) st.view.surfaces = shown.opened.default_surfaces;
+  if (!o.size.empty())
+    parse_size(o.size, st.view.camera.width, st.view.camera.height);
+  else if (!file)
+    st.view.camera.width = kDefaultWidth, st.view.camera.height = kDefaultHeight;
+  st.home = st.view.camera;
+  st.volume_path = shown.spec.rfind("builtin:", 0) == 0 ? "" : shown.spec;
+  return st;
+}
+
+class Viewer {
+ public:
+  Viewer(const std::string& backend, std::optional<Script> script, LoadOptions load, Shown shown,
+         ViewerState state)
+      : load_(std::move(load)),
+        shown_(std::move(shown)),
+        state_(std::move(state)),
+        script_(std::move(script)),
+        renderer_(backend),
+        window_(state_.view.camera.width, state_.view.camera.height,
+                "isocast view: " + shown_.opened.volume.source),
+        window_renderer_(window_.gl_renderer()) {}
+
+  int run() {
+    bool busy = true;
+    while (!window_.should_close()) {
+      window_.begin_frame(busy ? 0 : kIdleWait_s);
+      int w = 0, h = 0;
+      window_.framebuffer_size(w, h);
+      if (w > 0 && h > 0) state_.view.camera.width = w, state_.view.camera.height = h;
+      const bool scripted = script_ && !script_->done();
+      bool force = state_.continuous;
+      if (scripted) force |= script_->advance(state_);
+      handle_view_input(state_);
+      carry_out_requests(scripted);
+      if (state_.quit) window_.close();
+
+      const std::string key = view_to_json(state_.view) + overlay_name(state_.overlay) +
+                              std::to_string(state_.render_scale);
+      const bool rendered = (force || key != shown_key_ || adaptive_unsettled()) && w > 0 && h > 0;
+      if (rendered) render(key, scripted);
+      texture_.draw_fullscreen();
+      const bool shot = !state_.screenshot.empty();
+      if (state_.panels && !shot) draw_panels(state_, panel_inputs());
+      window_.render();
+      if (shot) take_screenshot(scripted);
+      window_.swap();
+      busy = rendered || scripted || state_.continuous || ImGui::IsAnyItemActive();
+    }
+    return 0;
+  }
+
+ private:
+  bool adaptive_unsettled() const {
+    return state_.view.method == Method::TwoPass && state_.view.n == 0 && last_ &&
+           last_->frame.stats.next_n != last_->frame.stats.n;
+  }
+
+  // A failure stops a script (exit 2, as a headless command would); interactively the panel
+  // shows it and the viewer goes on.
+  template <class F>
+  void attempt(bool scripted, F&& f) {
+    try {
+      f();
+    } catch (const InputError& e) {
+      if (scripted) throw;
+      message_ = e.what();
+    }
+  }
+
+  void carry_out_requests(bool scripted) {
+    if (!state_.open_volume.empty()) {
+      const std::string spec = std::exchange(state_.open_volume, "");
+      attempt(scripted, [&] {
+        shown_ = open_shown(spec, load_, state_.view.builtin_size);
+        state_.view.volume = shown_.spec;
+        state_.view.surfaces = shown_.opened.default_surfaces;
+        reset_camera(state_);
+        message_.clear();
+      });
+    }
+    if (!state_.load_view.empty()) {
+      const std::string path = std::exchange(state_.load_view, "");
+      attempt(scripted, [&] {
+        SavedView v = read_view_file(path);
+        v.camera.width = state_.view.camera.width;  // the window keeps its size
+        v.camera.height = state_.view.camera.height;
+        if (v.surfaces.empty()) v.surfaces = state_.view.surfaces;
+        v.volume = state_.view.volume;  // the volume on screen stays (open another to change)
+        v.builtin_size = state_.view.builtin_size;
+        state_.view = v;
+        message_.clear();
+      });
+    }
+    if (!state_.save_view.empty()) {
+      const std::string path = std::exchange(state_.save_view, "");
+      attempt(scripted, [&] { write_view_file(path, state_.view); });
+    }
+  }
+
+  void render(const std::string& key, bool scripted) {
+    window_.release();
+    try {
+      SavedView view = state_.view;  // the saved view keeps the window's size
+      const int k = state_.render_scale;
+      view.camera.width = (view.camera.width + k - 1) / k;
+      view.camera.height = (view.camera.height + k - 1) / k;
+      ViewFrame f = renderer_.render(shown_.opened.volume, view, state_.overlay);
+      window_.make_current();
+      texture_.upload(f.picture);
+      history_.add(glfwGetTime(), f.frame.stats);
+      last_ = std::move(f);
+      message_.clear();
+    } catch (const InputError& e) {
+      window_.make_current();
+      if (scripted) throw;
+      message_ = e.what();
+    }
+    shown_key_ = key;
+  }
+
+  void take_screenshot(bool scripted) {
+    const std::string path = std::exchange(state_.screenshot, "");
+    attempt(scripted, [&] { write_png(path, window_.read_back()); });
+  }
+
+  PanelInputs panel_inputs() const {
+    const FrameStats* stats = last_ ? &last_->frame.stats : nullptr;
+    const Fidelity* fidelity = last_ && last_->fidelity ? &*last_->fidelity : nullptr;
+    return {shown_.opened.volume, shown_.histogram, history_, stats, fidelity,
+            window_renderer_,     renderer_.note(), message_};
+  }
+
+  LoadOptions load_;
+  Shown shown_;
+  ViewerState state_;
+  std::optional<Script> script_;
+  // The renderer makes its own (EGL) context before the window has one on this thread.
+  ViewRenderer renderer_;
+  ViewerWindow window_;
+  std::string window_renderer_;
+  FrameTexture texture_;
+  StatsHistory history_;
+  std::optional<ViewFrame> last_;
+  std::string shown_key_, message_;
+};
+
+}  // namespace
+
+int run_viewer(const ViewerOptions& o) {
+  // Everything that can be checked without a window is, so bad options fail the same way
+  // with or without a display.
+  std::optional<Script> script;
+  if (!o.script.empty()) script.emplace(o.script);
+  std::optional<SavedView> file;
+  if (!o.view_file.empty()) file = read_view_file(o.view_file);
+  const std::string spec = !o.volume_spec.empty()          ? o.volume_spec
+                           : file && !file->volume.empty() ? file->volume
+                                                           : "builtin:torus";
+  const int builtin_size = o.builtin_size ? o.builtin_size : file ? file->builtin_size : 128;
+  LoadOptions load = to_load_options(o.volume);
+  Shown shown = open_shown(spec, load, builtin_size);
+  ViewerState state = initial_state(o, file ? &*file : nullptr, shown);
+  Viewer viewer(o.backend, std::move(script), std::move(load), std::move(shown), std::move(state));
+  return viewer.run();
+}
+
+}  // namespace isocast::cli
