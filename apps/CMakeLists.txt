@@ -1,6 +1,33 @@
-file(GLOB ISOCAST_CLI_SOURCES CONFIGURE_DEPENDS isocast/*.cpp)
+file(GLOB ISOCAST_CLI_SOURCES CONFIGURE_DEPENDS isocast/*.cpp isocast/bench/*.cpp)
 add_executable(isocast_cli ${ISOCAST_CLI_SOURCES})
 set_target_properties(isocast_cli PROPERTIES OUTPUT_NAME isocast RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_compile_options(isocast_cli PRIVATE ${ISOCAST_WARNINGS})
 target_link_libraries(isocast_cli PRIVATE isocast nlohmann_json::nlohmann_json CLI11::CLI11)
 install(TARGETS isocast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# `isocast view`, the interactive viewer (issue 7): a GLFW window with Dear ImGui panels, showing
+# frames of the library's renderers. Debian: libglfw3-dev, libimgui-dev (its static library
+# carries the glfw and opengl3 backends). ON by default when both are found.
+find_package(glfw3 3.3 QUIET CONFIG)
+find_package(OpenGL QUIET)
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(ISOCAST_IMGUI QUIET IMPORTED_TARGET imgui)
+endif()
+set(ISOCAST_VIEWER_FOUND OFF)
+if(glfw3_FOUND AND ISOCAST_IMGUI_FOUND AND OPENGL_FOUND)
+  set(ISOCAST_VIEWER_FOUND ON)
+endif()
+option(ISOCAST_WITH_VIEWER "Build the interactive viewer `isocast view` (GLFW, Dear ImGui)"
+  ${ISOCAST_VIEWER_FOUND})
+target_include_directories(isocast_cli PRIVATE isocast)  # view/*.h include the CLI's headers
+if(ISOCAST_WITH_VIEWER)
+  if(NOT ISOCAST_VIEWER_FOUND)
+    message(FATAL_ERROR "ISOCAST_WITH_VIEWER needs GLFW 3.3, Dear ImGui and OpenGL (Debian: "
+                        "libglfw3-dev libimgui-dev libgl-dev), or -DISOCAST_WITH_VIEWER=OFF")
+  endif()
+  file(GLOB ISOCAST_VIEWER_SOURCES CONFIGURE_DEPENDS isocast/view/*.cpp)
+  target_sources(isocast_cli PRIVATE ${ISOCAST_VIEWER_SOURCES})
+  target_link_libraries(isocast_cli PRIVATE glfw PkgConfig::ISOCAST_IMGUI OpenGL::GL)
+  target_compile_definitions(isocast_cli PRIVATE ISOCAST_HAS_VIEWER)
+endif()

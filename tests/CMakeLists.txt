@@ -11,6 +11,9 @@ target_compile_definitions(isocast_tests PRIVATE
   ISOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ISOCAST_CLI="$<TARGET_FILE:isocast_cli>")
 add_dependencies(isocast_tests isocast_cli)  # the CLI tests run the built binary
+if(ISOCAST_WITH_VIEWER)  # cli_view_test.cpp runs `isocast view` under xvfb-run
+  target_compile_definitions(isocast_tests PRIVATE ISOCAST_HAS_VIEWER)
+endif()
 gtest_discover_tests(isocast_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # `cmake --install` gives a package that a user's project can build against.
@@ -18,3 +21,15 @@ add_test(NAME install.find_package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run.cmake)
+
+# The VTK peer of the benchmark suite (scripts/vtk_peer.py), with Debian's python3 where
+# python3-vtk9 lives: bad arguments always; rendering a sphere only where VTK imports and a
+# display (or xvfb-run) is there, reported as skipped otherwise.
+if(EXISTS /usr/bin/python3)
+  foreach(_isocast_peer_check bad-args render)
+    add_test(NAME peer.vtk_${_isocast_peer_check}
+      COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vtk_peer_test.py ${_isocast_peer_check}
+        ${PROJECT_SOURCE_DIR}/scripts/vtk_peer.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_peer_${_isocast_peer_check})
+  endforeach()
+  set_tests_properties(peer.vtk_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

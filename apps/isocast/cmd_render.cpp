@@ -10,6 +10,7 @@
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
 #include "isocast/io.h"
+#include "isocast/view.h"
 #include "volume_options.h"
 #include "volume_source.h"
 
@@ -28,9 +29,33 @@ struct RenderOptions {
   bool compare_baseline = false;
   std::string n_text = "4";
   int auto_frames = 8;
+  int gl_brick_size = 0;
+  std::string view_file;
+  const CLI::App* command = nullptr;  // to ask which options were given explicitly
 };
 
+// --view-file: the saved view sets what the options default to; an option given on the command
+// line replaces the field it names (--view PRESET both angles, plus --azimuth/--elevation).
+void apply_view_file(RenderOptions& o) {
+  const SavedView v = read_view_file(o.view_file);
+  auto given = [&](const char* option) { return o.command->count(option) > 0; };
+  if (!given("--volume") && !v.volume.empty()) o.volume_spec = v.volume;
+  if (!given("--builtin-size")) o.builtin_size = v.builtin_size;
+  CameraParams& c = o.camera;
+  if (!given("--azimuth") && !given("--view")) c.azimuth_deg = v.camera.azimuth_deg;
+  if (!given("--elevation") && !given("--view")) c.elevation_deg = v.camera.elevation_deg;
+  if (!given("--zoom")) c.zoom = v.camera.zoom;
+  if (!given("--fov")) c.fov_deg = v.camera.fov_deg;
+  if (!given("--ortho")) c.orthographic = v.camera.orthographic;
+  if (!given("--size"))
+    o.size = std::to_string(v.camera.width) + "x" + std::to_string(v.camera.height);
+  if (!given("--iso")) o.settings.surfaces = v.surfaces;
+  if (!given("--method")) o.method = method_name(v.method);
+  if (!given("--n")) o.n_text = v.n == 0 ? "auto" : std::to_string(v.n);
+}
+
 int run(RenderOptions& o) {
+  if (!o.view_file.empty()) apply_view_file(o);
   OpenedVolume opened = open_volume(o.volume_spec, to_load_options(o.volume), o.builtin_size);
   RenderSettings& rs = o.settings;
   for (const auto& text : o.iso) rs.surfaces.push_back(parse_surface(text));
@@ -41,7 +66,7 @@ int run(RenderOptions& o) {
   apply_view(o.camera, o.view);
 
   const Camera camera = make_orbit_camera(opened.volume, o.camera);
-  auto renderer = make_backend(o.backend);
+  auto renderer = make_backend(o.backend, o.gl_brick_size);
   Frame frame;
   std::vector<int> auto_history;  // n of each frame rendered to settle the adaptive choice
   if (o.n_text == "auto") {
@@ -114,6 +139,10 @@ Action add_render_command(CLI::App& app) {
                 "default: the built-in's own or a suggested value")
       ->allow_extra_args(false);
   c->add_option("--size", o->size, "Image size WxH")->capture_default_str();
+  c->add_option("--view-file", o->view_file,
+                "A saved view (JSON, from `isocast view`): volume, camera, surfaces, method and "
+                "n; options given here replace its values");
+  o->command = c;
   c->add_option("--view", o->view, "Anatomical view preset; --azimuth/--elevation turn from it")
       ->check(CLI::IsMember({"anterior", "posterior", "left", "right", "superior", "inferior"}));
   c->add_option("--azimuth", o->camera.azimuth_deg,
@@ -151,6 +180,9 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--backend", o->backend, "Rendering backend (auto: gl when a context can be made)")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}))
       ->capture_default_str();
+  c->add_option("--gl-brick-size", o->gl_brick_size,
+                "GL: split the volume into bricks of at most N voxels a side (0: only beyond "
+                "GL_MAX_3D_TEXTURE_SIZE); renders the same, for testing bricking");
   c->add_option("--threads", o->settings.threads, "CPU threads (0: all)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();

@@ -11,5 +11,7 @@ using Action = std::function<int()>;
 Action add_render_command(CLI::App& app);
 Action add_info_command(CLI::App& app);
 Action add_sequence_command(CLI::App& app);
+Action add_bench_command(CLI::App& app);
+Action add_view_command(CLI::App& app);
 
 }  // namespace isocast::cli

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   add(isocast::cli::add_render_command);
   add(isocast::cli::add_info_command);
   add(isocast::cli::add_sequence_command);
+  add(isocast::cli::add_bench_command);
+  add(isocast::cli::add_view_command);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     std::string names;
