@@ -109,13 +109,12 @@ void with_kernel(const cpu::FrameSetup& setup, F&& f) {
   });
 }
 
-// One two-pass frame at n, rendered once through the per-tile calls; the benchmarks re-run
+// One two-pass frame at n, rendered once by render_twopass; the benchmarks re-run
 // single tiles of it. Tiles are 16x16 pixels on the 16-pixel grid, so n must divide 16.
 struct Scene {
   cpu::FrameSetup setup;
   cpu::AuxImage aux;
   Frame frame;
-  Image<std::int8_t> aux_layer;
   int inner_tile[2] = {0, 0}, outline_tile[2] = {0, 0};  // top-left pixels of the busiest tiles
 };
 
@@ -129,28 +128,15 @@ const Scene& scene(int n) {
   RenderSettings rs;
   rs.surfaces = g_model->surfaces;
   s->setup = cpu::make_frame_setup(g_model->volume, make_orbit_camera(g_model->volume, cp), rs);
-  s->aux = cpu::make_aux_image(kImageSize, kImageSize, n);
-  const int threads = cpu::resolve_threads(0);
-  std::vector<cpu::Counters> counters(threads);
+  std::vector<cpu::Counters> counters(cpu::resolve_threads(0));
+  cpu::PassTimes times;
   Frame& f = s->frame;
-  f.color = Image<Rgba8>(kImageSize, kImageSize, cpu::finalize({}, s->setup.background));
+  f.color = Image<Rgba8>(kImageSize, kImageSize);
   f.depth = Image<float>(kImageSize, kImageSize, kMissDepth);
   f.layer = Image<std::int8_t>(kImageSize, kImageSize, kMissLayer);
-  f.pixel_class = Image<std::uint8_t>(kImageSize, kImageSize, std::uint8_t(PixelClass::Culled));
-  const int cells = (kImageSize + n - 1) / n;
-  with_kernel(s->setup, [&](const auto& kernel) {
-    cpu::parallel_tiles(
-        s->aux.width, s->aux.height, kTile, threads, [&](int i0, int j0, int i1, int j1, int t) {
-          cpu::trace_aux_tile(kernel, s->setup, n, i0, j0, i1, j1, s->aux, counters[t]);
-        });
-    cpu::parallel_tiles(
-        cells, cells, std::max(1, kTile / n), threads, [&](int i0, int j0, int i1, int j1, int t) {
-          cpu::shade_cell_tile(kernel, s->setup, s->aux, n, 4, i0, j0, i1, j1, f, counters[t]);
-        });
-  });
-  s->aux_layer = Image<std::int8_t>(s->aux.width, s->aux.height);
-  for (std::size_t i = 0; i < s->aux.texels.size(); ++i)
-    s->aux_layer.pixels[i] = s->aux.texels[i].layer;
+  f.pixel_class = Image<std::uint8_t>(kImageSize, kImageSize);
+  cpu::render_twopass(g_model->volume, s->setup, n, 4, int(counters.size()), f, counters, times,
+                      &s->aux);
 
   int best_inner = -1, best_outline = -1;
   for (int y0 = 0; y0 < kImageSize; y0 += kTile)
@@ -209,7 +195,7 @@ void bm_pass2_tile(benchmark::State& state, int n, bool outline) {
 }
 
 void bm_analyze_aux(benchmark::State& state, int n) {
-  const Image<std::int8_t>& t = scene(n).aux_layer;
+  const Image<std::int8_t>& t = scene(n).frame.aux_layer;
   for (auto _ : state) benchmark::DoNotOptimize(analyze_aux(t));
   state.SetItemsProcessed(state.iterations() * std::int64_t(t.pixels.size()));  // texels
   state.SetLabel("T " + std::to_string(t.width) + "x" + std::to_string(t.height));

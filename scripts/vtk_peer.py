@@ -117,21 +117,25 @@ def parse_args(argv):
     return args
 
 
-def load_raw(args):
-    """The voxels as a flat array in file order (x fastest), or None after a message."""
-    dtype = np.dtype(DTYPES[args.type])
-    voxels = args.dims[0] * args.dims[1] * args.dims[2]
-    expected = voxels * dtype.itemsize
+def raw_size_ok(args):
+    """Whether the raw file holds exactly the voxels the arguments name; a message if not.
+    Checked before any re-run under xvfb-run, which then reads the voxels once."""
+    expected = args.dims[0] * args.dims[1] * args.dims[2] * np.dtype(DTYPES[args.type]).itemsize
     try:
         actual = os.path.getsize(args.raw)
     except OSError as e:
         print(f"vtk_peer: {args.raw}: {e.strerror}", file=sys.stderr)
-        return None
+        return False
     if actual != expected:
         print(f"vtk_peer: {args.raw}: {actual} bytes, but {args.dims[0]}x{args.dims[1]}x"
               f"{args.dims[2]} {args.type} needs {expected}", file=sys.stderr)
-        return None
-    return np.fromfile(args.raw, dtype=dtype, count=voxels)
+        return False
+    return True
+
+
+def load_raw(args):
+    """The voxels as a flat array in file order (x fastest)."""
+    return np.fromfile(args.raw, dtype=np.dtype(DTYPES[args.type]))
 
 
 def write_json(path, result):
@@ -194,7 +198,8 @@ def make_image_data(vtk, args, voxels):
     image.SetDimensions(*args.dims)
     image.SetSpacing(*args.spacing)
     image.SetOrigin(0, 0, 0)
-    scalars = numpy_support.numpy_to_vtk(voxels.astype(voxels.dtype.newbyteorder("=")), deep=True)
+    native = voxels.astype(voxels.dtype.newbyteorder("="), copy=False)
+    scalars = numpy_support.numpy_to_vtk(native, deep=True)
     scalars.SetName("scalars")
     image.GetPointData().SetScalars(scalars)
     return image
@@ -316,7 +321,7 @@ def save_image(vtk, window, path):
     return int(np.count_nonzero(rgb.reshape(-1, 3).any(axis=1)))
 
 
-def run(args, voxels):
+def run(args):
     try:
         import vtkmodules.all as vtk
         from vtkmodules.vtkCommonCore import vtkSMPTools, vtkVersion
@@ -340,7 +345,7 @@ def run(args, voxels):
     renderer.TwoSidedLightingOn()  # as isocast, which lights both sides of a surface
     window.AddRenderer(renderer)
 
-    image = make_image_data(vtk, args, voxels)
+    image = make_image_data(vtk, args, load_raw(args))
     result = {"available": True, "mode": args.mode, "vtk_version": vtkVersion.GetVTKVersion(),
               "smp_backend": vtkSMPTools.GetBackend()}
     if args.mode == "raycast":
@@ -379,12 +384,11 @@ def run(args, voxels):
 
 def main(argv):
     args = parse_args(argv)
-    voxels = load_raw(args)
-    if voxels is None:
+    if not raw_size_ok(args):
         return 2
     if os.path.exists(args.json):  # a failed run must not leave an old result behind
         os.remove(args.json)
-    return run(args, voxels)
+    return run(args)
 
 
 if __name__ == "__main__":

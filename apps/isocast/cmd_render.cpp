@@ -61,7 +61,7 @@ int run(RenderOptions& o) {
   for (const auto& text : o.iso) rs.surfaces.push_back(parse_surface(text));
   if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces;
   rs.background = parse_rgb(o.background, "--background");
-  rs.method = o.method == "twopass" ? Method::TwoPass : Method::Baseline;
+  rs.method = *parse_method(o.method);  // CLI11 checked the name
   parse_size(o.size, o.camera.width, o.camera.height);
   apply_view(o.camera, o.view);
 

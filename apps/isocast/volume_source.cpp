@@ -10,7 +10,6 @@
 #include "isocast/histogram.h"
 
 namespace isocast::cli {
-namespace {
 
 double parse_number(const std::string& s, const std::string& what) {
   double v = 0;
@@ -21,19 +20,19 @@ double parse_number(const std::string& s, const std::string& what) {
   return v;
 }
 
-}  // namespace
-
 OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size) {
   OpenedVolume out;
   const std::string prefix = "builtin:";
   if (spec.rfind(prefix, 0) == 0) {
     BuiltinVolume b = make_builtin(spec.substr(prefix.size()), builtin_size);
     out.volume = std::move(b.volume);
+    out.histogram = compute_histogram(out.volume);
     out.default_surfaces = std::move(b.surfaces);
     return out;
   }
   out.volume = load_volume(spec, options);
-  const std::vector<double> iso = suggest_isovalues(compute_histogram(out.volume), 1);
+  out.histogram = compute_histogram(out.volume);
+  const std::vector<double> iso = suggest_isovalues(out.histogram, 1);
   if (!iso.empty()) out.default_surfaces = {{iso.front(), {0.9f, 0.8f, 0.7f, 1}}};
   return out;
 }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "isocast/camera.h"
+#include "isocast/histogram.h"
 #include "isocast/io.h"
 #include "isocast/render.h"
 
@@ -12,11 +13,14 @@ namespace isocast::cli {
 
 struct OpenedVolume {
   Volume volume;
+  Histogram histogram;                    // of the voxels, once, for whoever needs it
   std::vector<Surface> default_surfaces;  // built-ins bring theirs; files get a suggested one
 };
 
 OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size);
 
+// A finite number, the whole text; InputError "what: 'text' is not a number" otherwise.
+double parse_number(const std::string& text, const std::string& what);
 // "VALUE[:RRGGBB[:OPACITY]]", e.g. "-400:e8c4a8:0.3". Throws InputError naming the bad part.
 Surface parse_surface(const std::string& text);
 // --view PRESET then --azimuth/--elevation: the preset's angles plus the ones given.

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ struct Surface {
 
 enum class Method { Baseline, TwoPass };
 const char* method_name(Method m);
+std::optional<Method> parse_method(const std::string& name);  // "baseline" or "twopass"
 
 // Blinn-Phong with a headlight (the light sits at the eye), two-sided.
 struct Shading {
@@ -69,7 +71,7 @@ struct AuxAnalysis {
 struct FrameStats {
   std::string backend, method, renderer;  // renderer: e.g. the GL renderer string
   int width = 0, height = 0, n = 1, threads = 1;
-  int bricks = 0;  // GL: the 3-D textures holding the volume (1 when unbricked); 0 on the CPU
+  int bricks = 0;  // GL: the bricks the volume is split into (1 when unbricked); 0 on the CPU
   double step = 0;
   // Volume samples (trilinear fetches) spent finding crossings: marching and refinement.
   std::uint64_t samples = 0, samples_pass1 = 0, samples_pass2 = 0;

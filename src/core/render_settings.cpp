@@ -11,6 +11,12 @@ const char* method_name(Method m) {
   return m == Method::Baseline ? "baseline" : "twopass";
 }
 
+std::optional<Method> parse_method(const std::string& name) {
+  for (Method m : {Method::Baseline, Method::TwoPass})
+    if (name == method_name(m)) return m;
+  return std::nullopt;
+}
+
 const char* pixel_class_name(PixelClass c) {
   switch (c) {
     case PixelClass::Traced:

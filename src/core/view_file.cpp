@@ -189,10 +189,8 @@ SavedView view_from_json(const std::string& text, const std::string& origin) {
   }
   std::string method = method_name(v.method);
   r.string("method", method);
-  if (method == "baseline")
-    v.method = Method::Baseline;
-  else if (method == "twopass")
-    v.method = Method::TwoPass;
+  if (const std::optional<Method> m = parse_method(method))
+    v.method = *m;
   else
     r.fail("method", "'" + method + "': expected baseline or twopass");
   if (const Json* n = r.find("n")) {

@@ -32,10 +32,6 @@ struct PassTimes {
 void render_baseline(const Volume& volume, const FrameSetup& setup, int threads, Frame& frame,
                      std::vector<Counters>& counters, PassTimes& times);
 
-// Belyaev et al. 2018, two passes with reduction factor n (algorithm.md §2).
-void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
-                    int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times);
-
 // The two passes tile by tile, as render_twopass runs them (and the micro-benchmarks time them).
 // T, pass 1's auxiliary image: texel (i, j) keeps the whole result of pixel (n*i, n*j)'s ray.
 struct AuxImage {
@@ -44,6 +40,14 @@ struct AuxImage {
   RayResult& at(int i, int j) { return texels[std::size_t(j) * width + i]; }
   const RayResult& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
 };
+
+// Belyaev et al. 2018, two passes with reduction factor n (algorithm.md §2). `aux_out`, when
+// given, receives T with each texel's whole ray result (the micro-benchmarks re-run single
+// tiles of a frame from it).
+void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
+                    int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times,
+                    AuxImage* aux_out = nullptr);
+
 // T for an image of width x height pixels, every texel empty.
 AuxImage make_aux_image(int width, int height, int n);
 // Pass 1: traces the texels [i0, i1) x [j0, j1) of T, which must be empty. `kernel` is built

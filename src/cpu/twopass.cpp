@@ -230,7 +230,8 @@ ISOCAST_TWOPASS_TILES(double)
 #undef ISOCAST_TWOPASS_TILES
 
 void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
-                    int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times) {
+                    int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times,
+                    AuxImage* aux_out) {
   if (n < 1 || n > 64)
     throw InputError("two-pass n must be within 1..64, got " + std::to_string(n));
   if (cull_footprint != 2 && cull_footprint != 4)
@@ -276,6 +277,7 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
   }
   // Pass-1 rays are the Traced class's samples.
   for (auto& c : counters) c.class_samples[int(PixelClass::Traced)] += c.samples_pass1;
+  if (aux_out) *aux_out = std::move(aux);
 }
 
 }  // namespace isocast::cpu

@@ -1,20 +1,16 @@
 #include "script.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "isocast/error.h"
+#include "volume_source.h"
 
 namespace isocast::cli {
 namespace {
 
 double number(const std::string& s, const std::string& step) {
-  double v = 0;
-  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-  if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(v))
-    throw InputError("--script step '" + step + "': '" + s + "' is not a number");
-  return v;
+  return parse_number(s, "--script step '" + step + "'");
 }
 
 }  // namespace
@@ -47,8 +43,9 @@ Script::Script(const std::string& text) {
       s.a = number(value, item);
       if (!(s.a > 0)) bad("expected a positive factor");
     } else if (s.key == "method") {
-      if (value != "baseline" && value != "twopass") bad("expected baseline or twopass");
-      s.method = value == "twopass" ? Method::TwoPass : Method::Baseline;
+      const std::optional<Method> m = parse_method(value);
+      if (!m) bad("expected baseline or twopass");
+      s.method = *m;
     } else if (s.key == "n") {
       s.a = value == "auto" ? 0 : number(value, item);
       if (s.a < 0 || s.a > 64 || s.a != std::floor(s.a) || (s.a == 0 && value != "auto"))

@@ -38,7 +38,8 @@ ViewFrame ViewRenderer::render(const Volume& volume, const SavedView& view, Over
   }
   if (overlay == Overlay::Difference) {
     rs.method = Method::Baseline;
-    out.baseline = renderer_->render(volume, camera, rs);
+    out.baseline =
+        view.method == Method::Baseline ? out.frame : renderer_->render(volume, camera, rs);
     out.fidelity = compare_frames(out.frame, *out.baseline, out.frame.stats.step);
   }
   out.picture = overlay_image(out.frame, out.baseline ? &*out.baseline : nullptr, overlay);

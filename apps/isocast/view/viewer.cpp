@@ -13,7 +13,6 @@
 
 #include "frame_texture.h"
 #include "isocast/error.h"
-#include "isocast/histogram.h"
 #include "isocast/io.h"
 #include "panels.h"
 #include "script.h"
@@ -34,14 +33,12 @@ constexpr double kIdleWait_s = 0.25;  // how long an idle viewer sleeps waiting 
 struct Shown {
   OpenedVolume opened;
   std::string spec;  // as given, for the saved view (files as an absolute path)
-  Histogram histogram;
 };
 
 Shown open_shown(const std::string& spec, const LoadOptions& load, int builtin_size) {
   Shown s;
   s.opened = open_volume(spec, load, builtin_size);
   s.spec = spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::absolute(spec).string();
-  s.histogram = compute_histogram(s.opened.volume);
   return s;
 }
 
@@ -182,8 +179,8 @@ class Viewer {
   PanelInputs panel_inputs() const {
     const FrameStats* stats = last_ ? &last_->frame.stats : nullptr;
     const Fidelity* fidelity = last_ && last_->fidelity ? &*last_->fidelity : nullptr;
-    return {shown_.opened.volume, shown_.histogram, history_, stats, fidelity,
-            window_renderer_,     renderer_.note(), message_};
+    return {shown_.opened.volume, shown_.opened.histogram, history_, stats, fidelity,
+            window_renderer_,     renderer_.note(),        message_};
   }
 
   LoadOptions load_;
