@@ -50,19 +50,16 @@ int run_baseline(const bench::Manifest& manifest, const std::string& which,
   std::printf("|---|---|---|---|---|---|\n");
   for (const bench::ModelSpec& m : manifest.models) {
     if (("," + which + ",").find("," + m.name + ",") == std::string::npos) continue;
-    LoadOptions load;
-    load.raw = m.raw;
-    const Volume v = load_volume(m.file, load);
+    const Volume v = bench::load_model(m);
     for (int size : sizes) {
       double one_thread_ms = 0;
       for (int t : threads) {
         RenderSettings s;
         s.surfaces = m.surfaces;
         s.threads = t;
-        CameraParams p = (m.views.empty() ? manifest.views : m.views).front().camera;
-        p.width = p.height = size;
-        p.zoom *= m.zoom;
-        const Frame f = best_of(*renderer, v, make_orbit_camera(v, p), s, reps);
+        const Camera cam =
+            bench::camera_for(v, bench::views_of(manifest, m).front(), m, {size, size});
+        const Frame f = best_of(*renderer, v, cam, s, reps);
         const double spp = double(f.stats.samples) / (double(size) * size);
         if (t == threads.front()) one_thread_ms = f.stats.time_ms;
         std::printf("| %s | %d | %d | %.1f | %.0f | %.2fx |\n", m.name.c_str(), size, t, spp,

@@ -252,6 +252,25 @@ PeerSpec parse_peers(const Node& n) {
 
 }  // namespace
 
+const std::vector<ViewSpec>& views_of(const Manifest& m, const ModelSpec& model) {
+  return model.views.empty() ? m.views : model.views;
+}
+
+Camera camera_for(const Volume& v, const ViewSpec& view, const ModelSpec& model, ImageSize size) {
+  CameraParams p = view.camera;
+  p.width = size.width;
+  p.height = size.height;
+  p.zoom *= model.zoom;
+  return make_orbit_camera(v, p);
+}
+
+Volume load_model(const ModelSpec& m) {
+  if (m.file.rfind("builtin:", 0) == 0) return cli::open_volume(m.file, {}, m.builtin_size).volume;
+  LoadOptions load;
+  load.raw = m.raw;
+  return load_volume(m.file, load);
+}
+
 std::string ImageSize::text() const {
   return std::to_string(width) + "x" + std::to_string(height);
 }

@@ -79,6 +79,13 @@ struct Manifest {
   PeerSpec peers;
 };
 
+// A model's views: its own, or the manifest's.
+const std::vector<ViewSpec>& views_of(const Manifest& m, const ModelSpec& model);
+// The camera of a model's view at an image size (the model's zoom applied).
+Camera camera_for(const Volume& v, const ViewSpec& view, const ModelSpec& model, ImageSize size);
+// The model's volume: its file (with its raw options) or its built-in.
+Volume load_model(const ModelSpec& m);
+
 // Reads and checks a manifest. Throws InputError naming `path` and the offending key.
 Manifest load_manifest(const std::string& path);
 // The same from text already read (`path` names it in messages).

@@ -37,10 +37,6 @@ std::vector<std::string> backends_of(const Manifest& m, const RunOptions& o) {
   return o.backend ? std::vector<std::string>{*o.backend} : m.backends;
 }
 
-const std::vector<ViewSpec>& views_of(const Manifest& m, const ModelSpec& model) {
-  return model.views.empty() ? m.views : model.views;
-}
-
 bool peers_on(const Manifest& m, const RunOptions& o) {
   return o.peers.value_or(m.peers.enabled);
 }
@@ -54,21 +50,6 @@ bool peer_size(const Manifest& m, const ImageSize& s) {
 // counted at a quarter of a full march (the measured speed-ups are 3-10x).
 double cost(const ImageSize& s, int renders, bool full_march) {
   return double(s.width) * s.height * renders * (full_march ? 1.0 : 0.25);
-}
-
-Camera camera_for(const Volume& v, const ViewSpec& view, const ModelSpec& model, ImageSize size) {
-  CameraParams p = view.camera;
-  p.width = size.width;
-  p.height = size.height;
-  p.zoom *= model.zoom;
-  return make_orbit_camera(v, p);
-}
-
-Volume load_model(const ModelSpec& m) {
-  if (is_builtin(m.file)) return cli::open_volume(m.file, {}, m.builtin_size).volume;
-  LoadOptions load;
-  load.raw = m.raw;
-  return load_volume(m.file, load);
 }
 
 struct Measured {
