@@ -135,8 +135,9 @@ const Scene& scene(int n) {
   f.depth = Image<float>(kImageSize, kImageSize, kMissDepth);
   f.layer = Image<std::int8_t>(kImageSize, kImageSize, kMissLayer);
   f.pixel_class = Image<std::uint8_t>(kImageSize, kImageSize);
-  cpu::render_twopass(g_model->volume, s->setup, n, 4, int(counters.size()), f, counters, times,
-                      &s->aux);
+  cpu::GrowthTotals growth;
+  cpu::render_twopass(g_model->volume, s->setup, n, 4, /*grow=*/false, int(counters.size()), f,
+                      counters, times, growth, &s->aux);
 
   int best_inner = -1, best_outline = -1;
   for (int y0 = 0; y0 < kImageSize; y0 += kTile)

@@ -2,7 +2,8 @@
 // Shubnikov, Smirnova, "Adaptive Algorithm for Accelerating Direct Isosurface Rendering on GPU",
 // J. Electronic Science and Technology 16(3), 2018 (algorithm.md §2), as src/cpu/baseline.cpp and
 // src/cpu/twopass.cpp implement them. One method per build: ISOCAST_METHOD_BASELINE,
-// ISOCAST_METHOD_PASS1 or ISOCAST_METHOD_PASS2, #defined in front by the host.
+// ISOCAST_METHOD_PASS1, ISOCAST_METHOD_PASS2 or ISOCAST_METHOD_GROW (one round of the growth of
+// src/cpu/growth.h), #defined in front by the host.
 
 layout(local_size_x = ISOCAST_LOCAL_SIZE, local_size_y = ISOCAST_LOCAL_SIZE) in;
 
@@ -11,6 +12,14 @@ layout(binding = 0, rgba8) uniform writeonly image2D u_color;
 layout(binding = 1, r32f) uniform writeonly image2D u_depth;
 layout(binding = 2, r8i) uniform writeonly iimage2D u_layer;
 layout(binding = 3, r8ui) uniform writeonly uimage2D u_class;
+#elif defined(ISOCAST_METHOD_GROW)
+layout(binding = 0, rgba8) uniform writeonly image2D u_color;
+layout(binding = 1, r32f) uniform writeonly image2D u_depth;
+layout(binding = 2, r8i) uniform writeonly iimage2D u_layer;
+layout(binding = 3, r8ui) uniform uimage2D u_class;
+#endif
+#if defined(ISOCAST_METHOD_BASELINE) || defined(ISOCAST_METHOD_PASS2) || \
+    defined(ISOCAST_METHOD_GROW)
 
 void store_pixel(ivec2 p, uvec4 rgba8, float depth, int layer, int cls) {
   imageStore(u_color, p, vec4(rgba8) / 255.0);  // exact: GL rounds back to the same byte
@@ -18,6 +27,24 @@ void store_pixel(ivec2 p, uvec4 rgba8, float depth, int layer, int cls) {
   imageStore(u_layer, p, ivec4(layer));
   imageStore(u_class, p, uvec4(uint(cls)));
 }
+#endif
+
+// Growth's state per pixel: the first lattice sample searched from (ISOCAST_NOT_SEARCHED if
+// never), and the round the pixel was found in (0: pass 2; -1: not found).
+#if defined(ISOCAST_METHOD_PASS2) && defined(ISOCAST_GROWTH)
+layout(binding = 4, r32i) uniform writeonly iimage2D u_searched;
+layout(binding = 5, r32i) uniform writeonly iimage2D u_found;
+#elif defined(ISOCAST_METHOD_GROW)
+layout(binding = 4, r32i) uniform iimage2D u_searched;
+layout(binding = 5, r32i) uniform iimage2D u_found;
+#endif
+#if defined(ISOCAST_METHOD_PASS2) && defined(ISOCAST_GROWTH)
+void store_growth_state(ivec2 p, int searched, bool hit) {
+  imageStore(u_searched, p, ivec4(searched));
+  imageStore(u_found, p, ivec4(hit ? 0 : -1));
+}
+#else
+void store_growth_state(ivec2 p, int searched, bool hit) {}
 #endif
 
 #if defined(ISOCAST_METHOD_PASS1)
@@ -65,7 +92,7 @@ void main() {
     T[idx].header = uint(g_layer + 1) | (uint(g_crossing_count) << ISOCAST_HEADER_COUNT_SHIFT) |
                     (g_overflow ? ISOCAST_HEADER_OVERFLOW : 0u) |
                     (ray_done() ? ISOCAST_HEADER_DONE : 0u);
-    T[idx].pad = 0u;
+    T[idx].t_in = r_t_in;
     for (int c = 0; c < ISOCAST_MAX_CROSSINGS; ++c)
       T[idx].crossings[c] = c < g_crossing_count ? g_crossings[c] : 0u;
     count_add(ISOCAST_COUNTER_PASS1, g_samples);
@@ -96,6 +123,16 @@ int crossing_surface(uint c) {
 bool crossing_rising(uint c) {
   return (c & ISOCAST_CROSSING_RISING) != 0u;
 }
+// cpu crossing_t(): the distance along texel t's ray of the sample past its crossing c.
+float crossing_t(uint t, uint c) {
+  precise const float at = T[t].t_in + float(crossing_k(c)) * P.box_hi.w;
+  return at;
+}
+// cpu predicted_k(): texel t's crossing c on this ray's lattice (the rays' t_in differ).
+int predicted_k(uint t, uint c) {
+  precise const float k = ceil((crossing_t(t, c) - r_t_in) / r_h);
+  return int(k);
+}
 
 // cpu same_sequence(): the same crossings (surface and direction), none forgotten, same end.
 bool same_sequence(uint a, uint b) {
@@ -115,6 +152,8 @@ void march_rest(int k) {
   march(k, sample_k(k), -1);
 }
 
+int g_k_first = 0;  // the first sample this pixel's search began at (cpu k_first)
+
 // All four texels saw the same crossings: find each one near its predicted lattice index.
 void inner(uint q[4]) {
   const int count = texel_count(q[0]);
@@ -122,12 +161,13 @@ void inner(uint q[4]) {
   int k_floor = 0;
   for (int j = 0; j < count; ++j) {
     const uint c0 = T[q[0]].crossings[j];
-    int k_pred = crossing_k(c0);
-    for (int t = 1; t < 4; ++t) k_pred = min(k_pred, crossing_k(T[q[t]].crossings[j]));
+    int k_pred = predicted_k(q[0], c0);
+    for (int t = 1; t < 4; ++t) k_pred = min(k_pred, predicted_k(q[t], T[q[t]].crossings[j]));
     const int s = crossing_surface(c0);
     const int start = clamp(k_pred - 1 - ISOCAST_MARGIN_SAMPLES, k_floor, r_count - 1);
     float fk;
     const int kb = back_off(start, k_floor, s, crossing_rising(c0), fk);
+    if (j == 0) g_k_first = max(kb, 0);
     if (kb < 0) {  // not where T said: march on
       march_rest(k_floor);
       return;
@@ -142,10 +182,12 @@ void inner(uint q[4]) {
 
 // Outline (some texels missed) and layer change (texels disagree): start before the nearest
 // predicted crossing and march to the exit as the baseline does.
-void march_from(uint nearest) {
-  const int start = clamp(crossing_k(nearest) - 1 - ISOCAST_MARGIN_SAMPLES, 0, r_count - 1);
+void march_from(uint texel) {
+  const uint nearest = T[texel].crossings[0];
+  const int start = clamp(predicted_k(texel, nearest) - 1 - ISOCAST_MARGIN_SAMPLES, 0, r_count - 1);
   float fk;
   const int kb = back_off(start, 0, crossing_surface(nearest), crossing_rising(nearest), fk);
+  g_k_first = max(kb, 0);
   if (kb < 0) {
     march_rest(0);
     return;
@@ -154,14 +196,14 @@ void march_from(uint nearest) {
 }
 
 bool g_has_nearest = false;
-uint g_nearest = 0u;
+uint g_nearest = 0u;  // the texel with the nearest first crossing
 
 bool consider(uint t) {
   if (!texel_hit(t)) return false;
-  const uint c = T[t].crossings[0];
-  if (!g_has_nearest || crossing_k(c) < crossing_k(g_nearest)) {
+  if (!g_has_nearest ||
+      crossing_t(t, T[t].crossings[0]) < crossing_t(g_nearest, T[g_nearest].crossings[0])) {
     g_has_nearest = true;
-    g_nearest = c;
+    g_nearest = t;
   }
   return true;
 }
@@ -208,6 +250,7 @@ int shade_pixel(ivec2 p) {
   const int n = P.config.z;
   uint q[4];
   const int cls = classify(p, p.x / n, p.y / n, q);
+  g_k_first = cls == ISOCAST_CLASS_CULLED ? ISOCAST_NOT_SEARCHED : 0;
   if (cls != ISOCAST_CLASS_CULLED) {
     make_ray(float(p.x), float(p.y));
     if (r_count > 0) {
@@ -229,14 +272,71 @@ void main() {
       const uint t = texel_index(p.x / n, p.y / n);
       store_pixel(p, unpack_rgba8(T[t].color), T[t].depth, int(T[t].header & 0xFu) - 1,
                   ISOCAST_CLASS_TRACED);
+      store_growth_state(p, 0, texel_hit(t));
     } else {
       const int cls = shade_pixel(p);
       store_pixel(p, finalize_rgba8(), g_depth, g_layer, cls);
+      store_growth_state(p, g_k_first, g_layer >= 0);
       count_add(ISOCAST_COUNTER_PASS2, g_samples);
       count_add(ISOCAST_COUNTER_CLASS_SAMPLES + cls, g_samples);
       count_add(ISOCAST_COUNTER_SHADING, g_shading);
     }
   }
+  counters_end();
+}
+#endif
+
+// ---------------------------------------------------------------- growth, one round
+
+#if defined(ISOCAST_METHOD_GROW)
+layout(std430, binding = 4) buffer GrowthBuffer {
+  uint round_hits;        // pixels this round found; the host stops at a round that finds none
+  uint round_candidates;  // pixels this round marched
+};
+uniform int u_round;
+
+// cpu Growth::march_front(), for a missed pixel next to a hit of the previous round: march
+// from the box entry up to the sample pass 2 began at.
+void grow_pixel(ivec2 p) {
+  if (imageLoad(u_found, p).x >= 0) return;
+  const int searched = imageLoad(u_searched, p).x;
+  if (searched <= 0) return;
+  bool seeded = false;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const ivec2 o = p + ivec2(dx, dy);
+      if ((dx != 0 || dy != 0) && all(greaterThanEqual(o, ivec2(0))) &&
+          all(lessThan(o, P.image.xy)) && imageLoad(u_found, o).x == u_round - 1)
+        seeded = true;
+    }
+  if (!seeded) return;
+  imageStore(u_searched, p, ivec4(0));  // marched whole: never a candidate again
+  make_ray(float(p.x), float(p.y));
+  if (searched != ISOCAST_NOT_SEARCHED) r_count = min(r_count, searched + 1);
+  if (r_count > 0) march(0, sample_k(0), -1);
+  int cls = int(imageLoad(u_class, p).x);
+  if (cls == ISOCAST_CLASS_CULLED) {  // a culled pixel marched is an outline pixel now
+    cls = ISOCAST_CLASS_OUTLINE;
+    imageStore(u_class, p, uvec4(uint(cls)));
+  }
+  if (g_layer >= 0) {
+    imageStore(u_color, p, vec4(finalize_rgba8()) / 255.0);
+    imageStore(u_depth, p, vec4(g_depth));
+    imageStore(u_layer, p, ivec4(g_layer));
+    imageStore(u_found, p, ivec4(u_round));
+    atomicAdd(round_hits, 1u);
+  }
+  atomicAdd(round_candidates, 1u);
+  count_add(ISOCAST_COUNTER_GROWN, 1u);
+  count_add(ISOCAST_COUNTER_PASS2, g_samples);
+  count_add(ISOCAST_COUNTER_CLASS_SAMPLES + cls, g_samples);
+  count_add(ISOCAST_COUNTER_SHADING, g_shading);
+}
+
+void main() {
+  counters_begin();
+  const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (p.x < P.image.x && p.y < P.image.y) grow_pixel(p);
   counters_end();
 }
 #endif

@@ -24,6 +24,8 @@ using uint = std::uint32_t;
 #define ISOCAST_MAX_CROSSINGS 8
 #define ISOCAST_OPAQUE_ALPHA 0.99
 #define ISOCAST_MARGIN_SAMPLES 1  // two-pass: start this many samples before a predicted crossing
+#define ISOCAST_GROWTH_MAX_ROUNDS 64  // two-pass growth: rounds at most (cpu kGrowthMaxRounds)
+#define ISOCAST_NOT_SEARCHED 2147483647  // growth: pass 2 never sampled the pixel (culled)
 #define ISOCAST_LOCAL_SIZE 8      // compute work groups are 8 x 8 pixels
 
 // PixelClass (include/isocast/render.h) values.
@@ -38,8 +40,9 @@ using uint = std::uint32_t;
 #define ISOCAST_COUNTER_PASS1 0
 #define ISOCAST_COUNTER_PASS2 1
 #define ISOCAST_COUNTER_SHADING 2
-#define ISOCAST_COUNTER_CLASS_SAMPLES 3  // + pixel class (pass 2 only)
-#define ISOCAST_COUNTER_COUNT (3 + ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_GROWN 3          // pixels growth marched
+#define ISOCAST_COUNTER_CLASS_SAMPLES 4  // + pixel class (pass 2 and growth)
+#define ISOCAST_COUNTER_COUNT (4 + ISOCAST_CLASS_COUNT)
 
 // A packed crossing of T: bits 0..23 lattice index k of the first sample past it, bit 24 rising,
 // bits 25..27 the surface. The host refuses rays that could need k >= 2^24.
@@ -84,7 +87,7 @@ struct AuxTexel {
   float depth;  // first hit (world mm from the ray origin), +inf on a miss
   uint color;   // the finished pixel, RGBA8 packed little-endian (r in the low byte)
   uint header;  // see ISOCAST_HEADER_*
-  uint pad;
+  float t_in;   // the ray's lattice origin: crossing k lies at t_in + k*h (cpu RayResult::t_in)
   uint crossings[ISOCAST_MAX_CROSSINGS];  // see ISOCAST_CROSSING_*
 };
 

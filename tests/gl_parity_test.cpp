@@ -217,6 +217,34 @@ TEST(GlParity, CtHeadSkinAndBoneMatchTheCpuReference) {
                     "CT head iso " + std::to_string(int(iso)));
 }
 
+// Growth's rounds (ISOCAST_METHOD_GROW) against the CPU's: the same pixels found, in the same
+// number of rounds, on views where it finds many; and it lowers GL's own mismatches as much.
+TEST(GlParity, GrowthMatchesTheCpuReference) {
+  REQUIRE_GL(gl);
+  auto cpu = make_cpu_renderer();
+  const BuiltinVolume b = make_builtin("filaments", 96);
+  for (int n : {4, 8}) {
+    const Camera cam = make_orbit_camera(b.volume, view(25, 10, 160));
+    RenderSettings s;
+    s.surfaces = b.surfaces;
+    const Frame base = gl->render(b.volume, cam, s);
+    s.method = Method::TwoPass;
+    s.n = n;
+    const std::string where = "filaments growth n=" + std::to_string(n);
+    const Frame g = check_parity(*gl, b.volume, cam, s, where);
+    const Frame c = cpu->render(b.volume, cam, s);
+    EXPECT_GT(c.stats.grown_hits, 10u) << where;
+    EXPECT_NEAR(double(g.stats.grown_hits), double(c.stats.grown_hits), 2) << where;
+    EXPECT_NEAR(double(g.stats.grown_pixels), double(c.stats.grown_pixels), 2) << where;
+    EXPECT_EQ(g.stats.growth_rounds, c.stats.growth_rounds) << where;
+    s.growth = false;
+    const Frame plain = gl->render(b.volume, cam, s);
+    EXPECT_LT(compare_frames(g, base, base.stats.step).hit_miss_mismatch,
+              compare_frames(plain, base, base.stats.step).hit_miss_mismatch)
+        << where;
+  }
+}
+
 TEST(GlParity, TransparentLayersMatchTheCpuReference) {
   REQUIRE_GL(gl);
   const BuiltinVolume b = make_builtin("shells", 64);

@@ -177,6 +177,8 @@ Action add_render_command(CLI::App& app) {
                 "Texels per side read before culling a pixel: 2 (the paper's) or 4")
       ->check(CLI::IsMember({2, 4}))
       ->capture_default_str();
+  c->add_flag("!--no-growth", o->settings.growth,
+              "Two-pass: skip growth, the search again of missed pixels next to a hit");
   c->add_option("--backend", o->backend, "Rendering backend (auto: gl when a context can be made)")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}))
       ->capture_default_str();

@@ -148,6 +148,8 @@ Action add_sequence_command(CLI::App& app) {
       ->check(CLI::Range(-90.0, 90.0));
   c->add_option("--n", o->n_text, "Fixed n 1..64, or auto")->capture_default_str();
   c->add_option("--step", o->settings.step, "Sample step in mm")->check(CLI::PositiveNumber);
+  c->add_flag("!--no-growth", o->settings.growth,
+              "Two-pass: skip growth, the search again of missed pixels next to a hit");
   c->add_option("--threads", o->settings.threads, "CPU threads (0: all)")
       ->check(CLI::Range(0, 1024));
   c->add_option("--backend", o->backend, "cpu, gl or auto")

@@ -338,7 +338,7 @@ void bind_render(py::module_& m) {
                              "change the settings.")
       .def(py::init([](std::vector<Surface> surfaces, Method method, int n, int cull_footprint,
                        double step, int refine_iterations, Rgba background, int threads,
-                       bool collect_stats) {
+                       bool collect_stats, bool growth) {
              RenderSettings s;
              s.surfaces = std::move(surfaces);
              s.method = method;
@@ -349,12 +349,13 @@ void bind_render(py::module_& m) {
              s.background = background;
              s.threads = threads;
              s.collect_stats = collect_stats;
+             s.growth = growth;
              return s;
            }),
            py::arg("surfaces") = std::vector<Surface>{}, py::arg("method") = Method::Baseline,
            py::arg("n") = 4, py::arg("cull_footprint") = 4, py::arg("step") = 0.0,
            py::arg("refine_iterations") = 6, py::arg("background") = Rgba{0, 0, 0, 1},
-           py::arg("threads") = 0, py::arg("collect_stats") = true)
+           py::arg("threads") = 0, py::arg("collect_stats") = true, py::arg("growth") = true)
       .def_readwrite("surfaces", &RenderSettings::surfaces,
                      "List of Surface, front to back order "
                      "does not matter.")
@@ -363,6 +364,9 @@ void bind_render(py::module_& m) {
       .def_readwrite("cull_footprint", &RenderSettings::cull_footprint,
                      "Texels per side two-pass reads before culling a pixel: 2 (the paper's) or "
                      "4 (adds the ring around it).")
+      .def_readwrite("growth", &RenderSettings::growth,
+                     "Two-pass: missed pixels next to a hit search again in front of where pass "
+                     "2 started them (finds thin rims between the auxiliary image's rays).")
       .def_readwrite("step", &RenderSettings::step,
                      "World mm between samples; 0: half the smallest voxel spacing.")
       .def_readwrite("refine_iterations", &RenderSettings::refine_iterations,

@@ -42,6 +42,11 @@ struct RenderSettings {
   // Texels per side that two-pass reads before culling a pixel: 2 is the paper's 2x2; 4 adds
   // the ring around it, so a surface poking between two missing texels is still traced.
   int cull_footprint = 4;
+  // Two-pass: after pass 2, a missed pixel next to a hit marches the part of its ray pass 2
+  // skipped, round after round (src/cpu/growth.h), so every silhouette T saw ends where the
+  // baseline's does; pixels it marches get the baseline's result bit for bit. It finds the thin
+  // rims and ridges between T's rays, the bulk of the hit/miss mismatches, for 2-8% samples.
+  bool growth = true;
   double step = 0;            // world mm between samples; 0: half the smallest voxel spacing
   int refine_iterations = 6;  // bisection steps inside the crossing step
   Rgba background{0, 0, 0, 1};
@@ -81,7 +86,10 @@ struct FrameStats {
   // Two-pass: pixels that hit although none of their cell's four texels did (traced only
   // because the ring around the cell saw a surface). Each shows a surface finer than T's grid.
   std::uint64_t rescued_pixels = 0;
-  double time_ms = 0, time_pass1_ms = 0, time_pass2_ms = 0;
+  // Two-pass growth: pixels it searched again, those that then hit, and its rounds.
+  std::uint64_t grown_pixels = 0, grown_hits = 0;
+  int growth_rounds = 0;
+  double time_ms = 0, time_pass1_ms = 0, time_pass2_ms = 0, time_growth_ms = 0;
   // Set when RenderSettings::analyze_aux: the analysis, its CPU time, and what it cost the
   // frame (the part of it the frame had to wait for).
   bool aux_analyzed = false;

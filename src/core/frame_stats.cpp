@@ -22,6 +22,9 @@ std::string FrameStats::to_json() const {
   j["samples_shading"] = samples_shading;
   j["hit_pixels"] = hit_pixels;
   j["rescued_pixels"] = rescued_pixels;
+  j["grown_pixels"] = grown_pixels;
+  j["grown_hits"] = grown_hits;
+  j["growth_rounds"] = growth_rounds;
   j["samples_per_pixel"] = width * height > 0 ? double(samples) / (double(width) * height) : 0.0;
   nlohmann::ordered_json classes;
   for (int i = 0; i < kPixelClassCount; ++i)
@@ -31,9 +34,13 @@ std::string FrameStats::to_json() const {
   j["time_ms"] = time_ms;
   j["time_pass1_ms"] = time_pass1_ms;
   j["time_pass2_ms"] = time_pass2_ms;
+  j["time_growth_ms"] = time_growth_ms;
   if (aux_analyzed) {
-    j["aux"] = {{"texels", aux.texels}, {"hits", aux.hits}, {"lone", aux.lone},
-                {"tooth", aux.tooth}, {"S", aux.s}};
+    j["aux"] = {{"texels", aux.texels},
+                {"hits", aux.hits},
+                {"lone", aux.lone},
+                {"tooth", aux.tooth},
+                {"S", aux.s}};
     j["analysis_ms"] = analysis_ms;
     j["analysis_wait_ms"] = analysis_wait_ms;
   }

@@ -28,11 +28,12 @@ class CpuRenderer final : public Renderer {
 
     std::vector<cpu::Counters> counters(threads);
     cpu::PassTimes times;
+    cpu::GrowthTotals growth;
     if (settings.method == Method::Baseline)
       cpu::render_baseline(volume, setup, threads, frame, counters, times);
     else
-      cpu::render_twopass(volume, setup, settings.n, settings.cull_footprint, threads, frame,
-                          counters, times);
+      cpu::render_twopass(volume, setup, settings.n, settings.cull_footprint, settings.growth,
+                          threads, frame, counters, times, growth);
 
     FrameStats& s = frame.stats;
     s.backend = "cpu";
@@ -54,6 +55,9 @@ class CpuRenderer final : public Renderer {
       }
     }
     s.samples = s.samples_pass1 + s.samples_pass2;
+    s.grown_pixels = growth.traced;
+    s.grown_hits = growth.hits;
+    s.growth_rounds = growth.rounds;
     for (auto l : frame.layer.pixels) s.hit_pixels += l != kMissLayer;
     if (settings.analyze_aux && settings.method == Method::TwoPass) {
       // No second processor here to hide it behind pass 2: the frame pays all of it.
@@ -65,6 +69,7 @@ class CpuRenderer final : public Renderer {
     }
     s.time_pass1_ms = times.pass1_ms;
     s.time_pass2_ms = times.pass2_ms;
+    s.time_growth_ms = times.growth_ms;
     s.time_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return frame;

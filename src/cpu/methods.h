@@ -26,7 +26,13 @@ inline void store_pixel(Frame& frame, int x, int y, const RayResult& r, const Rg
 }
 
 struct PassTimes {
-  double pass1_ms = 0, pass2_ms = 0;
+  double pass1_ms = 0, pass2_ms = 0, growth_ms = 0;
+};
+
+// What growth (cpu/growth.h) did: pixels it marched, those that then hit, rounds it ran.
+struct GrowthTotals {
+  std::uint64_t traced = 0, hits = 0;
+  int rounds = 0;
 };
 
 void render_baseline(const Volume& volume, const FrameSetup& setup, int threads, Frame& frame,
@@ -41,12 +47,12 @@ struct AuxImage {
   const RayResult& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
 };
 
-// Belyaev et al. 2018, two passes with reduction factor n (algorithm.md §2). `aux_out`, when
-// given, receives T with each texel's whole ray result (the micro-benchmarks re-run single
-// tiles of a frame from it).
+// Belyaev et al. 2018, two passes with reduction factor n (algorithm.md §2), then, if `grow`,
+// our growth pass (cpu/growth.h). `aux_out`, when given, receives T with each texel's whole ray
+// result (the micro-benchmarks re-run single tiles of a frame from it).
 void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
-                    int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times,
-                    AuxImage* aux_out = nullptr);
+                    bool grow, int threads, Frame& frame, std::vector<Counters>& counters,
+                    PassTimes& times, GrowthTotals& growth, AuxImage* aux_out = nullptr);
 
 // T for an image of width x height pixels, every texel empty.
 AuxImage make_aux_image(int width, int height, int n);
@@ -57,10 +63,12 @@ void trace_aux_tile(const RayKernel<T>& kernel, const FrameSetup& setup, int n, 
                     int i1, int j1, AuxImage& aux, Counters& c);
 // Pass 2: the pixels of cells [i0, i1) x [j0, j1), cell (i, j) being pixels n*i .. n*i + n - 1
 // by n*j .. n*j + n - 1 (clipped to the frame). Culled pixels are not written: the frame must
-// start out with the background colour and the Culled class.
+// start out with the background colour and the Culled class. `k_first`, if not null, receives
+// per pixel the first lattice sample its search began at; culled pixels are not written (they
+// must start out as kNotSearched).
 template <class T>
 void shade_cell_tile(const RayKernel<T>& kernel, const FrameSetup& setup, const AuxImage& aux,
                      int n, int cull_footprint, int i0, int j0, int i1, int j1, Frame& frame,
-                     Counters& c);
+                     Counters& c, int* k_first = nullptr);
 
 }  // namespace isocast::cpu

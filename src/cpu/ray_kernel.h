@@ -60,6 +60,9 @@ struct RayResult {
   int crossing_count = 0;
   Crossing crossings[kMaxCrossings];
   bool overflow = false;  // more crossings than remembered
+  // The ray's lattice origin t_in: a neighbour puts this ray's crossing k at distance
+  // t_in + k*h and finds its own lattice index there (lattices differ where t_in does).
+  float t_in = 0;
   bool done() const { return a >= kOpaqueAlpha; }
   bool hit() const { return layer != kMissLayer; }
 };

@@ -8,6 +8,7 @@
 // whose crossings are the ones its neighbours saw gets exactly the baseline's result.
 #include <chrono>
 
+#include "cpu/growth.h"
 #include "cpu/methods.h"
 #include "cpu/parallel_tiles.h"
 #include "isocast/error.h"
@@ -23,6 +24,19 @@ int aux_extent(int pixels, int n) {
   return (pixels - 1) / n + 1 + ((pixels - 1) % n != 0);
 }
 
+// The index on `ray`'s lattice of the first sample past where texel `t` saw crossing c: the
+// texel's k, moved by the difference of the two rays' box entries. The same float operations
+// as the GL kernel's predicted_k().
+int predicted_k(const RayLattice& ray, const RayResult& t, const Crossing& c) {
+  const float at = t.t_in + float(c.k) * ray.h;
+  return int(std::ceil((at - ray.t_in) / ray.h));
+}
+
+// The distance along its own ray of the sample past texel t's crossing c.
+float crossing_t(const RayResult& t, const Crossing& c, float h) {
+  return t.t_in + float(c.k) * h;
+}
+
 bool same_sequence(const RayResult& a, const RayResult& b) {
   if (a.crossing_count != b.crossing_count || a.overflow || b.overflow || a.done() != b.done())
     return false;
@@ -36,21 +50,23 @@ bool same_sequence(const RayResult& a, const RayResult& b) {
 // How the pixels of cell (i, j), between texels i..i+1 and j..j+1, are handled.
 struct CellPlan {
   PixelClass cls = PixelClass::Culled;
-  const RayResult* q[4];              // the bracketing texels
-  const Crossing* nearest = nullptr;  // the nearest first crossing the footprint saw
+  const RayResult* q[4];               // the bracketing texels
+  const RayResult* nearest = nullptr;  // the texel with the nearest first crossing
   // Culled cells: sides (1 top, 2 bottom, 4 left, 8 right) whose outer ring of texels hit.
   int poke_sides = 0;
 };
 
 // Decides how the pixels of cell (i, j), between texels i..i+1 and j..j+1, are handled.
-CellPlan plan_cell(const AuxImage& aux, int i, int j, int cull_footprint) {
+CellPlan plan_cell(const AuxImage& aux, int i, int j, int cull_footprint, float h) {
   CellPlan p;
   const int i1 = std::min(i + 1, aux.width - 1), j1 = std::min(j + 1, aux.height - 1);
   p.q[0] = &aux.at(i, j), p.q[1] = &aux.at(i1, j), p.q[2] = &aux.at(i, j1),
   p.q[3] = &aux.at(i1, j1);
   auto consider = [&](const RayResult& t) {
     if (!t.hit()) return false;
-    if (!p.nearest || t.crossings[0].k < p.nearest->k) p.nearest = &t.crossings[0];
+    if (!p.nearest ||
+        crossing_t(t, t.crossings[0], h) < crossing_t(*p.nearest, p.nearest->crossings[0], h))
+      p.nearest = &t;
     return true;
   };
   int hits = 0;
@@ -92,18 +108,21 @@ class SecondPass {
   SecondPass(const FrameSetup& f, const RayKernel<T>& k) : f_(f), kernel_(k) {}
 
   // All four texels saw the same crossings: find each one near its predicted lattice index.
-  void inner(const RayLattice& ray, const RayResult* const q[4], RayResult& res,
+  // k_first: the first sample searched from.
+  void inner(const RayLattice& ray, const RayResult* const q[4], RayResult& res, int& k_first,
              Counters& c) const {
     const RayResult& first = *q[0];
     int k_floor = 0;
     for (int j = 0; j < first.crossing_count; ++j) {
-      int k_pred = q[0]->crossings[j].k;
-      for (int t = 1; t < 4; ++t) k_pred = std::min(k_pred, q[t]->crossings[j].k);
+      int k_pred = predicted_k(ray, *q[0], q[0]->crossings[j]);
+      for (int t = 1; t < 4; ++t)
+        k_pred = std::min(k_pred, predicted_k(ray, *q[t], q[t]->crossings[j]));
       const int s = first.crossings[j].surface;
       const int start = std::clamp(k_pred - 1 - kMarginSamples, k_floor, ray.count - 1);
       float fk = 0;
       const int kb =
           kernel_.back_off(ray, start, k_floor, s, first.crossings[j].rising, fk, c.samples_pass2);
+      if (j == 0) k_first = std::max(kb, 0);
       if (kb < 0) return march_rest(ray, k_floor, res, c);  // not where T said: march on
       k_floor = kernel_.march(ray, kb, fk, s, res, c.samples_pass2, c.shading);
       if (res.done() || k_floor >= ray.count) return;
@@ -115,12 +134,15 @@ class SecondPass {
 
   // Outline (some texels missed) and layer change (texels disagree): start before the nearest
   // predicted crossing and march to the exit as the baseline does.
-  void march_from(const RayLattice& ray, const Crossing& nearest, RayResult& res,
+  void march_from(const RayLattice& ray, const RayResult& nearest, RayResult& res, int& k_first,
                   Counters& c) const {
-    const int start = std::clamp(nearest.k - 1 - kMarginSamples, 0, ray.count - 1);
+    const Crossing& first = nearest.crossings[0];
+    const int start =
+        std::clamp(predicted_k(ray, nearest, first) - 1 - kMarginSamples, 0, ray.count - 1);
     float fk = 0;
     const int kb =
-        kernel_.back_off(ray, start, 0, nearest.surface, nearest.rising, fk, c.samples_pass2);
+        kernel_.back_off(ray, start, 0, first.surface, first.rising, fk, c.samples_pass2);
+    k_first = std::max(kb, 0);
     if (kb < 0) return march_rest(ray, 0, res, c);
     kernel_.march(ray, kb, fk, -1, res, c.samples_pass2, c.shading);
   }
@@ -160,6 +182,7 @@ template <class T>
     for (int i = i0; i < i1; ++i) {
       const RayLattice ray = make_ray(setup, double(n) * i, double(n) * j);
       RayResult& res = aux.at(i, j);
+      res.t_in = ray.t_in;
       if (ray.count > 0)
         kernel.march(ray, 0, kernel.sample(ray, 0, c.samples_pass1), -1, res, c.samples_pass1,
                      c.shading);
@@ -169,16 +192,18 @@ template <class T>
 template <class T>
 [[gnu::flatten]] void shade_cell_tile(const RayKernel<T>& kernel, const FrameSetup& setup,
                                       const AuxImage& aux, int n, int cull_footprint, int i0,
-                                      int j0, int i1, int j1, Frame& frame, Counters& c) {
+                                      int j0, int i1, int j1, Frame& frame, Counters& c,
+                                      int* k_first) {
   const int width = frame.color.width, height = frame.color.height;
   const SecondPass<T> second(setup, kernel);
   for (int j = j0; j < j1; ++j)
     for (int i = i0; i < i1; ++i) {
-      const CellPlan plan = plan_cell(aux, i, j, cull_footprint);
+      const CellPlan plan = plan_cell(aux, i, j, cull_footprint, setup.h);
       const int x_end = std::min(n * i + n, width), y_end = std::min(n * j + n, height);
       if (plan.cls == PixelClass::Culled && !plan.poke_sides) {
         // The texel's own pixel missed too: it only changes class.
         frame.pixel_class.at(n * i, n * j) = std::uint8_t(PixelClass::Traced);
+        if (k_first) k_first[std::size_t(n) * j * width + n * i] = 0;
         c.class_pixels[int(PixelClass::Traced)]++;
         c.class_pixels[int(PixelClass::Culled)] += (x_end - n * i) * (y_end - n * j) - 1;
         continue;
@@ -186,6 +211,7 @@ template <class T>
       for (int y = n * j; y < y_end; ++y)
         for (int x = n * i; x < x_end; ++x) {
           if (x == n * i && y == n * j) {  // this pixel's ray is a texel of T: reuse it
+            if (k_first) k_first[std::size_t(y) * width + x] = 0;
             store_pixel(frame, x, y, aux.at(i, j), setup.background, PixelClass::Traced);
             c.class_pixels[int(PixelClass::Traced)]++;
             continue;
@@ -199,12 +225,14 @@ template <class T>
           RayResult res;
           const std::uint64_t before = c.samples_pass2;
           const RayLattice ray = make_ray(setup, x, y);
+          int searched = 0;
           if (ray.count > 0) {
             if (cls == PixelClass::Inner)
-              second.inner(ray, plan.q, res, c);
+              second.inner(ray, plan.q, res, searched, c);
             else
-              second.march_from(ray, *plan.nearest, res, c);
+              second.march_from(ray, *plan.nearest, res, searched, c);
           }
+          if (k_first) k_first[std::size_t(y) * width + x] = searched;
           store_pixel(frame, x, y, res, setup.background, cls);
           // A hit no texel of its cell saw: the grid is coarser than this surface.
           c.rescued += plan.cls == PixelClass::Culled && res.hit();
@@ -218,7 +246,7 @@ template <class T>
   template void trace_aux_tile(const RayKernel<T>&, const FrameSetup&, int, int, int, int, int,    \
                                AuxImage&, Counters&);                                              \
   template void shade_cell_tile(const RayKernel<T>&, const FrameSetup&, const AuxImage&, int, int, \
-                                int, int, int, int, Frame&, Counters&);
+                                int, int, int, int, Frame&, Counters&, int*);
 ISOCAST_TWOPASS_TILES(std::uint8_t)
 ISOCAST_TWOPASS_TILES(std::int8_t)
 ISOCAST_TWOPASS_TILES(std::uint16_t)
@@ -230,8 +258,8 @@ ISOCAST_TWOPASS_TILES(double)
 #undef ISOCAST_TWOPASS_TILES
 
 void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
-                    int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times,
-                    AuxImage* aux_out) {
+                    bool grow, int threads, Frame& frame, std::vector<Counters>& counters,
+                    PassTimes& times, GrowthTotals& growth, AuxImage* aux_out) {
   if (n < 1 || n > 64)
     throw InputError("two-pass n must be within 1..64, got " + std::to_string(n));
   if (cull_footprint != 2 && cull_footprint != 4)
@@ -262,12 +290,19 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cu
     std::fill(frame.pixel_class.pixels.begin(), frame.pixel_class.pixels.end(),
               std::uint8_t(PixelClass::Culled));
     const int cells_x = (width + n - 1) / n, cells_y = (height + n - 1) / n;
+    std::vector<int> k_first(grow ? std::size_t(width) * height : 0, kNotSearched);
     parallel_tiles(cells_x, cells_y, std::max(1, 32 / n), threads,
                    [&](int i0, int j0, int i1, int j1, int thread) {
                      shade_cell_tile(kernel, setup, aux, n, cull_footprint, i0, j0, i1, j1, frame,
-                                     counters[thread]);
+                                     counters[thread], grow ? k_first.data() : nullptr);
                    });
     times.pass2_ms = ms_since(t0);
+
+    if (grow) {
+      t0 = std::chrono::steady_clock::now();
+      Growth<T>(kernel, setup, frame, k_first).run(threads, counters, growth);
+      times.growth_ms = ms_since(t0);
+    }
   });
   frame.aux_depth = Image<float>(aux.width, aux.height);
   frame.aux_layer = Image<std::int8_t>(aux.width, aux.height);

@@ -1,5 +1,6 @@
 // The GL backend's Renderer: uploads the volume once, runs the kernels of shaders/raycast.comp
-// (the baseline, or pass 1 into T and pass 2 from it) and reads every image back into the Frame.
+// (the baseline, or pass 1 into T, pass 2 from it and growth's rounds) and reads every image
+// back into the Frame.
 // The semantics are the CPU reference's (src/cpu); tests/gl_parity_test.cpp diffs the two.
 //
 // Where GL and CPU results can differ (all float rounding, none by design):
@@ -36,7 +37,7 @@ namespace {
 using gl::shared::AuxTexel;
 using gl::shared::FrameParams;
 
-enum class Kernel { Baseline, Pass1, Pass2 };
+enum class Kernel { Baseline, Pass1, Pass2, Grow };
 
 GLuint groups(int items) {
   return GLuint((items + ISOCAST_LOCAL_SIZE - 1) / ISOCAST_LOCAL_SIZE);
@@ -71,7 +72,9 @@ class GlRenderer final : public Renderer {
     glCreateBuffers(1, &counters_);
     glNamedBufferStorage(counters_, 2 * ISOCAST_COUNTER_COUNT * sizeof(std::uint32_t), nullptr,
                          GL_DYNAMIC_STORAGE_BIT);
-    glCreateQueries(GL_TIME_ELAPSED, 2, queries_);
+    glCreateBuffers(1, &round_hits_);
+    glNamedBufferStorage(round_hits_, 2 * sizeof(std::uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glCreateQueries(GL_TIME_ELAPSED, kQueries, queries_);
     context_->release();
   }
 
@@ -85,7 +88,8 @@ class GlRenderer final : public Renderer {
     if (aux_stage_) glDeleteBuffers(1, &aux_stage_);
     glDeleteBuffers(1, &params_);
     glDeleteBuffers(1, &counters_);
-    glDeleteQueries(2, queries_);
+    glDeleteBuffers(1, &round_hits_);
+    glDeleteQueries(kQueries, queries_);
   }
 
   std::string name() const override { return "gl"; }
@@ -110,6 +114,7 @@ class GlRenderer final : public Renderer {
     const bool twopass = settings.method == Method::TwoPass;
     const bool stats = settings.collect_stats;
     const bool analyze = twopass && settings.analyze_aux;
+    const bool grow = twopass && settings.growth;
     const int width = camera.width, height = camera.height;
     const int aw = fp.image.z, ah = fp.image.w;
 
@@ -127,15 +132,21 @@ class GlRenderer final : public Renderer {
     glBindImageTexture(1, depth_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
     glBindImageTexture(2, layer_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8I);
     glBindImageTexture(3, class_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8UI);
+    if (grow) {
+      glBindImageTexture(4, searched_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32I);
+      glBindImageTexture(5, found_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32I);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, round_hits_);
+    }
     if (twopass) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, aux_);
     if (stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, counters_);
 
     // GPU time per pass by timer queries; the baseline is one pass, reported as pass 2 (as the
     // CPU does).
     // Programs first: a first use compiles, which must not count as render time.
-    const GLuint pass1 = twopass ? program(Kernel::Pass1, vt, stats) : 0;
-    const GLuint pass2 = program(twopass ? Kernel::Pass2 : Kernel::Baseline, vt, stats);
-    GLuint64 ns[2] = {0, 0};
+    const GLuint pass1 = twopass ? program(Kernel::Pass1, vt, stats, grow) : 0;
+    const GLuint pass2 = program(twopass ? Kernel::Pass2 : Kernel::Baseline, vt, stats, grow);
+    const GLuint grow_kernel = grow ? program(Kernel::Grow, vt, stats, grow) : 0;
+    GLuint64 ns[3] = {0, 0, 0};
     using Clock = std::chrono::steady_clock;
     auto host_ns = [](Clock::time_point t0) {
       return GLuint64(
@@ -164,7 +175,8 @@ class GlRenderer final : public Renderer {
     glUseProgram(pass2);
     glDispatchCompute(groups(width), groups(height), 1);
     glEndQuery(GL_TIME_ELAPSED);
-    glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT |
+                    GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     glFlush();
     // The analysis runs on a worker thread while the GPU draws pass 2 and this thread waits for
     // it and reads the frame back; the frame pays only for what is left when both are done.
@@ -175,23 +187,50 @@ class GlRenderer final : public Renderer {
       while (waited == GL_TIMEOUT_EXPIRED)  // pass 1 and the copy, however long they take
         waited = glClientWaitSync(aux_fence_, GL_SYNC_FLUSH_COMMANDS_BIT, 1000000000);
       glDeleteSync(aux_fence_);
-      if (waited == GL_WAIT_FAILED)
-        throw std::runtime_error("OpenGL: waiting for T's copy failed");
+      if (waited == GL_WAIT_FAILED) throw std::runtime_error("OpenGL: waiting for T's copy failed");
       const auto* staged = static_cast<const AuxTexel*>(aux_stage_map_);
       analysis = std::async(std::launch::async, [staged, aw, ah, &analysis_ms] {
         const auto a0 = std::chrono::steady_clock::now();
         AuxAnalysis a = analyze_texels(staged, aw, ah);
-        analysis_ms = std::chrono::duration<double, std::milli>(
-                          std::chrono::steady_clock::now() - a0).count();
+        analysis_ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a0)
+                .count();
         return a;
       });
     }
-    if (host_timing_) {
-      glFinish();
-      ns[1] = host_ns(t0);
-    } else {
+    if (host_timing_) glFinish(), ns[1] = host_ns(t0), t0 = Clock::now();
+    // Growth (src/cpu/growth.h): rounds until one finds nothing. Each round's count is read
+    // back, a wait of a few microseconds on a GPU, to know whether to run the next.
+    int rounds = 0, queried = 0;
+    std::uint64_t grown_hits = 0;
+    if (grow) {
+      const GLint round_uniform = glGetUniformLocation(grow_kernel, "u_round");
+      glUseProgram(grow_kernel);
+      std::uint32_t found[2] = {1, 0};  // this round's hits and candidates
+      for (int round = 1; found[0] > 0 && round <= ISOCAST_GROWTH_MAX_ROUNDS; ++round) {
+        const std::uint32_t zero = 0;
+        glClearNamedBufferData(round_hits_, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
+        glProgramUniform1i(grow_kernel, round_uniform, round);
+        glBeginQuery(GL_TIME_ELAPSED, queries_[1 + round]);
+        glDispatchCompute(groups(width), groups(height), 1);
+        glEndQuery(GL_TIME_ELAPSED);
+        glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT |
+                        GL_TEXTURE_UPDATE_BARRIER_BIT);
+        glGetNamedBufferSubData(round_hits_, 0, sizeof found, found);
+        grown_hits += found[0];
+        queried = round;
+        if (found[1] > 0) rounds = round;  // as the CPU counts: rounds that marched a pixel
+      }
+      if (host_timing_) ns[2] = host_ns(t0);
+    }
+    if (!host_timing_) {
       if (twopass) glGetQueryObjectui64v(queries_[0], GL_QUERY_RESULT, &ns[0]);
       glGetQueryObjectui64v(queries_[1], GL_QUERY_RESULT, &ns[1]);  // waits for the GPU
+      for (int r = 1; r <= queried; ++r) {
+        GLuint64 round_ns = 0;
+        glGetQueryObjectui64v(queries_[1 + r], GL_QUERY_RESULT, &round_ns);
+        ns[2] += round_ns;
+      }
     }
 
     // Readback, timed on the host: the kernels are done, so this is the transfer alone.
@@ -243,6 +282,7 @@ class GlRenderer final : public Renderer {
       s.samples_pass1 = counter(ISOCAST_COUNTER_PASS1);
       s.samples_pass2 = counter(ISOCAST_COUNTER_PASS2);
       s.samples_shading = counter(ISOCAST_COUNTER_SHADING);
+      s.grown_pixels = counter(ISOCAST_COUNTER_GROWN);
       for (int c = 0; c < kPixelClassCount; ++c)
         s.class_samples[c] = counter(ISOCAST_COUNTER_CLASS_SAMPLES + c);
       // Pass-1 rays are the Traced class's samples, as on the CPU.
@@ -262,10 +302,13 @@ class GlRenderer final : public Renderer {
     }
     s.time_pass1_ms = double(ns[0]) * 1e-6;
     s.time_pass2_ms = double(ns[1]) * 1e-6;
+    s.time_growth_ms = double(ns[2]) * 1e-6;
+    s.grown_hits = grown_hits;
+    s.growth_rounds = rounds;
     // time_ms: the GPU time of the passes (timer queries; host clock around glFinish on Mesa's
     // software rasterisers) plus the host's readback time; not
     // the upload of a new volume nor shader compilation, which happen once.
-    s.time_ms = s.time_pass1_ms + s.time_pass2_ms + read_ms + s.analysis_wait_ms;
+    s.time_ms = s.time_pass1_ms + s.time_pass2_ms + s.time_growth_ms + read_ms + s.analysis_wait_ms;
     return frame;
   }
 
@@ -278,12 +321,14 @@ class GlRenderer final : public Renderer {
     return *volume_;
   }
 
-  GLuint program(Kernel k, const gl::VolumeTexture& vt, bool stats) {
+  GLuint program(Kernel k, const gl::VolumeTexture& vt, bool stats, bool grow) {
     std::vector<std::string> defines;
     defines.push_back(k == Kernel::Baseline ? "ISOCAST_METHOD_BASELINE 1"
                       : k == Kernel::Pass1  ? "ISOCAST_METHOD_PASS1 1"
-                                            : "ISOCAST_METHOD_PASS2 1");
+                      : k == Kernel::Pass2  ? "ISOCAST_METHOD_PASS2 1"
+                                            : "ISOCAST_METHOD_GROW 1");
     if (k == Kernel::Pass1) defines.push_back("ISOCAST_RECORD_CROSSINGS 1");
+    if (k == Kernel::Pass2 && grow) defines.push_back("ISOCAST_GROWTH 1");
     if (stats) defines.push_back("ISOCAST_STATS 1");
     if (options_.hardware_filtering)
       defines.push_back("ISOCAST_HW_LINEAR 1");
@@ -306,7 +351,7 @@ class GlRenderer final : public Renderer {
   }
 
   void release_images() {
-    for (GLuint* t : {&color_, &depth_, &layer_, &class_})
+    for (GLuint* t : {&color_, &depth_, &layer_, &class_, &searched_, &found_})
       if (*t) glDeleteTextures(1, t), *t = 0;
   }
 
@@ -321,6 +366,8 @@ class GlRenderer final : public Renderer {
     make(depth_, GL_R32F);
     make(layer_, GL_R8I);
     make(class_, GL_R8UI);
+    make(searched_, GL_R32I);
+    make(found_, GL_R32I);
     image_w_ = w;
     image_h_ = h;
   }
@@ -346,11 +393,14 @@ class GlRenderer final : public Renderer {
   std::string renderer_;
   std::map<std::string, gl::ShaderProgram> programs_;
   std::unique_ptr<gl::VolumeTexture> volume_;
-  GLuint params_ = 0, counters_ = 0, aux_ = 0, queries_[2] = {0, 0};
+  // Timer queries: pass 1, pass 2, then one per growth round.
+  static constexpr int kQueries = 2 + ISOCAST_GROWTH_MAX_ROUNDS;
+  GLuint params_ = 0, counters_ = 0, aux_ = 0, round_hits_ = 0, queries_[kQueries] = {};
   GLuint aux_stage_ = 0;  // T's copy for the CPU analysis, mapped at aux_stage_map_
   void* aux_stage_map_ = nullptr;
   GLsync aux_fence_ = nullptr;
   GLuint color_ = 0, depth_ = 0, layer_ = 0, class_ = 0;
+  GLuint searched_ = 0, found_ = 0;  // growth's state per pixel (shaders/raycast.comp)
   int image_w_ = 0, image_h_ = 0;
   bool host_timing_ = false;
   std::size_t aux_texels_ = 0;
