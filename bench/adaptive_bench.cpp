@@ -125,7 +125,10 @@ int main(int argc, char** argv) {
       RenderSettings s;
       s.surfaces = step.surfaces;
       const Frame base = renderer->render(v, cam, s);
-      for (std::size_t k = 0; k < configs.size(); ++k) {
+      // A different config renders first each frame: the first after the baseline meets a cold
+      // cache (measured: +6% at 256²), which must not fall on one config.
+      for (std::size_t r = 0; r < configs.size(); ++r) {
+        const std::size_t k = (r + std::size_t(i)) % configs.size();
         Frame f;
         if (configs[k] == 0) {
           f = adaptive[0].render(v, cam, s);

@@ -26,6 +26,7 @@ SavedView sample_view() {
   v.surfaces = {{-400, {0.9f, 0.77f, 0.66f, 0.3f}}, {400.125, {1.0f / 3, 0.1f, 0.0f, 1.0f}}};
   v.method = Method::TwoPass;
   v.n = 0;
+  v.growth = false;
   return v;
 }
 
@@ -49,6 +50,7 @@ void expect_same(const SavedView& a, const SavedView& b) {
   }
   EXPECT_EQ(a.method, b.method);
   EXPECT_EQ(a.n, b.n);
+  EXPECT_EQ(a.growth, b.growth);
 }
 
 TEST(ViewFile, RoundTripsExactlyThroughAFile) {
@@ -116,6 +118,7 @@ TEST(ViewFile, BadFilesNameTheFileAndTheKey) {
       {head + R"("method": "magic"})", "method: 'magic': expected baseline or twopass"},
       {head + R"("n": 0})", "n: 0: expected an integer in 1..64 or \"auto\""},
       {head + R"("n": "fast"})", "n: \"fast\""},
+      {head + R"("growth": "yes"})", "growth: expected true or false"},
       {head + R"("builtin_size": 4})", "builtin_size: 4 is outside 8..1024"},
       {head + R"("volume": 5})", "volume: expected a string"},
   };

@@ -52,6 +52,7 @@ void apply_view_file(RenderOptions& o) {
   if (!given("--iso")) o.settings.surfaces = v.surfaces;
   if (!given("--method")) o.method = method_name(v.method);
   if (!given("--n")) o.n_text = v.n == 0 ? "auto" : std::to_string(v.n);
+  if (!given("--no-growth")) o.settings.growth = v.growth;
 }
 
 int run(RenderOptions& o) {

@@ -18,8 +18,10 @@ struct ControllerParams {
   int n_min = 3, n_max = 10;
   int n_start = 3;
   // Quality band on S (see AdaptiveController): above s_high n drops; n rises only when the S
-  // predicted at n + 1 stays below s_low. Calibrated on 24-frame sequences at 256² and 512².
-  double s_high = 2.0e-4, s_low = 1.0e-4;
+  // predicted at n + 1 stays below s_low. Calibrated with growth on (RenderSettings::growth),
+  // on 24-frame sequences at 256² and 512² (docs/design.md); without growth a band 3-7x lower
+  // keeps n nearer 3, where fewer thin features are lost.
+  double s_high = 7.0e-4, s_low = 3.5e-4;
 };
 
 // Picks frame i+1's n from frame i's T analysis and sample counts:

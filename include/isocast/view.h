@@ -19,7 +19,8 @@ struct SavedView {
   CameraParams camera;
   std::vector<Surface> surfaces;  // empty: none saved (the renderer's defaults apply)
   Method method = Method::Baseline;
-  int n = 4;  // two-pass reduction factor in 1..64; 0: adaptive (`--n auto`)
+  int n = 4;           // two-pass reduction factor in 1..64; 0: adaptive (`--n auto`)
+  bool growth = true;  // two-pass growth (RenderSettings::growth)
 };
 
 // The view as JSON text (every key written). Colours keep their float values exactly.

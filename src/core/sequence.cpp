@@ -18,10 +18,14 @@ std::optional<SequenceKind> parse_sequence_kind(const std::string& name) {
 
 const char* sequence_kind_name(SequenceKind k) {
   switch (k) {
-    case SequenceKind::Orbit: return "orbit";
-    case SequenceKind::Zoom: return "zoom";
-    case SequenceKind::IsoSweep: return "isosweep";
-    case SequenceKind::Animated: return "animated";
+    case SequenceKind::Orbit:
+      return "orbit";
+    case SequenceKind::Zoom:
+      return "zoom";
+    case SequenceKind::IsoSweep:
+      return "isosweep";
+    case SequenceKind::Animated:
+      return "animated";
   }
   return "?";
 }
@@ -32,12 +36,17 @@ SequenceStep sequence_step(const SequenceSpec& spec, int i) {
   const double there_and_back = std::sin(std::numbers::pi * u);
   SequenceStep step{spec.camera, spec.surfaces};
   switch (spec.kind) {
-    case SequenceKind::Orbit: step.camera.azimuth_deg += 360.0 * i / spec.frames; break;
-    case SequenceKind::Zoom: step.camera.zoom *= std::pow(spec.zoom_max, there_and_back); break;
+    case SequenceKind::Orbit:
+      step.camera.azimuth_deg += 360.0 * i / spec.frames;
+      break;
+    case SequenceKind::Zoom:
+      step.camera.zoom *= std::pow(spec.zoom_max, there_and_back);
+      break;
     case SequenceKind::IsoSweep:
       step.surfaces[0].value = spec.iso_from + (spec.iso_to - spec.iso_from) * there_and_back;
       break;
-    case SequenceKind::Animated: break;
+    case SequenceKind::Animated:
+      break;
   }
   return step;
 }
@@ -108,18 +117,19 @@ SequenceSummary summarize(const std::vector<SequenceFrame>& frames) {
 std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
   std::ostringstream o;
   o << "frame,iso,azimuth,zoom,n,next_n,S,lone,tooth,samples,samples_pass1,samples_pass2,"
-       "time_ms,time_pass1_ms,time_pass2_ms,analysis_ms,analysis_wait_ms,hit_miss,layer_mismatch,"
+       "time_ms,time_pass1_ms,time_pass2_ms,time_growth_ms,grown_hits,analysis_ms,analysis_wait_ms,"
+       "hit_miss,layer_mismatch,"
        "psnr_db,baseline_samples,baseline_time_ms\n";
   for (const auto& f : frames) {
     const FrameStats& s = f.stats;
     o << f.index << "," << f.iso << "," << f.azimuth << "," << f.zoom << "," << s.n << ","
-      << s.next_n << "," << s.aux.s << "," << s.aux.lone << "," << s.aux.tooth << ","
-      << s.samples << "," << s.samples_pass1 << "," << s.samples_pass2 << "," << s.time_ms << ","
-      << s.time_pass1_ms << "," << s.time_pass2_ms << "," << s.analysis_ms << ","
-      << s.analysis_wait_ms << "," << f.fidelity.hit_miss_mismatch << ","
-      << f.fidelity.layer_mismatch << ","
-      << (std::isinf(f.fidelity.psnr_db) ? 999.0 : f.fidelity.psnr_db) << ","
-      << f.baseline.samples << "," << f.baseline.time_ms << "\n";
+      << s.next_n << "," << s.aux.s << "," << s.aux.lone << "," << s.aux.tooth << "," << s.samples
+      << "," << s.samples_pass1 << "," << s.samples_pass2 << "," << s.time_ms << ","
+      << s.time_pass1_ms << "," << s.time_pass2_ms << "," << s.time_growth_ms << "," << s.grown_hits
+      << "," << s.analysis_ms << "," << s.analysis_wait_ms << "," << f.fidelity.hit_miss_mismatch
+      << "," << f.fidelity.layer_mismatch << ","
+      << (std::isinf(f.fidelity.psnr_db) ? 999.0 : f.fidelity.psnr_db) << "," << f.baseline.samples
+      << "," << f.baseline.time_ms << "\n";
   }
   return o.str();
 }

@@ -154,6 +154,7 @@ std::string view_to_json(const SavedView& v) {
   j["surfaces"] = surfaces;
   j["method"] = method_name(v.method);
   j["n"] = v.n == 0 ? Json("auto") : Json(v.n);
+  j["growth"] = v.growth;
   return j.dump(2) + "\n";
 }
 
@@ -201,6 +202,7 @@ SavedView view_from_json(const std::string& text, const std::string& origin) {
     else
       v.n = n->get<int>();
   }
+  r.boolean("growth", v.growth);
   r.reject_unknown();
   return v;
 }

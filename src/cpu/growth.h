@@ -93,8 +93,9 @@ class Growth {
       }
   }
 
-  // Marches pixel q's ray from the box entry up to the sample pass 2 began at.
-  void march_front(int q, Counters& c) const {
+  // Marches pixel q's ray from the box entry up to the sample pass 2 began at. Flattened, as
+  // the passes' tile loops are, so the sampler is inlined into the march.
+  [[gnu::flatten]] void march_front(int q, Counters& c) const {
     const int w = frame_.color.width;
     RayLattice ray = make_ray(setup_, q % w, q / w);
     const int searched = k_first_[q];

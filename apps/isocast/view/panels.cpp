@@ -70,6 +70,7 @@ void method_section(ViewerState& state) {
     ImGui::SameLine();
     ImGui::SliderInt("n", &v.n, 1, 16, "%d", ImGuiSliderFlags_AlwaysClamp);
   }
+  ImGui::Checkbox("growth", &v.growth);
   ImGui::EndDisabled();
   const char* current = overlay_label(state.overlay);
   if (ImGui::BeginCombo("overlay", current)) {
@@ -120,8 +121,12 @@ void frame_section(const PanelInputs& in) {
                        s->backend == "cpu"
                            ? ("cpu, " + std::to_string(s->threads) + " threads").c_str()
                            : s->renderer.c_str());
-    ImGui::TextWrapped("%dx%d %s n=%d: %.1f ms (pass 1 %.1f, pass 2 %.1f)", s->width, s->height,
-                       s->method.c_str(), s->n, s->time_ms, s->time_pass1_ms, s->time_pass2_ms);
+    ImGui::TextWrapped("%dx%d %s n=%d: %.1f ms (pass 1 %.1f, pass 2 %.1f, growth %.1f)", s->width,
+                       s->height, s->method.c_str(), s->n, s->time_ms, s->time_pass1_ms,
+                       s->time_pass2_ms, s->time_growth_ms);
+    if (s->growth_rounds > 0)
+      ImGui::Text("growth: %llu pixels found in %d rounds",
+                  static_cast<unsigned long long>(s->grown_hits), s->growth_rounds);
     ImGui::Text("%.3g samples, %.2f per pixel", double(s->samples),
                 double(s->samples) / (double(s->width) * s->height));
     if (s->aux_analyzed)

@@ -29,6 +29,7 @@ ViewFrame ViewRenderer::render(const Volume& volume, const SavedView& view, Over
   RenderSettings rs;
   rs.surfaces = view.surfaces;
   rs.method = view.method;
+  rs.growth = view.growth;
   ViewFrame out;
   if (view.method == Method::TwoPass && view.n == 0) {
     out.frame = adaptive_.render(volume, camera, rs);
