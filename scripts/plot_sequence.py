@@ -36,8 +36,13 @@ def main():
         axes[2].plot(frame, col("baseline_time_ms"), label="baseline", color="tab:gray")
     axes[2].set_ylabel("frame ms")
     axes[2].legend(loc="upper right")
-    axes[3].bar(frame, col("hit_miss"), color="tab:red")
+    mismatches = col("hit_miss")
+    axes[3].bar(frame, mismatches, color="tab:red")
     axes[3].set_ylabel("hit/miss px")
+    if not any(mismatches):  # an empty panel would look like a missing plot
+        axes[3].set_ylim(0, 1)
+        axes[3].text(0.5, 0.5, "no hit/miss mismatch in any frame", ha="center", va="center",
+                     transform=axes[3].transAxes)
     axes[3].set_xlabel("frame")
     fig.suptitle(a.title or a.csv)
     fig.tight_layout()
