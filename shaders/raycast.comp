@@ -2,8 +2,8 @@
 // Shubnikov, Smirnova, "Adaptive Algorithm for Accelerating Direct Isosurface Rendering on GPU",
 // J. Electronic Science and Technology 16(3), 2018 (algorithm.md §2), as src/cpu/baseline.cpp and
 // src/cpu/twopass.cpp implement them. One method per build: ISOCAST_METHOD_BASELINE,
-// ISOCAST_METHOD_PASS1, ISOCAST_METHOD_PASS2 or ISOCAST_METHOD_GROW (one round of the growth of
-// src/cpu/growth.h), #defined in front by the host.
+// ISOCAST_METHOD_PASS1, ISOCAST_METHOD_PASS2, or one round of the growth of src/cpu/growth.h in
+// two kernels, ISOCAST_METHOD_GROW_LIST then ISOCAST_METHOD_GROW; #defined in front by the host.
 
 layout(local_size_x = ISOCAST_LOCAL_SIZE, local_size_y = ISOCAST_LOCAL_SIZE) in;
 
@@ -37,6 +37,9 @@ layout(binding = 5, r32i) uniform writeonly iimage2D u_found;
 #elif defined(ISOCAST_METHOD_GROW)
 layout(binding = 4, r32i) uniform iimage2D u_searched;
 layout(binding = 5, r32i) uniform iimage2D u_found;
+#elif defined(ISOCAST_METHOD_GROW_LIST)
+layout(binding = 4, r32i) uniform readonly iimage2D u_searched;
+layout(binding = 5, r32i) uniform readonly iimage2D u_found;
 #endif
 #if defined(ISOCAST_METHOD_PASS2) && defined(ISOCAST_GROWTH)
 void store_growth_state(ivec2 p, int searched, bool hit) {
@@ -288,19 +291,28 @@ void main() {
 
 // ---------------------------------------------------------------- growth, one round
 
-#if defined(ISOCAST_METHOD_GROW)
+// Each round lists its candidates first, so that the march runs over a dense list: marching
+// pixels are a thin line along the silhouettes, and a work group over the image would mostly
+// idle beside them.
+#if defined(ISOCAST_METHOD_GROW_LIST) || defined(ISOCAST_METHOD_GROW)
 layout(std430, binding = 4) buffer GrowthBuffer {
   uint round_hits;        // pixels this round found; the host stops at a round that finds none
-  uint round_candidates;  // pixels this round marched
+  uint round_candidates;  // pixels this round marches
+  uint march_groups[3];   // the march's indirect dispatch, (0, 1, 1) before the list is made
+  uint list_pad[3];
+  uint candidate_list[];  // x | y << 16 of each candidate
 };
 uniform int u_round;
+#endif
 
-// cpu Growth::march_front(), for a missed pixel next to a hit of the previous round: march
-// from the box entry up to the sample pass 2 began at.
-void grow_pixel(ivec2 p) {
-  if (imageLoad(u_found, p).x >= 0) return;
-  const int searched = imageLoad(u_searched, p).x;
-  if (searched <= 0) return;
+#if defined(ISOCAST_METHOD_GROW_LIST)
+// cpu Growth::run(): the missed pixels, not searched from the box entry, next to a pixel found
+// in the previous round (round 0: pass 2).
+void main() {
+  const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (p.x >= P.image.x || p.y >= P.image.y || imageLoad(u_found, p).x >= 0 ||
+      imageLoad(u_searched, p).x <= 0)
+    return;
   bool seeded = false;
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
@@ -310,6 +322,16 @@ void grow_pixel(ivec2 p) {
         seeded = true;
     }
   if (!seeded) return;
+  const uint i = atomicAdd(round_candidates, 1u);
+  candidate_list[i] = uint(p.x) | (uint(p.y) << 16);
+  atomicMax(march_groups[0], i / uint(ISOCAST_LOCAL_SIZE * ISOCAST_LOCAL_SIZE) + 1u);
+}
+#endif
+
+#if defined(ISOCAST_METHOD_GROW)
+// cpu Growth::march_front(): march from the box entry up to the sample pass 2 began at.
+void grow_pixel(ivec2 p) {
+  const int searched = imageLoad(u_searched, p).x;
   imageStore(u_searched, p, ivec4(0));  // marched whole: never a candidate again
   make_ray(float(p.x), float(p.y));
   if (searched != ISOCAST_NOT_SEARCHED) r_count = min(r_count, searched + 1);
@@ -326,17 +348,21 @@ void grow_pixel(ivec2 p) {
     imageStore(u_found, p, ivec4(u_round));
     atomicAdd(round_hits, 1u);
   }
-  atomicAdd(round_candidates, 1u);
   count_add(ISOCAST_COUNTER_GROWN, 1u);
   count_add(ISOCAST_COUNTER_PASS2, g_samples);
   count_add(ISOCAST_COUNTER_CLASS_SAMPLES + cls, g_samples);
   count_add(ISOCAST_COUNTER_SHADING, g_shading);
 }
 
+// One invocation per listed candidate: work group w takes candidates 64 w .. 64 w + 63.
 void main() {
   counters_begin();
-  const ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (p.x < P.image.x && p.y < P.image.y) grow_pixel(p);
+  const uint i = gl_WorkGroupID.x * uint(ISOCAST_LOCAL_SIZE * ISOCAST_LOCAL_SIZE) +
+                 gl_LocalInvocationIndex;
+  if (i < round_candidates) {
+    const uint xy = candidate_list[i];
+    grow_pixel(ivec2(int(xy & 0xFFFFu), int(xy >> 16)));
+  }
   counters_end();
 }
 #endif

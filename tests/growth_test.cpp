@@ -94,6 +94,22 @@ TEST(Growth, FindsMostOfTheThinFeaturesPassTwoLoses) {
   }
 }
 
+TEST(Growth, ConnectedFilamentsAreFoundWholeAtCoarseN) {
+  // The view where pass 2 alone loses filaments at n = 8..10 (twopass_test's ThinFeatures):
+  // each filament is one connected line on the screen, hit somewhere by T, so growth finds
+  // all of it.
+  const BuiltinVolume b = make_builtin("filaments", 64);
+  std::uint64_t plain = 0, grown = 0;
+  for (int n = 8; n <= 10; ++n) {
+    const Renders r = render_three(b.volume, b.surfaces, view(0, 0, 256, true, 1.5), n);
+    expect_only_misses_turned_into_hits(r, "filaments ortho n=" + std::to_string(n));
+    plain += hit_miss(r.plain, r.base);
+    grown += hit_miss(r.grown, r.base);
+  }
+  EXPECT_GT(plain, 0u);
+  EXPECT_EQ(grown, 0u);
+}
+
 TEST(Growth, NeverAddsAMismatchOnAnyBuiltin) {
   for (const std::string& name : builtin_names()) {
     const BuiltinVolume b = make_builtin(name, 48);

@@ -1,5 +1,6 @@
 // The two-pass method against the baseline (algorithm.md §2): exact at n = 1, no lost pixels on
-// smooth shapes, losses only on features narrower on screen than the T grid.
+// smooth shapes, losses only on features narrower on screen than the T grid. These test the
+// paper's two passes alone, growth off; growth_test.cpp tests what growth adds.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -27,6 +28,7 @@ Pair render_pair(const BuiltinVolume& b, const CameraParams& p, int n,
   out.base = r->render(b.volume, cam, s);
   s.method = Method::TwoPass;
   s.n = n;
+  s.growth = false;
   out.two = r->render(b.volume, cam, s);
   out.fid = compare_frames(out.two, out.base, out.base.stats.step);
   return out;

@@ -37,7 +37,11 @@ namespace {
 using gl::shared::AuxTexel;
 using gl::shared::FrameParams;
 
-enum class Kernel { Baseline, Pass1, Pass2, Grow };
+enum class Kernel { Baseline, Pass1, Pass2, GrowList, Grow };
+
+// The growth buffer's header (shaders/raycast.comp GrowthBuffer), reset before every round:
+// hits, candidates, the march's indirect dispatch (x, y, z) and padding; the list follows.
+constexpr std::uint32_t kGrowthHeader[8] = {0, 0, 0, 1, 1, 0, 0, 0};
 
 GLuint groups(int items) {
   return GLuint((items + ISOCAST_LOCAL_SIZE - 1) / ISOCAST_LOCAL_SIZE);
@@ -72,8 +76,6 @@ class GlRenderer final : public Renderer {
     glCreateBuffers(1, &counters_);
     glNamedBufferStorage(counters_, 2 * ISOCAST_COUNTER_COUNT * sizeof(std::uint32_t), nullptr,
                          GL_DYNAMIC_STORAGE_BIT);
-    glCreateBuffers(1, &round_hits_);
-    glNamedBufferStorage(round_hits_, 2 * sizeof(std::uint32_t), nullptr, GL_DYNAMIC_STORAGE_BIT);
     glCreateQueries(GL_TIME_ELAPSED, kQueries, queries_);
     context_->release();
   }
@@ -88,7 +90,7 @@ class GlRenderer final : public Renderer {
     if (aux_stage_) glDeleteBuffers(1, &aux_stage_);
     glDeleteBuffers(1, &params_);
     glDeleteBuffers(1, &counters_);
-    glDeleteBuffers(1, &round_hits_);
+    if (growth_) glDeleteBuffers(1, &growth_);
     glDeleteQueries(kQueries, queries_);
   }
 
@@ -135,7 +137,8 @@ class GlRenderer final : public Renderer {
     if (grow) {
       glBindImageTexture(4, searched_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32I);
       glBindImageTexture(5, found_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32I);
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, round_hits_);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, growth_);
+      glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, growth_);
     }
     if (twopass) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, aux_);
     if (stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, counters_);
@@ -145,7 +148,8 @@ class GlRenderer final : public Renderer {
     // Programs first: a first use compiles, which must not count as render time.
     const GLuint pass1 = twopass ? program(Kernel::Pass1, vt, stats, grow) : 0;
     const GLuint pass2 = program(twopass ? Kernel::Pass2 : Kernel::Baseline, vt, stats, grow);
-    const GLuint grow_kernel = grow ? program(Kernel::Grow, vt, stats, grow) : 0;
+    const GLuint grow_list = grow ? program(Kernel::GrowList, vt, stats, grow) : 0;
+    const GLuint grow_march = grow ? program(Kernel::Grow, vt, stats, grow) : 0;
     GLuint64 ns[3] = {0, 0, 0};
     using Clock = std::chrono::steady_clock;
     auto host_ns = [](Clock::time_point t0) {
@@ -199,24 +203,29 @@ class GlRenderer final : public Renderer {
       });
     }
     if (host_timing_) glFinish(), ns[1] = host_ns(t0), t0 = Clock::now();
-    // Growth (src/cpu/growth.h): rounds until one finds nothing. Each round's count is read
-    // back, a wait of a few microseconds on a GPU, to know whether to run the next.
+    // Growth (src/cpu/growth.h): rounds until one finds nothing. A round lists its candidates
+    // over the image, then marches them in an indirect dispatch over that list. Its two counts
+    // are read back, a wait of a few microseconds on a GPU, to know whether to run the next.
     int rounds = 0, queried = 0;
     std::uint64_t grown_hits = 0;
     if (grow) {
-      const GLint round_uniform = glGetUniformLocation(grow_kernel, "u_round");
-      glUseProgram(grow_kernel);
+      const GLint list_round = glGetUniformLocation(grow_list, "u_round");
+      const GLint march_round = glGetUniformLocation(grow_march, "u_round");
       std::uint32_t found[2] = {1, 0};  // this round's hits and candidates
       for (int round = 1; found[0] > 0 && round <= ISOCAST_GROWTH_MAX_ROUNDS; ++round) {
-        const std::uint32_t zero = 0;
-        glClearNamedBufferData(round_hits_, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
-        glProgramUniform1i(grow_kernel, round_uniform, round);
+        glNamedBufferSubData(growth_, 0, sizeof kGrowthHeader, kGrowthHeader);
+        glProgramUniform1i(grow_list, list_round, round);
+        glProgramUniform1i(grow_march, march_round, round);
         glBeginQuery(GL_TIME_ELAPSED, queries_[1 + round]);
+        glUseProgram(grow_list);
         glDispatchCompute(groups(width), groups(height), 1);
+        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT);
+        glUseProgram(grow_march);
+        glDispatchComputeIndirect(2 * sizeof(std::uint32_t));
         glEndQuery(GL_TIME_ELAPSED);
         glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT |
                         GL_TEXTURE_UPDATE_BARRIER_BIT);
-        glGetNamedBufferSubData(round_hits_, 0, sizeof found, found);
+        glGetNamedBufferSubData(growth_, 0, sizeof found, found);
         grown_hits += found[0];
         queried = round;
         if (found[1] > 0) rounds = round;  // as the CPU counts: rounds that marched a pixel
@@ -323,10 +332,11 @@ class GlRenderer final : public Renderer {
 
   GLuint program(Kernel k, const gl::VolumeTexture& vt, bool stats, bool grow) {
     std::vector<std::string> defines;
-    defines.push_back(k == Kernel::Baseline ? "ISOCAST_METHOD_BASELINE 1"
-                      : k == Kernel::Pass1  ? "ISOCAST_METHOD_PASS1 1"
-                      : k == Kernel::Pass2  ? "ISOCAST_METHOD_PASS2 1"
-                                            : "ISOCAST_METHOD_GROW 1");
+    defines.push_back(k == Kernel::Baseline   ? "ISOCAST_METHOD_BASELINE 1"
+                      : k == Kernel::Pass1    ? "ISOCAST_METHOD_PASS1 1"
+                      : k == Kernel::Pass2    ? "ISOCAST_METHOD_PASS2 1"
+                      : k == Kernel::GrowList ? "ISOCAST_METHOD_GROW_LIST 1"
+                                              : "ISOCAST_METHOD_GROW 1");
     if (k == Kernel::Pass1) defines.push_back("ISOCAST_RECORD_CROSSINGS 1");
     if (k == Kernel::Pass2 && grow) defines.push_back("ISOCAST_GROWTH 1");
     if (stats) defines.push_back("ISOCAST_STATS 1");
@@ -368,6 +378,12 @@ class GlRenderer final : public Renderer {
     make(class_, GL_R8UI);
     make(searched_, GL_R32I);
     make(found_, GL_R32I);
+    // Growth's header and candidate list: at most every pixel is a candidate once.
+    if (growth_) glDeleteBuffers(1, &growth_);
+    glCreateBuffers(1, &growth_);
+    glNamedBufferStorage(
+        growth_, GLsizeiptr(sizeof kGrowthHeader + std::size_t(w) * h * sizeof(std::uint32_t)),
+        nullptr, GL_DYNAMIC_STORAGE_BIT);
     image_w_ = w;
     image_h_ = h;
   }
@@ -395,7 +411,7 @@ class GlRenderer final : public Renderer {
   std::unique_ptr<gl::VolumeTexture> volume_;
   // Timer queries: pass 1, pass 2, then one per growth round.
   static constexpr int kQueries = 2 + ISOCAST_GROWTH_MAX_ROUNDS;
-  GLuint params_ = 0, counters_ = 0, aux_ = 0, round_hits_ = 0, queries_[kQueries] = {};
+  GLuint params_ = 0, counters_ = 0, aux_ = 0, growth_ = 0, queries_[kQueries] = {};
   GLuint aux_stage_ = 0;  // T's copy for the CPU analysis, mapped at aux_stage_map_
   void* aux_stage_map_ = nullptr;
   GLsync aux_fence_ = nullptr;
