@@ -12,6 +12,7 @@
 #include "isocast/adaptive.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
+#include "isocast/view.h"
 #ifdef ISOCAST_HAS_GL
 #include "isocast/gl.h"
 #endif
@@ -117,17 +118,21 @@ std::unique_ptr<PyRenderer> wrap_renderer(std::unique_ptr<Renderer> r) {
   return out;
 }
 
-std::unique_ptr<PyRenderer> gl_renderer(bool hardware_filtering) {
+std::unique_ptr<PyRenderer> gl_renderer(bool hardware_filtering, int max_brick_size) {
 #ifdef ISOCAST_HAS_GL
+  if (max_brick_size != 0 && max_brick_size < 2)
+    throw InputError("make_gl_renderer: max_brick_size must be 0 or at least 2, got " +
+                     std::to_string(max_brick_size));
   GlOptions o;
   o.hardware_filtering = hardware_filtering;
+  o.max_brick_size = max_brick_size;
   auto out = std::make_unique<PyRenderer>();
   out->thread = std::make_unique<RenderThread>();
   py::gil_scoped_release nogil;  // making a context can take a while
   out->thread->run([&] { out->impl = make_gl_renderer(o); });
   return out;
 #else
-  (void)hardware_filtering;
+  (void)hardware_filtering, (void)max_brick_size;
   throw InputError(
       "the GL backend: this isocast was built without it (ISOCAST_WITH_GL=OFF); use the cpu "
       "backend");
@@ -150,7 +155,7 @@ std::unique_ptr<PyRenderer> backend(const std::string& name) {
     throw InputError("backend '" + name + "': expected 'cpu', 'gl' or 'auto'");
 #ifdef ISOCAST_HAS_GL
   std::string why;
-  if (gl_available(&why)) return gl_renderer(false);
+  if (gl_available(&why)) return gl_renderer(false, 0);
   if (name == "auto") return wrap_renderer(make_cpu_renderer());
   throw InputError("backend 'gl': " + why + "; use backend 'cpu'");
 #else
@@ -537,8 +542,11 @@ draws pass 2.)")
       "make_cpu_renderer", [] { return wrap_renderer(make_cpu_renderer()); },
       "The CPU reference backend (all hardware threads unless settings.threads says otherwise).");
   m.def("make_gl_renderer", &gl_renderer, py::arg("hardware_filtering") = false,
+        py::arg("max_brick_size") = 0,
         "The OpenGL 4.5 compute backend with its own headless EGL context. hardware_filtering: "
-        "trilinear samples by the texture unit (faster, not bit-identical to the CPU). Raises "
+        "trilinear samples by the texture unit (faster, not bit-identical to the CPU). "
+        "max_brick_size: the largest brick side in voxels (0: GL_MAX_3D_TEXTURE_SIZE; smaller "
+        "forces bricks, which render the same; stats['bricks'] counts them). Raises "
         "InputError, saying what was tried, when no context can be made or the build has no GL. "
         "It keeps each volume uploaded while its memory, dims and type stay the same: after "
         "changing voxels in place, render a copy or use a new renderer.");
@@ -584,6 +592,26 @@ draws pass 2.)")
       py::arg("test"), py::arg("reference"), py::arg("gain") = 8.0f,
       "The paper's Fig. 6 difference image, (H, W, 4) uint8: black where equal, colour "
       "differences times `gain`, hit/miss mismatches magenta, layer mismatches yellow.");
+
+  py::class_<SavedView>(m, "View",
+                        "A saved view, the JSON file of the viewer's 'save view' and of `isocast "
+                        "render --view-file`: the volume it was made on, camera, surfaces, "
+                        "method, n (0: auto) and growth.")
+      .def(py::init<>())
+      .def_readwrite("volume", &SavedView::volume, "A path or builtin:NAME ('' if unknown).")
+      .def_readwrite("builtin_size", &SavedView::builtin_size, "Voxels per axis of a built-in.")
+      .def_readwrite("camera", &SavedView::camera, "CameraParams (copied in and out).")
+      .def_readwrite("surfaces", &SavedView::surfaces,
+                     "List of Surface; empty: none saved (copied in and out).")
+      .def_readwrite("method", &SavedView::method, "Method.Baseline or Method.TwoPass.")
+      .def_readwrite("n", &SavedView::n, "Two-pass n in 1..64, or 0 for the adaptive n.")
+      .def_readwrite("growth", &SavedView::growth, "Two-pass growth on or off.")
+      .def("to_json", &view_to_json, "The view file's JSON text.");
+  m.def("read_view", &read_view_file, py::arg("path"),
+        "Reads a view file; InputError naming the file and the key for a bad one.");
+  m.def("write_view", &write_view_file, py::arg("path"), py::arg("view"), "Writes a view file.");
+  m.def("view_from_json", &view_from_json, py::arg("text"), py::arg("origin") = "<string>",
+        "Parses view JSON text; `origin` starts every error message.");
 }
 
 }  // namespace isocast::python

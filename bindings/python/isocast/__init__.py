@@ -31,6 +31,7 @@ from ._isocast import (  # noqa: F401
     RenderSettings,
     Shading,
     Surface,
+    View,
     ViewPreset,
     Volume,
     __version__,
@@ -46,20 +47,23 @@ from ._isocast import (  # noqa: F401
     make_orbit_camera,
     pixel_class_names,
     read_depth,
+    read_view,
     resolve_step,
     suggest_isovalues,
+    view_from_json,
     write_depth,
     write_nrrd,
     write_png,
+    write_view,
 )
 
 __all__ = [
     "HAS_GL", "AdaptiveRenderer", "ControllerParams", "analyze_aux", "BuiltinVolume", "Camera", "CameraParams", "CopyWarning", "Frame", "InputError",
-    "Method", "Renderer", "RenderSettings", "Shading", "Surface", "ViewPreset", "Volume",
+    "Method", "Renderer", "RenderSettings", "Shading", "Surface", "View", "ViewPreset", "Volume",
     "builtin_names", "compare_frames", "difference_image", "gl_available", "load",
     "make_backend", "make_builtin", "make_cpu_renderer", "make_gl_renderer", "make_orbit_camera",
-    "pixel_class_names", "read_depth", "render", "resolve_step", "suggest_isovalues",
-    "write_depth", "write_nrrd", "write_png",
+    "pixel_class_names", "read_depth", "read_view", "render", "resolve_step",
+    "suggest_isovalues", "view_from_json", "write_depth", "write_nrrd", "write_png", "write_view",
 ]
 
 # The CLI's colour for a suggested isovalue, and for numbers given without a colour.
@@ -104,7 +108,8 @@ def _method(method):
 
 def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=0.0, zoom=1.0,
            fov=30.0, orthographic=False, method="twopass", n=5, step=0.0, cull_footprint=4,
-           refine_iterations=6, background=(0, 0, 0), threads=0, backend="cpu", auto_frames=8):
+           refine_iterations=6, background=(0, 0, 0), threads=0, backend="cpu", auto_frames=8,
+           growth=True):
     """Renders one view of `volume` as `isocast render` does, and returns the Frame.
 
     volume: a Volume, or a BuiltinVolume (its own surfaces are the default).
@@ -114,7 +119,8 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
     view: 'anterior', 'posterior', 'left', 'right', 'superior', 'inferior' or None; azimuth and
       elevation (degrees) then turn from it, as the CLI's --view, --azimuth, --elevation.
     zoom, fov, orthographic: the orbit camera (CameraParams).
-    method: 'twopass' or 'baseline' (or a Method); n, cull_footprint: two-pass parameters.
+    method: 'twopass' or 'baseline' (or a Method); n, cull_footprint, growth: two-pass
+      parameters (growth=False: the paper's two passes alone, as the CLI's --no-growth).
       n='auto': the adaptive controller, settling over up to `auto_frames` frames of this view
       (as the CLI's --n auto); the frame's stats then hold S, the lone and tooth counts, next_n.
     step: mm between samples (0: half the smallest spacing); refine_iterations: bisection steps.
@@ -153,7 +159,7 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
     settings = RenderSettings(
         surfaces=surfaces, method=Method.TwoPass if auto else _method(method), n=4 if auto else n,
         cull_footprint=cull_footprint, step=step, refine_iterations=refine_iterations,
-        background=bg if len(bg) == 4 else bg + (1.0,), threads=threads)
+        background=bg if len(bg) == 4 else bg + (1.0,), threads=threads, growth=growth)
     if not auto:
         return _renderer(backend).render(volume, params, settings)
     return AdaptiveRenderer(_renderer(backend)).settle(volume, params, settings, auto_frames)

@@ -256,3 +256,44 @@ def test_adaptive_n_records_the_analysis_and_settles(sphere):
     t[2, 2] = t[2, 3] = 0  # two tooth texels
     a = isocast.analyze_aux(t)
     assert (a["lone"], a["tooth"], a["hits"]) == (1, 2, 3)
+
+
+def test_growth_is_on_by_default_and_finds_what_pass_two_loses():
+    filaments = isocast.make_builtin("filaments", 96)
+    base = isocast.render(filaments, size=(160, 160), method="baseline", backend="cpu")
+    grown = isocast.render(filaments, size=(160, 160), n=8, backend="cpu")
+    plain = isocast.render(filaments, size=(160, 160), n=8, growth=False, backend="cpu")
+    assert grown.stats["grown_hits"] > 0 and plain.stats["growth_rounds"] == 0
+    assert (isocast.compare_frames(grown, base)["hit_miss_mismatch"]
+            < isocast.compare_frames(plain, base)["hit_miss_mismatch"])
+
+
+def test_view_files_round_trip_and_name_the_file(tmp_path):
+    v = isocast.View()
+    v.volume = "builtin:torus"
+    v.camera = isocast.CameraParams(zoom=1.5, width=64, height=48)
+    v.surfaces = [isocast.Surface(0.5, (1.0, 0.5, 0.25, 1.0))]
+    v.method, v.n, v.growth = isocast.Method.TwoPass, 0, False
+    path = str(tmp_path / "view.json")
+    isocast.write_view(path, v)
+    back = isocast.read_view(path)
+    assert back.to_json() == v.to_json()
+    assert (back.n, back.growth, back.camera.width) == (0, False, 64)
+    assert isocast.view_from_json(v.to_json()).volume == "builtin:torus"
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "isocast-view", "version": 1, "n": 99}')
+    with pytest.raises(isocast.InputError, match="bad.json: n"):
+        isocast.read_view(str(bad))
+
+
+@pytest.mark.skipif(not isocast.gl_available()[0], reason="no OpenGL 4.5 context here")
+def test_gl_bricks_render_the_same(sphere):
+    bricked = isocast.make_gl_renderer(max_brick_size=20)
+    whole = isocast.make_gl_renderer()
+    a = isocast.render(sphere, size=(64, 64), backend=bricked)
+    b = isocast.render(sphere, size=(64, 64), backend=whole)
+    assert a.stats["bricks"] > 1 and b.stats["bricks"] == 1
+    for image in ("color", "depth", "layer", "pixel_class"):
+        np.testing.assert_array_equal(getattr(a, image), getattr(b, image))
+    with pytest.raises(isocast.InputError, match="max_brick_size"):
+        isocast.make_gl_renderer(max_brick_size=1)
