@@ -324,13 +324,21 @@ void main() {
   if (!seeded) return;
   const uint i = atomicAdd(round_candidates, 1u);
   candidate_list[i] = uint(p.x) | (uint(p.y) << 16);
-  atomicMax(march_groups[0], i / uint(ISOCAST_LOCAL_SIZE * ISOCAST_LOCAL_SIZE) + 1u);
+  // At most ISOCAST_GROWTH_MAX_GROUPS groups; the march strides over the rest.
+  atomicMax(march_groups[0], min(i / uint(ISOCAST_LOCAL_SIZE * ISOCAST_LOCAL_SIZE) + 1u,
+                                 uint(ISOCAST_GROWTH_MAX_GROUPS)));
 }
 #endif
 
 #if defined(ISOCAST_METHOD_GROW)
 // cpu Growth::march_front(): march from the box entry up to the sample pass 2 began at.
 void grow_pixel(ivec2 p) {
+  // A fresh result: an invocation may march several candidates (main()).
+  g_acc = vec4(0);
+  g_depth = kInf;
+  g_layer = -1;
+  g_samples = 0u;
+  g_shading = 0u;
   const int searched = imageLoad(u_searched, p).x;
   imageStore(u_searched, p, ivec4(0));  // marched whole: never a candidate again
   make_ray(float(p.x), float(p.y));
@@ -354,12 +362,13 @@ void grow_pixel(ivec2 p) {
   count_add(ISOCAST_COUNTER_SHADING, g_shading);
 }
 
-// One invocation per listed candidate: work group w takes candidates 64 w .. 64 w + 63.
+// One invocation per listed candidate: work group w takes candidates 64 w .. 64 w + 63, and
+// the same again one dispatch-width further while there are more.
 void main() {
   counters_begin();
-  const uint i = gl_WorkGroupID.x * uint(ISOCAST_LOCAL_SIZE * ISOCAST_LOCAL_SIZE) +
-                 gl_LocalInvocationIndex;
-  if (i < round_candidates) {
+  const uint group = uint(ISOCAST_LOCAL_SIZE * ISOCAST_LOCAL_SIZE);
+  for (uint i = gl_WorkGroupID.x * group + gl_LocalInvocationIndex; i < round_candidates;
+       i += gl_NumWorkGroups.x * group) {
     const uint xy = candidate_list[i];
     grow_pixel(ivec2(int(xy & 0xFFFFu), int(xy >> 16)));
   }

@@ -26,6 +26,7 @@ using uint = std::uint32_t;
 #define ISOCAST_MARGIN_SAMPLES 1  // two-pass: start this many samples before a predicted crossing
 #define ISOCAST_GROWTH_MAX_ROUNDS 64  // two-pass growth: rounds at most (cpu kGrowthMaxRounds)
 #define ISOCAST_NOT_SEARCHED 2147483647  // growth: pass 2 never sampled the pixel (culled)
+#define ISOCAST_GROWTH_MAX_GROUPS 65535  // growth's march: GL's least maximum work group count
 #define ISOCAST_LOCAL_SIZE 8      // compute work groups are 8 x 8 pixels
 
 // PixelClass (include/isocast/render.h) values.
