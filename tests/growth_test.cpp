@@ -81,7 +81,8 @@ void expect_only_misses_turned_into_hits(const Renders& r, const std::string& wh
 
 TEST(Growth, FindsMostOfTheThinFeaturesPassTwoLoses) {
   // Filaments narrower than T's grid: at n = 4 and 8 pass 2 loses 94 and 285 pixels of this
-  // view, growth keeps 7 and 14 of them (measured); ask for at least a 3x cut.
+  // view and growth finds them all (measured); ask for at least a 3x cut, so that a change of
+  // T's grid that leaves one filament unseen does not fail it.
   const BuiltinVolume b = make_builtin("filaments", 128);
   for (int n : {4, 8}) {
     const Renders r = render_three(b.volume, b.surfaces, view(0, 0, 256), n);
@@ -158,9 +159,8 @@ TEST(Growth, TheSameOnOneThreadAsOnSeveral) {
 }
 
 // The CT head's bone, whose thin plates seen edge-on pass 2 loses at large n: growth takes n = 7
-// to fewer mismatches than n = 3 has without it (this view, measured: 661 -> 18 at n = 7; n = 3
-// has 156 without growth, 13 with). At 256x256 the plates are thinner on screen and less of
-// them is connected: 250 -> 100 at n = 7.
+// to fewer mismatches than n = 3 has without it (this view, measured: 661 -> 0 at n = 7; n = 3
+// has 156 without growth, 0 with).
 TEST(Growth, CtBoneAtNSevenBeatsNThreeWithoutGrowth) {
   const std::string path = test::data_dir() + "/ct/cranium.nrrd";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is absent (scripts/fetch_data.sh)";
