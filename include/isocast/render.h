@@ -45,7 +45,7 @@ struct RenderSettings {
   // Two-pass: after pass 2, a missed pixel next to a hit marches the part of its ray pass 2
   // skipped, round after round (src/cpu/growth.h), so every silhouette T saw ends where the
   // baseline's does; pixels it marches get the baseline's result bit for bit. It finds the thin
-  // rims and ridges between T's rays, the bulk of the hit/miss mismatches, for 2-8% samples.
+  // rims and ridges between T's rays, the bulk of the hit/miss mismatches, for 3-8% samples.
   bool growth = true;
   double step = 0;            // world mm between samples; 0: half the smallest voxel spacing
   int refine_iterations = 6;  // bisection steps inside the crossing step
