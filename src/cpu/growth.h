@@ -65,9 +65,10 @@ class Growth {
         for (int i = i0; i < i1; ++i) march_front(candidates[i], counters[t]);
       });
       seeds.clear();
-      for (int q : candidates) k_first_[q] = 0;  // marched whole: never a candidate again
-      for (int q : candidates)
+      for (int q : candidates) {
+        k_first_[q] = 0;  // marched whole: never a candidate again
         if (hit(q)) seeds.push_back(q);
+      }
       totals.hits += seeds.size();
       candidates.clear();
       for (int p : seeds)

@@ -24,17 +24,16 @@ int aux_extent(int pixels, int n) {
   return (pixels - 1) / n + 1 + ((pixels - 1) % n != 0);
 }
 
+// The distance along its own ray of the sample past texel t's crossing c.
+float crossing_t(const RayResult& t, const Crossing& c, float h) {
+  return t.t_in + float(c.k) * h;
+}
+
 // The index on `ray`'s lattice of the first sample past where texel `t` saw crossing c: the
 // texel's k, moved by the difference of the two rays' box entries. The same float operations
 // as the GL kernel's predicted_k().
 int predicted_k(const RayLattice& ray, const RayResult& t, const Crossing& c) {
-  const float at = t.t_in + float(c.k) * ray.h;
-  return int(std::ceil((at - ray.t_in) / ray.h));
-}
-
-// The distance along its own ray of the sample past texel t's crossing c.
-float crossing_t(const RayResult& t, const Crossing& c, float h) {
-  return t.t_in + float(c.k) * h;
+  return int(std::ceil((crossing_t(t, c, ray.h) - ray.t_in) / ray.h));
 }
 
 bool same_sequence(const RayResult& a, const RayResult& b) {

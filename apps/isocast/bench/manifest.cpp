@@ -95,9 +95,11 @@ ImageSize parse_size(const Node& n) {
   return s;
 }
 
-std::vector<ImageSize> parse_sizes(const Node& n) {
-  std::vector<ImageSize> out;
-  for (std::size_t i = 0, c = n.array(); i < c; ++i) out.push_back(parse_size(n[i]));
+// Each element of array `n`, parsed by `parse`.
+template <class Parse>
+auto parse_each(const Node& n, Parse parse) {
+  std::vector<decltype(parse(n))> out;
+  for (std::size_t i = 0, c = n.array(); i < c; ++i) out.push_back(parse(n[i]));
   return out;
 }
 
@@ -129,12 +131,6 @@ ViewSpec parse_view(const Node& n) {
   if (n.has("name")) v.name = n["name"].string();
   if (v.name.empty()) n.fail("a view needs a name or a view preset");
   return v;
-}
-
-std::vector<ViewSpec> parse_views(const Node& n) {
-  std::vector<ViewSpec> out;
-  for (std::size_t i = 0, c = n.array(); i < c; ++i) out.push_back(parse_view(n[i]));
-  return out;
 }
 
 Surface parse_surface(const Node& n) {
@@ -198,10 +194,8 @@ ModelSpec parse_model(const Node& n) {
   m.file = n["file"].string();
   if (n.has("builtin_size")) m.builtin_size = n["builtin_size"].integer(8, 1024);
   if (n.has("raw")) m.raw = parse_raw(n["raw"]);
-  const Node surfaces = n["surfaces"];
-  for (std::size_t i = 0, c = surfaces.array(); i < c; ++i)
-    m.surfaces.push_back(parse_surface(surfaces[i]));
-  if (n.has("views")) m.views = parse_views(n["views"]);
+  m.surfaces = parse_each(n["surfaces"], parse_surface);
+  if (n.has("views")) m.views = parse_each(n["views"], parse_view);
   if (n.has("zoom")) {
     m.zoom = n["zoom"].number();
     if (!(m.zoom > 0)) n["zoom"].fail("must be positive");
@@ -223,8 +217,8 @@ ScalingSpec parse_scaling(const Node& n) {
   if (!n.has("model")) n.fail("scaling needs a model (a model name of this manifest)");
   s.model = n["model"].string();
   if (n.has("n")) s.n = n["n"].integer(1, 64);
-  if (n.has("image_sizes")) s.image_sizes = parse_sizes(n["image_sizes"]);
-  if (n.has("gpu_image_sizes")) s.gpu_image_sizes = parse_sizes(n["gpu_image_sizes"]);
+  if (n.has("image_sizes")) s.image_sizes = parse_each(n["image_sizes"], parse_size);
+  if (n.has("gpu_image_sizes")) s.gpu_image_sizes = parse_each(n["gpu_image_sizes"], parse_size);
   if (n.has("volume_sizes")) s.volume_sizes = parse_int_list(n["volume_sizes"], 8, 2048);
   if (n.has("volume_image_size")) s.volume_image_size = parse_size(n["volume_image_size"]);
   if (n.has("reps")) s.reps = n["reps"].integer(1, 1000);
@@ -244,7 +238,7 @@ PeerSpec parse_peers(const Node& n) {
       p.modes.push_back(m);
     }
   }
-  if (n.has("sizes")) p.sizes = parse_sizes(n["sizes"]);
+  if (n.has("sizes")) p.sizes = parse_each(n["sizes"], parse_size);
   if (n.has("frames")) p.frames = n["frames"].integer(1, 1000);
   if (n.has("warmup")) p.warmup = n["warmup"].integer(0, 1000);
   return p;
@@ -300,7 +294,7 @@ Manifest parse_manifest(const std::string& text, const std::string& path) {
       m.backends.push_back(name);
     }
   }
-  m.sizes = parse_sizes(root["sizes"]);
+  m.sizes = parse_each(root["sizes"], parse_size);
   if (root.has("n"))
     m.n = parse_int_list(root["n"], 1, 64);
   else
@@ -311,7 +305,7 @@ Manifest parse_manifest(const std::string& text, const std::string& path) {
   if (root.has("warmup")) m.warmup = root["warmup"].integer(0, 100);
   if (root.has("threads")) m.threads = root["threads"].integer(0, 1024);
   if (root.has("refine")) m.refine_iterations = root["refine"].integer(0, 30);
-  m.views = parse_views(root["views"]);
+  m.views = parse_each(root["views"], parse_view);
   const Node models = root["models"];
   for (std::size_t i = 0, c = models.array(); i < c; ++i) {
     ModelSpec model = parse_model(models[i]);
