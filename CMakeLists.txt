@@ -23,6 +23,7 @@ find_package(NiftiLib REQUIRED)       # Debian libnifti2-dev: NIfTI-1 and NIfTI-
 find_package(GDCM 3 REQUIRED CONFIG)  # Debian libgdcm-dev: DICOM (targets gdcmMSFF, ...)
 find_package(CLI11 REQUIRED CONFIG)   # command-line parsing, header-only
 find_package(nlohmann_json 3 REQUIRED)
+find_package(glm REQUIRED CONFIG)     # Debian libglm-dev: GLSL's types and functions in C++
 
 set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
 if(ISOCAST_WERROR)
@@ -53,7 +54,7 @@ endif()
 if(ISOCAST_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/bindings/python/CMakeLists.txt)  # Python module (issue 9)
+if(EXISTS ${PROJECT_SOURCE_DIR}/bindings/python/CMakeLists.txt)  # the Python module
   add_subdirectory(bindings/python)
 endif()
 

@@ -1,11 +1,22 @@
+# What the CLI and the benchmark programs (bench/) share: opening volumes and renderers by the
+# options' names, and the benchmark suite's manifest and its models.
+add_library(isocast_cli_support STATIC isocast/volume_source.cpp isocast/bench/manifest.cpp)
+target_compile_options(isocast_cli_support PRIVATE ${ISOCAST_WARNINGS})
+target_include_directories(isocast_cli_support PUBLIC isocast isocast/bench)
+target_link_libraries(isocast_cli_support PUBLIC isocast PRIVATE nlohmann_json::nlohmann_json)
+
 file(GLOB ISOCAST_CLI_SOURCES CONFIGURE_DEPENDS isocast/*.cpp isocast/bench/*.cpp)
+list(REMOVE_ITEM ISOCAST_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/isocast/volume_source.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/isocast/bench/manifest.cpp)
 add_executable(isocast_cli ${ISOCAST_CLI_SOURCES})
 set_target_properties(isocast_cli PROPERTIES OUTPUT_NAME isocast RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_compile_options(isocast_cli PRIVATE ${ISOCAST_WARNINGS})
-target_link_libraries(isocast_cli PRIVATE isocast nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(isocast_cli PRIVATE isocast_cli_support nlohmann_json::nlohmann_json
+  CLI11::CLI11)
+target_include_directories(isocast_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/stats_json.h
 install(TARGETS isocast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# `isocast view`, the interactive viewer (issue 7): a GLFW window with Dear ImGui panels, showing
+# `isocast view`, the interactive viewer: a GLFW window with Dear ImGui panels, showing
 # frames of the library's renderers. Debian: libglfw3-dev, libimgui-dev (its static library
 # carries the glfw and opengl3 backends). ON by default when both are found.
 find_package(glfw3 3.3 QUIET CONFIG)

@@ -1,4 +1,4 @@
-// The adaptive n over frame sequences (issue 5's targets): every sequence rendered with fixed
+// The adaptive n over frame sequences: every sequence rendered with fixed
 // n = 1..10 and with the controller, each frame against the baseline of the same frame.
 // Prints a Markdown table per sequence and the targets, writes CSV.
 //
@@ -15,9 +15,6 @@
 #include "isocast/builtin.h"
 #include "isocast/io.h"
 #include "isocast/sequence.h"
-#ifdef ISOCAST_HAS_GL
-#include "isocast/gl.h"
-#endif
 
 namespace {
 
@@ -67,11 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("--frames-csv", frames_path, "Per-frame CSV of every config (T analysis too)");
   CLI11_PARSE(app, argc, argv);
 
-  std::unique_ptr<Renderer> renderer;
-#ifdef ISOCAST_HAS_GL
-  if (backend == "gl") renderer = make_gl_renderer();
-#endif
-  if (!renderer) renderer = make_cpu_renderer();
+  std::unique_ptr<Renderer> renderer = make_renderer(backend);
   std::ofstream csv(csv_path);
   csv << "model,sequence,config,time_ms,samples,hit_miss_total,hit_miss_worst,mean_n,"
          "analysis_ms\n";
@@ -83,7 +76,7 @@ int main(int argc, char** argv) {
                   "rescued,texels,aux_hits,lone,tooth,s,hit_miss\n";
   }
   std::map<std::string, Volume> volumes;
-  std::printf("# adaptive n, backend %s, %dx%d, %d frames a sequence\n\n", renderer->name().c_str(),
+  std::printf("# adaptive n, backend %s, %dx%d, %d frames a sequence\n\n", backend_name(renderer->backend()),
               size, size, frames);
   std::printf(
       "| model | sequence | auto ms | n=3 ms | best fixed (ms) | auto/best | samples auto/n=3 | "
@@ -142,26 +135,27 @@ int main(int argc, char** argv) {
         const std::uint64_t m = compare_frames(f, base, base.stats.step).hit_miss_mismatch;
         if (frames_csv.is_open()) {
           const FrameStats& fs = f.stats;
+          const AuxAnalysis a = fs.analysis.value_or(AnalysisStats{}).aux;
           frames_csv << c.model << "," << sequence_kind_name(c.kind) << "," << i << ",";
           if (configs[k])
             frames_csv << "n" << configs[k];
           else
             frames_csv << "auto";
           frames_csv << "," << fs.n << "," << fs.next_n << "," << fs.time_ms << ","
-                     << fs.time_pass1_ms << "," << fs.time_pass2_ms << "," << fs.samples << ","
-                     << fs.samples_pass1 << "," << fs.class_samples[int(PixelClass::Outline)] << ","
-                     << fs.class_samples[int(PixelClass::LayerChange)] << ","
-                     << fs.class_samples[int(PixelClass::Inner)] << "," << fs.hit_pixels << ","
-                     << fs.rescued_pixels << "," << fs.aux.texels << "," << fs.aux.hits << ","
-                     << fs.aux.lone << "," << fs.aux.tooth << "," << fs.aux.s << "," << m << "\n";
+                     << fs.pass1.time_ms << "," << fs.pass2.time_ms << "," << fs.samples() << ","
+                     << fs.pass1.samples << "," << fs.classes[int(PixelClass::Outline)].samples << ","
+                     << fs.classes[int(PixelClass::LayerChange)].samples << ","
+                     << fs.classes[int(PixelClass::Inner)].samples << "," << fs.hit_pixels << ","
+                     << fs.rescued_pixels << "," << a.texels << "," << a.hits << "," << a.lone
+                     << "," << a.tooth << "," << a.s << "," << m << "\n";
         }
         Totals& tot = totals[k];
         tot.time_ms += f.stats.time_ms;
-        tot.samples += f.stats.samples;
+        tot.samples += f.stats.samples();
         tot.mism_total += m;
         tot.mism_worst = std::max(tot.mism_worst, m);
         tot.n_sum += f.stats.n;
-        tot.analysis_ms += f.stats.analysis_wait_ms;
+        tot.analysis_ms += f.stats.analysis ? f.stats.analysis->wait_ms : 0;
       }
     }
     std::fprintf(stderr, "\n");

@@ -1,4 +1,4 @@
-// Google Benchmark micro-benchmarks of the CPU backend's hot kernels (issue 6): trilinear
+// Google Benchmark micro-benchmarks of the CPU backend's hot kernels: trilinear
 // sampling, two-pass pass 1 and pass 2 on one tile (the calls render_twopass makes per tile),
 // and the lone/tooth analysis of T. Single-threaded; the frame-level figures are render_bench's.
 //
@@ -48,15 +48,15 @@ const Volume& sampling_volume(ScalarType type) {
 
 // 16x16 parallel rays marched at half a voxel (a tile's rays, one after the other), or as many
 // positions uniformly at random.
-std::vector<cpu::Vec3f> sample_positions(bool coherent) {
+std::vector<glm::vec3> sample_positions(bool coherent) {
   constexpr int kRays = kTile * kTile, kSteps = 400;
-  std::vector<cpu::Vec3f> p;
+  std::vector<glm::vec3> p;
   p.reserve(std::size_t(kRays) * kSteps);
   if (coherent) {
-    const cpu::Vec3f d{0.14f, 0.09f, 0.47f};  // |d| = 0.5 voxel
+    const glm::vec3 d{0.14f, 0.09f, 0.47f};  // |d| = 0.5 voxel
     for (int r = 0; r < kRays; ++r)
       for (int k = 0; k < kSteps; ++k)
-        p.push_back(cpu::Vec3f{20.0f + float(r % kTile), 20.0f + float(r / kTile), 10.0f} +
+        p.push_back(glm::vec3{20.0f + float(r % kTile), 20.0f + float(r / kTile), 10.0f} +
                     d * float(k));
   } else {
     std::mt19937 rng(6);
@@ -69,10 +69,10 @@ std::vector<cpu::Vec3f> sample_positions(bool coherent) {
 template <class T>
 void bm_trilinear(benchmark::State& state, ScalarType type, bool coherent) {
   const cpu::Sampler<T> sampler(sampling_volume<T>(type));
-  const std::vector<cpu::Vec3f> positions = sample_positions(coherent);
+  const std::vector<glm::vec3> positions = sample_positions(coherent);
   float sum = 0;
   for (auto _ : state) {
-    for (const cpu::Vec3f& p : positions) sum += sampler.sample(p);
+    for (const glm::vec3& p : positions) sum += sampler.sample(p);
     benchmark::DoNotOptimize(sum);
   }
   state.counters["samples"] = benchmark::Counter(
@@ -99,13 +99,12 @@ Model load_model(const std::string& data) {
 
 const Model* g_model = nullptr;
 
-// Calls f(kernel) with the ray kernel of the model's scalar type, built on `setup`.
+// Calls f(sampler) with the sampler of the model's scalar type.
 template <class F>
-void with_kernel(const cpu::FrameSetup& setup, F&& f) {
+void with_sampler(F&& f) {
   visit_scalar(g_model->volume, [&](const auto* data) {
     using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
-    const cpu::Sampler<T> sampler(g_model->volume);
-    f(cpu::RayKernel<T>(setup, sampler));
+    f(cpu::Sampler<T>(g_model->volume));
   });
 }
 
@@ -127,6 +126,9 @@ const Scene& scene(int n) {
   cp.width = cp.height = kImageSize;
   RenderSettings rs;
   rs.surfaces = g_model->surfaces;
+  rs.method = Method::TwoPass;
+  rs.n = n;
+  rs.growth = false;
   s->setup = cpu::make_frame_setup(g_model->volume, make_orbit_camera(g_model->volume, cp), rs);
   std::vector<cpu::Counters> counters(cpu::resolve_threads(0));
   cpu::PassTimes times;
@@ -136,8 +138,8 @@ const Scene& scene(int n) {
   f.layer = Image<std::int8_t>(kImageSize, kImageSize, kMissLayer);
   f.pixel_class = Image<std::uint8_t>(kImageSize, kImageSize);
   cpu::GrowthTotals growth;
-  cpu::render_twopass(g_model->volume, s->setup, n, 4, /*grow=*/false, int(counters.size()), f,
-                      counters, times, growth, &s->aux);
+  cpu::render_twopass(g_model->volume, s->setup, rs, int(counters.size()), f, counters, times,
+                      growth, &s->aux);
 
   int best_inner = -1, best_outline = -1;
   for (int y0 = 0; y0 < kImageSize; y0 += kTile)
@@ -161,12 +163,10 @@ void bm_pass1_tile(benchmark::State& state, int n) {
   cpu::AuxImage aux = sc.aux;
   const int i0 = aux.width / 2 - kTile / 2, j0 = aux.height / 2 - kTile / 2;
   std::uint64_t samples = 0;
-  with_kernel(sc.setup, [&](const auto& kernel) {
+  with_sampler([&](const auto& sampler) {
     for (auto _ : state) {
-      for (int j = j0; j < j0 + kTile; ++j)  // pass 1 fills empty texels (~1% of the time)
-        std::fill_n(&aux.at(i0, j), kTile, cpu::RayResult{});
       cpu::Counters c;
-      cpu::trace_aux_tile(kernel, sc.setup, n, i0, j0, i0 + kTile, j0 + kTile, aux, c);
+      cpu::trace_aux_tile(sampler, sc.setup, i0, j0, i0 + kTile, j0 + kTile, aux, c);
       samples += c.samples_pass1;
     }
   });
@@ -182,11 +182,10 @@ void bm_pass2_tile(benchmark::State& state, int n, bool outline) {
   const int* tile = outline ? sc.outline_tile : sc.inner_tile;
   const int i0 = tile[0] / n, j0 = tile[1] / n, cells = kTile / n;
   std::uint64_t samples = 0;
-  with_kernel(sc.setup, [&](const auto& kernel) {
+  with_sampler([&](const auto& sampler) {
     for (auto _ : state) {
       cpu::Counters c;
-      cpu::shade_cell_tile(kernel, sc.setup, sc.aux, n, 4, i0, j0, i0 + cells, j0 + cells, frame,
-                           c);
+      cpu::shade_cell_tile(sampler, sc.setup, sc.aux, i0, j0, i0 + cells, j0 + cells, frame, c);
       samples += c.samples_pass2;
     }
   });

@@ -56,16 +56,16 @@ int run_baseline(const bench::Manifest& manifest, const std::string& which,
       for (int t : threads) {
         RenderSettings s;
         s.surfaces = m.surfaces;
-        s.threads = t;
+        renderer->set_options({{t}, {}});
         const Camera cam =
             bench::camera_for(v, bench::views_of(manifest, m).front(), m, {size, size});
         const Frame f = best_of(*renderer, v, cam, s, reps);
-        const double spp = double(f.stats.samples) / (double(size) * size);
+        const double spp = double(f.stats.samples()) / (double(size) * size);
         if (t == threads.front()) one_thread_ms = f.stats.time_ms;
         std::printf("| %s | %d | %d | %.1f | %.0f | %.2fx |\n", m.name.c_str(), size, t, spp,
                     f.stats.time_ms, one_thread_ms / f.stats.time_ms);
         std::fflush(stdout);
-        csv << m.name << "," << size << "," << t << "," << f.stats.samples << "," << spp << ","
+        csv << m.name << "," << size << "," << t << "," << f.stats.samples() << "," << spp << ","
             << f.stats.time_ms << "\n";
       }
     }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The benchmark suite on a real GPU (issues 4 and 6): builds Release, checks GL parity with the
+# The benchmark suite on a real GPU: builds Release, checks GL parity with the
 # CPU reference, and runs `isocast bench` with bench/manifests/gpu.json on the GL backend
 # (1920x1080, n = 1..10 and auto, the scaling study up to 3840x2160, the VTK peers when VTK is
 # there). No network: the dependencies (scripts/install_deps.sh) and the data (data/, or

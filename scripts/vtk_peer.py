@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""VTK as a peer of isocast's benchmark suite (issue 6): one raw volume, one camera, timed frames.
+"""VTK as a peer of isocast's benchmark suite: one raw volume, one camera, timed frames.
 
   --mode raycast  vtkGPUVolumeRayCastMapper in isosurface blend mode (VTK's direct isosurfaces).
   --mode contour  the polygon route: vtkFlyingEdges3D extracts a mesh, a polydata mapper draws it.

@@ -1,25 +1,29 @@
-# The library, by layer: core (volume, camera, images, metrics), io (readers, writers), cpu
-# (the reference backend), gl (OpenGL 4.5 compute, optional). Backends depend on core, never on
-# each other.
+# The library, by layer: core (volume, camera, images, metrics, the frame the kernels read), io
+# (readers, writers), cpu (the reference backend), gl (OpenGL 4.5 compute, optional), api (what
+# ties the backends together: make_renderer). Backends depend on core, never on each other; both
+# compile the kernel contract and the shared kernel source in shaders/ (GLM gives C++ GLSL's
+# types).
 file(GLOB ISOCAST_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 file(GLOB ISOCAST_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 file(GLOB ISOCAST_CPU_SOURCES CONFIGURE_DEPENDS cpu/*.cpp)
+file(GLOB ISOCAST_API_SOURCES CONFIGURE_DEPENDS api/*.cpp)
 
-add_library(isocast ${ISOCAST_CORE_SOURCES} ${ISOCAST_IO_SOURCES} ${ISOCAST_CPU_SOURCES})
+add_library(isocast ${ISOCAST_CORE_SOURCES} ${ISOCAST_IO_SOURCES} ${ISOCAST_CPU_SOURCES}
+  ${ISOCAST_API_SOURCES})
 add_library(isocast::isocast ALIAS isocast)
 target_include_directories(isocast
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_compile_options(isocast PRIVATE ${ISOCAST_WARNINGS})
 # GDCM (found at the top) reads DICOM and decodes its compressed transfer syntaxes; its config
 # defines plain target names (gdcmMSFF, ...) and isocastConfig.cmake finds it again.
 target_link_libraries(isocast PUBLIC Threads::Threads
-  PRIVATE ZLIB::ZLIB PNG::PNG NiftiLib::nifti2 gdcmMSFF
+  PRIVATE ZLIB::ZLIB PNG::PNG NiftiLib::nifti2 gdcmMSFF $<BUILD_INTERFACE:glm::glm>
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 install(TARGETS isocast EXPORT isocastTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
-# The GL backend (issue 4): OpenGL 4.5 compute shaders, headless through EGL, loaded by libepoxy.
+# The GL backend: OpenGL 4.5 compute shaders, headless through EGL, loaded by libepoxy.
 # The shaders in shaders/ are embedded into the library by cmake/embed_shaders.cmake.
 option(ISOCAST_WITH_GL "Build the OpenGL 4.5 backend (needs libepoxy and EGL)" ON)
 if(ISOCAST_WITH_GL)
@@ -44,7 +48,7 @@ if(ISOCAST_WITH_GL)
     DEPENDS ${ISOCAST_SHADER_PATHS} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
     COMMENT "Embedding the GL shaders" VERBATIM)
   target_sources(isocast PRIVATE ${ISOCAST_GL_SOURCES} ${ISOCAST_EMBEDDED_SHADERS})
-  target_include_directories(isocast PRIVATE ${ISOCAST_EPOXY_INCLUDE_DIR} ${PROJECT_SOURCE_DIR})
+  target_include_directories(isocast PRIVATE ${ISOCAST_EPOXY_INCLUDE_DIR})
   # Full paths rather than imported targets, so the exported package needs no extra finder.
   target_link_libraries(isocast PRIVATE ${ISOCAST_EPOXY_LIBRARY} ${ISOCAST_EGL_LIBRARY})
   # Tells the CLI, tests and users that include/isocast/gl.h is implemented.

@@ -49,8 +49,8 @@ FrameStats stats_at(int n, int best) {
   FrameStats s;
   s.n = n;
   // n* = n cbrt(2 P1 / O): with O = 2 P1 n^3 / best^3.
-  s.samples_pass1 = 1'000'000;
-  s.class_samples[int(PixelClass::Outline)] =
+  s.pass1.samples = 1'000'000;
+  s.classes[int(PixelClass::Outline)].samples =
       std::uint64_t(2.0 * 1e6 * n * n * n / (double(best) * best * best));
   return s;
 }

@@ -1,4 +1,4 @@
-// Bricking on the GL backend (issue 8): a volume split into bricks that overlap by one voxel
+// Bricking on the GL backend: a volume split into bricks that overlap by one voxel
 // renders as it does in one texture. Bricks are forced small (GlOptions::max_brick_size) on
 // volumes that fit one texture, so the unbricked GL render is the reference.
 //
@@ -150,15 +150,15 @@ void check_bricked(const Volume& v, const std::vector<Surface>& surfaces, int br
         EXPECT_EQ(b.pixel_class.pixels, a.pixel_class.pixels) << what;
         EXPECT_EQ(b.aux_depth.pixels, a.aux_depth.pixels) << what;
         EXPECT_EQ(b.aux_layer.pixels, a.aux_layer.pixels) << what;
-        EXPECT_EQ(b.stats.samples, a.stats.samples) << what;
+        EXPECT_EQ(b.stats.samples(), a.stats.samples()) << what;
         EXPECT_EQ(b.stats.samples_shading, a.stats.samples_shading) << what;
-        EXPECT_EQ(b.stats.class_samples, a.stats.class_samples) << what;
+        EXPECT_EQ(b.stats.classes, a.stats.classes) << what;
         continue;
       }
       const Fidelity f = compare_frames(b, a, a.stats.step);
       EXPECT_LE(f.hit_miss_share(), kMaxHitMissShare) << what;
       EXPECT_GE(f.psnr_db, kMinPsnrDb) << what;
-      expect_close(b.stats.samples, a.stats.samples, what + " samples");
+      expect_close(b.stats.samples(), a.stats.samples(), what + " samples");
       expect_close(b.stats.samples_shading, a.stats.samples_shading, what + " shading samples");
     }
   }
@@ -319,9 +319,9 @@ TEST(GlBricks, TheCliForcesABrickSizeAndTheStatsCountTheBricks) {
 
 TEST(GlBricks, StatsJsonCountsTheBricks) {
   FrameStats s;
-  EXPECT_EQ(nlohmann::json::parse(s.to_json()).count("bricks"), 0u) << "none on the CPU";
+  EXPECT_EQ(nlohmann::json::parse(to_json(s)).count("bricks"), 0u) << "none on the CPU";
   s.bricks = 12;
-  EXPECT_EQ(nlohmann::json::parse(s.to_json())["bricks"], 12);
+  EXPECT_EQ(nlohmann::json::parse(to_json(s))["bricks"], 12);
 }
 
 }  // namespace

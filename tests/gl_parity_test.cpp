@@ -1,4 +1,4 @@
-// The GL backend against the CPU reference (issue 4): the same images within float rounding,
+// The GL backend against the CPU reference: the same images within float rounding,
 // the same classes and sample counts, and its two-pass at n = 1 equal to its own baseline.
 //
 // Bounds, from measurements on llvmpipe (Mesa 22.3; the totals print as "[gl parity]"):
@@ -25,7 +25,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "../shaders/shared.h"  // the constants the kernels share with the host
 #include "cpu/ray_kernel.h"
 #include "gl/egl_context.h"
 #include "gl/shader_program.h"
@@ -47,8 +46,6 @@ constexpr double kMaxHitMissShare = 0.0005;
 constexpr double kMinPsnrDb = 50;
 constexpr double kCountTolerance = 0.001;
 
-static_assert(ISOCAST_MAX_SURFACES == cpu::kMaxSurfaces);
-static_assert(ISOCAST_MAX_CROSSINGS == cpu::kMaxCrossings);
 
 // One renderer for the whole binary: a context and the compiled programs are reused.
 Renderer* gl_renderer(std::string* why) {
@@ -70,6 +67,17 @@ Renderer* gl_renderer(std::string* why) {
 
 using test::view;
 
+// f() on the GL backend's fast path, without its sample counters.
+template <class F>
+Frame without_counters(Renderer& gl, F&& f) {
+  RendererOptions o;
+  o.gl.count_samples = false;
+  gl.set_options(o);
+  Frame frame = f();
+  gl.set_options({});
+  return frame;
+}
+
 // Pixels whose first hit lies in a different lattice interval on the two backends: the float
 // differences of the rays moved the crossing across a sample (t_in and h from the CPU's ray).
 std::uint64_t moved_crossings(const Frame& a, const Frame& b, const Volume& v, const Camera& cam,
@@ -80,9 +88,10 @@ std::uint64_t moved_crossings(const Frame& a, const Frame& b, const Volume& v, c
     for (int x = 0; x < cam.width; ++x) {
       const float da = a.depth.at(x, y), db = b.depth.at(x, y);
       if (std::isinf(da) || std::isinf(db)) continue;
-      const cpu::RayLattice ray = cpu::make_ray(setup, x, y);
-      const double ka = std::floor((da - ray.t_in) / ray.h),
-                   kb = std::floor((db - ray.t_in) / ray.h);
+      cpu::RayLattice ray(setup);
+      ray.make_ray(x, y);
+      const double ka = std::floor((da - ray.r_t_in) / ray.r_h),
+                   kb = std::floor((db - ray.r_t_in) / ray.r_h);
       moved += ka != kb;
     }
   return moved;
@@ -126,14 +135,14 @@ Frame check_parity(Renderer& gl, const Volume& v, const Camera& cam, const Rende
   totals.min_psnr = std::min(totals.min_psnr, f.psnr_db);
   EXPECT_LE(f.hit_miss_share(), kMaxHitMissShare) << what;
   EXPECT_GE(f.psnr_db, kMinPsnrDb) << what;
-  EXPECT_EQ(g.stats.backend, "gl");
+  EXPECT_EQ(g.stats.backend, Backend::Gl);
   EXPECT_FALSE(g.stats.renderer.empty());
-  expect_close_counts(g.stats.samples, c.stats.samples, what + " samples");
+  expect_close_counts(g.stats.samples(), c.stats.samples(), what + " samples");
   expect_close_counts(g.stats.samples_shading, c.stats.samples_shading, what + " shading samples");
   for (int k = 0; k < kPixelClassCount; ++k) {
     const std::string cls = what + " " + pixel_class_name(PixelClass(k));
-    expect_close_counts(g.stats.class_pixels[k], c.stats.class_pixels[k], cls + " pixels");
-    expect_close_counts(g.stats.class_samples[k], c.stats.class_samples[k], cls + " samples");
+    expect_close_counts(g.stats.classes[k].pixels, c.stats.classes[k].pixels, cls + " pixels");
+    expect_close_counts(g.stats.classes[k].samples, c.stats.classes[k].samples, cls + " samples");
   }
   if (s.method == Method::TwoPass) {
     EXPECT_EQ(g.aux_depth.width, c.aux_depth.width) << what;
@@ -233,10 +242,10 @@ TEST(GlParity, GrowthMatchesTheCpuReference) {
     const std::string where = "filaments growth n=" + std::to_string(n);
     const Frame g = check_parity(*gl, b.volume, cam, s, where);
     const Frame c = cpu->render(b.volume, cam, s);
-    EXPECT_GT(c.stats.grown_hits, 10u) << where;
-    EXPECT_NEAR(double(g.stats.grown_hits), double(c.stats.grown_hits), 2) << where;
-    EXPECT_NEAR(double(g.stats.grown_pixels), double(c.stats.grown_pixels), 2) << where;
-    EXPECT_EQ(g.stats.growth_rounds, c.stats.growth_rounds) << where;
+    EXPECT_GT(c.stats.growth.hits, 10u) << where;
+    EXPECT_NEAR(double(g.stats.growth.hits), double(c.stats.growth.hits), 2) << where;
+    EXPECT_NEAR(double(g.stats.growth.pixels), double(c.stats.growth.pixels), 2) << where;
+    EXPECT_EQ(g.stats.growth.rounds, c.stats.growth.rounds) << where;
     s.growth = false;
     const Frame plain = gl->render(b.volume, cam, s);
     EXPECT_LT(compare_frames(g, base, base.stats.step).hit_miss_mismatch,
@@ -261,14 +270,14 @@ TEST(GlStats, TheFastPathGivesTheSameImagesWithoutCounters) {
   s.method = Method::TwoPass;
   s.n = 4;
   const Frame counted = gl->render(b.volume, cam, s);
-  s.collect_stats = false;
-  const Frame fast = gl->render(b.volume, cam, s);
+  const Frame fast = without_counters(*gl, [&] { return gl->render(b.volume, cam, s); });
   EXPECT_EQ(fast.color.pixels, counted.color.pixels);
   EXPECT_EQ(fast.depth.pixels, counted.depth.pixels);
   EXPECT_EQ(fast.pixel_class.pixels, counted.pixel_class.pixels);
-  EXPECT_EQ(fast.stats.samples, 0u);
-  EXPECT_GT(counted.stats.samples, 0u);
-  EXPECT_EQ(fast.stats.class_pixels, counted.stats.class_pixels);  // from the class image
+  EXPECT_EQ(fast.stats.samples(), 0u);
+  EXPECT_GT(counted.stats.samples(), 0u);
+  for (int c = 0; c < kPixelClassCount; ++c)  // from the class image
+    EXPECT_EQ(fast.stats.classes[c].pixels, counted.stats.classes[c].pixels);
   EXPECT_GE(fast.stats.time_ms, 0.0);
 }
 
@@ -281,18 +290,19 @@ TEST(GlAdaptive, TheAsynchronousAnalysisOfTMatchesTheCpuAnalysis) {
   s.method = Method::TwoPass;
   s.n = 5;
   s.analyze_aux = true;
-  s.collect_stats = false;  // the analysis is part of the fast path
-  const Frame f = gl->render(b.volume, cam, s);
-  ASSERT_TRUE(f.stats.aux_analyzed);
+  // The analysis is part of the fast path.
+  const Frame f = without_counters(*gl, [&] { return gl->render(b.volume, cam, s); });
+  ASSERT_TRUE(f.stats.analysis);
+  const AuxAnalysis gl_side = f.stats.analysis->aux;
   const AuxAnalysis cpu_side = analyze_aux(f.aux_layer);  // T as read back with the frame
-  EXPECT_EQ(f.stats.aux.lone, cpu_side.lone);
-  EXPECT_EQ(f.stats.aux.tooth, cpu_side.tooth);
-  EXPECT_EQ(f.stats.aux.hits, cpu_side.hits);
-  EXPECT_GT(f.stats.aux.lone + f.stats.aux.tooth, 0u) << "small blobs make lone and tooth texels";
+  EXPECT_EQ(gl_side.lone, cpu_side.lone);
+  EXPECT_EQ(gl_side.tooth, cpu_side.tooth);
+  EXPECT_EQ(gl_side.hits, cpu_side.hits);
+  EXPECT_GT(gl_side.lone + gl_side.tooth, 0u) << "small blobs make lone and tooth texels";
   // And the controller runs on the GL backend as on the CPU.
   AdaptiveRenderer adaptive(*gl);
   const Frame a = adaptive.render(b.volume, cam, s);
-  EXPECT_TRUE(a.stats.aux_analyzed);
+  EXPECT_TRUE(a.stats.analysis);
   EXPECT_GE(a.stats.next_n, 1);
 }
 
@@ -317,9 +327,10 @@ TEST(GlShaders, ACompileErrorNamesTheShaderFileAndLine) {
   REQUIRE_GL(gl);
   auto ctx = gl::EglContext::create();
   ctx->make_current();
-  // raycast.comp without ray_common.glsl: its first use of FrameParams P fails to compile.
+  // raycast.comp without gl_volume.glsl: its first use of FrameParams P fails to compile.
   try {
-    gl::ShaderProgram::compute({"ISOCAST_METHOD_BASELINE 1"}, {"shared.h", "raycast.comp"});
+    gl::ShaderProgram::compute({"ISOCAST_METHOD_BASELINE 1"},
+                               {"shim.h", "contract.h", "raycast.comp"});
     ADD_FAILURE() << "an incomplete shader compiled";
   } catch (const std::runtime_error& e) {
     const std::string m = e.what();
@@ -331,7 +342,7 @@ TEST(GlShaders, ACompileErrorNamesTheShaderFileAndLine) {
 
 TEST(GlShaders, CompilerLogsNameTheFileAndLine) {
   const std::vector<gl::SourceSpan> spans{
-      {"<preamble>", 1, 3}, {"shaders/shared.h", 4, 100}, {"shaders/raycast.comp", 104, 50}};
+      {"<preamble>", 1, 3}, {"shaders/contract.h", 4, 100}, {"shaders/raycast.comp", 104, 50}};
   EXPECT_EQ(gl::map_log_locations("0:2(3): error: x\n", spans), "<preamble>:2(3): error: x\n");
   EXPECT_EQ(gl::map_log_locations("0:140(7): error: y\n", spans),
             "shaders/raycast.comp:37(7): error: y\n");

@@ -23,10 +23,9 @@ struct Renders {
 Renders render_three(const Volume& v, const std::vector<Surface>& surfaces, const CameraParams& p,
                      int n, int threads = 0) {
   const Camera cam = make_orbit_camera(v, p);
-  auto r = make_cpu_renderer();
+  auto r = make_cpu_renderer({threads});
   RenderSettings s;
   s.surfaces = surfaces;
-  s.threads = threads;
   Renders out;
   out.base = r->render(v, cam, s);
   s.method = Method::TwoPass;
@@ -74,9 +73,9 @@ void expect_only_misses_turned_into_hits(const Renders& r, const std::string& wh
       ASSERT_EQ(r.grown.layer.pixels[p], r.base.layer.pixels[p]) << where << " " << x << "," << y;
       ASSERT_EQ(r.grown.color.pixels[p], r.base.color.pixels[p]) << where << " " << x << "," << y;
     }
-  EXPECT_EQ(changed, r.grown.stats.grown_hits) << where;
-  EXPECT_LE(r.grown.stats.grown_hits, r.grown.stats.grown_pixels) << where;
-  EXPECT_LT(r.grown.stats.growth_rounds, 64) << where << ": growth ran out of rounds";
+  EXPECT_EQ(changed, r.grown.stats.growth.hits) << where;
+  EXPECT_LE(r.grown.stats.growth.hits, r.grown.stats.growth.pixels) << where;
+  EXPECT_LT(r.grown.stats.growth.rounds, 64) << where << ": growth ran out of rounds";
 }
 
 TEST(Growth, FindsMostOfTheThinFeaturesPassTwoLoses) {
@@ -91,7 +90,7 @@ TEST(Growth, FindsMostOfTheThinFeaturesPassTwoLoses) {
     const std::uint64_t plain = hit_miss(r.plain, r.base), grown = hit_miss(r.grown, r.base);
     EXPECT_GT(plain, 20u) << where << ": the view should lose pixels without growth";
     EXPECT_LE(3 * grown, plain) << where;
-    EXPECT_GT(r.grown.stats.growth_rounds, 1) << where << ": growth goes on from what it found";
+    EXPECT_GT(r.grown.stats.growth.rounds, 1) << where << ": growth goes on from what it found";
   }
 }
 
@@ -129,33 +128,33 @@ TEST(Growth, StatsAddUpAndItCostsLittle) {
   const FrameStats& g = r.grown.stats;
   std::uint64_t pixels = 0, samples = 0;
   for (int c = 0; c < kPixelClassCount; ++c)
-    pixels += g.class_pixels[c], samples += g.class_samples[c];
+    pixels += g.classes[c].pixels, samples += g.classes[c].samples;
   EXPECT_EQ(pixels, 160u * 160u);
-  EXPECT_EQ(samples, g.samples);  // growth's samples are pass 2's, in the classes they served
-  EXPECT_EQ(g.samples, g.samples_pass1 + g.samples_pass2);
-  EXPECT_GT(g.grown_pixels, 0u);
-  EXPECT_GE(g.samples, r.plain.stats.samples);
+  EXPECT_EQ(samples, g.samples());  // growth's samples are pass 2's, in the classes they served
+  EXPECT_EQ(g.samples(), g.pass1.samples + g.pass2.samples);
+  EXPECT_GT(g.growth.pixels, 0u);
+  EXPECT_GE(g.samples(), r.plain.stats.samples());
   // Thin filaments everywhere are its worst case (measured +8%); the CT head costs 4-5%.
-  EXPECT_LT(double(g.samples), 1.15 * double(r.plain.stats.samples));
+  EXPECT_LT(double(g.samples()), 1.15 * double(r.plain.stats.samples()));
   // Culled pixels growth marched count as outline.
-  EXPECT_LE(g.class_pixels[int(PixelClass::Culled)],
-            r.plain.stats.class_pixels[int(PixelClass::Culled)]);
-  EXPECT_EQ(r.plain.stats.grown_pixels, 0u);
-  EXPECT_EQ(r.plain.stats.growth_rounds, 0);
-  EXPECT_EQ(r.base.stats.growth_rounds, 0);
+  EXPECT_LE(g.classes[int(PixelClass::Culled)].pixels,
+            r.plain.stats.classes[int(PixelClass::Culled)].pixels);
+  EXPECT_EQ(r.plain.stats.growth.pixels, 0u);
+  EXPECT_EQ(r.plain.stats.growth.rounds, 0);
+  EXPECT_EQ(r.base.stats.growth.rounds, 0);
 }
 
 TEST(Growth, TheSameOnOneThreadAsOnSeveral) {
   const BuiltinVolume b = make_builtin("filaments", 96);
   const Renders one = render_three(b.volume, b.surfaces, view(40, 25, 128), 7, 1);
   const Renders four = render_three(b.volume, b.surfaces, view(40, 25, 128), 7, 4);
-  EXPECT_GT(one.grown.stats.grown_hits, 0u);
+  EXPECT_GT(one.grown.stats.growth.hits, 0u);
   EXPECT_EQ(one.grown.color.pixels, four.grown.color.pixels);
   EXPECT_EQ(one.grown.depth.pixels, four.grown.depth.pixels);
   EXPECT_EQ(one.grown.pixel_class.pixels, four.grown.pixel_class.pixels);
-  EXPECT_EQ(one.grown.stats.samples, four.grown.stats.samples);
-  EXPECT_EQ(one.grown.stats.grown_pixels, four.grown.stats.grown_pixels);
-  EXPECT_EQ(one.grown.stats.growth_rounds, four.grown.stats.growth_rounds);
+  EXPECT_EQ(one.grown.stats.samples(), four.grown.stats.samples());
+  EXPECT_EQ(one.grown.stats.growth.pixels, four.grown.stats.growth.pixels);
+  EXPECT_EQ(one.grown.stats.growth.rounds, four.grown.stats.growth.rounds);
 }
 
 // The CT head's bone, whose thin plates seen edge-on pass 2 loses at large n: growth takes n = 7

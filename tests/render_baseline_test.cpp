@@ -18,9 +18,10 @@ double ray_sphere(Vec3 o, Vec3 d, Vec3 c, double r) {
   return t >= 0 ? t : std::nan("");
 }
 
-Frame render(const BuiltinVolume& b, const CameraParams& p, RenderSettings s = {}) {
+Frame render(const BuiltinVolume& b, const CameraParams& p, RenderSettings s = {},
+             int threads = 0) {
   if (s.surfaces.empty()) s.surfaces = b.surfaces;
-  return make_cpu_renderer()->render(b.volume, make_orbit_camera(b.volume, p), s);
+  return make_cpu_renderer({threads})->render(b.volume, make_orbit_camera(b.volume, p), s);
 }
 
 struct SphereCase {
@@ -139,12 +140,10 @@ TEST(Determinism, SameRenderTwiceIsBitIdentical) {
   p.azimuth_deg = 30;
   p.elevation_deg = 10;
   p.width = p.height = 96;
-  RenderSettings s;
-  s.threads = 2;
-  const Frame a = render(b, p, s), c = render(b, p, s);
+  const Frame a = render(b, p, {}, 2), c = render(b, p, {}, 2);
   EXPECT_EQ(a.color.pixels, c.color.pixels);
   EXPECT_EQ(a.depth.pixels, c.depth.pixels);
-  EXPECT_EQ(a.stats.samples, c.stats.samples);
+  EXPECT_EQ(a.stats.samples(), c.stats.samples());
 }
 
 TEST(Baseline, SamplesAreCountedPerPixelClassAndPass) {
@@ -152,10 +151,10 @@ TEST(Baseline, SamplesAreCountedPerPixelClassAndPass) {
   CameraParams p;
   p.width = p.height = 40;
   const Frame f = render(b, p);
-  EXPECT_GT(f.stats.samples, 0u);
-  EXPECT_EQ(f.stats.samples_pass1, 0u);
-  EXPECT_EQ(f.stats.class_pixels[int(PixelClass::Traced)], 40u * 40u);
-  EXPECT_EQ(f.stats.class_samples[int(PixelClass::Traced)], f.stats.samples);
+  EXPECT_GT(f.stats.samples(), 0u);
+  EXPECT_EQ(f.stats.pass2.samples, 0u);  // the baseline's one pass is pass 1
+  EXPECT_EQ(f.stats.classes[int(PixelClass::Traced)].pixels, 40u * 40u);
+  EXPECT_EQ(f.stats.classes[int(PixelClass::Traced)].samples, f.stats.samples());
 }
 
 TEST(Baseline, BadSettingsAreInputErrors) {

@@ -59,7 +59,7 @@ TEST(TwoPass, SmoothShapesLoseNoPixelForAnyN) {
         const Pair r = render_pair(b, p, n);
         EXPECT_EQ(r.fid.hit_miss_mismatch, 0u) << name << " n=" << n;
         EXPECT_EQ(r.fid.layer_mismatch, 0u) << name << " n=" << n;
-        EXPECT_LT(r.two.stats.samples, r.base.stats.samples) << name << " n=" << n;
+        EXPECT_LT(r.two.stats.samples(), r.base.stats.samples()) << name << " n=" << n;
       }
     }
   }
@@ -87,13 +87,13 @@ TEST(TwoPass, ClassCountsAddUpAndCulledPixelsCostNothing) {
   const FrameStats& s = r.two.stats;
   std::uint64_t pixels = 0, samples = 0;
   for (int c = 0; c < kPixelClassCount; ++c)
-    pixels += s.class_pixels[c], samples += s.class_samples[c];
+    pixels += s.classes[c].pixels, samples += s.classes[c].samples;
   EXPECT_EQ(pixels, 100u * 100u);
-  EXPECT_EQ(samples, s.samples);
-  EXPECT_EQ(s.samples, s.samples_pass1 + s.samples_pass2);
-  EXPECT_GT(s.class_pixels[int(PixelClass::Culled)], 0u);
-  EXPECT_EQ(s.class_samples[int(PixelClass::Culled)], 0u);
-  EXPECT_GT(s.class_pixels[int(PixelClass::Outline)], 0u);
+  EXPECT_EQ(samples, s.samples());
+  EXPECT_EQ(s.samples(), s.pass1.samples + s.pass2.samples);
+  EXPECT_GT(s.classes[int(PixelClass::Culled)].pixels, 0u);
+  EXPECT_EQ(s.classes[int(PixelClass::Culled)].samples, 0u);
+  EXPECT_GT(s.classes[int(PixelClass::Outline)].pixels, 0u);
   EXPECT_EQ(r.two.aux_depth.width, 26);  // texels at pixels 0, 4, ..., 96 and one at 100
 }
 
@@ -159,7 +159,7 @@ TEST(TwoPass, TransparentLayersMatchTheBaseline) {
     EXPECT_EQ(r.fid.hit_miss_mismatch, 0u) << "n=" << n;
     EXPECT_EQ(r.fid.layer_mismatch, 0u) << "n=" << n;
     EXPECT_EQ(r.fid.pixels_over_2, 0u) << "n=" << n;
-    EXPECT_LT(r.two.stats.samples, r.base.stats.samples) << "n=" << n;
+    EXPECT_LT(r.two.stats.samples(), r.base.stats.samples()) << "n=" << n;
   }
 }
 

@@ -1,4 +1,4 @@
-// `isocast bench`: the benchmark suite of issue 6, driven by a manifest of models
+// `isocast bench`: the benchmark suite, driven by a manifest of models
 // (bench/manifests/quick.json, full.json): baseline against two-pass for n = 1..10 and auto per
 // model, backend and image size, with fidelity and efficiency, an image sheet per model, the
 // scaling study and the VTK peers; writes CSV, JSON, Markdown, plots and a results page.

@@ -2,9 +2,8 @@
 // against the baseline.
 #include <algorithm>
 #include <cstdio>
-#include <nlohmann/json.hpp>
+#include <cmath>
 
-#include "backend.h"
 #include "commands.h"
 #include "isocast/adaptive.h"
 #include "isocast/error.h"
@@ -29,7 +28,7 @@ struct RenderOptions {
   bool compare_baseline = false;
   std::string n_text = "4";
   int auto_frames = 8;
-  int gl_brick_size = 0;
+  RendererOptions backend_options;
   std::string view_file;
   const CLI::App* command = nullptr;  // to ask which options were given explicitly
 };
@@ -67,12 +66,11 @@ int run(RenderOptions& o) {
   apply_view(o.camera, o.view);
 
   const Camera camera = make_orbit_camera(opened.volume, o.camera);
-  auto renderer = make_backend(o.backend, o.gl_brick_size);
+  auto renderer = open_renderer(o.backend, o.backend_options);
   Frame frame;
-  std::vector<int> auto_history;  // n of each frame rendered to settle the adaptive choice
   if (o.n_text == "auto") {
     AdaptiveRenderer adaptive(*renderer);
-    frame = adaptive.settle(opened.volume, camera, rs, o.auto_frames, &auto_history);
+    frame = adaptive.settle(opened.volume, camera, rs, o.auto_frames);
     rs.method = Method::TwoPass;
     rs.n = frame.stats.n;
   } else {
@@ -87,39 +85,32 @@ int run(RenderOptions& o) {
     write_png(o.aux, aux_image(frame));
   }
 
-  const FrameStats& s = frame.stats;
-  nlohmann::ordered_json stats = nlohmann::ordered_json::parse(s.to_json());
-  stats["volume"] = opened.volume.source;
-  if (!auto_history.empty()) stats["auto_history"] = auto_history;
+  FrameStats& s = frame.stats;
   const std::string where =
-      s.backend == "cpu" ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
+      s.backend == Backend::Cpu ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
   std::printf("%s: %dx%d %s n=%d, %llu samples (%.1f per pixel), %.1f ms on %s -> %s\n",
-              opened.volume.source.c_str(), s.width, s.height, s.method.c_str(), s.n,
-              static_cast<unsigned long long>(s.samples),
-              double(s.samples) / (double(s.width) * s.height), s.time_ms, where.c_str(),
+              opened.volume.source.c_str(), s.width, s.height, method_name(s.method), s.n,
+              static_cast<unsigned long long>(s.samples()),
+              double(s.samples()) / (double(s.width) * s.height), s.time_ms, where.c_str(),
               o.out.c_str());
 
   if (o.compare_baseline || !o.diff.empty()) {
     RenderSettings base = rs;
     base.method = Method::Baseline;
     const Frame ref = renderer->render(opened.volume, camera, base);
-    const Fidelity f = compare_frames(frame, ref, s.step);
-    nlohmann::ordered_json fj = nlohmann::ordered_json::parse(f.to_json());
-    fj["baseline_samples"] = ref.stats.samples;
-    fj["baseline_time_ms"] = ref.stats.time_ms;
-    fj["speedup_samples"] = s.samples ? double(ref.stats.samples) / double(s.samples) : 0.0;
-    fj["speedup_time"] = s.time_ms > 0 ? ref.stats.time_ms / s.time_ms : 0.0;
-    stats["fidelity"] = fj;
+    s.comparison = compare_with_baseline(frame, ref);
+    const Comparison& c = *s.comparison;
+    const Fidelity& f = c.fidelity;
     std::printf(
         "fidelity vs baseline: %llu hit/miss mismatches (%.4f%%), %llu layer mismatches, "
         "max depth error %.3f steps, PSNR %s dB; speed-up %.2fx samples, %.2fx time\n",
         static_cast<unsigned long long>(f.hit_miss_mismatch), 100 * f.hit_miss_share(),
         static_cast<unsigned long long>(f.layer_mismatch), f.max_depth_error_steps,
-        std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db).c_str(),
-        fj["speedup_samples"].get<double>(), fj["speedup_time"].get<double>());
+        std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db).c_str(), c.speedup_samples,
+        c.speedup_time);
     if (!o.diff.empty()) write_png(o.diff, difference_image(frame, ref));
   }
-  if (!o.stats.empty()) write_text(o.stats, stats.dump(2) + "\n");
+  if (!o.stats.empty()) write_text(o.stats, to_json(s) + "\n");
   return 0;
 }
 
@@ -161,7 +152,7 @@ Action add_render_command(CLI::App& app) {
                 "Sample step in mm (default: half the smallest spacing)")
       ->check(CLI::PositiveNumber);
   c->add_option("--refine", o->settings.refine_iterations, "Bisection steps per crossing")
-      ->check(CLI::Range(0, 30))
+      ->check(CLI::Range(0, kMaxRefineIterations))
       ->capture_default_str();
   c->add_option("--background", o->background, "Background colour RRGGBB")->capture_default_str();
   c->add_option("--method", o->method, "baseline or twopass")
@@ -183,10 +174,10 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--backend", o->backend, "Rendering backend (auto: gl when a context can be made)")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}))
       ->capture_default_str();
-  c->add_option("--gl-brick-size", o->gl_brick_size,
+  c->add_option("--gl-brick-size", o->backend_options.gl.max_brick_size,
                 "GL: split the volume into bricks of at most N voxels a side (0: only beyond "
                 "GL_MAX_3D_TEXTURE_SIZE); renders the same, for testing bricking");
-  c->add_option("--threads", o->settings.threads, "CPU threads (0: all)")
+  c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   c->add_option("--out", o->out, "Output PNG")->capture_default_str();

@@ -2,9 +2,7 @@
 // with a fixed n or the adaptive controller, and records every frame against its baseline.
 #include <cstdio>
 #include <filesystem>
-#include <nlohmann/json.hpp>
 
-#include "backend.h"
 #include "commands.h"
 #include "isocast/builtin.h"
 #include "isocast/error.h"
@@ -27,6 +25,7 @@ struct SequenceCliOptions {
   bool no_compare = false;
   CameraParams camera;
   RenderSettings settings;
+  RendererOptions backend_options;
 };
 
 int run(SequenceCliOptions& o) {
@@ -68,10 +67,13 @@ int run(SequenceCliOptions& o) {
   opts.n = parse_n(o.n_text);  // 0: the adaptive controller
   if (!o.frames_dir.empty()) std::filesystem::create_directories(o.frames_dir);
   opts.on_frame = [&](const SequenceFrame& r, const Frame& f) {
+    const double s = r.stats.analysis ? r.stats.analysis->aux.s : 0;
+    const std::uint64_t hit_miss =
+        r.stats.comparison ? r.stats.comparison->fidelity.hit_miss_mismatch : 0;
     std::fprintf(stderr, "\rframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu samples  hit/miss %llu ",
-                 r.index + 1, o.frames, r.stats.n, r.stats.aux.s, r.stats.time_ms,
-                 static_cast<unsigned long long>(r.stats.samples),
-                 static_cast<unsigned long long>(r.fidelity.hit_miss_mismatch));
+                 r.index + 1, o.frames, r.stats.n, s, r.stats.time_ms,
+                 static_cast<unsigned long long>(r.stats.samples()),
+                 static_cast<unsigned long long>(hit_miss));
     if (!o.frames_dir.empty()) {
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%04d.png", r.index);
@@ -79,7 +81,7 @@ int run(SequenceCliOptions& o) {
     }
   };
 
-  auto renderer = make_backend(o.backend);
+  auto renderer = open_renderer(o.backend, o.backend_options);
   const std::vector<SequenceFrame> frames = run_sequence(*renderer, spec, opts);
   std::fprintf(stderr, "\n");
   const SequenceSummary sum = summarize(frames);
@@ -91,28 +93,7 @@ int run(SequenceCliOptions& o) {
       static_cast<unsigned long long>(sum.hit_miss_total),
       static_cast<unsigned long long>(sum.hit_miss_worst));
   if (!o.csv.empty()) write_text(o.csv, sequence_csv(frames));
-  if (!o.json.empty()) {
-    nlohmann::ordered_json j;
-    j["volume"] = opened.volume.source;
-    j["kind"] = o.kind;
-    j["n"] = o.n_text;
-    j["backend"] = frames.front().stats.backend;
-    j["summary"] = {{"time_ms", sum.time_ms},
-                    {"samples", sum.samples},
-                    {"hit_miss_total", sum.hit_miss_total},
-                    {"hit_miss_worst", sum.hit_miss_worst},
-                    {"mean_n", sum.mean_n}};
-    for (const auto& f : frames) {
-      nlohmann::ordered_json fr = nlohmann::ordered_json::parse(f.stats.to_json());
-      fr["frame"] = f.index;
-      fr["iso"] = f.iso;
-      fr["azimuth"] = f.azimuth;
-      fr["zoom"] = f.zoom;
-      if (f.compared) fr["fidelity"] = nlohmann::ordered_json::parse(f.fidelity.to_json());
-      j["frames"].push_back(fr);
-    }
-    write_text(o.json, j.dump(2) + "\n");
-  }
+  if (!o.json.empty()) write_text(o.json, sequence_json(frames, o.kind, o.n_text) + "\n");
   return 0;
 }
 
@@ -150,7 +131,7 @@ Action add_sequence_command(CLI::App& app) {
   c->add_option("--step", o->settings.step, "Sample step in mm")->check(CLI::PositiveNumber);
   c->add_flag("!--no-growth", o->settings.growth,
               "Two-pass: skip growth, the search again of missed pixels next to a hit");
-  c->add_option("--threads", o->settings.threads, "CPU threads (0: all)")
+  c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)")
       ->check(CLI::Range(0, 1024));
   c->add_option("--backend", o->backend, "cpu, gl or auto")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}))

@@ -20,6 +20,15 @@ double parse_number(const std::string& s, const std::string& what) {
   return v;
 }
 
+std::unique_ptr<Renderer> open_renderer(const std::string& backend, const RendererOptions& options,
+                                        std::string* why) {
+  try {
+    return make_renderer(backend, options, why);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--") + e.what() + " (--backend cpu)");
+  }
+}
+
 OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size) {
   OpenedVolume out;
   const std::string prefix = "builtin:";
@@ -77,7 +86,7 @@ int parse_n(const std::string& text) {
   if (text == "auto") return 0;
   int n = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), n);
-  if (ec != std::errc() || end != text.data() + text.size() || n < 1 || n > 64)
+  if (ec != std::errc() || end != text.data() + text.size() || n < kMinN || n > kMaxN)
     throw InputError("--n '" + text + "': give an integer in 1..64 or auto");
   return n;
 }
@@ -87,7 +96,7 @@ void parse_size(const std::string& text, int& width, int& height) {
   if (x == std::string::npos) throw InputError("--size '" + text + "' is not WxH");
   const double w = parse_number(text.substr(0, x), "--size"),
                h = parse_number(text.substr(x + 1), "--size");
-  if (w < 1 || h < 1 || w > 16384 || h > 16384 || w != int(w) || h != int(h))
+  if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide || w != int(w) || h != int(h))
     throw InputError("--size '" + text + "': width and height must be integers in 1..16384");
   width = int(w);
   height = int(h);

@@ -19,6 +19,10 @@ struct OpenedVolume {
 
 OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size);
 
+// make_renderer() for `--backend NAME`; its errors name the option. `why` as make_renderer's.
+std::unique_ptr<Renderer> open_renderer(const std::string& backend, const RendererOptions& options,
+                                        std::string* why = nullptr);
+
 // A finite number, the whole text; InputError "what: 'text' is not a number" otherwise.
 double parse_number(const std::string& text, const std::string& what);
 // "VALUE[:RRGGBB[:OPACITY]]", e.g. "-400:e8c4a8:0.3". Throws InputError naming the bad part.

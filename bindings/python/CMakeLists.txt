@@ -1,4 +1,4 @@
-# The Python module (issue 9): pybind11 bindings of the public API, built for the system's
+# The Python module: pybind11 bindings of the public API, built for the system's
 # python3 (Debian's numpy), and a package directory that `import isocast` finds with
 # PYTHONPATH=<build>/python.
 #

@@ -77,6 +77,7 @@ class RenderThread {
 struct PyRenderer {
   std::unique_ptr<Renderer> impl;
   std::unique_ptr<RenderThread> thread;  // set: impl lives and renders there
+  std::string reason;                    // why make_renderer chose this backend
 
   PyRenderer() = default;
   PyRenderer(const PyRenderer&) = delete;
@@ -100,7 +101,8 @@ struct PyAdaptive {
   struct Forward final : Renderer {
     PyRenderer* r;
     explicit Forward(PyRenderer* p) : r(p) {}
-    std::string name() const override { return r->impl->name(); }
+    Backend backend() const override { return r->impl->backend(); }
+    void set_options(const RendererOptions& o) override { r->impl->set_options(o); }
     Frame render(const Volume& v, const Camera& c, const RenderSettings& s) override {
       return r->render(v, c, s);
     }
@@ -112,31 +114,23 @@ struct PyAdaptive {
 
 namespace {
 
-std::unique_ptr<PyRenderer> wrap_renderer(std::unique_ptr<Renderer> r) {
+// A backend by name (make_renderer). A GL context is made, used and destroyed on one thread, so
+// a renderer that may be GL lives on a thread of its own; one that turned out to be the CPU
+// leaves it, and renders concurrently from any thread.
+std::unique_ptr<PyRenderer> make_py_renderer(const std::string& name,
+                                             const RendererOptions& options) {
   auto out = std::make_unique<PyRenderer>();
-  out->impl = std::move(r);
-  return out;
-}
-
-std::unique_ptr<PyRenderer> gl_renderer(bool hardware_filtering, int max_brick_size) {
-#ifdef ISOCAST_HAS_GL
-  if (max_brick_size != 0 && max_brick_size < 2)
-    throw InputError("make_gl_renderer: max_brick_size must be 0 or at least 2, got " +
-                     std::to_string(max_brick_size));
-  GlOptions o;
-  o.hardware_filtering = hardware_filtering;
-  o.max_brick_size = max_brick_size;
-  auto out = std::make_unique<PyRenderer>();
+  if (name == "cpu") {
+    out->impl = make_renderer(name, options, &out->reason);
+    return out;
+  }
   out->thread = std::make_unique<RenderThread>();
-  py::gil_scoped_release nogil;  // making a context can take a while
-  out->thread->run([&] { out->impl = make_gl_renderer(o); });
+  {
+    py::gil_scoped_release nogil;  // making a context can take a while
+    out->thread->run([&] { out->impl = make_renderer(name, options, &out->reason); });
+  }
+  if (out->impl->backend() == Backend::Cpu) out->thread.reset();
   return out;
-#else
-  (void)hardware_filtering, (void)max_brick_size;
-  throw InputError(
-      "the GL backend: this isocast was built without it (ISOCAST_WITH_GL=OFF); use the cpu "
-      "backend");
-#endif
 }
 
 py::tuple gl_probe() {
@@ -146,23 +140,6 @@ py::tuple gl_probe() {
   return py::make_tuple(ok, info);
 #else
   return py::make_tuple(false, std::string("built without the GL backend (ISOCAST_WITH_GL=OFF)"));
-#endif
-}
-
-std::unique_ptr<PyRenderer> backend(const std::string& name) {
-  if (name == "cpu") return wrap_renderer(make_cpu_renderer());
-  if (name != "gl" && name != "auto")
-    throw InputError("backend '" + name + "': expected 'cpu', 'gl' or 'auto'");
-#ifdef ISOCAST_HAS_GL
-  std::string why;
-  if (gl_available(&why)) return gl_renderer(false, 0);
-  if (name == "auto") return wrap_renderer(make_cpu_renderer());
-  throw InputError("backend 'gl': " + why + "; use backend 'cpu'");
-#else
-  if (name == "auto") return wrap_renderer(make_cpu_renderer());
-  throw InputError(
-      "backend 'gl': this isocast was built without the GL backend (ISOCAST_WITH_GL=OFF); use "
-      "backend 'cpu'");
 #endif
 }
 
@@ -181,24 +158,12 @@ PyFrame render(PyRenderer& r, const PyVolume& v, const Camera& camera,
 }
 
 py::dict stats_dict(const PyFrame& f) {
-  py::dict d = py::module_::import("json").attr("loads")(f.frame.stats.to_json());
-  d["volume"] = f.volume_source;
-  return d;
+  return py::module_::import("json").attr("loads")(to_json(f.frame.stats));
 }
 
 py::dict fidelity_dict(const Fidelity& f) {
-  py::dict d;
-  d["pixels"] = f.pixels;
-  d["hit_miss_mismatch"] = f.hit_miss_mismatch;
-  d["hit_miss_share"] = f.hit_miss_share();
-  d["layer_mismatch"] = f.layer_mismatch;
-  d["max_depth_error_steps"] = f.max_depth_error_steps;
-  d["mean_depth_error_steps"] = f.mean_depth_error_steps;
-  d["max_color_error"] = f.max_color_error;
-  d["mean_color_error"] = f.mean_color_error;
-  d["psnr_db"] = f.psnr_db;
-  d["pixels_over_2"] = f.pixels_over_2;
-  d["share_over_2"] = f.share_over_2;
+  py::dict d = py::module_::import("json").attr("loads")(to_json(f));
+  d["psnr_db"] = f.psnr_db;  // inf rather than JSON's null, for Python's arithmetic
   d["identical"] = f.identical();
   return d;
 }
@@ -337,13 +302,13 @@ void bind_render(py::module_& m) {
       .def_readwrite("specular", &Shading::specular, "Specular coefficient.")
       .def_readwrite("shininess", &Shading::shininess, "Blinn-Phong exponent.");
 
+  const RenderSettings defaults;  // the library's, stated once
   py::class_<RenderSettings>(m, "RenderSettings",
                              "What to render and how. `surfaces` is copied in and out: assign a "
                              "whole list (settings.surfaces = [...]), appending to it does not "
                              "change the settings.")
       .def(py::init([](std::vector<Surface> surfaces, Method method, int n, int cull_footprint,
-                       double step, int refine_iterations, Rgba background, int threads,
-                       bool collect_stats, bool growth) {
+                       double step, int refine_iterations, Rgba background, bool growth) {
              RenderSettings s;
              s.surfaces = std::move(surfaces);
              s.method = method;
@@ -352,15 +317,13 @@ void bind_render(py::module_& m) {
              s.step = step;
              s.refine_iterations = refine_iterations;
              s.background = background;
-             s.threads = threads;
-             s.collect_stats = collect_stats;
              s.growth = growth;
              return s;
            }),
-           py::arg("surfaces") = std::vector<Surface>{}, py::arg("method") = Method::Baseline,
-           py::arg("n") = 4, py::arg("cull_footprint") = 4, py::arg("step") = 0.0,
-           py::arg("refine_iterations") = 6, py::arg("background") = Rgba{0, 0, 0, 1},
-           py::arg("threads") = 0, py::arg("collect_stats") = true, py::arg("growth") = true)
+           py::arg("surfaces") = std::vector<Surface>{}, py::arg("method") = defaults.method,
+           py::arg("n") = defaults.n, py::arg("cull_footprint") = defaults.cull_footprint,
+           py::arg("step") = defaults.step, py::arg("refine_iterations") = defaults.refine_iterations,
+           py::arg("background") = defaults.background, py::arg("growth") = defaults.growth)
       .def_readwrite("surfaces", &RenderSettings::surfaces,
                      "List of Surface, front to back order "
                      "does not matter.")
@@ -378,11 +341,7 @@ void bind_render(py::module_& m) {
                      "Bisection steps inside the crossing step.")
       .def_readwrite("background", &RenderSettings::background, "(r, g, b, a) in 0..1.")
       .def_readwrite("shading", &RenderSettings::shading,
-                     "Shading coefficients (copied in and out).")
-      .def_readwrite("threads", &RenderSettings::threads, "CPU backend: 0 = all hardware threads.")
-      .def_readwrite("collect_stats", &RenderSettings::collect_stats,
-                     "Count samples per pass and class (the GL backend then runs its slower "
-                     "stats variant).");
+                     "Shading coefficients (copied in and out).");
 
   py::class_<PyFrame>(m, "Frame",
                       "A rendered frame. The image properties are numpy views into the frame "
@@ -447,15 +406,34 @@ void bind_render(py::module_& m) {
           "uint8.")
       .def("__repr__", [](const PyFrame& f) {
         return "<isocast.Frame " + std::to_string(f.frame.color.width) + "x" +
-               std::to_string(f.frame.color.height) + " " + f.frame.stats.backend + " " +
-               f.frame.stats.method + ">";
+               std::to_string(f.frame.color.height) + " " + backend_name(f.frame.stats.backend) +
+               " " + method_name(f.frame.stats.method) + ">";
       });
 
   py::class_<PyRenderer>(m, "Renderer",
                          "A rendering backend (make_cpu_renderer, make_gl_renderer, "
                          "make_backend).")
       .def_property_readonly(
-          "name", [](const PyRenderer& r) { return r.impl->name(); }, "'cpu' or 'gl'.")
+          "name", [](const PyRenderer& r) { return backend_name(r.impl->backend()); },
+          "'cpu' or 'gl'.")
+      .def_readonly("reason", &PyRenderer::reason, "Why make_backend chose this backend.")
+      .def(
+          "set_options",
+          [](PyRenderer& r, int threads, bool hardware_filtering, int max_brick_size,
+             bool count_samples) {
+            RendererOptions o;
+            o.cpu.threads = threads;
+            o.gl.hardware_filtering = hardware_filtering;
+            o.gl.max_brick_size = max_brick_size;
+            o.gl.count_samples = count_samples;
+            r.impl->set_options(o);
+          },
+          py::arg("threads") = CpuOptions{}.threads,
+          py::arg("hardware_filtering") = GlOptions{}.hardware_filtering,
+          py::arg("max_brick_size") = GlOptions{}.max_brick_size,
+          py::arg("count_samples") = GlOptions{}.count_samples,
+          "The backend's options for the next frames: CPU threads (0: all), and the GL "
+          "backend's hardware filtering, brick size and sample counters (make_gl_renderer).")
       .def(
           "render",
           [](PyRenderer& r, const PyVolume& v, const CameraParams& p, const RenderSettings& s) {
@@ -470,8 +448,9 @@ renders concurrently from several threads, a GL renderer one render at a time.
 Raises InputError for settings that cannot be rendered (no surfaces, bad n or step, a size
 outside 1..16384).)")
       .def("render", &render, py::arg("volume"), py::arg("camera"), py::arg("settings"))
-      .def("__repr__",
-           [](const PyRenderer& r) { return "<isocast.Renderer '" + r.impl->name() + "'>"; });
+      .def("__repr__", [](const PyRenderer& r) {
+        return std::string("<isocast.Renderer '") + backend_name(r.impl->backend()) + "'>";
+      });
 
   py::class_<ControllerParams>(m, "ControllerParams",
                                "Bounds and S thresholds of the adaptive n (docs/design.md).")
@@ -539,20 +518,43 @@ draws pass 2.)")
       "Lone and tooth texels of T's layer image (-1 = miss) and S, as a dict.");
 
   m.def(
-      "make_cpu_renderer", [] { return wrap_renderer(make_cpu_renderer()); },
-      "The CPU reference backend (all hardware threads unless settings.threads says otherwise).");
-  m.def("make_gl_renderer", &gl_renderer, py::arg("hardware_filtering") = false,
-        py::arg("max_brick_size") = 0,
-        "The OpenGL 4.5 compute backend with its own headless EGL context. hardware_filtering: "
-        "trilinear samples by the texture unit (faster, not bit-identical to the CPU). "
-        "max_brick_size: the largest brick side in voxels (0: GL_MAX_3D_TEXTURE_SIZE; smaller "
-        "forces bricks, which render the same; stats['bricks'] counts them). Raises "
-        "InputError, saying what was tried, when no context can be made or the build has no GL. "
-        "It keeps each volume uploaded while its memory, dims and type stay the same: after "
-        "changing voxels in place, render a copy or use a new renderer.");
-  m.def("make_backend", &backend, py::arg("name"),
-        "'cpu', 'gl', or 'auto' (gl when a context can be made and the build has it, else cpu), "
-        "as the CLI's --backend.");
+      "make_cpu_renderer",
+      [](int threads) {
+        RendererOptions o;
+        o.cpu.threads = threads;
+        return make_py_renderer("cpu", o);
+      },
+      py::arg("threads") = CpuOptions{}.threads, "The CPU reference backend (threads 0: all).");
+  m.def(
+      "make_gl_renderer",
+      [](bool hardware_filtering, int max_brick_size, bool count_samples) {
+        RendererOptions o;
+        o.gl.hardware_filtering = hardware_filtering;
+        o.gl.max_brick_size = max_brick_size;
+        o.gl.count_samples = count_samples;
+        return make_py_renderer("gl", o);
+      },
+      py::arg("hardware_filtering") = GlOptions{}.hardware_filtering,
+      py::arg("max_brick_size") = GlOptions{}.max_brick_size,
+      py::arg("count_samples") = GlOptions{}.count_samples,
+      "The OpenGL 4.5 compute backend with its own headless EGL context. hardware_filtering: "
+      "trilinear samples by the texture unit (faster, not bit-identical to the CPU). "
+      "max_brick_size: the largest brick side in voxels (0: GL_MAX_3D_TEXTURE_SIZE; smaller "
+      "forces bricks, which render the same; stats['bricks'] counts them). count_samples: the "
+      "stats variant's sample counters (False: faster, samples 0). Raises InputError, saying "
+      "what was tried, when no context can be made or the build has no GL. It keeps the texture "
+      "of the volume it last rendered while that Volume lives: after changing voxels in place, "
+      "call volume.modified().");
+  m.def(
+      "make_backend",
+      [](const std::string& name, int threads) {
+        RendererOptions o;
+        o.cpu.threads = threads;
+        return make_py_renderer(name, o);
+      },
+      py::arg("name"), py::arg("threads") = CpuOptions{}.threads,
+      "'cpu', 'gl', or 'auto' (gl when a context can be made and the build has it, else cpu), "
+      "as the CLI's --backend; Renderer.reason says why. threads: the CPU backend's (0: all).");
   m.def("gl_available", &gl_probe,
         "(ok, info): whether a headless OpenGL 4.5 context can be made here; info is the GL "
         "renderer string, or what was tried and why it failed.");

@@ -190,6 +190,10 @@ non-positive spacing or a singular or non-unit orientation.)")
 order: 'C' gives shape (z, y, x), 'F' gives shape (x, y, z); None (default) the order the
 Volume was made from ('F' for a Fortran array, else 'C'). The view keeps the memory alive and is
 read-only when the array the Volume wraps was.)")
+      .def(
+          "modified", [](PyVolume& v) { v.volume.modified(); },
+          "Tells the Volume its voxels were changed in place (through the numpy array it wraps): "
+          "what renderers derived from them (the GL texture, the range) is made again.")
       .def_property_readonly(
           "dims",
           [](const PyVolume& v) {

@@ -13,6 +13,9 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A number as messages print it: up to 6 significant digits, no trailing zeros ("0.25", "1e-09").
+std::string number_text(double value);
+
 // Builds "FILE: what" so every reader names the file the same way.
 [[noreturn]] void throw_file_error(const std::string& path, const std::string& what);
 

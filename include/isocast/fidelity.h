@@ -10,26 +10,12 @@
 
 namespace isocast {
 
-struct Fidelity {
-  std::uint64_t pixels = 0;
-  std::uint64_t hit_miss_mismatch = 0;                           // one hit where the other missed
-  std::uint64_t layer_mismatch = 0;                              // both hit, different first layer
-  double max_depth_error_steps = 0, mean_depth_error_steps = 0;  // both hit the same layer
-  double max_color_error = 0, mean_color_error = 0;              // RGB, 0..255, per channel
-  double psnr_db = 0;               // +inf when the colours are identical
-  std::uint64_t pixels_over_2 = 0;  // any channel differs by more than 2/255
-  double share_over_2 = 0;
-
-  double hit_miss_share() const { return pixels ? double(hit_miss_mismatch) / pixels : 0; }
-  bool identical() const {
-    return max_color_error == 0 && hit_miss_mismatch == 0 && layer_mismatch == 0 &&
-           max_depth_error_steps == 0;
-  }
-  std::string to_json() const;  // psnr_db is null when the colours are identical
-};
-
 // `step` converts depth differences to lattice steps. Frames must have the same size.
 Fidelity compare_frames(const Frame& test, const Frame& reference, double step);
+
+// `test` against `baseline`, the plain baseline of the same view: the fidelity, what the
+// baseline cost, and the speed-ups (baseline / test, in samples and in time).
+Comparison compare_with_baseline(const Frame& test, const Frame& baseline);
 
 // The paper's Fig. 6 e-g: black where equal, colour differences amplified by `gain`, hit/miss
 // mismatches in magenta and layer mismatches in yellow.

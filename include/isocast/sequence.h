@@ -33,17 +33,14 @@ struct SequenceSpec {
 struct SequenceFrame {
   int index = 0;
   double iso = 0, azimuth = 0, zoom = 1;
-  FrameStats stats;
-  bool compared = false;
-  Fidelity fidelity;  // against the baseline of the same frame, when compared
-  FrameStats baseline;
+  FrameStats stats;  // stats.comparison: against the baseline of the same frame, when compared
 };
 
 struct SequenceOptions {
   int n = 0;  // fixed n >= 1, or 0 for the adaptive controller
   ControllerParams controller;
   bool compare_baseline = true;
-  RenderSettings settings;  // step, threads, shading... (method and n are set per frame)
+  RenderSettings settings;  // step, shading... (method and n are set per frame)
   // Called after each frame with its result and image (for progress and saving frames).
   std::function<void(const SequenceFrame&, const Frame&)> on_frame;
 };
@@ -68,5 +65,10 @@ SequenceSummary summarize(const std::vector<SequenceFrame>& frames);
 
 // CSV with a header line, one row a frame.
 std::string sequence_csv(const std::vector<SequenceFrame>& frames);
+
+// JSON: the sequence (`kind`, `n` as given: a number or "auto"), its summary and every frame's
+// stats (the `--stats` object with frame, iso, azimuth, zoom).
+std::string sequence_json(const std::vector<SequenceFrame>& frames, const std::string& kind,
+                          const std::string& n);
 
 }  // namespace isocast

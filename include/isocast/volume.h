@@ -10,7 +10,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "isocast/math.h"
@@ -41,6 +43,26 @@ struct Geometry {
 
 struct ValueRange {
   double min = 0, max = 0;
+};
+
+// Data derived from a volume's voxels (its value range, a renderer's min-max pyramid), kept as
+// long as the voxels: copies of a Volume share it, and it is released with the last of them.
+// Entries are made on first use and never change, so a caller that rewrites voxels in place
+// must call Volume::modified() (or render a new Volume).
+class VolumeCache {
+ public:
+  // The entry `key` as a T, made by make() the first time; thread-safe.
+  template <class T>
+  std::shared_ptr<const T> get(const std::string& key, const std::function<T()>& make) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::shared_ptr<const void>& entry = entries_[key];
+    if (!entry) entry = std::make_shared<const T>(make());
+    return std::static_pointer_cast<const T>(entry);
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const void>> entries_;
 };
 
 class Volume {
@@ -85,6 +107,13 @@ class Volume {
   // Range of the stored values, computed once and cached.
   ValueRange range() const;
 
+  // What has been derived from the voxels (VolumeCache). Its identity is the voxels': a
+  // renderer that keeps per-volume data elsewhere (GPU textures) keys it by a weak_ptr to it.
+  VolumeCache& cache() const { return *cache_; }
+  std::weak_ptr<const VolumeCache> cache_identity() const { return cache_; }
+  // The voxels were rewritten in place: forget what was derived from them.
+  void modified() { cache_ = std::make_shared<VolumeCache>(); }
+
   // index -> world and back (see the header comment).
   Mat3 index_to_world() const;  // direction * diag(spacing)
   Vec3 to_world(Vec3 index) const;
@@ -103,7 +132,7 @@ class Volume {
   void* data_ = nullptr;
   std::shared_ptr<void> owner_;
   Geometry geometry_;
-  mutable std::shared_ptr<ValueRange> range_;  // shared by copies of the same data
+  std::shared_ptr<VolumeCache> cache_ = std::make_shared<VolumeCache>();
 };
 
 // Calls f(const T* data) with the volume's data as its stored C++ type.

@@ -30,9 +30,9 @@ AdaptiveController::AdaptiveController(ControllerParams p)
 
 int AdaptiveController::fastest_n(const FrameStats& s) const {
   const double n = s.n;
-  const double pass1 = double(s.samples_pass1) * n * n;
-  const double band = double(s.class_samples[int(PixelClass::Outline)] +
-                             s.class_samples[int(PixelClass::LayerChange)]) /
+  const double pass1 = double(s.pass1.samples) * n * n;
+  const double band = double(s.classes[int(PixelClass::Outline)].samples +
+                             s.classes[int(PixelClass::LayerChange)].samples) /
                       n;
   if (band <= 0) return p_.n_max;
   const double best = std::cbrt(2 * pass1 / band);
@@ -57,11 +57,12 @@ Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
   settings.n = c_.n();
   settings.analyze_aux = true;
   Frame f = renderer_.render(volume, camera, settings);
-  if (!f.stats.aux_analyzed) {  // a backend that leaves the analysis to us
-    f.stats.aux = analyze_aux(f.aux_layer);
-    f.stats.aux_analyzed = true;
+  if (!f.stats.analysis) {  // a backend that leaves the analysis to us
+    AnalysisStats a;
+    a.aux = analyze_aux(f.aux_layer);
+    f.stats.analysis = a;
   }
-  f.stats.next_n = c_.update(f.stats.aux, f.stats);
+  f.stats.next_n = c_.update(f.stats.analysis->aux, f.stats);
   return f;
 }
 
@@ -69,11 +70,14 @@ Frame AdaptiveRenderer::settle(const Volume& volume, const Camera& camera,
                                const RenderSettings& settings, int max_frames,
                                std::vector<int>* history) {
   Frame f;
+  std::vector<int> ns;
   for (int i = 0; i < std::max(1, max_frames); ++i) {
     f = render(volume, camera, settings);
-    if (history) history->push_back(f.stats.n);
+    ns.push_back(f.stats.n);
     if (f.stats.next_n == f.stats.n) break;
   }
+  f.stats.auto_history = ns;
+  if (history) *history = ns;
   return f;
 }
 

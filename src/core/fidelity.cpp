@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlohmann/json.hpp>
 
 #include "isocast/error.h"
 
@@ -49,21 +48,15 @@ Fidelity compare_frames(const Frame& test, const Frame& ref, double step) {
   return f;
 }
 
-std::string Fidelity::to_json() const {
-  nlohmann::ordered_json j;
-  j["pixels"] = pixels;
-  j["hit_miss_mismatch"] = hit_miss_mismatch;
-  j["hit_miss_share"] = hit_miss_share();
-  j["layer_mismatch"] = layer_mismatch;
-  j["max_depth_error_steps"] = max_depth_error_steps;
-  j["mean_depth_error_steps"] = mean_depth_error_steps;
-  j["max_color_error"] = max_color_error;
-  j["mean_color_error"] = mean_color_error;
-  j["psnr_db"] =
-      std::isinf(psnr_db) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(psnr_db);
-  j["pixels_over_2"] = pixels_over_2;
-  j["share_over_2"] = share_over_2;
-  return j.dump(2);
+Comparison compare_with_baseline(const Frame& test, const Frame& baseline) {
+  Comparison c;
+  c.fidelity = compare_frames(test, baseline, baseline.stats.step);
+  c.baseline_samples = baseline.stats.samples();
+  c.baseline_time_ms = baseline.stats.time_ms;
+  const std::uint64_t samples = test.stats.samples();
+  c.speedup_samples = samples ? double(c.baseline_samples) / double(samples) : 0.0;
+  c.speedup_time = test.stats.time_ms > 0 ? c.baseline_time_ms / test.stats.time_ms : 0.0;
+  return c;
 }
 
 Image<Rgba8> difference_image(const Frame& test, const Frame& ref, float gain) {

@@ -1,51 +1,119 @@
-// The statistics object every backend fills, as the JSON `--stats` writes.
+// The statistics every backend fills, as the JSON `--stats` writes.
+#include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "isocast/render.h"
+#include "core/stats_json.h"
 
 namespace isocast {
 
-std::string FrameStats::to_json() const {
+nlohmann::ordered_json fidelity_json(const Fidelity& f) {
   nlohmann::ordered_json j;
-  j["backend"] = backend;
-  j["renderer"] = renderer;
-  j["method"] = method;
-  j["width"] = width;
-  j["height"] = height;
-  j["n"] = n;
-  j["threads"] = threads;
-  if (bricks > 0) j["bricks"] = bricks;
-  j["step"] = step;
-  j["samples"] = samples;
-  j["samples_pass1"] = samples_pass1;
-  j["samples_pass2"] = samples_pass2;
-  j["samples_shading"] = samples_shading;
-  j["hit_pixels"] = hit_pixels;
-  j["rescued_pixels"] = rescued_pixels;
-  j["grown_pixels"] = grown_pixels;
-  j["grown_hits"] = grown_hits;
-  j["growth_rounds"] = growth_rounds;
-  j["samples_per_pixel"] = width * height > 0 ? double(samples) / (double(width) * height) : 0.0;
+  j["pixels"] = f.pixels;
+  j["hit_miss_mismatch"] = f.hit_miss_mismatch;
+  j["hit_miss_share"] = f.hit_miss_share();
+  j["layer_mismatch"] = f.layer_mismatch;
+  j["max_depth_error_steps"] = f.max_depth_error_steps;
+  j["mean_depth_error_steps"] = f.mean_depth_error_steps;
+  j["max_color_error"] = f.max_color_error;
+  j["mean_color_error"] = f.mean_color_error;
+  j["psnr_db"] =
+      std::isinf(f.psnr_db) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(f.psnr_db);
+  j["pixels_over_2"] = f.pixels_over_2;
+  j["share_over_2"] = f.share_over_2;
+  return j;
+}
+
+const char* method_name(Method m) {
+  return m == Method::Baseline ? "baseline" : "twopass";
+}
+
+std::optional<Method> parse_method(const std::string& name) {
+  for (Method m : {Method::Baseline, Method::TwoPass})
+    if (name == method_name(m)) return m;
+  return std::nullopt;
+}
+
+const char* backend_name(Backend b) {
+  return b == Backend::Cpu ? "cpu" : "gl";
+}
+
+const char* pixel_class_name(PixelClass c) {
+  switch (c) {
+    case PixelClass::Traced:
+      return "traced";
+    case PixelClass::Culled:
+      return "culled";
+    case PixelClass::Inner:
+      return "inner";
+    case PixelClass::Outline:
+      return "outline";
+    case PixelClass::LayerChange:
+      return "layer_change";
+    case PixelClass::Count:
+      break;
+  }
+  return "?";
+}
+
+std::string to_json(const Fidelity& f) {
+  return fidelity_json(f).dump(2);
+}
+
+std::string to_json(const FrameStats& s) {
+  return stats_json(s).dump(2);
+}
+
+nlohmann::ordered_json stats_json(const FrameStats& s) {
+  nlohmann::ordered_json j;
+  j["backend"] = backend_name(s.backend);
+  j["renderer"] = s.renderer;
+  j["method"] = method_name(s.method);
+  j["width"] = s.width;
+  j["height"] = s.height;
+  j["n"] = s.n;
+  j["threads"] = s.threads;
+  if (s.bricks > 0) j["bricks"] = s.bricks;
+  j["step"] = s.step;
+  j["samples"] = s.samples();
+  j["samples_pass1"] = s.pass1.samples;
+  j["samples_pass2"] = s.pass2.samples;
+  j["samples_shading"] = s.samples_shading;
+  j["hit_pixels"] = s.hit_pixels;
+  j["rescued_pixels"] = s.rescued_pixels;
+  j["grown_pixels"] = s.growth.pixels;
+  j["grown_hits"] = s.growth.hits;
+  j["growth_rounds"] = s.growth.rounds;
+  const double pixels = double(s.width) * double(s.height);
+  j["samples_per_pixel"] = pixels > 0 ? double(s.samples()) / pixels : 0.0;
   nlohmann::ordered_json classes;
   for (int i = 0; i < kPixelClassCount; ++i)
-    classes[pixel_class_name(PixelClass(i))] = {{"pixels", class_pixels[i]},
-                                                {"samples", class_samples[i]}};
+    classes[pixel_class_name(PixelClass(i))] = {{"pixels", s.classes[i].pixels},
+                                                {"samples", s.classes[i].samples}};
   j["classes"] = classes;
-  j["time_ms"] = time_ms;
-  j["time_pass1_ms"] = time_pass1_ms;
-  j["time_pass2_ms"] = time_pass2_ms;
-  j["time_growth_ms"] = time_growth_ms;
-  if (aux_analyzed) {
-    j["aux"] = {{"texels", aux.texels},
-                {"hits", aux.hits},
-                {"lone", aux.lone},
-                {"tooth", aux.tooth},
-                {"S", aux.s}};
-    j["analysis_ms"] = analysis_ms;
-    j["analysis_wait_ms"] = analysis_wait_ms;
+  j["time_ms"] = s.time_ms;
+  j["time_pass1_ms"] = s.pass1.time_ms;
+  j["time_pass2_ms"] = s.pass2.time_ms;
+  j["time_growth_ms"] = s.growth.time_ms;
+  if (s.analysis) {
+    const AuxAnalysis& a = s.analysis->aux;
+    j["aux"] = {{"texels", a.texels}, {"hits", a.hits}, {"lone", a.lone}, {"tooth", a.tooth},
+                {"S", a.s}};
+    j["analysis_ms"] = s.analysis->cpu_ms;
+    j["analysis_wait_ms"] = s.analysis->wait_ms;
   }
-  if (next_n > 0) j["next_n"] = next_n;
-  return j.dump(2);
+  if (s.next_n > 0) j["next_n"] = s.next_n;
+  if (!s.volume.empty()) j["volume"] = s.volume;
+  if (!s.auto_history.empty()) j["auto_history"] = s.auto_history;
+  if (s.comparison) {
+    const Comparison& c = *s.comparison;
+    nlohmann::ordered_json f = fidelity_json(c.fidelity);
+    f["baseline_samples"] = c.baseline_samples;
+    f["baseline_time_ms"] = c.baseline_time_ms;
+    f["speedup_samples"] = c.speedup_samples;
+    f["speedup_time"] = c.speedup_time;
+    j["fidelity"] = f;
+  }
+  return j;
 }
 
 }  // namespace isocast

@@ -1,58 +1,56 @@
-// Names and resolved defaults shared by every backend.
+// The rules every backend renders by: which settings are valid, and the step they resolve to.
 #include <algorithm>
 #include <cmath>
 
+#include "core/frame_params.h"
 #include "isocast/error.h"
 #include "isocast/render.h"
 
 namespace isocast {
-
-const char* method_name(Method m) {
-  return m == Method::Baseline ? "baseline" : "twopass";
-}
-
-std::optional<Method> parse_method(const std::string& name) {
-  for (Method m : {Method::Baseline, Method::TwoPass})
-    if (name == method_name(m)) return m;
-  return std::nullopt;
-}
-
-const char* pixel_class_name(PixelClass c) {
-  switch (c) {
-    case PixelClass::Traced:
-      return "traced";
-    case PixelClass::Culled:
-      return "culled";
-    case PixelClass::Inner:
-      return "inner";
-    case PixelClass::Outline:
-      return "outline";
-    case PixelClass::LayerChange:
-      return "layer_change";
-    case PixelClass::Count:
-      break;
-  }
-  return "?";
-}
-
-void check_render_inputs(const Volume& volume, const Camera& camera) {
-  if (volume.empty()) throw InputError("no volume to render");
-  if (camera.width < 1 || camera.height < 1 || camera.width > 16384 || camera.height > 16384)
-    throw InputError("image size " + std::to_string(camera.width) + "x" +
-                     std::to_string(camera.height) + " is outside 1..16384");
-}
 
 double resolve_step(const Volume& volume, const RenderSettings& settings) {
   const Vec3& sp = volume.geometry().spacing;
   const double smallest = std::min({sp.x, sp.y, sp.z});
   if (settings.step == 0) return 0.5 * smallest;
   if (!(settings.step > 0) || !std::isfinite(settings.step))
-    throw InputError("step must be positive, got " + std::to_string(settings.step));
+    throw InputError("step must be positive, got " + number_text(settings.step));
   // A step under 1/64 voxel only burns samples; it also bounds the samples a ray can take.
-  if (settings.step < smallest / 64)
-    throw InputError("step " + std::to_string(settings.step) + " mm is under 1/64 voxel (" +
-                     std::to_string(smallest / 64) + " mm)");
+  if (settings.step < smallest / ISOCAST_MIN_STEP_VOXELS)
+    throw InputError("step " + number_text(settings.step) + " mm is under 1/64 voxel (" +
+                     number_text(smallest / ISOCAST_MIN_STEP_VOXELS) + " mm)");
   return settings.step;
+}
+
+void validate_settings(const Volume& volume, const Camera& camera, const RenderSettings& s) {
+  if (volume.empty()) throw InputError("no volume to render");
+  if (camera.width < 1 || camera.height < 1 || camera.width > ISOCAST_MAX_IMAGE_SIDE ||
+      camera.height > ISOCAST_MAX_IMAGE_SIDE)
+    throw InputError("image size " + std::to_string(camera.width) + "x" +
+                     std::to_string(camera.height) + " is outside 1..16384");
+  if (s.surfaces.empty()) throw InputError("no isosurface given (use --iso VALUE)");
+  if (int(s.surfaces.size()) > ISOCAST_MAX_SURFACES)
+    throw InputError("at most " + std::to_string(ISOCAST_MAX_SURFACES) + " isosurfaces, got " +
+                     std::to_string(s.surfaces.size()));
+  if (s.refine_iterations < 0 || s.refine_iterations > ISOCAST_MAX_REFINE)
+    throw InputError("refinement iterations must be within 0..30, got " +
+                     std::to_string(s.refine_iterations));
+  if (s.method == Method::TwoPass) {
+    if (s.n < ISOCAST_MIN_N || s.n > ISOCAST_MAX_N)
+      throw InputError("two-pass n must be within 1..64, got " + std::to_string(s.n));
+    if (s.cull_footprint != 2 && s.cull_footprint != 4)
+      throw InputError("the culling footprint must be 2 or 4 texels, got " +
+                       std::to_string(s.cull_footprint));
+  }
+  const double h = resolve_step(volume, s);
+  // A crossing's lattice index must fit T's 24 bits: bound the samples of any ray by the box
+  // diagonal in mm over the step.
+  double diagonal = 0;
+  const Mat3 i2w = volume.index_to_world();
+  for (int a = 0; a < 3; ++a)
+    diagonal += length(i2w.column(a) * double(volume.dims()[a] - 1));
+  if (diagonal / h + 2 > double(ISOCAST_CROSSING_MAX_K))
+    throw InputError("step " + number_text(h) + " mm gives rays of more than " +
+                     std::to_string(ISOCAST_CROSSING_MAX_K) + " samples");
 }
 
 }  // namespace isocast

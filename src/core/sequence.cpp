@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/stats_json.h"
 #include "isocast/error.h"
 
 namespace isocast {
@@ -90,10 +91,7 @@ std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& 
       RenderSettings base = s;
       base.method = Method::Baseline;
       base.analyze_aux = false;
-      const Frame ref = renderer.render(*volume, camera, base);
-      rec.fidelity = compare_frames(f, ref, ref.stats.step);
-      rec.baseline = ref.stats;
-      rec.compared = true;
+      rec.stats.comparison = compare_with_baseline(f, renderer.render(*volume, camera, base));
     }
     if (options.on_frame) options.on_frame(rec, f);
     out.push_back(std::move(rec));
@@ -105,9 +103,11 @@ SequenceSummary summarize(const std::vector<SequenceFrame>& frames) {
   SequenceSummary s;
   for (const auto& f : frames) {
     s.time_ms += f.stats.time_ms;
-    s.samples += f.stats.samples;
-    s.hit_miss_total += f.fidelity.hit_miss_mismatch;
-    s.hit_miss_worst = std::max(s.hit_miss_worst, f.fidelity.hit_miss_mismatch);
+    s.samples += f.stats.samples();
+    const std::uint64_t hit_miss =
+        f.stats.comparison ? f.stats.comparison->fidelity.hit_miss_mismatch : 0;
+    s.hit_miss_total += hit_miss;
+    s.hit_miss_worst = std::max(s.hit_miss_worst, hit_miss);
     s.mean_n += f.stats.n;
   }
   if (!frames.empty()) s.mean_n /= double(frames.size());
@@ -122,16 +122,43 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
        "psnr_db,baseline_samples,baseline_time_ms\n";
   for (const auto& f : frames) {
     const FrameStats& s = f.stats;
+    const AnalysisStats a = s.analysis.value_or(AnalysisStats{});
+    const Comparison c = s.comparison.value_or(Comparison{});
     o << f.index << "," << f.iso << "," << f.azimuth << "," << f.zoom << "," << s.n << ","
-      << s.next_n << "," << s.aux.s << "," << s.aux.lone << "," << s.aux.tooth << "," << s.samples
-      << "," << s.samples_pass1 << "," << s.samples_pass2 << "," << s.time_ms << ","
-      << s.time_pass1_ms << "," << s.time_pass2_ms << "," << s.time_growth_ms << "," << s.grown_hits
-      << "," << s.analysis_ms << "," << s.analysis_wait_ms << "," << f.fidelity.hit_miss_mismatch
-      << "," << f.fidelity.layer_mismatch << ","
-      << (std::isinf(f.fidelity.psnr_db) ? 999.0 : f.fidelity.psnr_db) << "," << f.baseline.samples
-      << "," << f.baseline.time_ms << "\n";
+      << s.next_n << "," << a.aux.s << "," << a.aux.lone << "," << a.aux.tooth << ","
+      << s.samples() << "," << s.pass1.samples << "," << s.pass2.samples << "," << s.time_ms << ","
+      << s.pass1.time_ms << "," << s.pass2.time_ms << "," << s.growth.time_ms << ","
+      << s.growth.hits << "," << a.cpu_ms << "," << a.wait_ms << ","
+      << c.fidelity.hit_miss_mismatch << "," << c.fidelity.layer_mismatch << ","
+      << (std::isinf(c.fidelity.psnr_db) ? 999.0 : c.fidelity.psnr_db) << ","
+      << c.baseline_samples << "," << c.baseline_time_ms << "\n";
   }
   return o.str();
+}
+
+std::string sequence_json(const std::vector<SequenceFrame>& frames, const std::string& kind,
+                          const std::string& n) {
+  const SequenceSummary sum = summarize(frames);
+  nlohmann::ordered_json j;
+  j["volume"] = frames.empty() ? "" : frames.front().stats.volume;
+  j["kind"] = kind;
+  j["n"] = n;
+  j["backend"] = frames.empty() ? "" : backend_name(frames.front().stats.backend);
+  j["summary"] = {{"time_ms", sum.time_ms},
+                  {"samples", sum.samples},
+                  {"hit_miss_total", sum.hit_miss_total},
+                  {"hit_miss_worst", sum.hit_miss_worst},
+                  {"mean_n", sum.mean_n}};
+  j["frames"] = nlohmann::ordered_json::array();
+  for (const auto& f : frames) {
+    nlohmann::ordered_json fr = stats_json(f.stats);
+    fr["frame"] = f.index;
+    fr["iso"] = f.iso;
+    fr["azimuth"] = f.azimuth;
+    fr["zoom"] = f.zoom;
+    j["frames"].push_back(fr);
+  }
+  return j.dump(2);
 }
 
 }  // namespace isocast

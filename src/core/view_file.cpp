@@ -104,8 +104,8 @@ void read_camera(Reader& top, CameraParams& c) {
   r.number("zoom", c.zoom, 0.01, 1000);
   r.number("fov", c.fov_deg, 1, 170);
   r.boolean("orthographic", c.orthographic);
-  r.integer("width", c.width, 1, 16384);
-  r.integer("height", c.height, 1, 16384);
+  r.integer("width", c.width, 1, kMaxImageSide);
+  r.integer("height", c.height, 1, kMaxImageSide);
   r.reject_unknown();
 }
 
@@ -197,7 +197,7 @@ SavedView view_from_json(const std::string& text, const std::string& origin) {
   if (const Json* n = r.find("n")) {
     if (n->is_string() && n->get<std::string>() == "auto")
       v.n = 0;
-    else if (!n->is_number_integer() || n->get<std::int64_t>() < 1 || n->get<std::int64_t>() > 64)
+    else if (!n->is_number_integer() || n->get<std::int64_t>() < kMinN || n->get<std::int64_t>() > kMaxN)
       r.fail("n", n->dump() + ": expected an integer in 1..64 or \"auto\"");
     else
       v.n = n->get<int>();

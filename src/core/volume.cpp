@@ -102,16 +102,14 @@ double Volume::value(std::int64_t i, std::int64_t j, std::int64_t k) const {
 }
 
 ValueRange Volume::range() const {
-  if (!range_) {
-    ValueRange r = visit_scalar(*this, [&](const auto* p) {
+  return *cache().get<ValueRange>("range", [this] {
+    return visit_scalar(*this, [&](const auto* p) {
       const std::size_t n = voxel_count();
       if (n == 0) return ValueRange{};
       auto [lo, hi] = std::minmax_element(p, p + n);
       return ValueRange{double(*lo), double(*hi)};
     });
-    range_ = std::make_shared<ValueRange>(r);
-  }
-  return *range_;
+  });
 }
 
 Mat3 Volume::index_to_world() const {

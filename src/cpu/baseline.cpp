@@ -6,6 +6,27 @@
 #include "cpu/parallel_tiles.h"
 
 namespace isocast::cpu {
+namespace {
+
+// Flattened as the two-pass tiles are, so the sampler is inlined into the march.
+template <class T>
+[[gnu::flatten]] void trace_pixel_tile(const Sampler<T>& sampler, const FrameSetup& setup, int x0,
+                                       int y0, int x1, int y1, Frame& frame, Counters& c) {
+  RayKernel<T> k(setup, sampler);
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      k.reset_result();
+      k.make_ray(x, y);
+      k.march_all();
+      store_result(frame, x, y, k, PixelClass::Traced);
+      c.samples_pass1 += k.g_samples;
+      c.shading += k.g_shading;
+      c.class_pixels[int(PixelClass::Traced)]++;
+      c.class_samples[int(PixelClass::Traced)] += k.g_samples;
+    }
+}
+
+}  // namespace
 
 void render_baseline(const Volume& volume, const FrameSetup& setup, int threads, Frame& frame,
                      std::vector<Counters>& counters, PassTimes& times) {
@@ -13,25 +34,12 @@ void render_baseline(const Volume& volume, const FrameSetup& setup, int threads,
   visit_scalar(volume, [&](const auto* data) {
     using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
     const Sampler<T> sampler(volume);
-    const RayKernel<T> kernel(setup, sampler);
     parallel_tiles(frame.color.width, frame.color.height, 16, threads,
                    [&](int x0, int y0, int x1, int y1, int thread) {
-                     Counters& c = counters[thread];
-                     for (int y = y0; y < y1; ++y)
-                       for (int x = x0; x < x1; ++x) {
-                         const RayLattice ray = make_ray(setup, x, y);
-                         RayResult res;
-                         const std::uint64_t before = c.samples_pass2;
-                         if (ray.count > 0)
-                           kernel.march(ray, 0, kernel.sample(ray, 0, c.samples_pass2), -1, res,
-                                        c.samples_pass2, c.shading);
-                         store_pixel(frame, x, y, res, setup.background, PixelClass::Traced);
-                         c.class_pixels[int(PixelClass::Traced)]++;
-                         c.class_samples[int(PixelClass::Traced)] += c.samples_pass2 - before;
-                       }
+                     trace_pixel_tile(sampler, setup, x0, y0, x1, y1, frame, counters[thread]);
                    });
   });
-  times.pass2_ms =
+  times.pass1_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 

@@ -4,21 +4,26 @@
 #include "cpu/methods.h"
 #include "cpu/parallel_tiles.h"
 #include "isocast/adaptive.h"
-#include "isocast/error.h"
 
 namespace isocast {
 namespace {
 
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 class CpuRenderer final : public Renderer {
  public:
-  std::string name() const override { return "cpu"; }
+  explicit CpuRenderer(const CpuOptions& options) : options_(options) {}
+
+  Backend backend() const override { return Backend::Cpu; }
+  void set_options(const RendererOptions& options) override { options_ = options.cpu; }
 
   Frame render(const Volume& volume, const Camera& camera,
                const RenderSettings& settings) override {
-    check_render_inputs(volume, camera);
     const auto start = std::chrono::steady_clock::now();
     const cpu::FrameSetup setup = cpu::make_frame_setup(volume, camera, settings);
-    const int threads = cpu::resolve_threads(settings.threads);
+    const int threads = cpu::resolve_threads(options_.threads);
 
     Frame frame;
     frame.color = Image<Rgba8>(camera.width, camera.height);
@@ -29,57 +34,56 @@ class CpuRenderer final : public Renderer {
     std::vector<cpu::Counters> counters(threads);
     cpu::PassTimes times;
     cpu::GrowthTotals growth;
-    if (settings.method == Method::Baseline)
-      cpu::render_baseline(volume, setup, threads, frame, counters, times);
+    const bool twopass = settings.method == Method::TwoPass;
+    if (twopass)
+      cpu::render_twopass(volume, setup, settings, threads, frame, counters, times, growth);
     else
-      cpu::render_twopass(volume, setup, settings.n, settings.cull_footprint, settings.growth,
-                          threads, frame, counters, times, growth);
+      cpu::render_baseline(volume, setup, threads, frame, counters, times);
 
     FrameStats& s = frame.stats;
-    s.backend = "cpu";
-    s.method = method_name(settings.method);
+    s.backend = Backend::Cpu;
     s.renderer = "cpu reference";
+    s.volume = volume.source;
+    s.method = settings.method;
     s.width = camera.width;
     s.height = camera.height;
-    s.n = settings.method == Method::Baseline ? 1 : settings.n;
+    s.n = twopass ? settings.n : 1;
     s.threads = threads;
-    s.step = setup.h;
+    s.step = setup.params.box_hi.w;
     for (const auto& c : counters) {
-      s.samples_pass1 += c.samples_pass1;
-      s.samples_pass2 += c.samples_pass2;
+      s.pass1.samples += c.samples_pass1;
+      s.pass2.samples += c.samples_pass2;
       s.samples_shading += c.shading;
       s.rescued_pixels += c.rescued;
       for (int i = 0; i < kPixelClassCount; ++i) {
-        s.class_pixels[i] += c.class_pixels[i];
-        s.class_samples[i] += c.class_samples[i];
+        s.classes[i].pixels += c.class_pixels[i];
+        s.classes[i].samples += c.class_samples[i];
       }
     }
-    s.samples = s.samples_pass1 + s.samples_pass2;
-    s.grown_pixels = growth.traced;
-    s.grown_hits = growth.hits;
-    s.growth_rounds = growth.rounds;
+    s.growth = {growth.traced, growth.hits, growth.rounds, times.growth_ms};
     for (auto l : frame.layer.pixels) s.hit_pixels += l != kMissLayer;
-    if (settings.analyze_aux && settings.method == Method::TwoPass) {
+    if (settings.analyze_aux && twopass) {
       // No second processor here to hide it behind pass 2: the frame pays all of it.
       const auto t0 = std::chrono::steady_clock::now();
-      s.aux = analyze_aux(frame.aux_layer);
-      s.aux_analyzed = true;
-      s.analysis_ms = s.analysis_wait_ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      AnalysisStats a;
+      a.aux = analyze_aux(frame.aux_layer);
+      a.cpu_ms = a.wait_ms = ms_since(t0);
+      s.analysis = a;
     }
-    s.time_pass1_ms = times.pass1_ms;
-    s.time_pass2_ms = times.pass2_ms;
-    s.time_growth_ms = times.growth_ms;
-    s.time_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    s.pass1.time_ms = times.pass1_ms;
+    s.pass2.time_ms = times.pass2_ms;
+    s.time_ms = ms_since(start);
     return frame;
   }
+
+ private:
+  CpuOptions options_;
 };
 
 }  // namespace
 
-std::unique_ptr<Renderer> make_cpu_renderer() {
-  return std::make_unique<CpuRenderer>();
+std::unique_ptr<Renderer> make_cpu_renderer(const CpuOptions& options) {
+  return std::make_unique<CpuRenderer>(options);
 }
 
 }  // namespace isocast

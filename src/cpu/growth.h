@@ -14,10 +14,10 @@
 // bit for bit. Only surfaces no pixel of which was hit can still be lost.
 //
 // Rounds are synchronous (a round reads only the hits of earlier rounds), so the result does
-// not depend on the order or the threads its pixels run on, and the GL kernel
-// (shaders/raycast.comp, ISOCAST_METHOD_GROW) reaches the same pixels in the same rounds.
+// not depend on the order or the threads its pixels run on, and the GL kernels
+// (shaders/raycast.comp, ISOCAST_METHOD_GROW_LIST and _GROW) reach the same pixels in the same
+// rounds.
 #pragma once
-#include <climits>
 #include <vector>
 
 #include "cpu/methods.h"
@@ -25,20 +25,16 @@
 
 namespace isocast::cpu {
 
-// k_first of a pixel pass 2 never sampled (culled): growth marches it to the exit.
-inline constexpr int kNotSearched = INT_MAX;
-inline constexpr int kGrowthMaxRounds = 64;  // = ISOCAST_GROWTH_MAX_ROUNDS
-
 template <class T>
 class Growth {
  public:
   // k_first: per pixel, the lattice sample pass 2 began its search at (0: the whole ray was
-  // searched; kNotSearched: culled). Growth sets it to 0 for the pixels it marches.
-  Growth(const RayKernel<T>& kernel, const FrameSetup& setup, Frame& frame,
+  // searched; ISOCAST_NOT_SEARCHED: culled). Growth sets it to 0 for the pixels it marches.
+  Growth(const Sampler<T>& sampler, const FrameSetup& setup, Frame& frame,
          std::vector<int>& k_first)
-      : kernel_(kernel), setup_(setup), frame_(frame), k_first_(k_first) {}
+      : sampler_(sampler), setup_(setup), frame_(frame), k_first_(k_first) {}
 
-  // Runs rounds until one finds nothing (at most kGrowthMaxRounds).
+  // Runs rounds until one finds nothing (at most ISOCAST_GROWTH_MAX_ROUNDS).
   void run(int threads, std::vector<Counters>& counters, GrowthTotals& totals) {
     const int w = frame_.color.width, h = frame_.color.height;
     // Round 1's candidates, in one parallel sweep: missed pixels not searched from the box
@@ -57,12 +53,13 @@ class Growth {
     std::vector<int> candidates, seeds;
     for (const auto& v : found_by) candidates.insert(candidates.end(), v.begin(), v.end());
     std::vector<std::uint8_t> listed(std::size_t(w) * h, 0);  // the round a pixel was listed for
-    for (int round = 1; round <= kGrowthMaxRounds && !candidates.empty(); ++round) {
+    for (int round = 1; round <= ISOCAST_GROWTH_MAX_ROUNDS && !candidates.empty(); ++round) {
       totals.rounds = round;
       totals.traced += candidates.size();
       // Each candidate writes only its own pixel, and no candidate reads another's.
       parallel_tiles(int(candidates.size()), 1, 64, threads, [&](int i0, int, int i1, int, int t) {
-        for (int i = i0; i < i1; ++i) march_front(candidates[i], counters[t]);
+        RayKernel<T> k(setup_, sampler_);
+        for (int i = i0; i < i1; ++i) march_front(k, candidates[i], counters[t]);
       });
       seeds.clear();
       for (int q : candidates) {
@@ -96,16 +93,11 @@ class Growth {
 
   // Marches pixel q's ray from the box entry up to the sample pass 2 began at. Flattened, as
   // the passes' tile loops are, so the sampler is inlined into the march.
-  [[gnu::flatten]] void march_front(int q, Counters& c) const {
+  [[gnu::flatten]] void march_front(RayKernel<T>& k, int q, Counters& c) const {
     const int w = frame_.color.width;
-    RayLattice ray = make_ray(setup_, q % w, q / w);
-    const int searched = k_first_[q];
-    if (searched != kNotSearched) ray.count = std::min(ray.count, searched + 1);
-    const std::uint64_t before = c.samples_pass2;
-    RayResult res;
-    if (ray.count > 0)
-      kernel_.march(ray, 0, kernel_.sample(ray, 0, c.samples_pass2), -1, res, c.samples_pass2,
-                    c.shading);
+    k.reset_result();
+    k.make_ray(q % w, q / w);
+    k.march_front(k_first_[q]);
     // A culled pixel marched is an outline pixel now (the classes say what was traced).
     auto cls = PixelClass(frame_.pixel_class.pixels[q]);
     if (cls == PixelClass::Culled) {
@@ -113,11 +105,13 @@ class Growth {
       frame_.pixel_class.pixels[q] = std::uint8_t(cls);
       c.class_pixels[int(PixelClass::Culled)]--, c.class_pixels[int(cls)]++;
     }
-    if (res.hit()) store_pixel(frame_, q % w, q / w, res, setup_.background, cls);
-    c.class_samples[int(cls)] += c.samples_pass2 - before;
+    if (k.g_layer >= 0) store_result(frame_, q % w, q / w, k, cls);
+    c.samples_pass2 += k.g_samples;
+    c.shading += k.g_shading;
+    c.class_samples[int(cls)] += k.g_samples;
   }
 
-  const RayKernel<T>& kernel_;
+  const Sampler<T>& sampler_;
   const FrameSetup& setup_;
   Frame& frame_;
   std::vector<int>& k_first_;

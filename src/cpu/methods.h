@@ -17,11 +17,16 @@ struct alignas(64) Counters {
   std::uint64_t rescued = 0;
 };
 
-inline void store_pixel(Frame& frame, int x, int y, const RayResult& r, const Rgba& bg,
-                        PixelClass c) {
-  frame.color.at(x, y) = finalize(r, bg);
-  frame.depth.at(x, y) = r.depth;
-  frame.layer.at(x, y) = r.layer;
+inline Rgba8 to_rgba8(shader::uvec4 c) {
+  return {std::uint8_t(c.r), std::uint8_t(c.g), std::uint8_t(c.b), std::uint8_t(c.a)};
+}
+
+// The kernel's current ray result as pixel (x, y).
+template <class Kernel>
+void store_result(Frame& frame, int x, int y, Kernel& k, PixelClass c) {
+  frame.color.at(x, y) = to_rgba8(k.finalize_rgba8());
+  frame.depth.at(x, y) = k.g_depth;
+  frame.layer.at(x, y) = std::int8_t(k.g_layer);
   frame.pixel_class.at(x, y) = std::uint8_t(c);
 }
 
@@ -35,40 +40,40 @@ struct GrowthTotals {
   int rounds = 0;
 };
 
+// The baseline (algorithm.md §1): every pixel's ray marched whole, as pass 1 marches T's.
 void render_baseline(const Volume& volume, const FrameSetup& setup, int threads, Frame& frame,
                      std::vector<Counters>& counters, PassTimes& times);
 
-// The two passes tile by tile, as render_twopass runs them (and the micro-benchmarks time them).
-// T, pass 1's auxiliary image: texel (i, j) keeps the whole result of pixel (n*i, n*j)'s ray.
+// T, pass 1's auxiliary image: texel (i, j) is the packed result of pixel (n*i, n*j)'s ray.
 struct AuxImage {
   int width = 0, height = 0;
-  std::vector<RayResult> texels;
-  RayResult& at(int i, int j) { return texels[std::size_t(j) * width + i]; }
-  const RayResult& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
+  std::vector<AuxTexel> texels;
+  AuxTexel& at(int i, int j) { return texels[std::size_t(j) * width + i]; }
+  const AuxTexel& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
 };
 
-// Belyaev et al. 2018, two passes with reduction factor n (algorithm.md §2), then, if `grow`,
-// our growth pass (cpu/growth.h). `aux_out`, when given, receives T with each texel's whole ray
-// result (the micro-benchmarks re-run single tiles of a frame from it).
-void render_twopass(const Volume& volume, const FrameSetup& setup, int n, int cull_footprint,
-                    bool grow, int threads, Frame& frame, std::vector<Counters>& counters,
-                    PassTimes& times, GrowthTotals& growth, AuxImage* aux_out = nullptr);
+// Belyaev et al. 2018, two passes with reduction factor n (algorithm.md §2), then, if
+// settings.growth, our growth pass (cpu/growth.h). `aux_out`, when given, receives T (the
+// micro-benchmarks re-run single tiles of a frame from it).
+void render_twopass(const Volume& volume, const FrameSetup& setup, const RenderSettings& settings,
+                    int threads, Frame& frame, std::vector<Counters>& counters, PassTimes& times,
+                    GrowthTotals& growth, AuxImage* aux_out = nullptr);
 
-// T for an image of width x height pixels, every texel empty.
+// The two passes tile by tile, as render_twopass runs them (and the micro-benchmarks time
+// them). T for an image of width x height pixels, every texel empty:
 AuxImage make_aux_image(int width, int height, int n);
-// Pass 1: traces the texels [i0, i1) x [j0, j1) of T, which must be empty. `kernel` is built
-// on `setup`. Instantiated for every scalar type.
+// Pass 1: traces the texels [i0, i1) x [j0, j1) of T. Instantiated for every scalar type.
 template <class T>
-void trace_aux_tile(const RayKernel<T>& kernel, const FrameSetup& setup, int n, int i0, int j0,
-                    int i1, int j1, AuxImage& aux, Counters& c);
+void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0, int j0, int i1,
+                    int j1, AuxImage& aux, Counters& c);
 // Pass 2: the pixels of cells [i0, i1) x [j0, j1), cell (i, j) being pixels n*i .. n*i + n - 1
 // by n*j .. n*j + n - 1 (clipped to the frame). Culled pixels are not written: the frame must
 // start out with the background colour and the Culled class. `k_first`, if not null, receives
 // per pixel the first lattice sample its search began at; culled pixels are not written (they
-// must start out as kNotSearched).
+// must start out as ISOCAST_NOT_SEARCHED).
 template <class T>
-void shade_cell_tile(const RayKernel<T>& kernel, const FrameSetup& setup, const AuxImage& aux,
-                     int n, int cull_footprint, int i0, int j0, int i1, int j1, Frame& frame,
-                     Counters& c, int* k_first = nullptr);
+void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup, const AuxImage& aux,
+                     int i0, int j0, int i1, int j1, Frame& frame, Counters& c,
+                     int* k_first = nullptr);
 
 }  // namespace isocast::cpu

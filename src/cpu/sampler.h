@@ -1,25 +1,14 @@
-// Trilinear sampling of a volume in index space, in its stored type, converted to float.
+// Trilinear sampling of a volume in index space, in its stored type, converted to float: the
+// CPU side of the kernels' sample_volume() (the GL side is shaders/gl_sampling.glsl).
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
+#include <glm/vec3.hpp>
 
 #include "isocast/volume.h"
 
 namespace isocast::cpu {
-
-struct Vec3f {
-  float x = 0, y = 0, z = 0;
-};
-inline Vec3f operator+(Vec3f a, Vec3f b) {
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-inline Vec3f operator*(Vec3f a, float s) {
-  return {a.x * s, a.y * s, a.z * s};
-}
-inline float dot(Vec3f a, Vec3f b) {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
-}
 
 template <class T>
 class Sampler {
@@ -33,7 +22,7 @@ class Sampler {
         sz_(std::size_t(nx_) * std::size_t(ny_)) {}
 
   // Voxel centres sit at integer coordinates; positions are clamped to [0, n-1] per axis.
-  float sample(Vec3f p) const {
+  float sample(glm::vec3 p) const {
     const float x = std::clamp(p.x, 0.0f, float(nx_ - 1));
     const float y = std::clamp(p.y, 0.0f, float(ny_ - 1));
     const float z = std::clamp(p.z, 0.0f, float(nz_ - 1));
@@ -48,13 +37,6 @@ class Sampler {
     const float c01 = lerp(float(c[dk]), float(c[dk + di]), fx);
     const float c11 = lerp(float(c[dk + dj]), float(c[dk + dj + di]), fx);
     return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
-  }
-
-  // Central differences one voxel apart, in index space (6 samples).
-  Vec3f gradient(Vec3f p) const {
-    return {sample({p.x + 1, p.y, p.z}) - sample({p.x - 1, p.y, p.z}),
-            sample({p.x, p.y + 1, p.z}) - sample({p.x, p.y - 1, p.z}),
-            sample({p.x, p.y, p.z + 1}) - sample({p.x, p.y, p.z - 1})};
   }
 
  private:

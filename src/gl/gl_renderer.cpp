@@ -1,19 +1,18 @@
-// The GL backend's Renderer: uploads the volume once, runs the kernels of shaders/raycast.comp
-// (the baseline, or pass 1 into T, pass 2 from it and growth's rounds) and reads every image
-// back into the Frame.
-// The semantics are the CPU reference's (src/cpu); tests/gl_parity_test.cpp diffs the two.
+// The GL backend's Renderer: keeps each volume's texture while the volume lives, runs the
+// kernels of shaders/raycast.comp as the CPU runs its passes (run_pass1, start_analysis,
+// run_pass2, run_growth, read_back: the names of src/cpu/twopass.cpp) and reads every image back
+// into the Frame. tests/gl_parity_test.cpp diffs the two backends.
 //
 // Where GL and CPU results can differ (all float rounding, none by design):
 // - Rays: the CPU builds each ray in double (Camera::ray, then world -> index) and rounds once;
 //   the kernels get the index-space eye and basis rounded once on the host (frame_params.cpp)
 //   and combine them per pixel in float, a few ulps off. The slab test, the lattice
 //   t_in + k*h, trilinear lerps and refinement are then the same float operations in the same
-//   order (`precise` forbids fma contraction; the CPU build does not contract either).
+//   order (shaders/kernel_*.glsl, compiled by both; `precise` forbids fma contraction).
 // - A sample within a few ulps of an isovalue can fall on the other side, moving a crossing
-//   by one lattice step: measured on llvmpipe, 8 first hits of 1.25 M pixels (0.0006%) lie in
-//   another lattice interval, and sample counts differ by at most 0.0011%.
+//   by one lattice step (docs/design.md gives the measured share).
 // - sqrt, pow and division in shading and finalize: GLSL allows a few ulps (pow more), so a
-//   colour may differ by one 8-bit step (PSNR 88-94 dB against the CPU).
+//   colour may differ by one 8-bit step.
 #include <epoxy/gl.h>
 
 #include <array>
@@ -23,8 +22,8 @@
 #include <mutex>
 #include <vector>
 
+#include "core/frame_params.h"
 #include "gl/egl_context.h"
-#include "gl/frame_params.h"
 #include "gl/shader_program.h"
 #include "gl/volume_texture.h"
 #include "isocast/adaptive.h"
@@ -34,14 +33,17 @@
 namespace isocast {
 namespace {
 
-using gl::shared::AuxTexel;
-using gl::shared::FrameParams;
+void check_gl_options(const GlOptions& options) {
+  if (options.max_brick_size < 0 || options.max_brick_size == 1)
+    throw InputError("GL brick size " + std::to_string(options.max_brick_size) +
+                     " (max_brick_size): expected 0 (the GL limit) or at least 2 voxels");
+}
+
+using shader::AuxTexel;
+using shader::FrameParams;
+using Clock = std::chrono::steady_clock;
 
 enum class Kernel { Baseline, Pass1, Pass2, GrowList, Grow };
-
-// The growth buffer's header (shaders/raycast.comp GrowthBuffer), reset before every round:
-// hits, candidates, the march's indirect dispatch (x, y, z) and padding; the list follows.
-constexpr std::uint32_t kGrowthHeader[8] = {0, 0, 0, 1, 1, 0, 0, 0};
 
 GLuint groups(int items) {
   return GLuint((items + ISOCAST_LOCAL_SIZE - 1) / ISOCAST_LOCAL_SIZE);
@@ -52,13 +54,65 @@ std::string gl_string(GLenum name) {
   return s ? reinterpret_cast<const char*>(s) : "?";
 }
 
-// T's texels hold their first layer + 1 in the header's low 4 bits (shaders/shared.h).
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::int8_t texel_layer(const AuxTexel& t) {
+  return std::int8_t(int(t.header & ISOCAST_HEADER_LAYER_MASK) - 1);
+}
+
 AuxAnalysis analyze_texels(const AuxTexel* t, int width, int height) {
   Image<std::int8_t> layers(width, height);
-  for (std::size_t i = 0; i < layers.pixels.size(); ++i)
-    layers.pixels[i] = std::int8_t(int(t[i].header & 0xFu) - 1);
+  for (std::size_t i = 0; i < layers.pixels.size(); ++i) layers.pixels[i] = texel_layer(t[i]);
   return analyze_aux(layers);
 }
+
+// GPU time per pass: timer queries, or, on Mesa's software rasterisers, which run compute work
+// when it is flushed and outside the queries (they read ~0 there), the host clock around
+// glFinish.
+class PassTimer {
+ public:
+  static constexpr int kPass1 = 0, kPass2 = 1, kGrowth = 2;
+
+  PassTimer(const GLuint* queries, bool host) : queries_(queries), host_(host) {}
+  // Wraps the commands of `pass` (kGrowth: round r uses query kGrowth + r - 1).
+  void begin(int query) {
+    if (host_) {
+      glFinish();
+      t0_ = Clock::now();
+    } else {
+      glBeginQuery(GL_TIME_ELAPSED, queries_[query]);
+    }
+    used_ = std::max(used_, query + 1);
+  }
+  void end(int query) {
+    if (host_) {
+      glFinish();
+      host_ms_[std::min(query, int(kGrowth))] += ms_since(t0_);
+    } else {
+      glEndQuery(GL_TIME_ELAPSED);
+    }
+  }
+  // Milliseconds of pass 1, pass 2 and growth (waits for the GPU).
+  std::array<double, 3> read() const {
+    if (host_) return host_ms_;
+    std::array<double, 3> ms{};
+    for (int q = 0; q < used_; ++q) {
+      GLuint64 ns = 0;
+      glGetQueryObjectui64v(queries_[q], GL_QUERY_RESULT, &ns);
+      ms[std::min(q, int(kGrowth))] += double(ns) * 1e-6;
+    }
+    return ms;
+  }
+
+ private:
+  const GLuint* queries_;
+  bool host_;
+  int used_ = 0;
+  Clock::time_point t0_;
+  std::array<double, 3> host_ms_{};
+};
 
 class GlRenderer final : public Renderer {
  public:
@@ -67,8 +121,6 @@ class GlRenderer final : public Renderer {
     context_->make_current();
     const std::string r = gl_string(GL_RENDERER);
     renderer_ = r + ", OpenGL " + gl_string(GL_VERSION) + " (" + context_->platform() + ")";
-    // Mesa's software rasterisers run compute work when it is flushed, outside the timer
-    // queries (which read ~0 there): time their passes on the host around glFinish instead.
     host_timing_ =
         r.find("llvmpipe") != std::string::npos || r.find("softpipe") != std::string::npos;
     glCreateBuffers(1, &params_);
@@ -84,7 +136,7 @@ class GlRenderer final : public Renderer {
     std::lock_guard<std::mutex> lock(mutex_);
     context_->make_current();
     programs_.clear();
-    volume_.reset();
+    volume_.texture.reset();
     release_images();
     if (aux_) glDeleteBuffers(1, &aux_);
     if (aux_stage_) glDeleteBuffers(1, &aux_stage_);
@@ -94,156 +146,224 @@ class GlRenderer final : public Renderer {
     glDeleteQueries(kQueries, queries_);
   }
 
-  std::string name() const override { return "gl"; }
+  Backend backend() const override { return Backend::Gl; }
+
+  void set_options(const RendererOptions& options) override {
+    check_gl_options(options.gl);
+    std::lock_guard<std::mutex> lock(mutex_);
+    options_ = options.gl;
+  }
 
   Frame render(const Volume& volume, const Camera& camera,
                const RenderSettings& settings) override {
-    check_render_inputs(volume, camera);
     // One frame at a time, from any thread: the context is current only inside render().
+    validate_settings(volume, camera, settings);
     std::lock_guard<std::mutex> lock(mutex_);
+    Job job;
+    job.settings = &settings;
+    job.twopass = settings.method == Method::TwoPass;
+    job.grow = job.twopass && settings.growth;
+    job.analyze = job.twopass && settings.analyze_aux;
+    job.stats = options_.count_samples;
+    job.width = camera.width;
+    job.height = camera.height;
     context_->make_current();
     struct Release {
       const gl::EglContext& c;
       ~Release() { c.release(); }
     } release{*context_};
     const gl::VolumeTexture& vt = texture_for(volume);
-    const bool hw = options_.hardware_filtering;
-    FrameParams fp = gl::make_frame_params(volume, camera, settings, hw ? vt.value_scale() : 1.0);
+    job.params = make_frame_params(volume, camera, settings,
+                                   options_.hardware_filtering ? vt.value_scale() : 1.0);
     const std::array<int, 3>& grid = vt.brick_grid();
     const std::array<int, 3>& stride = vt.brick_stride();
-    fp.bricks = {grid[0], grid[1], grid[2], 0};
-    fp.brick_stride = {stride[0], stride[1], stride[2], 0};
-    const bool twopass = settings.method == Method::TwoPass;
-    const bool stats = settings.collect_stats;
-    const bool analyze = twopass && settings.analyze_aux;
-    const bool grow = twopass && settings.growth;
-    const int width = camera.width, height = camera.height;
-    const int aw = fp.image.z, ah = fp.image.w;
+    job.params.bricks = {grid[0], grid[1], grid[2], 0};
+    job.params.brick_stride = {stride[0], stride[1], stride[2], 0};
+    job.aux_width = job.params.image.z;
+    job.aux_height = job.params.image.w;
+    bind_frame(job, vt);
 
-    glNamedBufferSubData(params_, 0, sizeof fp, &fp);
-    ensure_images(width, height);
-    if (twopass) ensure_aux(std::size_t(aw) * std::size_t(ah));
-    if (stats) {
+    PassTimer timer(queries_, host_timing_);
+    if (job.twopass) {
+      run_pass1(job, timer);
+      if (job.analyze) start_analysis(job);
+    }
+    const int pass2 = run_pass2(job, timer);
+    std::future<AuxAnalysis> analysis;
+    double analysis_ms = 0;
+    if (job.analyze) analysis = launch_analysis(job, analysis_ms);
+    timer.end(pass2);  // after the analysis started: on llvmpipe this waits for pass 2
+    GrowthStats growth;
+    if (job.grow) growth = run_growth(job, timer);
+    const std::array<double, 3> pass_ms = timer.read();  // waits for the GPU
+
+    const auto read_start = Clock::now();
+    Frame frame = read_back(job);
+    const double read_ms = ms_since(read_start);
+
+    FrameStats& s = frame.stats;
+    s.backend = Backend::Gl;
+    s.method = settings.method;
+    s.renderer = renderer_;
+    s.volume = volume.source;
+    s.width = job.width;
+    s.height = job.height;
+    s.n = job.twopass ? settings.n : 1;
+    s.threads = 1;
+    s.step = job.params.box_hi.w;
+    s.bricks = vt.brick_count();
+    if (job.stats) read_counters(s);
+    // Pixel counts come from the class image, so they cost the GPU nothing.
+    for (auto c : frame.pixel_class.pixels) s.classes[c < kPixelClassCount ? c : 0].pixels++;
+    for (auto l : frame.layer.pixels) s.hit_pixels += l != kMissLayer;
+    if (job.analyze) {
+      const auto w0 = Clock::now();
+      AnalysisStats a;
+      a.aux = analysis.get();
+      a.wait_ms = ms_since(w0);
+      a.cpu_ms = analysis_ms;
+      s.analysis = a;
+    }
+    s.pass1.time_ms = pass_ms[PassTimer::kPass1];
+    s.pass2.time_ms = pass_ms[PassTimer::kPass2];
+    growth.time_ms = pass_ms[PassTimer::kGrowth];
+    s.growth.rounds = growth.rounds;
+    s.growth.hits = growth.hits;
+    s.growth.time_ms = growth.time_ms;
+    // time_ms: the GPU time of the passes plus the host's readback and the analysis wait; not
+    // the upload of a new volume nor shader compilation, which happen once.
+    s.time_ms = s.pass1.time_ms + s.pass2.time_ms + s.growth.time_ms + read_ms +
+                (s.analysis ? s.analysis->wait_ms : 0);
+    return frame;
+  }
+
+ private:
+  // One frame's state between its steps.
+  struct Job {
+    const RenderSettings* settings = nullptr;
+    FrameParams params;
+    bool twopass = false, grow = false, analyze = false, stats = false;
+    int width = 0, height = 0, aux_width = 0, aux_height = 0;
+    GLuint pass1 = 0, pass2 = 0, grow_list = 0, grow_march = 0;  // programs
+  };
+
+  // The frame's constants, images, buffers and programs, bound where the kernels expect them.
+  void bind_frame(Job& job, const gl::VolumeTexture& vt) {
+    glNamedBufferSubData(params_, 0, sizeof job.params, &job.params);
+    ensure_images(job.width, job.height);
+    if (job.twopass) ensure_aux(std::size_t(job.aux_width) * std::size_t(job.aux_height));
+    if (job.stats) {
       const std::uint32_t zero = 0;
       glClearNamedBufferData(counters_, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
     }
-    glBindBufferBase(GL_UNIFORM_BUFFER, 0, params_);
-    glBindTextureUnit(0, hw ? vt.filtered() : vt.exact());
-    if (vt.brick_count() > 1) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, vt.brick_offsets());
-    glBindImageTexture(0, color_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
-    glBindImageTexture(1, depth_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
-    glBindImageTexture(2, layer_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8I);
-    glBindImageTexture(3, class_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8UI);
-    if (grow) {
-      glBindImageTexture(4, searched_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32I);
-      glBindImageTexture(5, found_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32I);
-      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, growth_);
+    const bool hw = options_.hardware_filtering;
+    glBindBufferBase(GL_UNIFORM_BUFFER, ISOCAST_BIND_FRAME, params_);
+    glBindTextureUnit(ISOCAST_UNIT_VOLUME, hw ? vt.filtered() : vt.exact());
+    if (vt.brick_count() > 1)
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_BRICKS, vt.brick_offsets());
+    glBindImageTexture(ISOCAST_IMAGE_COLOR, color_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_RGBA8);
+    glBindImageTexture(ISOCAST_IMAGE_DEPTH, depth_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R32F);
+    glBindImageTexture(ISOCAST_IMAGE_LAYER, layer_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8I);
+    glBindImageTexture(ISOCAST_IMAGE_CLASS, class_, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R8UI);
+    if (job.grow) {
+      glBindImageTexture(ISOCAST_IMAGE_SEARCHED, searched_, 0, GL_FALSE, 0, GL_READ_WRITE,
+                         GL_R32I);
+      glBindImageTexture(ISOCAST_IMAGE_FOUND, found_, 0, GL_FALSE, 0, GL_READ_WRITE, GL_R32I);
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_GROWTH, growth_);
       glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, growth_);
     }
-    if (twopass) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, aux_);
-    if (stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, counters_);
-
-    // GPU time per pass by timer queries; the baseline is one pass, reported as pass 2 (as the
-    // CPU does).
+    if (job.twopass) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_AUX, aux_);
+    if (job.stats) glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_COUNTERS, counters_);
     // Programs first: a first use compiles, which must not count as render time.
-    const GLuint pass1 = twopass ? program(Kernel::Pass1, vt, stats, grow) : 0;
-    const GLuint pass2 = program(twopass ? Kernel::Pass2 : Kernel::Baseline, vt, stats, grow);
-    const GLuint grow_list = grow ? program(Kernel::GrowList, vt, stats, grow) : 0;
-    const GLuint grow_march = grow ? program(Kernel::Grow, vt, stats, grow) : 0;
-    GLuint64 ns[3] = {0, 0, 0};
-    using Clock = std::chrono::steady_clock;
-    auto host_ns = [](Clock::time_point t0) {
-      return GLuint64(
-          std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count());
-    };
-    if (host_timing_) glFinish();
-    auto t0 = Clock::now();
-    if (twopass) {
-      glBeginQuery(GL_TIME_ELAPSED, queries_[0]);
-      glUseProgram(pass1);
-      glDispatchCompute(groups(aw), groups(ah), 1);
-      glEndQuery(GL_TIME_ELAPSED);
-      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
-      if (analyze) {
-        // The adaptive n's readback (algorithm.md §3): T is copied on the GPU into a persistently
-        // mapped buffer (the buffer-object form of a PBO) behind a fence, so the CPU can read it
-        // as soon as pass 1 is done, while pass 2 still runs.
-        glCopyNamedBufferSubData(aux_, aux_stage_, 0, 0,
-                                 GLsizeiptr(std::size_t(aw) * ah * sizeof(AuxTexel)));
-        aux_fence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
-        glFlush();
-      }
-      if (host_timing_) glFinish(), ns[0] = host_ns(t0), t0 = Clock::now();
-    }
-    glBeginQuery(GL_TIME_ELAPSED, queries_[1]);
-    glUseProgram(pass2);
-    glDispatchCompute(groups(width), groups(height), 1);
-    glEndQuery(GL_TIME_ELAPSED);
+    job.pass1 = job.twopass ? program(Kernel::Pass1, vt, job) : 0;
+    job.pass2 = program(job.twopass ? Kernel::Pass2 : Kernel::Baseline, vt, job);
+    job.grow_list = job.grow ? program(Kernel::GrowList, vt, job) : 0;
+    job.grow_march = job.grow ? program(Kernel::Grow, vt, job) : 0;
+  }
+
+  // Pass 1: T's rays.
+  void run_pass1(const Job& job, PassTimer& timer) {
+    timer.begin(PassTimer::kPass1);
+    glUseProgram(job.pass1);
+    glDispatchCompute(groups(job.aux_width), groups(job.aux_height), 1);
+    glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT);
+    timer.end(PassTimer::kPass1);
+  }
+
+  // The adaptive n's readback (algorithm.md §3): T is copied on the GPU into a persistently
+  // mapped buffer (the buffer-object form of a PBO) behind a fence, so the CPU can read it as
+  // soon as pass 1 is done, while pass 2 still runs.
+  void start_analysis(const Job& job) {
+    glCopyNamedBufferSubData(
+        aux_, aux_stage_, 0, 0,
+        GLsizeiptr(std::size_t(job.aux_width) * job.aux_height * sizeof(AuxTexel)));
+    aux_fence_ = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
+    glFlush();
+  }
+
+  // Pass 2 from T, or the baseline's one pass (its samples are counted as pass 1's). Returns
+  // the timer's pass, for the caller to end.
+  int run_pass2(const Job& job, PassTimer& timer) {
+    const int pass = job.twopass ? PassTimer::kPass2 : PassTimer::kPass1;
+    timer.begin(pass);
+    glUseProgram(job.pass2);
+    glDispatchCompute(groups(job.width), groups(job.height), 1);
     glMemoryBarrier(GL_TEXTURE_UPDATE_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT |
                     GL_SHADER_IMAGE_ACCESS_BARRIER_BIT);
     glFlush();
-    // The analysis runs on a worker thread while the GPU draws pass 2 and this thread waits for
-    // it and reads the frame back; the frame pays only for what is left when both are done.
-    std::future<AuxAnalysis> analysis;
-    double analysis_ms = 0;
-    if (analyze) {
-      GLenum waited = GL_TIMEOUT_EXPIRED;
-      while (waited == GL_TIMEOUT_EXPIRED)  // pass 1 and the copy, however long they take
-        waited = glClientWaitSync(aux_fence_, GL_SYNC_FLUSH_COMMANDS_BIT, 1000000000);
-      glDeleteSync(aux_fence_);
-      if (waited == GL_WAIT_FAILED) throw std::runtime_error("OpenGL: waiting for T's copy failed");
-      const auto* staged = static_cast<const AuxTexel*>(aux_stage_map_);
-      analysis = std::async(std::launch::async, [staged, aw, ah, &analysis_ms] {
-        const auto a0 = std::chrono::steady_clock::now();
-        AuxAnalysis a = analyze_texels(staged, aw, ah);
-        analysis_ms =
-            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a0)
-                .count();
-        return a;
-      });
-    }
-    if (host_timing_) glFinish(), ns[1] = host_ns(t0), t0 = Clock::now();
-    // Growth (src/cpu/growth.h): rounds until one finds nothing. A round lists its candidates
-    // over the image, then marches them in an indirect dispatch over that list. Its two counts
-    // are read back, a wait of a few microseconds on a GPU, to know whether to run the next.
-    int rounds = 0, queried = 0;
-    std::uint64_t grown_hits = 0;
-    if (grow) {
-      const GLint list_round = glGetUniformLocation(grow_list, "u_round");
-      const GLint march_round = glGetUniformLocation(grow_march, "u_round");
-      std::uint32_t found[2] = {1, 0};  // this round's hits and candidates
-      for (int round = 1; found[0] > 0 && round <= ISOCAST_GROWTH_MAX_ROUNDS; ++round) {
-        glNamedBufferSubData(growth_, 0, sizeof kGrowthHeader, kGrowthHeader);
-        glProgramUniform1i(grow_list, list_round, round);
-        glProgramUniform1i(grow_march, march_round, round);
-        glBeginQuery(GL_TIME_ELAPSED, queries_[1 + round]);
-        glUseProgram(grow_list);
-        glDispatchCompute(groups(width), groups(height), 1);
-        glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT);
-        glUseProgram(grow_march);
-        glDispatchComputeIndirect(2 * sizeof(std::uint32_t));
-        glEndQuery(GL_TIME_ELAPSED);
-        glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT |
-                        GL_TEXTURE_UPDATE_BARRIER_BIT);
-        glGetNamedBufferSubData(growth_, 0, sizeof found, found);
-        grown_hits += found[0];
-        queried = round;
-        if (found[1] > 0) rounds = round;  // as the CPU counts: rounds that marched a pixel
-      }
-      if (host_timing_) ns[2] = host_ns(t0);
-    }
-    if (!host_timing_) {
-      if (twopass) glGetQueryObjectui64v(queries_[0], GL_QUERY_RESULT, &ns[0]);
-      glGetQueryObjectui64v(queries_[1], GL_QUERY_RESULT, &ns[1]);  // waits for the GPU
-      for (int r = 1; r <= queried; ++r) {
-        GLuint64 round_ns = 0;
-        glGetQueryObjectui64v(queries_[1 + r], GL_QUERY_RESULT, &round_ns);
-        ns[2] += round_ns;
-      }
-    }
+    return pass;
+  }
 
-    // Readback, timed on the host: the kernels are done, so this is the transfer alone.
-    const auto read_start = std::chrono::steady_clock::now();
+  // The analysis runs on a worker thread while the GPU draws pass 2 and this thread goes on to
+  // growth and the readback; the frame pays only for what is left when both are done.
+  std::future<AuxAnalysis> launch_analysis(const Job& job, double& analysis_ms) {
+    GLenum waited = GL_TIMEOUT_EXPIRED;
+    while (waited == GL_TIMEOUT_EXPIRED)  // pass 1 and the copy, however long they take
+      waited = glClientWaitSync(aux_fence_, GL_SYNC_FLUSH_COMMANDS_BIT, 1000000000);
+    glDeleteSync(aux_fence_);
+    if (waited == GL_WAIT_FAILED) throw std::runtime_error("OpenGL: waiting for T's copy failed");
+    const auto* staged = static_cast<const AuxTexel*>(aux_stage_map_);
+    const int aw = job.aux_width, ah = job.aux_height;
+    return std::async(std::launch::async, [staged, aw, ah, &analysis_ms] {
+      const auto a0 = Clock::now();
+      AuxAnalysis a = analyze_texels(staged, aw, ah);
+      analysis_ms = ms_since(a0);
+      return a;
+    });
+  }
+
+  // Growth (src/cpu/growth.h): rounds until one finds nothing. A round lists its candidates
+  // over the image, then marches them in an indirect dispatch over that list. Its two counts
+  // are read back, a wait of a few microseconds on a GPU, to know whether to run the next.
+  GrowthStats run_growth(const Job& job, PassTimer& timer) {
+    static constexpr std::uint32_t kHeader[ISOCAST_GROWTH_HEADER_WORDS] = {0, 0, 0, 1, 1, 0, 0, 0};
+    GrowthStats g;
+    const GLint list_round = glGetUniformLocation(job.grow_list, "u_round");
+    const GLint march_round = glGetUniformLocation(job.grow_march, "u_round");
+    std::uint32_t found[2] = {1, 0};  // this round's hits and candidates
+    for (int round = 1; found[0] > 0 && round <= ISOCAST_GROWTH_MAX_ROUNDS; ++round) {
+      glNamedBufferSubData(growth_, 0, sizeof kHeader, kHeader);
+      glProgramUniform1i(job.grow_list, list_round, round);
+      glProgramUniform1i(job.grow_march, march_round, round);
+      timer.begin(PassTimer::kGrowth + round - 1);
+      glUseProgram(job.grow_list);
+      glDispatchCompute(groups(job.width), groups(job.height), 1);
+      glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT | GL_COMMAND_BARRIER_BIT);
+      glUseProgram(job.grow_march);
+      glDispatchComputeIndirect(ISOCAST_GROWTH_DISPATCH_WORD * sizeof(std::uint32_t));
+      glMemoryBarrier(GL_SHADER_IMAGE_ACCESS_BARRIER_BIT | GL_BUFFER_UPDATE_BARRIER_BIT |
+                      GL_TEXTURE_UPDATE_BARRIER_BIT);
+      timer.end(PassTimer::kGrowth + round - 1);
+      glGetNamedBufferSubData(growth_, 0, sizeof found, found);
+      g.hits += found[0];
+      if (found[1] > 0) g.rounds = round;  // as the CPU counts: rounds that marched a pixel
+    }
+    return g;
+  }
+
+  // The frame's images, and T's depth and layers, from the GPU.
+  Frame read_back(const Job& job) {
+    const int width = job.width, height = job.height;
     Frame frame;
     frame.color = Image<Rgba8>(width, height);
     frame.depth = Image<float>(width, height);
@@ -256,81 +376,53 @@ class GlRenderer final : public Renderer {
     glGetTextureImage(layer_, 0, GL_RED_INTEGER, GL_BYTE, px, frame.layer.pixels.data());
     glGetTextureImage(class_, 0, GL_RED_INTEGER, GL_UNSIGNED_BYTE, px,
                       frame.pixel_class.pixels.data());
-    if (twopass) {
-      std::vector<AuxTexel> t(std::size_t(aw) * std::size_t(ah));
+    if (job.twopass) {
+      std::vector<AuxTexel> t(std::size_t(job.aux_width) * std::size_t(job.aux_height));
       glGetNamedBufferSubData(aux_, 0, GLsizeiptr(t.size() * sizeof(AuxTexel)), t.data());
-      frame.aux_depth = Image<float>(aw, ah);
-      frame.aux_layer = Image<std::int8_t>(aw, ah);
+      frame.aux_depth = Image<float>(job.aux_width, job.aux_height);
+      frame.aux_layer = Image<std::int8_t>(job.aux_width, job.aux_height);
       for (std::size_t i = 0; i < t.size(); ++i) {
         frame.aux_depth.pixels[i] = t[i].depth;
-        frame.aux_layer.pixels[i] = std::int8_t(int(t[i].header & 0xFu) - 1);
+        frame.aux_layer.pixels[i] = texel_layer(t[i]);
       }
     }
-    std::uint32_t words[2 * ISOCAST_COUNTER_COUNT] = {};
-    if (stats) glGetNamedBufferSubData(counters_, 0, sizeof words, words);
-    const double read_ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - read_start)
-            .count();
     if (const GLenum e = glGetError(); e != GL_NO_ERROR)
       throw std::runtime_error("OpenGL error " + std::to_string(e) + " in the GL renderer");
-
-    FrameStats& s = frame.stats;
-    s.backend = "gl";
-    s.method = method_name(settings.method);
-    s.renderer = renderer_;
-    s.width = width;
-    s.height = height;
-    s.n = twopass ? settings.n : 1;
-    s.threads = 1;
-    s.step = fp.box_hi.w;
-    s.bricks = vt.brick_count();
-    auto counter = [&](int c) {
-      return std::uint64_t(words[2 * c]) | (std::uint64_t(words[2 * c + 1]) << 32);
-    };
-    if (stats) {
-      s.samples_pass1 = counter(ISOCAST_COUNTER_PASS1);
-      s.samples_pass2 = counter(ISOCAST_COUNTER_PASS2);
-      s.samples_shading = counter(ISOCAST_COUNTER_SHADING);
-      s.grown_pixels = counter(ISOCAST_COUNTER_GROWN);
-      for (int c = 0; c < kPixelClassCount; ++c)
-        s.class_samples[c] = counter(ISOCAST_COUNTER_CLASS_SAMPLES + c);
-      // Pass-1 rays are the Traced class's samples, as on the CPU.
-      s.class_samples[int(PixelClass::Traced)] += s.samples_pass1;
-      s.samples = s.samples_pass1 + s.samples_pass2;
-    }
-    // Pixel counts come from the class image, so they cost the GPU nothing.
-    for (auto c : frame.pixel_class.pixels) s.class_pixels[c < kPixelClassCount ? c : 0]++;
-    for (auto l : frame.layer.pixels) s.hit_pixels += l != kMissLayer;
-    if (analyze) {
-      const auto w0 = std::chrono::steady_clock::now();
-      s.aux = analysis.get();
-      s.analysis_wait_ms =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - w0).count();
-      s.analysis_ms = analysis_ms;
-      s.aux_analyzed = true;
-    }
-    s.time_pass1_ms = double(ns[0]) * 1e-6;
-    s.time_pass2_ms = double(ns[1]) * 1e-6;
-    s.time_growth_ms = double(ns[2]) * 1e-6;
-    s.grown_hits = grown_hits;
-    s.growth_rounds = rounds;
-    // time_ms: the GPU time of the passes (timer queries; host clock around glFinish on Mesa's
-    // software rasterisers) plus the host's readback time; not
-    // the upload of a new volume nor shader compilation, which happen once.
-    s.time_ms = s.time_pass1_ms + s.time_pass2_ms + s.time_growth_ms + read_ms + s.analysis_wait_ms;
     return frame;
   }
 
- private:
-  const gl::VolumeTexture& texture_for(const Volume& volume) {
-    if (!volume_ || !volume_->holds(volume)) {
-      volume_.reset();  // free the old one first: two large volumes may not fit together
-      volume_ = gl::VolumeTexture::upload(volume, options_.max_brick_size);
-    }
-    return *volume_;
+  // The stats variant's 64-bit counters, as (low, high) words.
+  void read_counters(FrameStats& s) {
+    std::uint32_t words[2 * ISOCAST_COUNTER_COUNT] = {};
+    glGetNamedBufferSubData(counters_, 0, sizeof words, words);
+    auto counter = [&](int c) {
+      return std::uint64_t(words[2 * c]) | (std::uint64_t(words[2 * c + 1]) << 32);
+    };
+    s.pass1.samples = counter(ISOCAST_COUNTER_PASS1);
+    s.pass2.samples = counter(ISOCAST_COUNTER_PASS2);
+    s.samples_shading = counter(ISOCAST_COUNTER_SHADING);
+    s.growth.pixels = counter(ISOCAST_COUNTER_GROWN);
+    for (int c = 0; c < kPixelClassCount; ++c)
+      s.classes[c].samples = counter(ISOCAST_COUNTER_CLASS_SAMPLES + c);
+    // Two-pass's pass-1 rays are the Traced class's samples, as on the CPU.
+    if (s.method == Method::TwoPass) s.classes[int(PixelClass::Traced)].samples += s.pass1.samples;
   }
 
-  GLuint program(Kernel k, const gl::VolumeTexture& vt, bool stats, bool grow) {
+  // The volume's texture, kept while the volume lives (keyed by its cache's identity) and
+  // uploaded again for another volume or brick size.
+  const gl::VolumeTexture& texture_for(const Volume& volume) {
+    const auto held = volume_.identity.lock();
+    if (!volume_.texture || held.get() != &volume.cache() ||
+        volume_.brick_size != options_.max_brick_size) {
+      volume_.texture.reset();  // free the old one first: two large volumes may not fit together
+      volume_.texture = gl::VolumeTexture::upload(volume, options_.max_brick_size);
+      volume_.identity = volume.cache_identity();
+      volume_.brick_size = options_.max_brick_size;
+    }
+    return *volume_.texture;
+  }
+
+  GLuint program(Kernel k, const gl::VolumeTexture& vt, const Job& job) {
     std::vector<std::string> defines;
     defines.push_back(k == Kernel::Baseline   ? "ISOCAST_METHOD_BASELINE 1"
                       : k == Kernel::Pass1    ? "ISOCAST_METHOD_PASS1 1"
@@ -338,25 +430,25 @@ class GlRenderer final : public Renderer {
                       : k == Kernel::GrowList ? "ISOCAST_METHOD_GROW_LIST 1"
                                               : "ISOCAST_METHOD_GROW 1");
     if (k == Kernel::Pass1) defines.push_back("ISOCAST_RECORD_CROSSINGS 1");
-    if (k == Kernel::Pass2 && grow) defines.push_back("ISOCAST_GROWTH 1");
-    if (stats) defines.push_back("ISOCAST_STATS 1");
+    if (k == Kernel::Pass2 && job.grow) defines.push_back("ISOCAST_GROWTH 1");
+    if (job.stats) defines.push_back("ISOCAST_STATS 1");
     if (options_.hardware_filtering)
       defines.push_back("ISOCAST_HW_LINEAR 1");
     else if (vt.fetch() == gl::VolumeTexture::Fetch::UInt)
       defines.push_back("ISOCAST_VOLUME_UINT 1");
     else if (vt.fetch() == gl::VolumeTexture::Fetch::Int)
       defines.push_back("ISOCAST_VOLUME_INT 1");
-    else
-      defines.push_back("ISOCAST_VOLUME_FLOAT 1");
     if (vt.brick_count() > 1) defines.push_back("ISOCAST_BRICKED 1");
     std::string key;
     for (const auto& d : defines) key += d + ";";
     auto it = programs_.find(key);
-    if (it == programs_.end())
-      it = programs_
-               .emplace(key, gl::ShaderProgram::compute(
-                                 defines, {"shared.h", "ray_common.glsl", "raycast.comp"}))
-               .first;
+    if (it == programs_.end()) {
+      std::vector<std::string> files = {"shim.h", "contract.h", "gl_volume.glsl",
+                                        "kernel_lattice.glsl", "kernel_ray.glsl"};
+      if (k == Kernel::Pass2) files.push_back("kernel_twopass.glsl");
+      files.push_back("raycast.comp");
+      it = programs_.emplace(key, gl::ShaderProgram::compute(defines, files)).first;
+    }
     return it->second.id();
   }
 
@@ -381,9 +473,10 @@ class GlRenderer final : public Renderer {
     // Growth's header and candidate list: at most every pixel is a candidate once.
     if (growth_) glDeleteBuffers(1, &growth_);
     glCreateBuffers(1, &growth_);
-    glNamedBufferStorage(
-        growth_, GLsizeiptr(sizeof kGrowthHeader + std::size_t(w) * h * sizeof(std::uint32_t)),
-        nullptr, GL_DYNAMIC_STORAGE_BIT);
+    glNamedBufferStorage(growth_,
+                         GLsizeiptr((ISOCAST_GROWTH_HEADER_WORDS + std::size_t(w) * h) *
+                                    sizeof(std::uint32_t)),
+                         nullptr, GL_DYNAMIC_STORAGE_BIT);
     image_w_ = w;
     image_h_ = h;
   }
@@ -403,12 +496,19 @@ class GlRenderer final : public Renderer {
     aux_texels_ = texels;
   }
 
+  // What the renderer keeps of the volume it last rendered.
+  struct VolumeResources {
+    std::weak_ptr<const VolumeCache> identity;
+    int brick_size = 0;
+    std::unique_ptr<gl::VolumeTexture> texture;
+  };
+
   std::unique_ptr<gl::EglContext> context_;  // first member: destroyed last
   std::mutex mutex_;
   GlOptions options_;
   std::string renderer_;
   std::map<std::string, gl::ShaderProgram> programs_;
-  std::unique_ptr<gl::VolumeTexture> volume_;
+  VolumeResources volume_;
   // Timer queries: pass 1, pass 2, then one per growth round.
   static constexpr int kQueries = 2 + ISOCAST_GROWTH_MAX_ROUNDS;
   GLuint params_ = 0, counters_ = 0, aux_ = 0, growth_ = 0, queries_[kQueries] = {};
@@ -443,9 +543,7 @@ bool gl_available(std::string* info) {
 }
 
 std::unique_ptr<Renderer> make_gl_renderer(const GlOptions& options) {
-  if (options.max_brick_size < 0 || options.max_brick_size == 1)
-    throw InputError("GL brick size " + std::to_string(options.max_brick_size) +
-                     ": expected 0 (the GL limit) or at least 2 voxels");
+  check_gl_options(options);
   return std::make_unique<GlRenderer>(gl::EglContext::create(), options);
 }
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "isocast/error.h"
-#include "shaders/shared.h"
+#include "shaders/contract.h"
 
 namespace isocast::gl {
 namespace {
@@ -61,16 +61,6 @@ std::string mib(double bytes) {
 
 }  // namespace
 
-std::uint64_t VolumeTexture::fingerprint(const Volume& volume) {
-  const auto* bytes = static_cast<const unsigned char*>(volume.data());
-  const std::size_t size = scalar_size(volume.type()), count = volume.voxel_count();
-  const std::size_t stride = std::max<std::size_t>(1, count / 4096);
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the sampled voxels' bytes
-  for (std::size_t v = 0; v < count; v += stride)
-    for (std::size_t b = 0; b < size; ++b) h = (h ^ bytes[v * size + b]) * 1099511628211ull;
-  return h;
-}
-
 std::unique_ptr<VolumeTexture> VolumeTexture::upload(const Volume& volume, int max_brick_size) {
   const Dims& d = volume.dims();
   const Format f = format_for(volume.type());
@@ -102,7 +92,7 @@ std::unique_ptr<VolumeTexture> VolumeTexture::upload(const Volume& volume, int m
     GLint64 table_bytes = 0;  // the offsets' storage buffer
     glGetInteger64v(GL_MAX_SHADER_STORAGE_BLOCK_SIZE, &table_bytes);
     if (slots[2] > fit[2] || count > std::numeric_limits<int>::max() ||
-        count * std::int64_t(sizeof(shared::ivec4)) > table_bytes)
+        count * std::int64_t(sizeof(shader::ivec4)) > table_bytes)
       throw InputError(what + " needs " + std::to_string(count) + " bricks of " + size_text(cell) +
                        ", more than one 3-D texture holds on " + renderer_text() +
                        " (GL_MAX_3D_TEXTURE_SIZE is " + std::to_string(max_size) +
@@ -144,10 +134,6 @@ std::unique_ptr<VolumeTexture> VolumeTexture::upload(const Volume& volume, int m
   t->fetch_ = f.fetch;
   t->scale_ = f.scale;
   t->bytes_ = bytes;
-  t->data_ = volume.data();
-  t->dims_ = d;
-  t->type_ = volume.type();
-  t->fingerprint_ = fingerprint(volume);
   const auto out_of_memory = [&] {
     return InputError(what + " needs " + mib(double(bytes)) + " of texture memory: " +
                       renderer_text() + " is out of memory (use --backend cpu)");
@@ -178,7 +164,7 @@ std::unique_ptr<VolumeTexture> VolumeTexture::upload(const Volume& volume, int m
   glPixelStorei(GL_UNPACK_ROW_LENGTH, f.convert ? 0 : GLint(d[0]));
   glPixelStorei(GL_UNPACK_IMAGE_HEIGHT, f.convert ? 0 : GLint(d[1]));
   std::vector<float> converted;
-  std::vector<shared::ivec4> offsets;
+  std::vector<shader::ivec4> offsets;
   const std::size_t voxel_bytes = scalar_size(volume.type());
   for (std::int64_t id = 0; id < count; ++id) {
     const Dims b{id % grid[0], id / grid[0] % grid[1], id / (grid[0] * grid[1])};
@@ -221,7 +207,7 @@ std::unique_ptr<VolumeTexture> VolumeTexture::upload(const Volume& volume, int m
   if (glGetError() == GL_OUT_OF_MEMORY) throw out_of_memory();
   if (count > 1) {
     glCreateBuffers(1, &t->offsets_);
-    glNamedBufferStorage(t->offsets_, GLsizeiptr(offsets.size() * sizeof(shared::ivec4)),
+    glNamedBufferStorage(t->offsets_, GLsizeiptr(offsets.size() * sizeof(shader::ivec4)),
                          offsets.data(), 0);
   }
   return t;

@@ -9,7 +9,7 @@
 // axis is split into bricks that overlap by one voxel, so that every trilinear cell lies wholly
 // inside one brick, and the bricks are packed side by side into one 3-D texture, the atlas, each
 // axis within the limit. A kernel finds a sample's brick by integer division and its place in
-// the atlas in a table (shaders/ray_common.glsl): one texture, so no per-sample branch.
+// the atlas in a table (shaders/gl_volume.glsl): one texture, so no per-sample branch.
 #pragma once
 
 #include <array>
@@ -35,14 +35,6 @@ class VolumeTexture {
   VolumeTexture(const VolumeTexture&) = delete;
   VolumeTexture& operator=(const VolumeTexture&) = delete;
 
-  // The cache key: (data pointer, dims, type) and a fingerprint of 4096 voxels spread over the
-  // data, since a freed volume's memory is often reused for the next one at the same address.
-  // A volume edited in place at a few voxels still looks the same: render a new Volume then.
-  bool holds(const Volume& volume) const {
-    return volume.data() == data_ && volume.dims() == dims_ && volume.type() == type_ &&
-           fingerprint(volume) == fingerprint_;
-  }
-  static std::uint64_t fingerprint(const Volume& volume);
   int brick_count() const { return grid_[0] * grid_[1] * grid_[2]; }
   // Bricks per axis (x fastest in the brick index); brick b of axis a starts at b * stride[a].
   const std::array<int, 3>& brick_grid() const { return grid_; }
@@ -63,10 +55,6 @@ class VolumeTexture {
   Fetch fetch_ = Fetch::Float;
   double scale_ = 1;
   std::size_t bytes_ = 0;
-  const void* data_ = nullptr;
-  Dims dims_{0, 0, 0};
-  ScalarType type_ = ScalarType::UInt8;
-  std::uint64_t fingerprint_ = 0;
 };
 
 }  // namespace isocast::gl

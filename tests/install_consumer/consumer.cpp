@@ -11,8 +11,8 @@ int main() {
   isocast::RenderSettings s;
   s.surfaces = b.surfaces;
   const isocast::Frame f =
-      isocast::make_cpu_renderer()->render(b.volume, isocast::make_orbit_camera(b.volume, p), s);
+      isocast::make_renderer("cpu")->render(b.volume, isocast::make_orbit_camera(b.volume, p), s);
   std::printf("consumer: %llu samples, centre layer %d\n",
-              static_cast<unsigned long long>(f.stats.samples), f.layer.at(16, 16));
+              static_cast<unsigned long long>(f.stats.samples()), f.layer.at(16, 16));
   return f.layer.at(16, 16) == 0 ? 0 : 1;
 }

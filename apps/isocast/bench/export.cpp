@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/stats_json.h"
 #include "writers.h"
 
 namespace isocast::bench {
@@ -45,18 +46,18 @@ std::string rows_csv(const Results& r) {
     o << csv_text(x.model) << "," << csv_text(x.paper) << "," << x.backend << ","
       << csv_text(x.renderer) << "," << csv_text(x.view) << "," << x.width << "," << x.height << ","
       << x.method << "," << x.n << "," << history_text(x.auto_history) << "," << x.time.ms.size()
-      << "," << x.time.min_ms << "," << x.time.median_ms << "," << s.time_pass1_ms << ","
-      << s.time_pass2_ms << "," << s.samples << "," << s.samples_pass1 << "," << s.samples_pass2
+      << "," << x.time.min_ms << "," << x.time.median_ms << "," << s.pass1.time_ms << ","
+      << s.pass2.time_ms << "," << s.samples() << "," << s.pass1.samples << "," << s.pass2.samples
       << "," << s.samples_shading;
-    for (PixelClass c : kClasses) o << "," << s.class_pixels[int(c)];
-    for (PixelClass c : kClasses) o << "," << s.class_samples[int(c)];
+    for (PixelClass c : kClasses) o << "," << s.classes[int(c)].pixels;
+    for (PixelClass c : kClasses) o << "," << s.classes[int(c)].samples;
     o << "," << s.hit_pixels << "," << x.covered_pixels << "," << x.limit_samples << ","
       << x.efficiency << "," << x.accel_time << "," << x.accel_time_median << "," << x.accel_samples
       << "," << f.hit_miss_mismatch << "," << f.hit_miss_share() << "," << f.layer_mismatch << ","
       << f.max_depth_error_steps << "," << f.mean_depth_error_steps << "," << f.max_color_error
       << "," << f.mean_color_error << ","
       << (std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db)) << "," << f.share_over_2 << ","
-      << (s.aux_analyzed ? s.aux.s : 0.0) << "\n";
+      << (s.analysis ? s.analysis->aux.s : 0.0) << "\n";
   }
   return o.str();
 }
@@ -114,14 +115,14 @@ std::string results_json(const Results& r) {
     e["n"] = x.n;
     if (!x.auto_history.empty()) e["auto_history"] = x.auto_history;
     e["time_ms"] = {{"all", x.time.ms}, {"min", x.time.min_ms}, {"median", x.time.median_ms}};
-    e["stats"] = nlohmann::ordered_json::parse(x.stats.to_json());
+    e["stats"] = stats_json(x.stats);
     e["covered_pixels"] = x.covered_pixels;
     e["limit_samples"] = x.limit_samples;
     e["efficiency"] = x.efficiency;
     e["accel_time"] = x.accel_time;
     e["accel_time_median"] = x.accel_time_median;
     e["accel_samples"] = x.accel_samples;
-    e["fidelity"] = nlohmann::ordered_json::parse(x.fidelity.to_json());
+    e["fidelity"] = fidelity_json(x.fidelity);
     j["rows"].push_back(e);
   }
   j["scaling"] = nlohmann::ordered_json::array();

@@ -47,7 +47,7 @@ std::string utc_now() {
 }
 
 std::string renderer_description(const FrameStats& s) {
-  return s.backend == "cpu" ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
+  return s.backend == Backend::Cpu ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
 }
 
 }  // namespace isocast::bench

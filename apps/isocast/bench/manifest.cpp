@@ -216,7 +216,7 @@ ScalingSpec parse_scaling(const Node& n) {
   ScalingSpec s;
   if (!n.has("model")) n.fail("scaling needs a model (a model name of this manifest)");
   s.model = n["model"].string();
-  if (n.has("n")) s.n = n["n"].integer(1, 64);
+  if (n.has("n")) s.n = n["n"].integer(kMinN, kMaxN);
   if (n.has("image_sizes")) s.image_sizes = parse_each(n["image_sizes"], parse_size);
   if (n.has("gpu_image_sizes")) s.gpu_image_sizes = parse_each(n["gpu_image_sizes"], parse_size);
   if (n.has("volume_sizes")) s.volume_sizes = parse_int_list(n["volume_sizes"], 8, 2048);
@@ -296,7 +296,7 @@ Manifest parse_manifest(const std::string& text, const std::string& path) {
   }
   m.sizes = parse_each(root["sizes"], parse_size);
   if (root.has("n"))
-    m.n = parse_int_list(root["n"], 1, 64);
+    m.n = parse_int_list(root["n"], kMinN, kMaxN);
   else
     for (int n = 1; n <= 10; ++n) m.n.push_back(n);
   if (root.has("auto")) m.n_auto = root["auto"].boolean();

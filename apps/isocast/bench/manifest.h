@@ -1,4 +1,4 @@
-// The benchmark suite's manifest (bench/manifests/*.json, issue 6): the models, views, image
+// The benchmark suite's manifest (bench/manifests/*.json): the models, views, image
 // sizes, n, repetitions and backends that `isocast bench` runs, the scaling study and the peers.
 // A user adds a model by adding an entry (a file of any format the readers take, a raw file
 // with its `raw` block, or builtin:NAME). A bad manifest throws InputError naming the file and
@@ -38,7 +38,7 @@ struct ModelSpec {
   bool optional = false;        // a missing file skips the model with a message
 };
 
-// Cost against image size and against volume size for one model (issue 6, Scaling): baseline
+// Cost against image size and against volume size for one model: baseline
 // and two-pass at `n`, each image size on the original volume, then the volume resampled to
 // N^3 for each N at `volume_image_size`.
 struct ScalingSpec {

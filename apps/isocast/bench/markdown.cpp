@@ -225,7 +225,7 @@ std::string table1_markdown(const Results& r) {
       const double px = double(base.front()->width) * base.front()->height;
       o << "| " << m << " | " << fmt("%.1f", mean(base, [](const Row& x) { return x.time.min_ms; }))
         << " / " << fmt("%.1f", mean(base, [](const Row& x) { return x.time.median_ms; })) << " | "
-        << fmt("%.1f", mean(base, [&](const Row& x) { return double(x.stats.samples) / px; }))
+        << fmt("%.1f", mean(base, [&](const Row& x) { return double(x.stats.samples()) / px; }))
         << " | ";
       if (has_auto) {
         const auto& a = c.at("auto");

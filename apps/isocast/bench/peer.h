@@ -1,4 +1,4 @@
-// The VTK peers of the suite (issue 6, Peers): scripts/vtk_peer.py renders the same volume,
+// The VTK peers of the suite: scripts/vtk_peer.py renders the same volume,
 // isovalues, camera and image size with VTK's GPU ray cast mapper in isosurface mode
 // ("raycast") or flying edges plus mesh rendering ("contour"). Optional at run time: a missing
 // script, VTK or display gives a row that says why, and the suite goes on.

@@ -35,7 +35,7 @@ struct Row {
   Fidelity fidelity;  // against the baseline (the baseline row: against itself)
 };
 
-// Cost against image or volume size (issue 6, Scaling).
+// Cost against image or volume size.
 struct ScalingRow {
   std::string axis;  // "image" or "volume"
   std::string model, backend;

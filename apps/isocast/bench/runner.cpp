@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <map>
 
-#include "../backend.h"
 #include "../volume_source.h"
 #include "isocast/adaptive.h"
 #include "isocast/error.h"
@@ -57,29 +56,36 @@ struct Measured {
   Timing time;
 };
 
-// The first render counts samples (RenderSettings::collect_stats) and warms up; `warmup - 1`
-// more are untimed; `reps` timed renders of the fast path follow. With warmup 0 the counting
-// render is the first timed one. GL drivers that compile on first dispatch do it on a 16x16
-// frame of both variants first.
-Measured measure(Renderer& r, bool gl, const Volume& v, const Camera& c, RenderSettings s,
-                 int warmup, int reps) {
-  if (gl) {
+// Switches the GL backend's sample counters (GlOptions::count_samples) on or off.
+void count_samples(Renderer& r, RendererOptions& options, bool on) {
+  options.gl.count_samples = on;
+  r.set_options(options);
+}
+
+// The first render counts samples (GlOptions::count_samples) and warms up; `warmup - 1` more
+// are untimed; `reps` timed renders of the fast path follow. With warmup 0 the counting render
+// is the first timed one. GL drivers that compile on first dispatch do it on a 16x16 frame of
+// both variants first.
+Measured measure(Renderer& r, RendererOptions& options, const Volume& v, const Camera& c,
+                 const RenderSettings& s, int warmup, int reps) {
+  if (r.backend() == Backend::Gl) {
     Camera tiny = c;
     tiny.width = tiny.height = 16;
     for (bool stats : {false, true}) {
-      s.collect_stats = stats;
+      count_samples(r, options, stats);
       r.render(v, tiny, s);
     }
   }
   Measured m;
-  s.collect_stats = true;
+  count_samples(r, options, true);
   m.frame = r.render(v, c, s);
   std::vector<double> ms;
   if (warmup == 0) ms.push_back(m.frame.stats.time_ms);
-  s.collect_stats = false;
+  count_samples(r, options, false);
   for (int i = 1; i < warmup; ++i) r.render(v, c, s);
   while (int(ms.size()) < reps) ms.push_back(r.render(v, c, s).stats.time_ms);
   m.time = make_timing(ms);
+  count_samples(r, options, true);
   return m;
 }
 
@@ -99,11 +105,12 @@ Row make_row(const ModelSpec& model, const std::string& backend, const ViewSpec&
   row.stats = m.frame.stats;
   row.covered_pixels = base.frame.stats.hit_pixels;
   row.limit_samples = double(row.covered_pixels) * (1 + refine);
-  row.efficiency = row.limit_samples > 0 ? double(row.stats.samples) / row.limit_samples : 0;
+  row.efficiency = row.limit_samples > 0 ? double(row.stats.samples()) / row.limit_samples : 0;
   row.accel_time = row.time.min_ms > 0 ? base.time.min_ms / row.time.min_ms : 0;
   row.accel_time_median = row.time.median_ms > 0 ? base.time.median_ms / row.time.median_ms : 0;
-  row.accel_samples =
-      row.stats.samples ? double(base.frame.stats.samples) / double(row.stats.samples) : 0;
+  row.accel_samples = row.stats.samples() ? double(base.frame.stats.samples()) /
+                                                double(row.stats.samples())
+                                          : 0;
   row.fidelity = compare_frames(m.frame, base.frame, base.frame.stats.step);
   return row;
 }
@@ -264,10 +271,12 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
   Progress progress(int(steps.size()), total, stderr_is_tty());
   std::filesystem::create_directories(o.out_dir);
 
+  RendererOptions options;
+  options.cpu.threads = o.threads.value_or(m.threads);
   std::map<std::string, std::unique_ptr<Renderer>> renderers;
   auto renderer = [&](const std::string& name) -> Renderer& {
     auto& r = renderers[name];
-    if (!r) r = cli::make_backend(name);
+    if (!r) r = cli::open_renderer(name, options);
     return *r;
   };
   const ModelSpec* loaded_model = nullptr;
@@ -285,7 +294,6 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
   auto settings_of = [&](const ModelSpec& model) {
     RenderSettings s;
     s.surfaces = model.surfaces;
-    s.threads = o.threads.value_or(m.threads);
     s.refine_iterations = m.refine_iterations;
     return s;
   };
@@ -304,12 +312,11 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
     progress.note(what);
     const Volume& v = volume_of(model);
     Renderer& r = renderer(step.backend);
-    const bool gl = r.name() != "cpu";
     RenderSettings s = settings_of(model);
 
     if (step.kind == Step::Config) {
       const Camera cam = camera_for(v, *step.view, model, step.size);
-      const Measured base = measure(r, gl, v, cam, s, m.warmup, m.reps);
+      const Measured base = measure(r, options, v, cam, s, m.warmup, m.reps);
       const std::string desc = step.backend + ": " + renderer_description(base.frame.stats);
       if (std::find(res.renderers.begin(), res.renderers.end(), desc) == res.renderers.end())
         res.renderers.push_back(desc);
@@ -320,7 +327,7 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
         progress.note(what + " n=" + std::to_string(n));
         t.n = n;
         res.rows.push_back(make_row(model, step.backend, *step.view, "twopass",
-                                    measure(r, gl, v, cam, t, m.warmup, m.reps), base, refine));
+                                    measure(r, options, v, cam, t, m.warmup, m.reps), base, refine));
       }
       if (m.n_auto) {
         progress.note(what + " n=auto");
@@ -331,9 +338,10 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
         // Timed at the settled n with T's analysis, as the controller runs it frame by frame.
         t.n = a.frame.stats.n;
         t.analyze_aux = true;
-        t.collect_stats = false;
+        count_samples(r, options, false);
         std::vector<double> ms;
         for (int i = 0; i < m.reps; ++i) ms.push_back(r.render(v, cam, t).stats.time_ms);
+        count_samples(r, options, true);
         a.time = make_timing(ms);
         Row row = make_row(model, step.backend, *step.view, "auto", a, base, refine);
         row.auto_history = history;
@@ -396,14 +404,14 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
     } else {  // scaling
       const ScalingSpec& sc = *m.scaling;
       Volume resampled;
-      if (step.kind == Step::VolumeScaling) resampled = resample_cube(v, step.volume_n, s.threads);
+      if (step.kind == Step::VolumeScaling) resampled = resample_cube(v, step.volume_n, options.cpu.threads);
       const Volume& sv = step.kind == Step::VolumeScaling ? resampled : v;
       const Camera cam = camera_for(sv, *step.view, model, step.size);
-      const Measured base = measure(r, gl, sv, cam, s, m.warmup, sc.reps);
+      const Measured base = measure(r, options, sv, cam, s, m.warmup, sc.reps);
       RenderSettings t = s;
       t.method = Method::TwoPass;
       t.n = sc.n;
-      const Measured two = measure(r, gl, sv, cam, t, m.warmup, sc.reps);
+      const Measured two = measure(r, options, sv, cam, t, m.warmup, sc.reps);
       ScalingRow row;
       row.axis = step.kind == Step::VolumeScaling ? "volume" : "image";
       row.model = model.name;
@@ -415,10 +423,10 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
       row.covered_pixels = base.frame.stats.hit_pixels;
       row.baseline_ms = base.time.min_ms;
       row.twopass_ms = two.time.min_ms;
-      row.baseline_samples = base.frame.stats.samples;
-      row.twopass_samples = two.frame.stats.samples;
-      row.pass1_samples = two.frame.stats.samples_pass1;
-      row.pass2_samples = two.frame.stats.samples_pass2;
+      row.baseline_samples = base.frame.stats.samples();
+      row.twopass_samples = two.frame.stats.samples();
+      row.pass1_samples = two.frame.stats.pass1.samples;
+      row.pass2_samples = two.frame.stats.pass2.samples;
       row.hit_miss = compare_frames(two.frame, base.frame, base.frame.stats.step).hit_miss_mismatch;
       res.scaling.push_back(row);
     }

@@ -1,4 +1,4 @@
-// Runs a manifest (issue 6): for each model, backend, image size and view the baseline, two-pass
+// Runs a manifest: for each model, backend, image size and view the baseline, two-pass
 // at each n and the adaptive controller, with repetitions, fidelity and efficiency against the
 // limit (algorithm.md §5); then an image sheet per model, the scaling study and the peers.
 #pragma once

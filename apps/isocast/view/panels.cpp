@@ -118,27 +118,29 @@ void frame_section(const PanelInputs& in) {
   if (!in.backend_note.empty()) ImGui::TextWrapped("%s", in.backend_note.c_str());
   if (const FrameStats* s = in.last) {
     ImGui::TextWrapped("renderer: %s",
-                       s->backend == "cpu"
+                       s->backend == Backend::Cpu
                            ? ("cpu, " + std::to_string(s->threads) + " threads").c_str()
                            : s->renderer.c_str());
     ImGui::TextWrapped("%dx%d %s n=%d: %.1f ms (pass 1 %.1f, pass 2 %.1f, growth %.1f)", s->width,
-                       s->height, s->method.c_str(), s->n, s->time_ms, s->time_pass1_ms,
-                       s->time_pass2_ms, s->time_growth_ms);
-    if (s->growth_rounds > 0)
+                       s->height, method_name(s->method), s->n, s->time_ms, s->pass1.time_ms,
+                       s->pass2.time_ms, s->growth.time_ms);
+    if (s->growth.rounds > 0)
       ImGui::Text("growth: %llu pixels found in %d rounds",
-                  static_cast<unsigned long long>(s->grown_hits), s->growth_rounds);
-    ImGui::Text("%.3g samples, %.2f per pixel", double(s->samples),
-                double(s->samples) / (double(s->width) * s->height));
-    if (s->aux_analyzed)
-      ImGui::TextWrapped("S = %.2e (lone %llu, tooth %llu), next n %d", s->aux.s,
-                         static_cast<unsigned long long>(s->aux.lone),
-                         static_cast<unsigned long long>(s->aux.tooth), s->next_n);
+                  static_cast<unsigned long long>(s->growth.hits), s->growth.rounds);
+    ImGui::Text("%.3g samples, %.2f per pixel", double(s->samples()),
+                double(s->samples()) / (double(s->width) * s->height));
+    if (s->analysis)
+      ImGui::TextWrapped("S = %.2e (lone %llu, tooth %llu), next n %d", s->analysis->aux.s,
+                         static_cast<unsigned long long>(s->analysis->aux.lone),
+                         static_cast<unsigned long long>(s->analysis->aux.tooth), s->next_n);
   }
   ImGui::TextWrapped("window: %s", in.window_renderer.c_str());
-  if (const Fidelity* f = in.fidelity)
+  if (in.last && in.last->comparison) {
+    const Fidelity& f = in.last->comparison->fidelity;
     ImGui::TextWrapped("vs baseline: %llu hit/miss, %llu layer mismatches, PSNR %.1f dB",
-                       static_cast<unsigned long long>(f->hit_miss_mismatch),
-                       static_cast<unsigned long long>(f->layer_mismatch), f->psnr_db);
+                       static_cast<unsigned long long>(f.hit_miss_mismatch),
+                       static_cast<unsigned long long>(f.layer_mismatch), f.psnr_db);
+  }
   const StatsHistory& h = in.history;
   using E = StatsHistory::Entry;
   ImGui::Text("the last %.0f s of rendered frames:", h.seconds());

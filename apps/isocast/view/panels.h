@@ -17,9 +17,9 @@ struct PanelInputs {
   const Volume& volume;
   const Histogram& histogram;
   const StatsHistory& history;
-  const FrameStats* last = nullptr;           // the frame on screen, null before the first
-  const Fidelity* fidelity = nullptr;         // with the difference overlay
-  std::string window_renderer, backend_note;  // the window's GL; why the CPU renders
+  const FrameStats* last = nullptr;  // the frame on screen (its comparison with the difference
+                                     // overlay), null before the first
+  std::string window_renderer, backend_note;  // the window's GL; which backend renders, and why
   std::string message;                        // the last error, shown in red
 };
 

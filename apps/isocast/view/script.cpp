@@ -48,7 +48,7 @@ Script::Script(const std::string& text) {
       s.method = *m;
     } else if (s.key == "n") {
       s.a = value == "auto" ? 0 : number(value, item);
-      if (s.a < 0 || s.a > 64 || s.a != std::floor(s.a) || (s.a == 0 && value != "auto"))
+      if (s.a < 0 || s.a > kMaxN || s.a != std::floor(s.a) || (s.a == 0 && value != "auto"))
         bad("expected an integer in 1..64 or auto");
     } else if (s.key == "overlay") {
       bool known = false;

@@ -3,8 +3,9 @@
 namespace isocast::cli {
 
 void StatsHistory::add(double now, const FrameStats& st) {
-  frames_.push_back({now, float(st.time_ms), float(st.time_pass1_ms), float(st.time_pass2_ms),
-                     float(st.samples), float(st.n), st.aux_analyzed ? float(st.aux.s) : 0.0f});
+  frames_.push_back({now, float(st.time_ms), float(st.pass1.time_ms), float(st.pass2.time_ms),
+                     float(st.samples()), float(st.n),
+                     st.analysis ? float(st.analysis->aux.s) : 0.0f});
   while (frames_.size() > 1 && frames_.front().at < now - seconds_) frames_.pop_front();
 }
 

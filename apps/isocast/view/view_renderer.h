@@ -16,23 +16,22 @@ namespace isocast::cli {
 
 struct ViewFrame {
   Frame frame;
-  std::optional<Frame> baseline;     // rendered for the difference overlay
-  std::optional<Fidelity> fidelity;  // frame against baseline
-  Image<Rgba8> picture;              // what the window shows
+  std::optional<Frame> baseline;  // rendered for the difference overlay (frame.stats.comparison)
+  Image<Rgba8> picture;           // what the window shows
 };
 
 class ViewRenderer {
  public:
-  // `backend` as `--backend`: auto falls back to the CPU reference, and note() says why.
+  // `backend` as `--backend` (make_renderer); note() says which backend renders and why.
   explicit ViewRenderer(const std::string& backend);
   // Throws InputError for what cannot be rendered (e.g. more surfaces than a backend takes).
   ViewFrame render(const Volume& volume, const SavedView& view, Overlay overlay);
-  const std::string& note() const { return note_; }  // "" or why the CPU renders
+  const std::string& note() const { return note_; }
 
  private:
+  std::string note_;  // first: make_renderer writes it while renderer_ is made
   std::unique_ptr<Renderer> renderer_;
   AdaptiveRenderer adaptive_;
-  std::string note_;
 };
 
 }  // namespace isocast::cli

@@ -178,8 +178,7 @@ class Viewer {
 
   PanelInputs panel_inputs() const {
     const FrameStats* stats = last_ ? &last_->frame.stats : nullptr;
-    const Fidelity* fidelity = last_ && last_->fidelity ? &*last_->fidelity : nullptr;
-    return {shown_.opened.volume, shown_.opened.histogram, history_, stats, fidelity,
+    return {shown_.opened.volume, shown_.opened.histogram, history_, stats,
             window_renderer_,     renderer_.note(),        message_};
   }
 

@@ -69,17 +69,17 @@ __all__ = [
 # The CLI's colour for a suggested isovalue, and for numbers given without a colour.
 _DEFAULT_COLOR = (0.9, 0.8, 0.7, 1.0)
 
-_renderers = {}  # one per backend name: a GL renderer keeps its context and uploaded volume
+_renderers = {}  # one per (backend, threads): a GL renderer keeps its context and volume
 _renderers_lock = _threading.Lock()
 
 
-def _renderer(backend):
+def _renderer(backend, threads):
     if isinstance(backend, Renderer):
         return backend
     with _renderers_lock:
-        r = _renderers.get(backend)
+        r = _renderers.get((backend, threads))
         if r is None:
-            r = _renderers[backend] = make_backend(backend)
+            r = _renderers[(backend, threads)] = make_backend(backend, threads)
         return r
 
 
@@ -159,7 +159,8 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
     settings = RenderSettings(
         surfaces=surfaces, method=Method.TwoPass if auto else _method(method), n=4 if auto else n,
         cull_footprint=cull_footprint, step=step, refine_iterations=refine_iterations,
-        background=bg if len(bg) == 4 else bg + (1.0,), threads=threads, growth=growth)
+        background=bg if len(bg) == 4 else bg + (1.0,), growth=growth)
+    renderer = _renderer(backend, threads)
     if not auto:
-        return _renderer(backend).render(volume, params, settings)
-    return AdaptiveRenderer(_renderer(backend)).settle(volume, params, settings, auto_frames)
+        return renderer.render(volume, params, settings)
+    return AdaptiveRenderer(renderer).settle(volume, params, settings, auto_frames)

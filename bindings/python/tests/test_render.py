@@ -188,13 +188,12 @@ def test_bad_render_input(sphere):
 @pytest.mark.parametrize("backend", gl_backends())
 def test_render_from_another_thread_while_one_runs(backend):
     vol = isocast.make_builtin("torus", 96).volume
-    r = isocast.make_backend(backend)
+    r = isocast.make_backend(backend, threads=1)
     surfaces = [isocast.Surface(0.0, (0.9, 0.7, 0.5))]
     big = isocast.CameraParams(width=512, height=512, elevation_deg=60)
     small = isocast.CameraParams(width=128, height=96, azimuth_deg=45)
-    s_big = isocast.RenderSettings(surfaces=surfaces, method=isocast.Method.Baseline, threads=1)
-    s_small = isocast.RenderSettings(surfaces=surfaces, method=isocast.Method.TwoPass, n=4,
-                                     threads=1)
+    s_big = isocast.RenderSettings(surfaces=surfaces, method=isocast.Method.Baseline)
+    s_small = isocast.RenderSettings(surfaces=surfaces, method=isocast.Method.TwoPass, n=4)
     serial_big = r.render(vol, big, s_big)
     serial_small = r.render(vol, small, s_small)
 

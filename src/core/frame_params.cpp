@@ -1,18 +1,13 @@
-#include "gl/frame_params.h"
+#include "core/frame_params.h"
 
-#include <cmath>
 #include <cstddef>
-#include <string>
 
-#include "isocast/error.h"
+namespace isocast {
 
-namespace isocast::gl {
-
-// The layouts std140 / std430 give the structs in GLSL (shaders/shared.h).
-using shared::AuxTexel;
-using shared::FrameParams;
-static_assert(sizeof(shared::vec4) == 16 && alignof(shared::vec4) == 16);
-static_assert(sizeof(shared::ivec4) == 16 && alignof(shared::ivec4) == 16);
+// The layouts std140 / std430 give the contract's structs in GLSL.
+using shader::AuxTexel;
+using shader::FrameParams;
+static_assert(sizeof(shader::vec4) == 16 && sizeof(shader::ivec4) == 16);
 static_assert(offsetof(FrameParams, eye) == 0);
 static_assert(offsetof(FrameParams, world_forward) == 64);
 static_assert(offsetof(FrameParams, screen) == 112);
@@ -30,6 +25,12 @@ static_assert(offsetof(AuxTexel, depth) == 0 && offsetof(AuxTexel, color) == 4);
 static_assert(offsetof(AuxTexel, header) == 8 && offsetof(AuxTexel, crossings) == 16);
 static_assert(sizeof(AuxTexel) == 16 + 4 * ISOCAST_MAX_CROSSINGS);
 static_assert(ISOCAST_MAX_SURFACES <= 15 && ISOCAST_MAX_CROSSINGS <= 15, "4-bit header fields");
+static_assert(ISOCAST_MAX_SURFACES <= (1 << (32 - ISOCAST_CROSSING_SURFACE_SHIFT)),
+              "the surface must fit a packed crossing");
+// The public mirrors of the contract.
+static_assert(kMaxSurfaces == ISOCAST_MAX_SURFACES && kMinN == ISOCAST_MIN_N &&
+              kMaxN == ISOCAST_MAX_N && kMaxImageSide == ISOCAST_MAX_IMAGE_SIDE &&
+              kMaxRefineIterations == ISOCAST_MAX_REFINE);
 static_assert(ISOCAST_CLASS_TRACED == int(PixelClass::Traced) &&
               ISOCAST_CLASS_CULLED == int(PixelClass::Culled) &&
               ISOCAST_CLASS_INNER == int(PixelClass::Inner) &&
@@ -39,7 +40,7 @@ static_assert(ISOCAST_CLASS_TRACED == int(PixelClass::Traced) &&
 
 namespace {
 
-shared::vec4 v4(Vec3 v, double w = 0) {
+shader::vec4 v4(Vec3 v, double w = 0) {
   return {float(v.x), float(v.y), float(v.z), float(w)};
 }
 
@@ -51,34 +52,11 @@ int aux_extent(int pixels, int n) {
 
 FrameParams make_frame_params(const Volume& volume, const Camera& camera,
                               const RenderSettings& settings, double value_scale) {
-  if (settings.surfaces.empty()) throw InputError("no isosurface given (use --iso VALUE)");
-  if (int(settings.surfaces.size()) > ISOCAST_MAX_SURFACES)
-    throw InputError("at most " + std::to_string(ISOCAST_MAX_SURFACES) + " isosurfaces, got " +
-                     std::to_string(settings.surfaces.size()));
-  if (settings.refine_iterations < 0 || settings.refine_iterations > 30)
-    throw InputError("refinement iterations must be within 0..30");
-  const bool twopass = settings.method == Method::TwoPass;
-  if (twopass && (settings.n < 1 || settings.n > 64))
-    throw InputError("two-pass n must be within 1..64, got " + std::to_string(settings.n));
-  if (twopass && settings.cull_footprint != 2 && settings.cull_footprint != 4)
-    throw InputError("the culling footprint must be 2 or 4 texels, got " +
-                     std::to_string(settings.cull_footprint));
-
+  validate_settings(volume, camera, settings);
   const double h = resolve_step(volume, settings);
   const Mat3 w2i = inverse(volume.index_to_world());
   const Vec3 origin = volume.geometry().origin;
   const Dims& d = volume.dims();
-  // The lattice index of a crossing must fit T's 24 bits: bound the samples of any ray by the
-  // box diagonal in mm over the step.
-  double diag = 0;
-  const Mat3 i2w = volume.index_to_world();
-  for (int a = 0; a < 3; ++a) {
-    const Vec3 edge = i2w.column(a) * double(d[a] - 1);
-    diag += length(edge);
-  }
-  if (diag / h + 2 > double(ISOCAST_CROSSING_MAX_K))
-    throw InputError("step " + std::to_string(h) + " mm gives rays of more than " +
-                     std::to_string(ISOCAST_CROSSING_MAX_K) + " samples on the GL backend");
 
   FrameParams p;
   const double aspect = double(camera.width) / double(camera.height);
@@ -103,20 +81,26 @@ FrameParams make_frame_params(const Volume& volume, const Camera& camera,
   const Rgba& bg = settings.background;
   p.background = {bg.r, bg.g, bg.b, bg.a};
   const int count = int(settings.surfaces.size());
+  for (int s = 0; s < ISOCAST_MAX_SURFACES; ++s) {
+    p.iso[s] = shader::vec4(0);
+    p.color[s] = shader::vec4(0);
+  }
   for (int s = 0; s < count; ++s) {
     const Surface& surf = settings.surfaces[s];
-    // As the CPU: the isovalue rounded to float, in data units; the filtered path's samples
-    // are normalized, so its isovalue is divided by the same scale.
+    // The isovalue rounded to float, in data units; the filtered path's samples are
+    // normalized, so its isovalue is divided by the same scale.
     const float iso = float(surf.value);
     p.iso[s] = {value_scale == 1 ? iso : float(double(iso) / value_scale), 0, 0, 0};
     p.color[s] = {surf.color.r, surf.color.g, surf.color.b, surf.color.a};
   }
   p.dims = {std::int32_t(d[0]), std::int32_t(d[1]), std::int32_t(d[2]), count};
-  const int n = twopass ? settings.n : 1;
+  const int n = settings.method == Method::TwoPass ? settings.n : 1;
   p.config = {settings.refine_iterations, camera.orthographic ? 1 : 0, n, settings.cull_footprint};
   p.image = {camera.width, camera.height, aux_extent(camera.width, n),
              aux_extent(camera.height, n)};
+  p.bricks = {1, 1, 1, 0};
+  p.brick_stride = {std::int32_t(d[0]), std::int32_t(d[1]), std::int32_t(d[2]), 0};
   return p;
 }
 
-}  // namespace isocast::gl
+}  // namespace isocast

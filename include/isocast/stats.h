@@ -1,0 +1,116 @@
+// What a frame cost and how exact it is: its samples and times per pass and per pixel class,
+// T's analysis for the adaptive n, and, when it was compared, its fidelity against the plain
+// baseline (algorithm.md §5). Every backend fills the same FrameStats.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace isocast {
+
+enum class Method { Baseline, TwoPass };
+const char* method_name(Method m);
+std::optional<Method> parse_method(const std::string& name);  // "baseline" or "twopass"
+
+enum class Backend { Cpu, Gl };
+const char* backend_name(Backend b);  // "cpu", "gl"
+
+// Per-pixel classes of the two-pass algorithm (the paper's Fig. 4); the baseline traces all.
+enum class PixelClass : std::uint8_t { Traced, Culled, Inner, Outline, LayerChange, Count };
+const char* pixel_class_name(PixelClass c);
+inline constexpr int kPixelClassCount = int(PixelClass::Count);
+
+// T's texels that hold the isosurface (any layer hit). Lone: none of its 4-neighbours does;
+// tooth: exactly one does (neighbours outside T count as empty). algorithm.md §3.
+struct AuxAnalysis {
+  std::uint64_t texels = 0, hits = 0, lone = 0, tooth = 0;
+  double s = 0;  // (lone + tooth) / texels
+};
+
+// A render against the plain baseline of the same camera, size and step (compare_frames).
+struct Fidelity {
+  std::uint64_t pixels = 0;
+  std::uint64_t hit_miss_mismatch = 0;                           // one hit where the other missed
+  std::uint64_t layer_mismatch = 0;                              // both hit, different first layer
+  double max_depth_error_steps = 0, mean_depth_error_steps = 0;  // both hit the same layer
+  double max_color_error = 0, mean_color_error = 0;              // RGB, 0..255, per channel
+  double psnr_db = 0;               // +inf when the colours are identical
+  std::uint64_t pixels_over_2 = 0;  // any channel differs by more than 2/255
+  double share_over_2 = 0;
+
+  double hit_miss_share() const { return pixels ? double(hit_miss_mismatch) / pixels : 0; }
+  bool identical() const {
+    return max_color_error == 0 && hit_miss_mismatch == 0 && layer_mismatch == 0 &&
+           max_depth_error_steps == 0;
+  }
+};
+
+// A frame compared with the baseline: its fidelity and what the baseline cost.
+struct Comparison {
+  Fidelity fidelity;
+  std::uint64_t baseline_samples = 0;
+  double baseline_time_ms = 0;
+  double speedup_samples = 0, speedup_time = 0;  // baseline / this frame
+};
+
+// Volume samples (trilinear fetches) spent finding crossings, marching and refining, and the
+// time they took. Shading's gradient fetches are counted apart (FrameStats::samples_shading).
+struct PassStats {
+  std::uint64_t samples = 0;
+  double time_ms = 0;
+};
+
+struct ClassStats {
+  std::uint64_t pixels = 0, samples = 0;
+  friend bool operator==(const ClassStats&, const ClassStats&) = default;
+};
+
+// Two-pass growth: the pixels it marched, those that then hit, its rounds and time. Its samples
+// are pass 2's, in the class of the pixel they served.
+struct GrowthStats {
+  std::uint64_t pixels = 0, hits = 0;
+  int rounds = 0;
+  double time_ms = 0;
+};
+
+// T's analysis (RenderSettings::analyze_aux), its CPU time, and what of it the frame waited for.
+struct AnalysisStats {
+  AuxAnalysis aux;
+  double cpu_ms = 0, wait_ms = 0;
+};
+
+struct FrameStats {
+  Backend backend = Backend::Cpu;
+  std::string renderer;  // "cpu reference", or the GL renderer string
+  std::string volume;    // the volume's source: a file or a built-in
+  Method method = Method::Baseline;
+  int width = 0, height = 0, n = 1, threads = 1;
+  int bricks = 0;  // GL: the bricks the volume is split into (1 when unbricked); 0 on the CPU
+  double step = 0;
+  // Pass 1 marches rays whole from the box entry: T's texels, or every pixel for the baseline
+  // (two-pass at n = 1 is pass 1 alone). Pass 2 is two-pass's full-resolution pass.
+  PassStats pass1, pass2;
+  std::uint64_t samples_shading = 0;  // gradient fetches, the same for every method
+  std::array<ClassStats, kPixelClassCount> classes{};
+  std::uint64_t hit_pixels = 0;
+  // Two-pass: pixels that hit although none of their cell's four texels did (traced only
+  // because the ring around the cell saw a surface). Each shows a surface finer than T's grid.
+  std::uint64_t rescued_pixels = 0;
+  GrowthStats growth;
+  double time_ms = 0;  // the whole frame
+  std::optional<AnalysisStats> analysis;
+  int next_n = 0;                 // the n an adaptive controller chose for the next frame
+  std::vector<int> auto_history;  // the n of each frame an adaptive settle rendered
+  std::optional<Comparison> comparison;
+
+  std::uint64_t samples() const { return pass1.samples + pass2.samples; }
+};
+
+// The `--stats` JSON object: flat keys as `isocast render --stats` writes them (README).
+std::string to_json(const FrameStats& stats);
+std::string to_json(const Fidelity& fidelity);  // psnr_db is null when the colours are identical
+
+}  // namespace isocast

@@ -1,0 +1,123 @@
+// The kernel contract: every constant, limit, binding point and shared struct of the ray kernels,
+// defined once for the C++ backend and the GLSL one. C++ includes it (after shaders/shim.h);
+// the GL host pastes it in front of the kernels (src/gl/shader_program.cpp). The host checks
+// the struct layouts with static_assert (src/gl/contract_layout.cpp) and the public mirrors of
+// these values (include/isocast/render.h) in src/core/contract_check.cpp.
+//
+// Structs hold only vec4 / ivec4 and 32-bit scalars, so std140 (the uniform block) and std430
+// (the storage buffers) lay them out as C++ does.
+#ifndef ISOCAST_SHADERS_CONTRACT_H
+#define ISOCAST_SHADERS_CONTRACT_H
+
+#ifdef __cplusplus
+#include "shaders/shim.h"
+namespace isocast::shader {
+#endif
+
+// ---------------------------------------------------------------- limits
+#define ISOCAST_MAX_SURFACES 8
+#define ISOCAST_MAX_CROSSINGS 8  // crossings a ray remembers (T needs them)
+#define ISOCAST_MIN_N 1          // two-pass reduction factor of T
+#define ISOCAST_MAX_N 64
+#define ISOCAST_MAX_IMAGE_SIDE 16384
+#define ISOCAST_MAX_REFINE 30          // bisection steps per crossing
+#define ISOCAST_MIN_STEP_VOXELS 64     // the step is at least 1/64 of the smallest spacing
+#define ISOCAST_OPAQUE_ALPHA 0.99f     // early ray termination
+#define ISOCAST_MARGIN_SAMPLES 1       // two-pass: start this many samples before a prediction
+#define ISOCAST_GROWTH_MAX_ROUNDS 64   // growth: rounds at most
+#define ISOCAST_NOT_SEARCHED 2147483647  // growth: pass 2 never sampled the pixel (culled)
+
+// ---------------------------------------------------------------- GL dispatch and bindings
+#define ISOCAST_LOCAL_SIZE 8             // compute work groups are 8 x 8 invocations
+#define ISOCAST_GROWTH_MAX_GROUPS 65535  // growth's march: GL's least maximum work group count
+#define ISOCAST_BIND_FRAME 0             // uniform block: FrameParams
+#define ISOCAST_BIND_AUX 1               // storage: T, AuxTexel[]
+#define ISOCAST_BIND_BRICKS 2            // storage: per-brick atlas offsets
+#define ISOCAST_BIND_COUNTERS 3          // storage: the stats variant's counters
+#define ISOCAST_BIND_GROWTH 4            // storage: growth's header and candidate list
+#define ISOCAST_UNIT_VOLUME 0            // texture unit of the volume (or its atlas)
+#define ISOCAST_IMAGE_COLOR 0            // image units of the frame's images
+#define ISOCAST_IMAGE_DEPTH 1
+#define ISOCAST_IMAGE_LAYER 2
+#define ISOCAST_IMAGE_CLASS 3
+#define ISOCAST_IMAGE_SEARCHED 4  // growth: the first lattice sample a pixel was searched from
+#define ISOCAST_IMAGE_FOUND 5     // growth: the round a pixel was found in (0: pass 2, -1: not)
+
+// ---------------------------------------------------------------- pixel classes
+// PixelClass (include/isocast/render.h) values: the paper's Fig. 4.
+#define ISOCAST_CLASS_TRACED 0
+#define ISOCAST_CLASS_CULLED 1
+#define ISOCAST_CLASS_INNER 2
+#define ISOCAST_CLASS_OUTLINE 3
+#define ISOCAST_CLASS_LAYER_CHANGE 4
+#define ISOCAST_CLASS_COUNT 5
+
+// ---------------------------------------------------------------- counters (GL stats variant)
+// 64-bit counters as (low, high) uint pairs in one storage buffer.
+#define ISOCAST_COUNTER_PASS1 0
+#define ISOCAST_COUNTER_PASS2 1
+#define ISOCAST_COUNTER_SHADING 2
+#define ISOCAST_COUNTER_GROWN 3          // pixels growth marched
+#define ISOCAST_COUNTER_CLASS_SAMPLES 4  // + pixel class (pass 2 and growth)
+#define ISOCAST_COUNTER_COUNT (4 + ISOCAST_CLASS_COUNT)
+
+// ---------------------------------------------------------------- T's packed texels
+// A crossing: bits 0..23 the lattice index k of the first sample past it, bit 24 rising,
+// bits 25..27 the surface. Settings that allow rays of 2^24 samples or more are refused.
+#define ISOCAST_CROSSING_K_MASK 0x00FFFFFFu
+#define ISOCAST_CROSSING_RISING 0x01000000u
+#define ISOCAST_CROSSING_SURFACE_SHIFT 25
+#define ISOCAST_CROSSING_MAX_K 16777215
+// AuxTexel::header: bits 0..3 layer + 1 (0: miss), bits 4..7 crossing count, bit 8 overflow
+// (more crossings than remembered), bit 9 done (reached ISOCAST_OPAQUE_ALPHA).
+#define ISOCAST_HEADER_LAYER_MASK 0xFu
+#define ISOCAST_HEADER_COUNT_SHIFT 4
+#define ISOCAST_HEADER_OVERFLOW 0x100u
+#define ISOCAST_HEADER_DONE 0x200u
+
+// ---------------------------------------------------------------- growth's buffer
+// Growth's storage buffer starts with these words, reset before every round: the hits of the
+// round, its candidates, the march's indirect dispatch (x, y, z) and padding; the list follows.
+#define ISOCAST_GROWTH_HEADER_WORDS 8
+#define ISOCAST_GROWTH_DISPATCH_WORD 2
+
+// Per-frame constants (uniform block, std140). Everything the rays need is in index space,
+// converted once from double on the host (src/core/frame_params.cpp).
+struct FrameParams {
+  vec4 eye;      // index space: perspective eye, or ortho image-centre origin
+  vec4 forward;  // index space: W2I * forward
+  vec4 right;    // index space: W2I * right
+  vec4 up;       // index space: W2I * up
+  vec4 world_forward;
+  vec4 world_right;
+  vec4 world_up;     // world basis (the headlight direction)
+  vec4 screen;       // sx = (px + 0.5) * x + y, sy = (py + 0.5) * z + w
+  vec4 box_hi;       // xyz: index-space box of voxel centres (lo = 0); w: step h in mm
+  vec4 normal_row0;  // transpose(W2I), row-major rows in xyz:
+  vec4 normal_row1;  //   index-space gradient -> world normal
+  vec4 normal_row2;
+  vec4 shading;     // ambient, diffuse, specular, shininess
+  vec4 background;  // rgba
+  vec4 iso[ISOCAST_MAX_SURFACES];    // x: isovalue in the sampler's units
+  vec4 color[ISOCAST_MAX_SURFACES];  // rgba, a = opacity
+  ivec4 dims;          // volume nx, ny, nz; w: surface count
+  ivec4 config;        // x: refine iterations, y: orthographic, z: n, w: cull footprint (2 or 4)
+  ivec4 image;         // width, height, T width, T height
+  ivec4 bricks;        // GL bricked variant: bricks per axis (x fastest in the brick index)
+  ivec4 brick_stride;  // GL bricked variant: brick b of an axis starts at voxel b * stride
+};
+
+// One texel of the auxiliary image T (storage buffer, std430): everything pass 2 reads, and
+// the texel's own pixel, which pass 2 copies.
+struct AuxTexel {
+  float depth;  // first hit (world mm from the ray origin), +inf on a miss
+  uint color;   // the finished pixel, RGBA8 packed little-endian (r in the low byte)
+  uint header;  // see ISOCAST_HEADER_*
+  float t_in;   // the ray's lattice origin: crossing k lies at t_in + k*h
+  uint crossings[ISOCAST_MAX_CROSSINGS];  // see ISOCAST_CROSSING_*
+};
+
+#ifdef __cplusplus
+}  // namespace isocast::shader
+#endif
+#endif

@@ -1,0 +1,190 @@
+// The decisions of the two-pass method (algorithm.md §2; docs/design.md), shared by both
+// backends: T's packed texels, the predicted start, the crossing-sequence comparison, the cell
+// classification with the 4x4 footprint's poke band, and the search of an inner or outline
+// pixel. Needs kernel_ray.glsl, and from the backend `aux`, T's texels (an AuxTexel array in
+// GLSL, a pointer in C++), with P.image.zw its size.
+
+// ---------------------------------------------------------------- T
+
+uint texel_index(int i, int j) {
+  return uint(j) * uint(P.image.z) + uint(i);
+}
+int texel_layer(uint t) {
+  return int(aux[t].header & ISOCAST_HEADER_LAYER_MASK) - 1;
+}
+bool texel_hit(uint t) {
+  return (aux[t].header & ISOCAST_HEADER_LAYER_MASK) != 0u;
+}
+int texel_count(uint t) {
+  return int((aux[t].header >> ISOCAST_HEADER_COUNT_SHIFT) & 0xFu);
+}
+bool texel_done(uint t) {
+  return (aux[t].header & ISOCAST_HEADER_DONE) != 0u;
+}
+int crossing_k(uint c) {
+  return int(c & ISOCAST_CROSSING_K_MASK);
+}
+int crossing_surface(uint c) {
+  return int(c >> ISOCAST_CROSSING_SURFACE_SHIFT);
+}
+bool crossing_rising(uint c) {
+  return (c & ISOCAST_CROSSING_RISING) != 0u;
+}
+
+// The distance along texel t's ray of the sample past its crossing c.
+float crossing_t(uint t, uint c) {
+  ISOCAST_PRECISE const float at = aux[t].t_in + float(crossing_k(c)) * P.box_hi.w;
+  return at;
+}
+
+// Texel t's crossing c on this ray's lattice: the texel's k, moved by the difference of the
+// two rays' box entries (each ray's lattice starts at its own t_in).
+int predicted_k(uint t, uint c) {
+  ISOCAST_PRECISE const float k = ceil((crossing_t(t, c) - r_t_in) / r_h);
+  return int(k);
+}
+
+// The same crossings (surface and direction), none forgotten, the same end.
+bool same_sequence(uint a, uint b) {
+  const uint ha = aux[a].header;
+  const uint hb = aux[b].header;
+  const uint mask = (0xFu << ISOCAST_HEADER_COUNT_SHIFT) | ISOCAST_HEADER_DONE;
+  if ((ha & mask) != (hb & mask) || ((ha | hb) & ISOCAST_HEADER_OVERFLOW) != 0u) return false;
+  const int count = texel_count(a);
+  for (int i = 0; i < count; ++i)
+    if ((aux[a].crossings[i] & ~ISOCAST_CROSSING_K_MASK) !=
+        (aux[b].crossings[i] & ~ISOCAST_CROSSING_K_MASK))
+      return false;
+  return true;
+}
+
+// ---------------------------------------------------------------- the cell
+
+// Cell (i, j) is the n x n pixels between texels i..i+1 and j..j+1. classify_cell() sets:
+uint c_q[4];                // the bracketing texels
+int c_class = ISOCAST_CLASS_CULLED;
+bool c_has_nearest = false;
+uint c_nearest = 0u;        // the texel with the nearest first crossing
+int c_sides = 0;            // culled cells: sides (1 top, 2 bottom, 4 left, 8 right) whose ring hit
+
+bool consider(uint t) {
+  if (!texel_hit(t)) return false;
+  if (!c_has_nearest ||
+      crossing_t(t, aux[t].crossings[0]) < crossing_t(c_nearest, aux[c_nearest].crossings[0])) {
+    c_has_nearest = true;
+    c_nearest = t;
+  }
+  return true;
+}
+
+void classify_cell(int i, int j) {
+  const int aw = P.image.z;
+  const int ah = P.image.w;
+  const int i1 = min(i + 1, aw - 1);
+  const int j1 = min(j + 1, ah - 1);
+  c_q[0] = texel_index(i, j);
+  c_q[1] = texel_index(i1, j);
+  c_q[2] = texel_index(i, j1);
+  c_q[3] = texel_index(i1, j1);
+  c_has_nearest = false;
+  c_sides = 0;
+  int hits = 0;
+  for (int t = 0; t < 4; ++t) hits += consider(c_q[t]) ? 1 : 0;
+  c_class = ISOCAST_CLASS_CULLED;
+  if (hits == 4) {
+    c_class = same_sequence(c_q[0], c_q[1]) && same_sequence(c_q[0], c_q[2]) &&
+                      same_sequence(c_q[0], c_q[3])
+                  ? ISOCAST_CLASS_INNER
+                  : ISOCAST_CLASS_LAYER_CHANGE;
+  } else if (hits > 0) {
+    c_class = ISOCAST_CLASS_OUTLINE;
+  }
+  if (c_class == ISOCAST_CLASS_INNER || P.config.w != 4) return;
+  // The ring of texels around the cell. A grazing ray can meet a surface in front of every
+  // texel of its own cell, so outline pixels start at the ring's nearest crossing too. And a
+  // convex surface whose body lies beyond one side can poke between that side's two missing
+  // texels into a culled cell; c_sides says which sides to watch.
+  for (int jj = max(j - 1, 0); jj <= min(j + 2, ah - 1); ++jj)
+    for (int ii = max(i - 1, 0); ii <= min(i + 2, aw - 1); ++ii) {
+      if (!consider(texel_index(ii, jj))) continue;
+      c_sides |= (jj == j - 1 ? 1 : 0) | (jj == j + 2 ? 2 : 0) | (ii == i - 1 ? 4 : 0) |
+                 (ii == i + 2 ? 8 : 0);
+    }
+}
+
+// The class of pixel (x, y) of cell (i, j), after classify_cell(i, j). A poke of a surface of
+// screen radius r reaches n^2 / (8 r) pixels past the side it crosses; for every surface at
+// least n pixels across (r >= n / 2) that is at most n / 4: such pixels of a culled cell are
+// traced as outline.
+int pixel_class(int x, int y, int i, int j) {
+  if (c_class != ISOCAST_CLASS_CULLED || c_sides == 0) return c_class;
+  const int n = P.config.z;
+  const int band = (n + 3) / 4;
+  const int x0 = n * i;
+  const int y0 = n * j;
+  if (((c_sides & 1) != 0 && y - y0 <= band) || ((c_sides & 2) != 0 && y0 + n - y <= band) ||
+      ((c_sides & 4) != 0 && x - x0 <= band) || ((c_sides & 8) != 0 && x0 + n - x <= band))
+    return ISOCAST_CLASS_OUTLINE;
+  return ISOCAST_CLASS_CULLED;
+}
+
+// ---------------------------------------------------------------- the pixel's search
+
+int g_k_first = 0;  // the first lattice sample this pixel's search began at (growth reads it)
+
+void march_rest(int k) {
+  if (k >= r_count || ray_done()) return;
+  march(k, sample_k(k), -1);
+}
+
+// All four texels saw the same crossings: find each one near its predicted lattice index.
+void search_inner() {
+  const uint q0 = c_q[0];
+  const int count = texel_count(q0);
+  int k_floor = 0;
+  for (int j = 0; j < count; ++j) {
+    const uint c0 = aux[q0].crossings[j];
+    int k_pred = predicted_k(q0, c0);
+    for (int t = 1; t < 4; ++t) k_pred = min(k_pred, predicted_k(c_q[t], aux[c_q[t]].crossings[j]));
+    const int s = crossing_surface(c0);
+    const int start = clamp(k_pred - 1 - ISOCAST_MARGIN_SAMPLES, k_floor, r_count - 1);
+    float fk = 0.0f;
+    const int kb = back_off(start, k_floor, s, crossing_rising(c0), fk);
+    if (j == 0) g_k_first = max(kb, 0);
+    if (kb < 0) {  // not where T said: march on
+      march_rest(k_floor);
+      return;
+    }
+    k_floor = march(kb, fk, s);
+    if (ray_done() || k_floor >= r_count) return;
+  }
+  // The texels' rays went on to an opaque end that this ray has not reached: march on.
+  // Texels that left the volume after their last crossing predict nothing more here.
+  if (texel_done(q0)) march_rest(k_floor);
+}
+
+// Outline (some texels missed) and layer change (texels disagree): start before the nearest
+// predicted crossing and march to the exit as the baseline does.
+void search_from_nearest() {
+  const uint nearest = aux[c_nearest].crossings[0];
+  const int start =
+      clamp(predicted_k(c_nearest, nearest) - 1 - ISOCAST_MARGIN_SAMPLES, 0, r_count - 1);
+  float fk = 0.0f;
+  const int kb = back_off(start, 0, crossing_surface(nearest), crossing_rising(nearest), fk);
+  g_k_first = max(kb, 0);
+  if (kb < 0) {
+    march_rest(0);
+    return;
+  }
+  march(kb, fk, -1);
+}
+
+// Pass 2's search of a pixel of class cls (not culled), on the ray the backend has set.
+void search_pixel(int cls) {
+  g_k_first = 0;
+  if (r_count <= 0) return;
+  if (cls == ISOCAST_CLASS_INNER)
+    search_inner();
+  else
+    search_from_nearest();
+}

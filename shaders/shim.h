@@ -1,0 +1,44 @@
+// The language shim that lets one kernel source compile as GLSL 4.50 and as C++20.
+//
+// The shared kernel files (kernel_*.glsl) are written in the common subset of the two languages:
+// GLSL types and functions (vec3, ivec3, uint, floor, clamp, min, ...), which C++ gets from GLM
+// with GLSL's semantics; float literals with an `f` suffix (C++ would make `1.0` a double);
+// component access (.x, .r), never swizzles; no array parameters. What differs is behind these
+// macros. In C++ the kernel files are included into a class body (src/cpu/ray_kernel.h), so
+// their globals become the members of one ray's state and their functions its methods; in GLSL
+// the host pastes them after this file and the contract (src/gl/shader_program.cpp).
+#ifndef ISOCAST_SHADERS_SHIM_H
+#define ISOCAST_SHADERS_SHIM_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+
+namespace isocast::shader {
+using namespace glm;  // the GLSL names, inside this namespace only
+}  // namespace isocast::shader
+
+#define ISOCAST_OUT(type) type&
+#define ISOCAST_INOUT(type) type&
+// C++ does not contract a*b+c into an fma here (ISO mode, and x86-64 without FMA); GLSL must
+// be told so with `precise`.
+#define ISOCAST_PRECISE
+// The CPU always counts samples and records every ray's crossings; it costs nothing measurable.
+#define ISOCAST_COUNT(var) ++var
+#define ISOCAST_RECORD true
+#else
+#define ISOCAST_OUT(type) out type
+#define ISOCAST_INOUT(type) inout type
+#define ISOCAST_PRECISE precise
+#ifdef ISOCAST_STATS
+#define ISOCAST_COUNT(var) ++var
+#else
+#define ISOCAST_COUNT(var)
+#endif
+#ifdef ISOCAST_RECORD_CROSSINGS
+#define ISOCAST_RECORD true
+#else
+#define ISOCAST_RECORD false
+#endif
+#endif
+
+#endif
