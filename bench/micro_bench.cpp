@@ -1,6 +1,7 @@
 // Google Benchmark micro-benchmarks of the CPU backend's hot kernels (issue 6): trilinear
 // sampling, two-pass pass 1 and pass 2 on one tile (the calls render_twopass makes per tile),
-// and the lone/tooth analysis of T. Single-threaded; the frame-level figures are render_bench's.
+// and the lone/tooth analysis of T; and `isocast info`'s exact percentiles of a CT-sized
+// volume. Single-threaded; the frame-level figures are render_bench's.
 //
 //   micro_bench [--data=DIR] [--benchmark_filter=REGEX] [--benchmark_format=json]
 //               [--benchmark_out=FILE] ...
@@ -22,6 +23,7 @@
 #include "cpu/parallel_tiles.h"
 #include "isocast/adaptive.h"
 #include "isocast/builtin.h"
+#include "isocast/histogram.h"
 #include "isocast/io.h"
 
 namespace {
@@ -202,6 +204,32 @@ void bm_analyze_aux(benchmark::State& state, int n) {
   state.SetLabel("T " + std::to_string(t.width) + "x" + std::to_string(t.height));
 }
 
+// --- Exact percentiles ---------------------------------------------------------------------
+
+// 512x512x300, as a CT series: 40% padding at -1024, the rest soft tissue and bone around it;
+// whole numbers as int16, continuous as float32 (so that the selection pass runs).
+template <class T>
+const Volume& percentile_volume(ScalarType type) {
+  static const Volume v = [&] {
+    Volume out = Volume::allocate({512, 512, 300}, type);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> tissue(40, 400);
+    T* data = out.as<T>();
+    for (std::size_t i = 0; i < out.voxel_count(); ++i)
+      data[i] = i % 5 < 2 ? T(-1024) : T(std::clamp(tissue(rng), -1024.0, 3071.0));
+    return out;
+  }();
+  return v;
+}
+
+template <class T>
+void bm_percentiles(benchmark::State& state, ScalarType type) {
+  const Volume& v = percentile_volume<T>(type);
+  const std::vector<double> percents = {1, 5, 25, 50, 75, 95, 99};  // isocast info's
+  for (auto _ : state) benchmark::DoNotOptimize(exact_percentiles(v, percents));
+  state.SetItemsProcessed(state.iterations() * std::int64_t(v.voxel_count()));  // voxels
+}
+
 template <class T>
 void register_trilinear(const std::string& type_name, ScalarType type) {
   for (bool coherent : {true, false}) {
@@ -241,6 +269,10 @@ int main(int argc, char** argv) {
   for (int n = 3; n <= 10; ++n)
     benchmark::RegisterBenchmark(("analyze_aux" + prefix + "1024/n:" + std::to_string(n)).c_str(),
                                  bm_analyze_aux, n);
+  benchmark::RegisterBenchmark("percentiles/int16/512x512x300", bm_percentiles<std::int16_t>,
+                               ScalarType::Int16);
+  benchmark::RegisterBenchmark("percentiles/float32/512x512x300", bm_percentiles<float>,
+                               ScalarType::Float32);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -1,10 +1,12 @@
 // `isocast info FILE`: what a volume holds (geometry, memory, value statistics, a histogram) and
 // isovalues to start from, as text or JSON.
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "commands.h"
 #include "isocast/histogram.h"
@@ -18,11 +20,12 @@ namespace {
 constexpr int kBins = 256;
 constexpr int kRows = 32;  // text histogram rows, kBins / kRows bins each
 constexpr int kBarWidth = 50;
-constexpr double kPercentiles[] = {1, 5, 25, 50, 75, 95, 99};
+const std::vector<double> kPercentiles = {1, 5, 25, 50, 75, 95, 99};
 
 struct Info {
   Volume volume;
-  Histogram histogram;  // its min and max are the range of the finite values
+  Histogram histogram;              // its min and max are the range of the finite values
+  std::vector<double> percentiles;  // of kPercentiles, exact; empty without finite values
   std::vector<double> isovalues;
   Vec3 size_mm, lo, hi;
 };
@@ -30,6 +33,7 @@ struct Info {
 Info describe(Volume volume) {
   Info info;
   info.histogram = compute_histogram(volume, kBins);
+  info.percentiles = exact_percentiles(volume, kPercentiles);
   info.isovalues = suggest_isovalues(info.histogram);
   const Dims& d = volume.dims();
   info.size_mm =
@@ -41,6 +45,28 @@ Info describe(Volume volume) {
 
 nlohmann::json to_json(const Vec3& v) {
   return {v.x, v.y, v.z};
+}
+
+bool is_integer(ScalarType type) {
+  return type != ScalarType::Float32 && type != ScalarType::Float64;
+}
+
+// A voxel value as the data stores it: integers whole, floats in the shortest form that reads
+// back as the same value of the stored type.
+std::string format_value(double v, ScalarType type) {
+  char buf[64];
+  std::to_chars_result r;
+  if (type == ScalarType::Float32)
+    r = std::to_chars(buf, buf + sizeof buf, float(v));
+  else if (type == ScalarType::Float64)
+    r = std::to_chars(buf, buf + sizeof buf, v);
+  else
+    r = std::to_chars(buf, buf + sizeof buf, std::int64_t(v));
+  return std::string(buf, r.ptr);
+}
+
+nlohmann::json value_json(double v, ScalarType type) {
+  return is_integer(type) ? nlohmann::json(std::int64_t(v)) : nlohmann::json(v);
 }
 
 void print_json(const std::string& file, const Info& info) {
@@ -59,9 +85,12 @@ void print_json(const std::string& file, const Info& info) {
   j["size_mm"] = to_json(info.size_mm);
   j["bounds_mm"] = {{"min", to_json(info.lo)}, {"max", to_json(info.hi)}};
   j["memory_bytes"] = v.byte_size();
-  j["range"] = {{"min", info.histogram.min}, {"max", info.histogram.max}};
-  for (double p : kPercentiles)
-    j["percentiles"][std::to_string(int(p))] = info.histogram.percentile(p / 100);
+  j["range"] = {{"min", value_json(info.histogram.min, v.type())},
+                {"max", value_json(info.histogram.max, v.type())}};
+  j["percentiles"] = nlohmann::json::object();
+  for (std::size_t i = 0; i < info.percentiles.size(); ++i)
+    j["percentiles"][std::to_string(int(kPercentiles[i]))] =
+        value_json(info.percentiles[i], v.type());
   j["histogram"] = {
       {"min", info.histogram.min}, {"max", info.histogram.max}, {"counts", info.histogram.counts}};
   j["suggested_isovalues"] = info.isovalues;
@@ -132,10 +161,12 @@ void print_text(const std::string& file, const Info& info) {
               vec(info.hi).c_str());
   std::printf("memory      %zu bytes (%.1f MiB)\n", v.byte_size(),
               double(v.byte_size()) / (1 << 20));
-  std::printf("range       %g .. %g\n", info.histogram.min, info.histogram.max);
-  std::printf("percentiles");
-  for (double p : kPercentiles) std::printf("  %g%%: %g", p, info.histogram.percentile(p / 100));
-  std::printf("\n");
+  std::printf("range       %s .. %s\n", format_value(info.histogram.min, v.type()).c_str(),
+              format_value(info.histogram.max, v.type()).c_str());
+  std::printf("percentiles");  // nearest rank: the smallest value with p% of the voxels <= it
+  for (std::size_t i = 0; i < info.percentiles.size(); ++i)
+    std::printf("  %g%%: %s", kPercentiles[i], format_value(info.percentiles[i], v.type()).c_str());
+  std::printf("%s\n", info.percentiles.empty() ? "  (none: no finite value)" : "");
   print_histogram(info.histogram);
   std::printf("suggested isovalues");
   for (double iso : info.isovalues) std::printf("  %g", iso);
