@@ -12,6 +12,7 @@ pkgs=(
   libegl1 libegl-mesa0 libgl1-mesa-dri                 # headless EGL on llvmpipe
   python3 xz-utils tar gzip                            # fetch_data.sh, inv3_to_nrrd.py
   pybind11-dev python3-dev python3-numpy python3-pytest # the Python module and its tests
+  python3-setuptools python3-wheel python3-pip python3-venv # pip install . (pyproject.toml)
   python3-nibabel                                      # docs/python_example.py
   python3-matplotlib                                   # scripts/plot_sequence.py
   libglfw3-dev libimgui-dev                            # the viewer (`isocast view`)

@@ -61,6 +61,17 @@ add_custom_command(TARGET isocast_python POST_BUILD
 set_property(TARGET isocast_python APPEND PROPERTY LINK_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/isocast/__init__.py)
 
+# `cmake --install` puts the package into this folder when it is set (a site-packages folder,
+# absolute or relative to the prefix); setup.py installs the module into its wheel this way.
+set(ISOCAST_PYTHON_INSTALL_DIR "" CACHE PATH
+  "site-packages folder that cmake --install puts the isocast package into (empty: none)")
+if(ISOCAST_PYTHON_INSTALL_DIR)
+  install(TARGETS isocast_python LIBRARY DESTINATION ${ISOCAST_PYTHON_INSTALL_DIR}/isocast
+    COMPONENT python)
+  install(FILES isocast/__init__.py DESTINATION ${ISOCAST_PYTHON_INSTALL_DIR}/isocast
+    COMPONENT python)
+endif()
+
 if(ISOCAST_BUILD_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _isocast_pytest
     OUTPUT_QUIET ERROR_QUIET)
@@ -77,4 +88,15 @@ if(ISOCAST_BUILD_TESTS AND _isocast_pytest EQUAL 0)
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python.pytest PROPERTIES TIMEOUT 600 ENVIRONMENT
     "PYTHONPATH=${ISOCAST_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;ISOCAST_CLI=$<TARGET_FILE:isocast_cli>;ISOCAST_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
+if(ISOCAST_BUILD_TESTS)
+  # pip install of the source tree into a fresh venv, then a render through the installed
+  # package. Its CMake build lives in the build tree and is kept, so only the first run builds
+  # from scratch; it compiles with 2 jobs, hence PROCESSORS 2 (nothing else runs beside it
+  # under ctest -j2).
+  add_test(NAME python.venv_install
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/venv_install.py
+      ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/venv_install ${PROJECT_VERSION})
+  set_tests_properties(python.venv_install PROPERTIES TIMEOUT 900 PROCESSORS 2)
 endif()
