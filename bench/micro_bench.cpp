@@ -207,7 +207,7 @@ void bm_analyze_aux(benchmark::State& state, int n) {
 // --- Exact percentiles ---------------------------------------------------------------------
 
 // 512x512x300, as a CT series: 40% padding at -1024, the rest soft tissue and bone around it;
-// whole numbers as int16, continuous as float32 (so that the selection pass runs).
+// whole numbers as int16 (one counting pass), continuous as float32 (two passes).
 template <class T>
 const Volume& percentile_volume(ScalarType type) {
   static const Volume v = [&] {

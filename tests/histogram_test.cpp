@@ -93,13 +93,24 @@ TEST(ExactPercentiles, KnownAnswersOnSmallIntegers) {
             (std::vector<double>{0, 0, 5, 5, 200}));
 }
 
-TEST(ExactPercentiles, NegativeInt16AndInt8) {
+TEST(ExactPercentiles, NegativeValuesOfEveryWidth) {
   const std::vector<std::int16_t> ct = {-1024, -1024, -1024, -1024, -1000, -500, 0, 40, 40, 3071};
   EXPECT_EQ(exact_percentiles(volume_of(ScalarType::Int16, ct), {0, 40, 41, 50, 60, 75, 95, 100}),
             (std::vector<double>{-1024, -1024, -1000, -1000, -500, 40, 3071, 3071}));
-  const std::vector<std::int8_t> small = {-128, 127, -1, 0};
-  EXPECT_EQ(exact_percentiles(volume_of(ScalarType::Int8, small), {0, 25, 26, 50, 51, 100}),
+  const std::vector<double> quarters = {0, 25, 26, 50, 51, 100};
+  const std::vector<std::int8_t> i8 = {-128, 127, -1, 0};
+  EXPECT_EQ(exact_percentiles(volume_of(ScalarType::Int8, i8), quarters),
             (std::vector<double>{-128, -128, -1, -1, 0, 127}));
+  const std::vector<std::int32_t> i32 = {INT32_MAX, -1, INT32_MIN, 0};
+  EXPECT_EQ(exact_percentiles(volume_of(ScalarType::Int32, i32), quarters),
+            (std::vector<double>{INT32_MIN, INT32_MIN, -1, -1, 0, INT32_MAX}));
+  const std::vector<std::uint32_t> u32 = {UINT32_MAX, 7, 0, 1u << 31};
+  EXPECT_EQ(exact_percentiles(volume_of(ScalarType::UInt32, u32), quarters),
+            (std::vector<double>{0, 0, 7, 7, 1u << 31, UINT32_MAX}));
+  // Signed zeros are equal values; the smallest subnormals are values like any other.
+  const std::vector<double> f64 = {5e-324, -0.0, -1e300, -5e-324};
+  EXPECT_EQ(exact_percentiles(volume_of(ScalarType::Float64, f64), quarters),
+            (std::vector<double>{-1e300, -1e300, -5e-324, -5e-324, 0, 5e-324}));
 }
 
 TEST(ExactPercentiles, FloatValuesAreVoxelValues) {
@@ -107,8 +118,8 @@ TEST(ExactPercentiles, FloatValuesAreVoxelValues) {
   const std::vector<float> f = {0.5f, -2.25f, 1e-3f, 7.75f, 0.1f};
   EXPECT_EQ(exact_percentiles(volume_of(ScalarType::Float32, f), {0, 20, 21, 50, 80, 81, 100}),
             (std::vector<double>{-2.25, -2.25, 1e-3f, 0.1f, 0.5, 7.75, 7.75}));
-  // A bin shared by a background and values just above it, one by a saturation and values just
-  // below it: 49 zeros, 51 small values, the 50 floats below 1000, 50 at 1000 (200 voxels).
+  // Ranks at the ends of runs: 49 zeros, 51 small values above them, then the 50 floats just
+  // below 1000 (whose keys share their top bits with 1000's) and 50 at 1000 (200 voxels).
   std::vector<float> shared(49, 0.0f);
   for (int i = 1; i <= 51; ++i) shared.push_back(1e-7f * float(i));
   for (float x = 1000; shared.size() < 150;) shared.push_back(x = std::nextafter(x, 0.0f));
@@ -154,18 +165,18 @@ TEST(ExactPercentiles, EveryTypeMatchesSorting) {
   expect_reference(ScalarType::Int8, draw<std::int8_t>(Int(-128, 127), 5000));
   expect_reference(ScalarType::Int16, draw<std::int16_t>(Int(-32768, 32767), 20000));
   expect_reference(ScalarType::UInt16, draw<std::uint16_t>(Int(0, 65535), 20000));
-  // 32-bit integers, a narrow range (counted) and the full range (binned, then selected).
+  // 32-bit integers (two passes), a narrow range and the full range.
   expect_reference(ScalarType::Int32, draw<std::int32_t>(Int(-70000, -40000), 20000));
   expect_reference(ScalarType::Int32, draw<std::int32_t>(Int(INT32_MIN, INT32_MAX), 20001));
   expect_reference(ScalarType::UInt32, draw<std::uint32_t>(Int(0, UINT32_MAX), 20000));
   expect_reference(ScalarType::Float32,
                    draw<float>(std::normal_distribution<float>(0, 100), 30000));
-  // Doubles that span the whole range, and a heavy tail that puts most values in a few bins.
+  // Doubles (four passes) that span the whole range, and a heavy tail.
   expect_reference(ScalarType::Float64,
                    std::vector<double>{-1.7e308, 1.7e308, 0, 1, -1, 5e-324, 1e300, 3});
   expect_reference(ScalarType::Float64,
                    draw<double>(std::lognormal_distribution<double>(0, 6), 30000));
-  // A background at 0 and a saturation at 1000, each sharing its bin with values next to it.
+  // A background at 0 and a saturation at 1000, each beside values that share its top bits.
   std::vector<float> mri(6000, 0.0f);
   for (float x : draw<float>(std::uniform_real_distribution<float>(0, 1e-3f), 4000))
     mri.push_back(x);

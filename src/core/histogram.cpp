@@ -1,10 +1,11 @@
-// Value histograms, exact percentiles (a counting pass, or a histogram pass then selection
-// inside the bins that hold the ranks), and isovalue suggestions by multi-level Otsu
-// thresholding (N. Otsu, "A threshold selection method from gray-level histograms", IEEE SMC
-// 1979), searched exactly by dynamic programming over the bins.
+// Value histograms, exact percentiles (radix selection over keys ordered as the values), and
+// isovalue suggestions by multi-level Otsu thresholding (N. Otsu, "A threshold selection method
+// from gray-level histograms", IEEE SMC 1979), searched exactly by dynamic programming over the
+// bins.
 #include "isocast/histogram.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -65,50 +66,30 @@ double Histogram::percentile(double p) const {
 
 namespace {
 
-// Integer data whose values span at most this many levels is counted one level per bin, which
-// is exact in one pass; wider data is binned this finely before selecting inside the bins.
-constexpr std::size_t kCountedLevels = std::size_t(1) << 16;
-
-// 0-based ranks of the nearest-rank percentiles among n values: rank max(1, ceil(p/100 * n)) - 1.
-// p * n is exact for the integer percents the CLI asks, so ceil lands on the right rank.
-std::vector<std::uint64_t> nearest_ranks(const std::vector<double>& percents, std::uint64_t n) {
-  std::vector<std::uint64_t> ranks;
-  for (double p : percents)
-    ranks.push_back(std::uint64_t(std::max(std::ceil(p * double(n) / 100), 1.0)) - 1);
-  return ranks;
-}
-
-struct BinRank {
-  std::size_t bin;      // the bin that holds the rank
-  std::uint64_t index;  // the rank among that bin's values
-};
-
-// Where each rank (each below the sum of the counts) falls, in one walk over the counts.
-std::vector<BinRank> locate(const std::vector<std::uint64_t>& counts,
-                            const std::vector<std::uint64_t>& ranks) {
-  std::vector<std::size_t> order(ranks.size());
-  std::iota(order.begin(), order.end(), std::size_t(0));
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return ranks[a] < ranks[b]; });
-  std::vector<BinRank> where(ranks.size());
-  std::size_t bin = 0;
-  std::uint64_t below = 0;
-  for (std::size_t i : order) {
-    while (below + counts[bin] <= ranks[i]) below += counts[bin++];
-    where[i] = {bin, ranks[i] - below};
-  }
-  return where;
-}
-
-// Integers counted one level per bin: level v goes to bin v - lo, for lo <= v < lo + levels.
+// An unsigned key per value whose order is the values' order: two's-complement integers with
+// the sign bit flipped; IEEE floats with all bits flipped when negative, else the sign bit set.
 template <class T>
-std::vector<double> counted_percentiles(const T* p, std::size_t n, std::int64_t lo,
-                                        std::size_t levels, const std::vector<double>& percents) {
-  std::vector<std::uint64_t> counts(levels, 0);
-  for (std::size_t i = 0; i < n; ++i) ++counts[std::size_t(std::int64_t(p[i]) - lo)];
-  std::vector<double> out;
-  for (const BinRank& r : locate(counts, nearest_ranks(percents, n)))
-    out.push_back(double(lo + std::int64_t(r.bin)));
-  return out;
+auto order_key(T v) {
+  using Key = std::conditional_t<
+      sizeof(T) == 1, std::uint8_t,
+      std::conditional_t<sizeof(T) == 2, std::uint16_t,
+                         std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
+  constexpr Key sign = Key(Key(1) << (8 * sizeof(T) - 1));
+  if constexpr (std::is_floating_point_v<T>) {
+    const Key bits = std::bit_cast<Key>(v);
+    return Key(bits & sign ? ~bits : bits | sign);
+  } else {
+    return Key(Key(v) ^ (std::is_signed_v<T> ? sign : Key(0)));
+  }
+}
+
+template <class T, class Key>
+T from_order_key(Key key) {
+  constexpr Key sign = Key(Key(1) << (8 * sizeof(T) - 1));
+  if constexpr (std::is_floating_point_v<T>)
+    return std::bit_cast<T>(Key(key & sign ? key ^ sign : ~key));
+  else
+    return T(Key(key ^ (std::is_signed_v<T> ? sign : Key(0))));
 }
 
 template <class T>
@@ -118,94 +99,76 @@ bool is_finite(T v) {
   return true;
 }
 
-// The least and greatest finite value; the first is greater when there is none.
-template <class T>
-std::pair<T, T> finite_range(const T* p, std::size_t n) {
-  T lo = std::numeric_limits<T>::max(), hi = std::numeric_limits<T>::lowest();
-  for (std::size_t i = 0; i < n; ++i) {
-    const T v = p[i];
-    if (!is_finite(v)) continue;
-    lo = v < lo ? v : lo;
-    hi = v > hi ? v : hi;
-  }
-  return {lo, hi};
+// The bin that holds the 0-based rank (below the sum of the counts), and the rank inside it.
+std::pair<std::size_t, std::uint64_t> find_rank(const std::uint64_t* counts, std::uint64_t rank) {
+  std::size_t bin = 0;
+  while (counts[bin] <= rank) rank -= counts[bin++];
+  return {bin, rank};
 }
 
-// Wide integers and floats: a pass counts the finite values in kCountedLevels equal bins over
-// their range, noting each bin's least and greatest value; a rank in a bin of one value (a
-// padding value, integer-valued floats) is that value. A second pass goes over the other bins
-// that hold ranks: it counts their values equal to the bin's least or greatest (background and
-// saturated voxels, which can be most of a bin) and keeps the ones between, where nth_element
-// picks the rank. The bin of a value is a monotone function of it (every step rounds
-// monotonically), so a bin's values are exactly the ranks its count says; memory is the size
-// of those values, not of the volume.
+// Radix selection over the order keys, 16 bits a pass (8 for bytes): the first pass counts
+// the top digit of every finite value's key, which fixes the digit of each wanted rank; each
+// further pass counts the next digit among the values that share a wanted rank's known digits.
+// So 8- and 16-bit data takes one counting pass, 32-bit two and 64-bit four, with no copy of the
+// volume, and the last pass gives whole keys, i.e. voxel values.
 template <class T>
-std::vector<double> selected_percentiles(const T* p, std::size_t n,
-                                         const std::vector<double>& percents) {
-  const auto [lo, hi] = finite_range(p, n);
-  if (lo > hi) return {};  // no finite value
-  if (lo == hi) return std::vector<double>(percents.size(), double(lo));
+std::vector<double> radix_percentiles(const T* p, std::size_t n,
+                                      const std::vector<double>& percents) {
+  using Key = decltype(order_key(T()));
+  constexpr int kBits = 8 * sizeof(T), kDigit = kBits < 16 ? kBits : 16;
+  constexpr std::size_t kBins = std::size_t(1) << kDigit;
 
-  // Halves, so that hi - lo cannot overflow to infinity for doubles near the limits.
-  const double base = double(lo) / 2;
-  const double scale = double(kCountedLevels) / (double(hi) / 2 - base);
-  const auto bin_of = [&](T v) {
-    return std::min(std::size_t((double(v) / 2 - base) * scale), kCountedLevels - 1);
+  std::vector<std::uint64_t> counts(kBins, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (is_finite(p[i])) ++counts[std::size_t(order_key(p[i]) >> (kBits - kDigit))];
+  const std::uint64_t total = std::accumulate(counts.begin(), counts.end(), std::uint64_t(0));
+  if (total == 0) return {};
+
+  // Per wanted rank, the key's digits known so far (high bits first) and the rank among the
+  // values whose keys start with them. Nearest rank: max(1, ceil(p/100 * N)), 1-based; p * N
+  // is exact for integer percents, so ceil lands on the right rank.
+  struct Wanted {
+    Key prefix;
+    std::uint64_t rank;
   };
-  std::vector<std::uint64_t> counts(kCountedLevels, 0);
-  std::vector<T> least(kCountedLevels, hi), greatest(kCountedLevels, lo);
-  std::uint64_t total = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const T v = p[i];
-    if (!is_finite(v)) continue;
-    const std::size_t b = bin_of(v);
-    ++counts[b];
-    ++total;
-    least[b] = v < least[b] ? v : least[b];
-    greatest[b] = v > greatest[b] ? v : greatest[b];
+  std::vector<Wanted> wanted;
+  for (double pc : percents) {
+    const auto rank = std::uint64_t(std::max(std::ceil(pc * double(total) / 100), 1.0)) - 1;
+    const auto [digit, inside] = find_rank(counts.data(), rank);
+    wanted.push_back({Key(digit), inside});
   }
 
-  struct Gathered {
-    std::uint64_t at_least = 0, at_greatest = 0;
-    std::vector<T> between;
-  };
-  const std::vector<BinRank> where = locate(counts, nearest_ranks(percents, total));
-  std::vector<int> slot(kCountedLevels, -1);  // bin -> its entry in `gathered`
-  std::vector<Gathered> gathered;
-  for (const BinRank& r : where) {
-    if (least[r.bin] == greatest[r.bin] || slot[r.bin] >= 0) continue;
-    slot[r.bin] = int(gathered.size());
-    gathered.emplace_back();
-  }
-  if (!gathered.empty()) {
+  for (int known = kDigit; known < kBits; known += kDigit) {
+    const int shift = kBits - known - kDigit;  // this pass counts key bits [shift, shift + 16)
+    std::vector<Key> prefixes;
+    for (const Wanted& w : wanted) prefixes.push_back(w.prefix);
+    std::sort(prefixes.begin(), prefixes.end());
+    prefixes.erase(std::unique(prefixes.begin(), prefixes.end()), prefixes.end());
+    // The prefixes by their top digit, so that most values are dismissed by one lookup:
+    // prefixes[first[d] .. first[d + 1]) start with digit d.
+    std::vector<std::uint32_t> first(kBins + 1, 0);
+    for (Key prefix : prefixes) ++first[std::size_t(prefix >> (known - kDigit)) + 1];
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    counts.assign(prefixes.size() * kBins, 0);
     for (std::size_t i = 0; i < n; ++i) {
       if (!is_finite(p[i])) continue;
-      const std::size_t b = bin_of(p[i]);
-      if (slot[b] < 0) continue;
-      Gathered& g = gathered[std::size_t(slot[b])];
-      if (p[i] == least[b])
-        ++g.at_least;
-      else if (p[i] == greatest[b])
-        ++g.at_greatest;
-      else
-        g.between.push_back(p[i]);
+      const Key key = order_key(p[i]);
+      const std::size_t top = std::size_t(key >> (kBits - kDigit));
+      for (std::uint32_t j = first[top]; j < first[top + 1]; ++j) {
+        if (prefixes[j] != Key(key >> (shift + kDigit))) continue;
+        ++counts[j * kBins + std::size_t((key >> shift) & (kBins - 1))];
+        break;
+      }
+    }
+    for (Wanted& w : wanted) {
+      const auto group = std::lower_bound(prefixes.begin(), prefixes.end(), w.prefix);
+      const auto [digit, inside] =
+          find_rank(counts.data() + std::size_t(group - prefixes.begin()) * kBins, w.rank);
+      w = {Key(Key(w.prefix << kDigit) | Key(digit)), inside};
     }
   }
   std::vector<double> out;
-  for (const BinRank& r : where) {
-    T value = least[r.bin];
-    if (slot[r.bin] >= 0) {
-      Gathered& g = gathered[std::size_t(slot[r.bin])];
-      if (r.index >= counts[r.bin] - g.at_greatest) {
-        value = greatest[r.bin];
-      } else if (r.index >= g.at_least) {
-        const auto nth = g.between.begin() + std::ptrdiff_t(r.index - g.at_least);
-        std::nth_element(g.between.begin(), nth, g.between.end());
-        value = *nth;
-      }
-    }
-    out.push_back(double(value));
-  }
+  for (const Wanted& w : wanted) out.push_back(double(from_order_key<T>(w.prefix)));
   return out;
 }
 
@@ -219,22 +182,8 @@ std::vector<double> exact_percentiles(const Volume& volume, const std::vector<do
     throw InputError(buf);
   }
   if (volume.empty() || volume.voxel_count() == 0) return {};
-  const std::size_t n = volume.voxel_count();
-  return visit_scalar(volume, [&](const auto* p) {
-    using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
-    if constexpr (std::is_integral_v<T> && sizeof(T) <= 2) {
-      return counted_percentiles(p, n, std::int64_t(std::numeric_limits<T>::lowest()),
-                                 std::size_t(1) << (8 * sizeof(T)), percents);
-    } else {
-      if constexpr (std::is_integral_v<T>) {
-        const ValueRange r = volume.range();
-        if (r.max - r.min < double(kCountedLevels))
-          return counted_percentiles(p, n, std::int64_t(r.min), std::size_t(r.max - r.min) + 1,
-                                     percents);
-      }
-      return selected_percentiles(p, n, percents);
-    }
-  });
+  return visit_scalar(
+      volume, [&](const auto* p) { return radix_percentiles(p, volume.voxel_count(), percents); });
 }
 
 // Thresholds maximise the between-class variance of count+1 classes, i.e. the sum over classes
