@@ -4,8 +4,8 @@
 
 Makes a fresh venv (this Python, --system-site-packages for Debian's numpy) in WORK_DIR,
 pip-installs SOURCE_DIR into it offline (--no-build-isolation --no-index; setup.py's CMake build
-in WORK_DIR/pip-build is kept between runs), then, from WORK_DIR and with PYTHONPATH unset,
-imports isocast from the venv's site-packages, checks its version is VERSION (CMake's) and
+in WORK_DIR/pip-build is kept between runs), then, in isolated mode (-I) from WORK_DIR, imports
+isocast from the venv's site-packages, checks its version is VERSION (CMake's) and
 renders a numpy sphere on the CPU.
 """
 import os
@@ -61,7 +61,9 @@ def main():
     log.write_text("")
     venv = work / "venv"
     python = venv / "bin" / "python"
-    env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON") and k != "VIRTUAL_ENV"}
+    # The caller's Python and pip settings (PYTHONPATH, PIP_USER, an index) are not the test's.
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("PYTHON", "PIP_")) and k != "VIRTUAL_ENV"}
     env.update(ISOCAST_PIP_BUILD_DIR=str(work / "pip-build"), PIP_NO_INDEX="1", PIP_NO_CACHE_DIR="1",
                PIP_DISABLE_PIP_VERSION_CHECK="1", PYTHONDONTWRITEBYTECODE="1")
 
@@ -71,8 +73,8 @@ def main():
         cwd=work)
     run("pip install", [python, "-m", "pip", "install", "--no-build-isolation", "--no-index", "-v",
                         source], log, env=env, cwd=work)
-    # -I: no PYTHON* variables, no script or current folder on sys.path; WORK_DIR is outside
-    # the source tree, so only the installed package can be found.
+    # -I: no PYTHON* variables, no script or current folder on sys.path, so only the installed
+    # package can be found (CHECK asserts where it came from).
     rc = subprocess.run([python, "-I", "-c", CHECK, version], cwd=work, env=env).returncode
     if rc != 0:
         sys.exit(f"venv_install: the installed package failed (see above); log in {log}")
