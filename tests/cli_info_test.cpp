@@ -67,43 +67,47 @@ TEST(CliInfo, JsonDescribesTheVolume) {
   EXPECT_NE(text.out.find("suggested isovalues"), std::string::npos) << text.out;
 }
 
-// Percentiles are exact order statistics, so integer data prints integers.
-TEST(CliInfo, PercentilesAreVoxelValues) {
-  Volume v = Volume::allocate({5, 2, 1}, ScalarType::UInt8);
-  const std::uint8_t values[] = {10, 1, 9, 2, 8, 3, 7, 4, 6, 5};
-  std::copy(std::begin(values), std::end(values), v.as<std::uint8_t>());
-  const std::string path = test::temp_path("ten.nrrd");
+struct InfoOutput {
+  std::string text;
+  nlohmann::json json;
+};
+
+// `isocast info` and `isocast info --json` of an NRRD file that holds `values` in a row.
+template <class T>
+InfoOutput info_of(const std::string& name, ScalarType type, const std::vector<T>& values) {
+  Volume v = Volume::allocate({std::int64_t(values.size()), 1, 1}, type);
+  std::copy(values.begin(), values.end(), v.as<T>());
+  const std::string path = test::temp_path(name);
   write_nrrd(v, path);
   const test::CliResult text = test::run_cli("info \"" + path + "\"");
-  ASSERT_EQ(text.status, 0) << text.err;
-  EXPECT_NE(text.out.find("range       1 .. 10\n"), std::string::npos) << text.out;
-  EXPECT_NE(text.out.find("percentiles  1%: 1  5%: 1  25%: 3  50%: 5  75%: 8  95%: 10  99%: 10\n"),
+  const test::CliResult json = test::run_cli("info --json \"" + path + "\"");
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_EQ(json.status, 0) << json.err;
+  return {text.out, json.status == 0 ? nlohmann::json::parse(json.out) : nlohmann::json()};
+}
+
+// Percentiles are exact order statistics, so integer data prints integers.
+TEST(CliInfo, PercentilesAreVoxelValues) {
+  const InfoOutput u8 =
+      info_of<std::uint8_t>("ten.nrrd", ScalarType::UInt8, {10, 1, 9, 2, 8, 3, 7, 4, 6, 5});
+  EXPECT_NE(u8.text.find("range       1 .. 10\n"), std::string::npos) << u8.text;
+  EXPECT_NE(u8.text.find("percentiles  1%: 1  5%: 1  25%: 3  50%: 5  75%: 8  95%: 10  99%: 10\n"),
             std::string::npos)
-      << text.out;
-  const test::CliResult r = test::run_cli("info --json \"" + path + "\"");
-  ASSERT_EQ(r.status, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["percentiles"],
+      << u8.text;
+  EXPECT_EQ(u8.json["percentiles"],
             nlohmann::json(
                 {{"1", 1}, {"5", 1}, {"25", 3}, {"50", 5}, {"75", 8}, {"95", 10}, {"99", 10}}));
-  EXPECT_TRUE(j["percentiles"]["50"].is_number_integer());
-  EXPECT_TRUE(j["range"]["max"].is_number_integer());
+  EXPECT_TRUE(u8.json["percentiles"]["50"].is_number_integer());
+  EXPECT_TRUE(u8.json["range"]["max"].is_number_integer());
 
   // Floats print in the shortest form that reads back as the stored float.
-  Volume f = Volume::allocate({4, 1, 1}, ScalarType::Float32);
-  const float fv[] = {0.1f, -2.5f, 1e-7f, 3.25f};
-  std::copy(std::begin(fv), std::end(fv), f.as<float>());
-  const std::string fpath = test::temp_path("four.nrrd");
-  write_nrrd(f, fpath);
-  const test::CliResult ft = test::run_cli("info \"" + fpath + "\"");
-  ASSERT_EQ(ft.status, 0) << ft.err;
-  EXPECT_NE(ft.out.find("percentiles  1%: -2.5  5%: -2.5  25%: -2.5  50%: 1e-07  75%: 0.1  95%: "
-                        "3.25  99%: 3.25\n"),
+  const InfoOutput f32 =
+      info_of<float>("four.nrrd", ScalarType::Float32, {0.1f, -2.5f, 1e-7f, 3.25f});
+  EXPECT_NE(f32.text.find("percentiles  1%: -2.5  5%: -2.5  25%: -2.5  50%: 1e-07  75%: 0.1  95%: "
+                          "3.25  99%: 3.25\n"),
             std::string::npos)
-      << ft.out;
-  const nlohmann::json fj =
-      nlohmann::json::parse(test::run_cli("info --json \"" + fpath + "\"").out);
-  EXPECT_EQ(fj["percentiles"]["75"].get<double>(), double(0.1f));
+      << f32.text;
+  EXPECT_EQ(f32.json["percentiles"]["75"].get<double>(), double(0.1f));
 }
 
 }  // namespace
