@@ -1,12 +1,19 @@
-// Value histograms, percentiles, and isovalue suggestions by multi-level Otsu thresholding
-// (N. Otsu, "A threshold selection method from gray-level histograms", IEEE SMC 1979), searched
-// exactly by dynamic programming over the bins.
+// Value histograms, exact percentiles (radix selection over keys ordered as the values), and
+// isovalue suggestions by multi-level Otsu thresholding (N. Otsu, "A threshold selection method
+// from gray-level histograms", IEEE SMC 1979), searched exactly by dynamic programming over the
+// bins.
 #include "isocast/histogram.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <numeric>
 #include <type_traits>
+#include <utility>
+
+#include "isocast/error.h"
 
 namespace isocast {
 
@@ -55,6 +62,128 @@ double Histogram::percentile(double p) const {
     below += c;
   }
   return max;
+}
+
+namespace {
+
+// An unsigned key per value whose order is the values' order: two's-complement integers with
+// the sign bit flipped; IEEE floats with all bits flipped when negative, else the sign bit set.
+template <class T>
+auto order_key(T v) {
+  using Key = std::conditional_t<
+      sizeof(T) == 1, std::uint8_t,
+      std::conditional_t<sizeof(T) == 2, std::uint16_t,
+                         std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
+  constexpr Key sign = Key(Key(1) << (8 * sizeof(T) - 1));
+  if constexpr (std::is_floating_point_v<T>) {
+    const Key bits = std::bit_cast<Key>(v);
+    return Key(bits & sign ? ~bits : bits | sign);
+  } else {
+    return Key(Key(v) ^ (std::is_signed_v<T> ? sign : Key(0)));
+  }
+}
+
+template <class T, class Key>
+T from_order_key(Key key) {
+  constexpr Key sign = Key(Key(1) << (8 * sizeof(T) - 1));
+  if constexpr (std::is_floating_point_v<T>)
+    return std::bit_cast<T>(Key(key & sign ? key ^ sign : ~key));
+  else
+    return T(Key(key ^ (std::is_signed_v<T> ? sign : Key(0))));
+}
+
+template <class T>
+bool is_finite(T v) {
+  if constexpr (std::is_floating_point_v<T>) return std::isfinite(v);
+  (void)v;
+  return true;
+}
+
+// The bin that holds the 0-based rank (below the sum of the counts), and the rank inside it.
+std::pair<std::size_t, std::uint64_t> find_rank(const std::uint64_t* counts, std::uint64_t rank) {
+  std::size_t bin = 0;
+  while (counts[bin] <= rank) rank -= counts[bin++];
+  return {bin, rank};
+}
+
+// Radix selection over the order keys, 16 bits a pass (8 for bytes): the first pass counts
+// the top digit of every finite value's key, which fixes the digit of each wanted rank; each
+// further pass counts the next digit among the values that share a wanted rank's known digits.
+// So 8- and 16-bit data takes one counting pass, 32-bit two and 64-bit four, with no copy of the
+// volume, and the last pass gives whole keys, i.e. voxel values.
+template <class T>
+std::vector<double> radix_percentiles(const T* p, std::size_t n,
+                                      const std::vector<double>& percents) {
+  using Key = decltype(order_key(T()));
+  constexpr int kBits = 8 * sizeof(T), kDigit = kBits < 16 ? kBits : 16;
+  constexpr std::size_t kBins = std::size_t(1) << kDigit;
+
+  std::vector<std::uint64_t> counts(kBins, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (is_finite(p[i])) ++counts[std::size_t(order_key(p[i]) >> (kBits - kDigit))];
+  const std::uint64_t total = std::accumulate(counts.begin(), counts.end(), std::uint64_t(0));
+  if (total == 0) return {};
+
+  // Per wanted rank, the key's digits known so far (high bits first) and the rank among the
+  // values whose keys start with them. Nearest rank: max(1, ceil(p/100 * N)), 1-based; p * N
+  // is exact for integer percents, so ceil lands on the right rank.
+  struct Wanted {
+    Key prefix;
+    std::uint64_t rank;
+  };
+  std::vector<Wanted> wanted;
+  for (double pc : percents) {
+    const auto rank = std::uint64_t(std::max(std::ceil(pc * double(total) / 100), 1.0)) - 1;
+    const auto [digit, inside] = find_rank(counts.data(), rank);
+    wanted.push_back({Key(digit), inside});
+  }
+
+  for (int known = kDigit; known < kBits; known += kDigit) {
+    const int shift = kBits - known - kDigit;  // this pass counts key bits [shift, shift + 16)
+    std::vector<Key> prefixes;
+    for (const Wanted& w : wanted) prefixes.push_back(w.prefix);
+    std::sort(prefixes.begin(), prefixes.end());
+    prefixes.erase(std::unique(prefixes.begin(), prefixes.end()), prefixes.end());
+    // The prefixes by their top digit, so that most values are dismissed by one lookup:
+    // prefixes[first[d] .. first[d + 1]) start with digit d.
+    std::vector<std::uint32_t> first(kBins + 1, 0);
+    for (Key prefix : prefixes) ++first[std::size_t(prefix >> (known - kDigit)) + 1];
+    std::partial_sum(first.begin(), first.end(), first.begin());
+    counts.assign(prefixes.size() * kBins, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!is_finite(p[i])) continue;
+      const Key key = order_key(p[i]);
+      const std::size_t top = std::size_t(key >> (kBits - kDigit));
+      for (std::uint32_t j = first[top]; j < first[top + 1]; ++j) {
+        if (prefixes[j] != Key(key >> (shift + kDigit))) continue;
+        ++counts[j * kBins + std::size_t((key >> shift) & (kBins - 1))];
+        break;
+      }
+    }
+    for (Wanted& w : wanted) {
+      const auto group = std::lower_bound(prefixes.begin(), prefixes.end(), w.prefix);
+      const auto [digit, inside] =
+          find_rank(counts.data() + std::size_t(group - prefixes.begin()) * kBins, w.rank);
+      w = {Key(Key(w.prefix << kDigit) | Key(digit)), inside};
+    }
+  }
+  std::vector<double> out;
+  for (const Wanted& w : wanted) out.push_back(double(from_order_key<T>(w.prefix)));
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> exact_percentiles(const Volume& volume, const std::vector<double>& percents) {
+  for (double p : percents) {
+    if (p >= 0 && p <= 100) continue;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "percentile %g: expected a percent in 0..100", p);
+    throw InputError(buf);
+  }
+  if (volume.empty() || volume.voxel_count() == 0) return {};
+  return visit_scalar(
+      volume, [&](const auto* p) { return radix_percentiles(p, volume.voxel_count(), percents); });
 }
 
 // Thresholds maximise the between-class variance of count+1 classes, i.e. the sum over classes
