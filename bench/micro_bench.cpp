@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "cpu/methods.h"
-#include "cpu/parallel_tiles.h"
+#include "core/parallel_tiles.h"
 #include "isocast/adaptive.h"
 #include "isocast/builtin.h"
 #include "isocast/histogram.h"
@@ -132,7 +132,7 @@ const Scene& scene(int n) {
   rs.n = n;
   rs.growth = false;
   s->setup = cpu::make_frame_setup(g_model->volume, make_orbit_camera(g_model->volume, cp), rs);
-  std::vector<cpu::Counters> counters(cpu::resolve_threads(0));
+  std::vector<cpu::Counters> counters(resolve_threads(0));
   cpu::PassTimes times;
   Frame& f = s->frame;
   f.color = Image<Rgba8>(kImageSize, kImageSize);

@@ -26,6 +26,8 @@ namespace isocast::shader {
 #define ISOCAST_MARGIN_SAMPLES 1       // two-pass: start this many samples before a prediction
 #define ISOCAST_GROWTH_MAX_ROUNDS 64   // growth: rounds at most
 #define ISOCAST_NOT_SEARCHED 2147483647  // growth: pass 2 never sampled the pixel (culled)
+#define ISOCAST_MAX_LEVELS 4             // levels of the min-max pyramid
+#define ISOCAST_MAX_CELL 256             // its largest cell side, in voxel cells
 
 // ---------------------------------------------------------------- GL dispatch and bindings
 #define ISOCAST_LOCAL_SIZE 8             // compute work groups are 8 x 8 invocations
@@ -35,6 +37,7 @@ namespace isocast::shader {
 #define ISOCAST_BIND_BRICKS 2            // storage: per-brick atlas offsets
 #define ISOCAST_BIND_COUNTERS 3          // storage: the stats variant's counters
 #define ISOCAST_BIND_GROWTH 4            // storage: growth's header and candidate list
+#define ISOCAST_BIND_PYRAMID 5           // storage: the min-max pyramid's cells
 #define ISOCAST_UNIT_VOLUME 0            // texture unit of the volume (or its atlas)
 #define ISOCAST_IMAGE_COLOR 0            // image units of the frame's images
 #define ISOCAST_IMAGE_DEPTH 1
@@ -58,8 +61,9 @@ namespace isocast::shader {
 #define ISOCAST_COUNTER_PASS2 1
 #define ISOCAST_COUNTER_SHADING 2
 #define ISOCAST_COUNTER_GROWN 3          // pixels growth marched
-#define ISOCAST_COUNTER_CLASS_SAMPLES 4  // + pixel class (pass 2 and growth)
-#define ISOCAST_COUNTER_COUNT (4 + ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_CELLS 4          // walk steps of the skipping marches
+#define ISOCAST_COUNTER_CLASS_SAMPLES 5  // + pixel class (pass 2 and growth)
+#define ISOCAST_COUNTER_COUNT (5 + ISOCAST_CLASS_COUNT)
 
 // ---------------------------------------------------------------- T's packed texels
 // A crossing: bits 0..23 the lattice index k of the first sample past it, bit 24 rising,
@@ -74,6 +78,14 @@ namespace isocast::shader {
 #define ISOCAST_HEADER_COUNT_SHIFT 4
 #define ISOCAST_HEADER_OVERFLOW 0x100u
 #define ISOCAST_HEADER_DONE 0x200u
+
+// ---------------------------------------------------------------- the min-max pyramid
+// A cell's range as stored: for 8- and 16-bit volumes one word, the minimum in the low 16 bits
+// and the maximum in the high ones, unsigned or signed; otherwise two words, the minimum and
+// the maximum as floats. Levels follow each other in one array (FrameParams::skip_offset).
+#define ISOCAST_RANGE_U16 0
+#define ISOCAST_RANGE_I16 1
+#define ISOCAST_RANGE_F32 2
 
 // ---------------------------------------------------------------- growth's buffer
 // Growth's storage buffer starts with these words, reset before every round: the hits of the
@@ -98,13 +110,19 @@ struct FrameParams {
   vec4 normal_row2;
   vec4 shading;     // ambient, diffuse, specular, shininess
   vec4 background;  // rgba
-  vec4 iso[ISOCAST_MAX_SURFACES];    // x: isovalue in the sampler's units
+  vec4 iso[ISOCAST_MAX_SURFACES];    // x: isovalue in the sampler's units, y: in data units
   vec4 color[ISOCAST_MAX_SURFACES];  // rgba, a = opacity
   ivec4 dims;          // volume nx, ny, nz; w: surface count
   ivec4 config;        // x: refine iterations, y: orthographic, z: n, w: cull footprint (2 or 4)
   ivec4 image;         // width, height, T width, T height
   ivec4 bricks;        // GL bricked variant: bricks per axis (x fastest in the brick index)
   ivec4 brick_stride;  // GL bricked variant: brick b of an axis starts at voxel b * stride
+  // Empty-space skipping (kernel_walk.glsl). skip: x levels of the min-max pyramid (0: off),
+  // y its range format (ISOCAST_RANGE_*), z words per cell. skip_grid[l]: xyz cells per axis,
+  // w the cell side in voxel cells. skip_offset: the first word of each level.
+  ivec4 skip;
+  ivec4 skip_grid[ISOCAST_MAX_LEVELS];
+  ivec4 skip_offset;
 };
 
 // One texel of the auxiliary image T (storage buffer, std430): everything pass 2 reads, and

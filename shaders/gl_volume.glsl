@@ -28,6 +28,11 @@ layout(std430, binding = ISOCAST_BIND_BRICKS) readonly buffer BrickBuffer {
 };
 #endif
 
+// The min-max pyramid's words (kernel_walk.glsl); a one-word stand-in when skipping is off.
+layout(std430, binding = ISOCAST_BIND_PYRAMID) readonly buffer PyramidBuffer {
+  uint pyr[];
+};
+
 #if defined(ISOCAST_METHOD_PASS1)
 layout(std430, binding = ISOCAST_BIND_AUX) writeonly buffer AuxBuffer {
   AuxTexel aux[];

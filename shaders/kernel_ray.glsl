@@ -16,6 +16,7 @@ uint g_crossings[ISOCAST_MAX_CROSSINGS];  // packed as T's (ISOCAST_CROSSING_*)
 bool g_overflow = false;                  // more crossings than remembered
 uint g_samples = 0u;                      // marching and refinement samples of this ray
 uint g_shading = 0u;                      // gradient samples of this ray
+uint g_cells = 0u;                        // the skipping walk's steps (kernel_walk.glsl)
 
 // A fresh result; the ray itself is set by the backend.
 void reset_result() {
@@ -26,6 +27,7 @@ void reset_result() {
   g_overflow = false;
   g_samples = 0u;
   g_shading = 0u;
+  g_cells = 0u;
 }
 
 bool ray_done() {
@@ -155,47 +157,6 @@ bool composite_segment(int k, float f_prev, float f_cur, int stop_surface) {
     stop = stop || hit_s[i] == stop_surface;
   }
   return stop;
-}
-
-// Marches from sample k (value fk, already taken) towards the exit, compositing every crossing.
-// Stops at the exit, when opaque, or (stop_surface >= 0) right after crossing that surface.
-// Returns the first sample index past the last crossing handled, or r_count at the exit.
-int march(int k, float fk, int stop_surface) {
-  float prev = fk;
-  for (int kk = k + 1; kk < r_count; ++kk) {
-    const float cur = sample_k(kk);
-    if (crossed_any(prev, cur)) {
-      const bool stop = composite_segment(kk, prev, cur, stop_surface);
-      if (stop || ray_done()) return kk;
-    }
-    prev = cur;
-  }
-  return r_count;
-}
-
-// The whole ray, as the baseline marches it.
-void march_all() {
-  if (r_count > 0) march(0, sample_k(0), -1);
-}
-
-// The front of the ray, from the box entry up to sample `last` (ISOCAST_NOT_SEARCHED: the
-// whole ray): what growth marches of a missed pixel (src/cpu/growth.h).
-void march_front(int last) {
-  if (last != ISOCAST_NOT_SEARCHED) r_count = min(r_count, last + 1);
-  march_all();
-}
-
-// The paper's Fig. 3: from a predicted start k, if the sample there is already past `surface`
-// (on the side a `rising` crossing leads to), step back towards the eye to the last sample
-// before it. Returns that index (its value in fk), or -1 if none exists down to k_floor.
-int back_off(int k, int k_floor, int surface, bool rising, ISOCAST_OUT(float) fk) {
-  const float iso = P.iso[surface].x;
-  fk = 0.0f;
-  for (; k >= k_floor; --k) {
-    fk = sample_k(k);
-    if (above(fk, iso) != rising) return k;
-  }
-  return -1;
 }
 
 // ---------------------------------------------------------------- the finished pixel

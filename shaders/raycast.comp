@@ -79,6 +79,7 @@ void main() {
     count_add(ISOCAST_COUNTER_PASS1, g_samples);
     count_add(ISOCAST_COUNTER_CLASS_SAMPLES + ISOCAST_CLASS_TRACED, g_samples);
     count_add(ISOCAST_COUNTER_SHADING, g_shading);
+    count_add(ISOCAST_COUNTER_CELLS, g_cells);
   }
   counters_end();
 }
@@ -99,6 +100,7 @@ void main() {
     aux[uint(t.y) * uint(P.image.z) + uint(t.x)] = make_texel();
     count_add(ISOCAST_COUNTER_PASS1, g_samples);
     count_add(ISOCAST_COUNTER_SHADING, g_shading);
+    count_add(ISOCAST_COUNTER_CELLS, g_cells);
   }
   counters_end();
 }
@@ -133,6 +135,7 @@ void main() {
       count_add(ISOCAST_COUNTER_PASS2, g_samples);
       count_add(ISOCAST_COUNTER_CLASS_SAMPLES + cls, g_samples);
       count_add(ISOCAST_COUNTER_SHADING, g_shading);
+    count_add(ISOCAST_COUNTER_CELLS, g_cells);
     }
   }
   counters_end();
@@ -204,6 +207,7 @@ void grow_pixel(ivec2 p) {
   count_add(ISOCAST_COUNTER_PASS2, g_samples);
   count_add(ISOCAST_COUNTER_CLASS_SAMPLES + cls, g_samples);
   count_add(ISOCAST_COUNTER_SHADING, g_shading);
+  count_add(ISOCAST_COUNTER_CELLS, g_cells);
 }
 
 // One invocation per listed candidate: work group w takes candidates 64 w .. 64 w + 63, and

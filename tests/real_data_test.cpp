@@ -26,11 +26,12 @@ const Volume* ct_head() {
 const Surface kSkin{-400, {0.91f, 0.77f, 0.66f, 1}}, kBone{400, {0.95f, 0.94f, 0.9f, 1}};
 
 Frame render(const Volume& v, std::vector<Surface> surfaces, const CameraParams& p,
-             Method m = Method::Baseline, int n = 1) {
+             Method m = Method::Baseline, int n = 1, SkipMode skip = SkipMode::MinMax) {
   RenderSettings s;
   s.surfaces = std::move(surfaces);
   s.method = m;
   s.n = n;
+  s.skip = skip;
   return make_cpu_renderer()->render(v, make_orbit_camera(v, p), s);
 }
 
@@ -81,7 +82,9 @@ TEST(CtHead, TwoPassAtNFiveLosesUnderOnePixelInTwoThousand) {
   p.apply(ViewPreset::Left);
   p.width = p.height = 256;
   for (const Surface& s : {kSkin, kBone}) {
-    const Frame base = render(*ct, {s}, p), two = render(*ct, {s}, p, Method::TwoPass, 5);
+    // Against the plain baseline, which marches every sample.
+    const Frame base = render(*ct, {s}, p, Method::Baseline, 1, SkipMode::None);
+    const Frame two = render(*ct, {s}, p, Method::TwoPass, 5);
     const Fidelity f = compare_frames(two, base, base.stats.step);
     EXPECT_LT(f.hit_miss_share(), 0.0005) << "iso " << s.value;
     EXPECT_LT(two.stats.samples() * 3, base.stats.samples()) << "iso " << s.value;

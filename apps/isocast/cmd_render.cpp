@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "commands.h"
+#include "method_options.h"
 #include "isocast/adaptive.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
@@ -29,6 +30,7 @@ struct RenderOptions {
   std::string n_text = "4";
   int auto_frames = 8;
   RendererOptions backend_options;
+  MethodOptions method_options;
   std::string view_file;
   const CLI::App* command = nullptr;  // to ask which options were given explicitly
 };
@@ -62,6 +64,7 @@ int run(RenderOptions& o) {
   if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces;
   rs.background = parse_rgb(o.background, "--background");
   rs.method = *parse_method(o.method);  // CLI11 checked the name
+  apply_method_options(o.method_options, rs);
   parse_size(o.size, o.camera.width, o.camera.height);
   apply_view(o.camera, o.view);
 
@@ -171,6 +174,7 @@ Action add_render_command(CLI::App& app) {
       ->capture_default_str();
   c->add_flag("!--no-growth", o->settings.growth,
               "Two-pass: skip growth, the search again of missed pixels next to a hit");
+  add_method_options(*c, o->method_options);
   c->add_option("--backend", o->backend, "Rendering backend (auto: gl when a context can be made)")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}))
       ->capture_default_str();

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "method_options.h"
 #include "isocast/builtin.h"
 #include "isocast/error.h"
 #include "isocast/io.h"
@@ -26,6 +27,7 @@ struct SequenceCliOptions {
   CameraParams camera;
   RenderSettings settings;
   RendererOptions backend_options;
+  MethodOptions method_options;
 };
 
 int run(SequenceCliOptions& o) {
@@ -62,6 +64,7 @@ int run(SequenceCliOptions& o) {
   }
 
   SequenceOptions opts;
+  apply_method_options(o.method_options, o.settings);
   opts.settings = o.settings;
   opts.compare_baseline = !o.no_compare;
   opts.n = parse_n(o.n_text);  // 0: the adaptive controller
@@ -131,6 +134,7 @@ Action add_sequence_command(CLI::App& app) {
   c->add_option("--step", o->settings.step, "Sample step in mm")->check(CLI::PositiveNumber);
   c->add_flag("!--no-growth", o->settings.growth,
               "Two-pass: skip growth, the search again of missed pixels next to a hit");
+  add_method_options(*c, o->method_options);
   c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)")
       ->check(CLI::Range(0, 1024));
   c->add_option("--backend", o->backend, "cpu, gl or auto")

@@ -49,6 +49,10 @@ struct RenderSettings {
   // skipped, round after round (src/cpu/growth.h), so every silhouette T saw ends where the
   // baseline's does; the pixels it marches get the baseline's result bit for bit.
   bool growth = true;
+  SkipMode skip = SkipMode::MinMax;
+  // The pyramid's cell sides in voxel cells, finest first: powers of two, each larger than the
+  // one before, at most 4 levels (docs/design.md gives the measured choice).
+  std::vector<int> skip_cells = {4, 32};
   double step = 0;            // world mm between samples; 0: half the smallest voxel spacing
   int refine_iterations = 6;  // bisection steps inside the crossing step
   Rgba background{0, 0, 0, 1};

@@ -15,6 +15,12 @@ enum class Method { Baseline, TwoPass };
 const char* method_name(Method m);
 std::optional<Method> parse_method(const std::string& name);  // "baseline" or "twopass"
 
+// Empty-space skipping (algorithm.md §6): with the volume's min-max pyramid every march skips
+// what cannot hold an isovalue, and the image stays the same bit for bit.
+enum class SkipMode { None, MinMax };
+const char* skip_mode_name(SkipMode m);                       // "none", "minmax"
+std::optional<SkipMode> parse_skip_mode(const std::string& name);
+
 enum class Backend { Cpu, Gl };
 const char* backend_name(Backend b);  // "cpu", "gl"
 
@@ -100,7 +106,13 @@ struct FrameStats {
   // because the ring around the cell saw a surface). Each shows a surface finer than T's grid.
   std::uint64_t rescued_pixels = 0;
   GrowthStats growth;
-  double time_ms = 0;  // the whole frame
+  // Skipping: the mode, the walk's steps (cells visited at every level), the time this frame
+  // spent building the pyramid (0 when the volume had it) and the pyramid's size.
+  SkipMode skip = SkipMode::None;
+  std::uint64_t skip_cells_visited = 0;
+  double skip_build_ms = 0;
+  std::uint64_t skip_bytes = 0;
+  double time_ms = 0;  // the whole frame, the pyramid's build included
   std::optional<AnalysisStats> analysis;
   int next_n = 0;                 // the n an adaptive controller chose for the next frame
   std::vector<int> auto_history;  // the n of each frame an adaptive settle rendered

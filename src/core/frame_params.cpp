@@ -20,7 +20,9 @@ static_assert(offsetof(FrameParams, dims) == 224 + 32 * ISOCAST_MAX_SURFACES);
 static_assert(offsetof(FrameParams, image) == 256 + 32 * ISOCAST_MAX_SURFACES);
 static_assert(offsetof(FrameParams, bricks) == 272 + 32 * ISOCAST_MAX_SURFACES);
 static_assert(offsetof(FrameParams, brick_stride) == 288 + 32 * ISOCAST_MAX_SURFACES);
-static_assert(sizeof(FrameParams) == 304 + 32 * ISOCAST_MAX_SURFACES);
+static_assert(offsetof(FrameParams, skip) == 304 + 32 * ISOCAST_MAX_SURFACES);
+static_assert(offsetof(FrameParams, skip_grid) == 320 + 32 * ISOCAST_MAX_SURFACES);
+static_assert(sizeof(FrameParams) == 336 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
 static_assert(offsetof(AuxTexel, depth) == 0 && offsetof(AuxTexel, color) == 4);
 static_assert(offsetof(AuxTexel, header) == 8 && offsetof(AuxTexel, crossings) == 16);
 static_assert(sizeof(AuxTexel) == 16 + 4 * ISOCAST_MAX_CROSSINGS);
@@ -90,7 +92,7 @@ FrameParams make_frame_params(const Volume& volume, const Camera& camera,
     // The isovalue rounded to float, in data units; the filtered path's samples are
     // normalized, so its isovalue is divided by the same scale.
     const float iso = float(surf.value);
-    p.iso[s] = {value_scale == 1 ? iso : float(double(iso) / value_scale), 0, 0, 0};
+    p.iso[s] = {value_scale == 1 ? iso : float(double(iso) / value_scale), iso, 0, 0};
     p.color[s] = {surf.color.r, surf.color.g, surf.color.b, surf.color.a};
   }
   p.dims = {std::int32_t(d[0]), std::int32_t(d[1]), std::int32_t(d[2]), count};
@@ -98,6 +100,9 @@ FrameParams make_frame_params(const Volume& volume, const Camera& camera,
   p.config = {settings.refine_iterations, camera.orthographic ? 1 : 0, n, settings.cull_footprint};
   p.image = {camera.width, camera.height, aux_extent(camera.width, n),
              aux_extent(camera.height, n)};
+  p.skip = shader::ivec4(0);  // off until a backend sets its pyramid (set_skip_params)
+  for (int l = 0; l < ISOCAST_MAX_LEVELS; ++l) p.skip_grid[l] = shader::ivec4(0);
+  p.skip_offset = shader::ivec4(0);
   p.bricks = {1, 1, 1, 0};
   p.brick_stride = {std::int32_t(d[0]), std::int32_t(d[1]), std::int32_t(d[2]), 0};
   return p;

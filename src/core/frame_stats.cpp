@@ -33,6 +33,16 @@ std::optional<Method> parse_method(const std::string& name) {
   return std::nullopt;
 }
 
+const char* skip_mode_name(SkipMode m) {
+  return m == SkipMode::None ? "none" : "minmax";
+}
+
+std::optional<SkipMode> parse_skip_mode(const std::string& name) {
+  for (SkipMode m : {SkipMode::None, SkipMode::MinMax})
+    if (name == skip_mode_name(m)) return m;
+  return std::nullopt;
+}
+
 const char* backend_name(Backend b) {
   return b == Backend::Cpu ? "cpu" : "gl";
 }
@@ -83,6 +93,10 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   j["grown_pixels"] = s.growth.pixels;
   j["grown_hits"] = s.growth.hits;
   j["growth_rounds"] = s.growth.rounds;
+  j["skip"] = skip_mode_name(s.skip);
+  j["skip_cells_visited"] = s.skip_cells_visited;
+  j["skip_build_ms"] = s.skip_build_ms;
+  j["skip_bytes"] = s.skip_bytes;
   const double pixels = double(s.width) * double(s.height);
   j["samples_per_pixel"] = pixels > 0 ? double(s.samples()) / pixels : 0.0;
   nlohmann::ordered_json classes;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/frame_params.h"
+#include "core/minmax_pyramid.h"
 #include "isocast/error.h"
 #include "isocast/render.h"
 
@@ -41,6 +42,7 @@ void validate_settings(const Volume& volume, const Camera& camera, const RenderS
       throw InputError("the culling footprint must be 2 or 4 texels, got " +
                        std::to_string(s.cull_footprint));
   }
+  if (s.skip == SkipMode::MinMax) check_pyramid_cells(s.skip_cells);
   const double h = resolve_step(volume, s);
   // A crossing's lattice index must fit T's 24 bits: bound the samples of any ray by the box
   // diagonal in mm over the step.

@@ -3,7 +3,7 @@
 #include <chrono>
 
 #include "cpu/methods.h"
-#include "cpu/parallel_tiles.h"
+#include "core/parallel_tiles.h"
 
 namespace isocast::cpu {
 namespace {
@@ -21,6 +21,7 @@ template <class T>
       store_result(frame, x, y, k, PixelClass::Traced);
       c.samples_pass1 += k.g_samples;
       c.shading += k.g_shading;
+      c.cells += k.g_cells;
       c.class_pixels[int(PixelClass::Traced)]++;
       c.class_samples[int(PixelClass::Traced)] += k.g_samples;
     }

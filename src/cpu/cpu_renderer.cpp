@@ -1,8 +1,9 @@
 // The CPU backend: the reference every other backend is diffed against.
 #include <chrono>
 
+#include "core/minmax_pyramid.h"
 #include "cpu/methods.h"
-#include "cpu/parallel_tiles.h"
+#include "core/parallel_tiles.h"
 #include "isocast/adaptive.h"
 
 namespace isocast {
@@ -22,8 +23,16 @@ class CpuRenderer final : public Renderer {
   Frame render(const Volume& volume, const Camera& camera,
                const RenderSettings& settings) override {
     const auto start = std::chrono::steady_clock::now();
-    const cpu::FrameSetup setup = cpu::make_frame_setup(volume, camera, settings);
-    const int threads = cpu::resolve_threads(options_.threads);
+    cpu::FrameSetup setup = cpu::make_frame_setup(volume, camera, settings);
+    const int threads = resolve_threads(options_.threads);
+    // The pyramid lives with the volume: a frame pays for it only when it builds it.
+    std::shared_ptr<const MinMaxPyramid> pyramid;
+    bool built = false;
+    if (settings.skip == SkipMode::MinMax) {
+      pyramid = cached_minmax_pyramid(volume, settings.skip_cells, threads, &built);
+      set_skip_params(setup.params, *pyramid);
+      setup.pyramid = pyramid->words.data();
+    }
 
     Frame frame;
     frame.color = Image<Rgba8>(camera.width, camera.height);
@@ -54,6 +63,7 @@ class CpuRenderer final : public Renderer {
       s.pass1.samples += c.samples_pass1;
       s.pass2.samples += c.samples_pass2;
       s.samples_shading += c.shading;
+      s.skip_cells_visited += c.cells;
       s.rescued_pixels += c.rescued;
       for (int i = 0; i < kPixelClassCount; ++i) {
         s.classes[i].pixels += c.class_pixels[i];
@@ -61,6 +71,11 @@ class CpuRenderer final : public Renderer {
       }
     }
     s.growth = {growth.traced, growth.hits, growth.rounds, times.growth_ms};
+    s.skip = settings.skip;
+    if (pyramid) {
+      s.skip_build_ms = built ? pyramid->build_ms : 0;
+      s.skip_bytes = pyramid->bytes();
+    }
     for (auto l : frame.layer.pixels) s.hit_pixels += l != kMissLayer;
     if (settings.analyze_aux && twopass) {
       // No second processor here to hide it behind pass 2: the frame pays all of it.

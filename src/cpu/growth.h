@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "cpu/methods.h"
-#include "cpu/parallel_tiles.h"
+#include "core/parallel_tiles.h"
 
 namespace isocast::cpu {
 
@@ -108,6 +108,7 @@ class Growth {
     if (k.g_layer >= 0) store_result(frame_, q % w, q / w, k, cls);
     c.samples_pass2 += k.g_samples;
     c.shading += k.g_shading;
+    c.cells += k.g_cells;
     c.class_samples[int(cls)] += k.g_samples;
   }
 

@@ -11,12 +11,14 @@
 
 namespace isocast::cpu {
 
-// The frame for the CPU kernels: what the GL kernels read, and the camera the rays come from.
+// The frame for the CPU kernels: what the GL kernels read, the camera the rays come from, and
+// the volume's min-max pyramid when skipping.
 struct FrameSetup {
   shader::FrameParams params;
   Camera camera;
   Mat3 world_to_index;
   Vec3 volume_origin;
+  const std::uint32_t* pyramid = nullptr;
 };
 
 FrameSetup make_frame_setup(const Volume& volume, const Camera& camera,
@@ -62,15 +64,18 @@ class RayKernel : public RayLattice {
  public:
   RayKernel(const cpu::FrameSetup& setup, const cpu::Sampler<Voxel>& sampler,
             const AuxTexel* t = nullptr)
-      : RayLattice(setup), sampler_(sampler), aux(t) {}
+      : RayLattice(setup), sampler_(sampler), aux(t), pyr(setup.pyramid) {}
 
  private:
   float sample_volume(vec3 p) const { return sampler_.sample(p); }
   const cpu::Sampler<Voxel>& sampler_;
   const AuxTexel* aux;
+  const uint* pyr;  // the min-max pyramid's words, when skipping
 
  public:
 #include "shaders/kernel_ray.glsl"
+#include "shaders/kernel_walk.glsl"
+#include "shaders/kernel_march.glsl"
 #include "shaders/kernel_twopass.glsl"
 };
 

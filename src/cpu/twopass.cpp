@@ -11,7 +11,7 @@
 
 #include "cpu/growth.h"
 #include "cpu/methods.h"
-#include "cpu/parallel_tiles.h"
+#include "core/parallel_tiles.h"
 
 namespace isocast::cpu {
 namespace {
@@ -54,6 +54,7 @@ template <class T>
       aux.at(i, j) = k.make_texel();
       c.samples_pass1 += k.g_samples;
       c.shading += k.g_shading;
+      c.cells += k.g_cells;
     }
 }
 
@@ -96,6 +97,7 @@ template <class T>
           c.rescued += k.c_class == ISOCAST_CLASS_CULLED && k.g_layer >= 0;
           c.samples_pass2 += k.g_samples;
           c.shading += k.g_shading;
+      c.cells += k.g_cells;
           c.class_samples[cls] += k.g_samples;
         }
     }

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/frame_params.h"
+#include "core/minmax_pyramid.h"
 #include "gl/egl_context.h"
 #include "gl/shader_program.h"
 #include "gl/volume_texture.h"
@@ -129,6 +130,10 @@ class GlRenderer final : public Renderer {
     glNamedBufferStorage(counters_, 2 * ISOCAST_COUNTER_COUNT * sizeof(std::uint32_t), nullptr,
                          GL_DYNAMIC_STORAGE_BIT);
     glCreateQueries(GL_TIME_ELAPSED, kQueries, queries_);
+    // What the pyramid's binding holds when skipping is off: the kernels never read it then.
+    const std::uint32_t zero = 0;
+    glCreateBuffers(1, &no_pyramid_);
+    glNamedBufferStorage(no_pyramid_, sizeof zero, &zero, 0);
     context_->release();
   }
 
@@ -137,6 +142,8 @@ class GlRenderer final : public Renderer {
     context_->make_current();
     programs_.clear();
     volume_.texture.reset();
+    if (volume_.pyramid) glDeleteBuffers(1, &volume_.pyramid);
+    glDeleteBuffers(1, &no_pyramid_);
     release_images();
     if (aux_) glDeleteBuffers(1, &aux_);
     if (aux_stage_) glDeleteBuffers(1, &aux_stage_);
@@ -181,6 +188,7 @@ class GlRenderer final : public Renderer {
     job.params.brick_stride = {stride[0], stride[1], stride[2], 0};
     job.aux_width = job.params.image.z;
     job.aux_height = job.params.image.w;
+    const SkipStats skip = pyramid_for(volume, settings, job.params);
     bind_frame(job, vt);
 
     PassTimer timer(queries_, host_timing_);
@@ -212,6 +220,9 @@ class GlRenderer final : public Renderer {
     s.threads = 1;
     s.step = job.params.box_hi.w;
     s.bricks = vt.brick_count();
+    s.skip = settings.skip;
+    s.skip_build_ms = skip.build_ms;
+    s.skip_bytes = skip.bytes;
     if (job.stats) read_counters(s);
     // Pixel counts come from the class image, so they cost the GPU nothing.
     for (auto c : frame.pixel_class.pixels) s.classes[c < kPixelClassCount ? c : 0].pixels++;
@@ -233,11 +244,44 @@ class GlRenderer final : public Renderer {
     // time_ms: the GPU time of the passes plus the host's readback and the analysis wait; not
     // the upload of a new volume nor shader compilation, which happen once.
     s.time_ms = s.pass1.time_ms + s.pass2.time_ms + s.growth.time_ms + read_ms +
-                (s.analysis ? s.analysis->wait_ms : 0);
+                (s.analysis ? s.analysis->wait_ms : 0) + skip.build_ms + skip.upload_ms;
     return frame;
   }
 
  private:
+  // What this frame paid for the pyramid: building it (on the CPU, into the volume's cache) and
+  // uploading it, when the volume did not have them yet.
+  struct SkipStats {
+    double build_ms = 0, upload_ms = 0;
+    std::uint64_t bytes = 0;
+  };
+
+  // The volume's min-max pyramid as a storage buffer, kept with its texture; the frame's skip
+  // fields point into it.
+  SkipStats pyramid_for(const Volume& volume, const RenderSettings& settings, FrameParams& params) {
+    SkipStats st;
+    if (settings.skip != SkipMode::MinMax) {
+      glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_PYRAMID, no_pyramid_);
+      return st;
+    }
+    bool built = false;
+    const auto pyramid = cached_minmax_pyramid(volume, settings.skip_cells, 0, &built);
+    if (built) st.build_ms = pyramid->build_ms;
+    if (!volume_.pyramid || volume_.pyramid_cells != settings.skip_cells) {
+      const auto t0 = Clock::now();
+      if (volume_.pyramid) glDeleteBuffers(1, &volume_.pyramid);
+      glCreateBuffers(1, &volume_.pyramid);
+      glNamedBufferStorage(volume_.pyramid, GLsizeiptr(pyramid->bytes()), pyramid->words.data(), 0);
+      volume_.pyramid_cells = settings.skip_cells;
+      st.upload_ms = ms_since(t0);
+    }
+    set_skip_params(params, *pyramid);
+    params.skip.w = options_.hardware_filtering ? 1 : 0;
+    glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_PYRAMID, volume_.pyramid);
+    st.bytes = pyramid->bytes();
+    return st;
+  }
+
   // One frame's state between its steps.
   struct Job {
     const RenderSettings* settings = nullptr;
@@ -401,6 +445,7 @@ class GlRenderer final : public Renderer {
     s.pass1.samples = counter(ISOCAST_COUNTER_PASS1);
     s.pass2.samples = counter(ISOCAST_COUNTER_PASS2);
     s.samples_shading = counter(ISOCAST_COUNTER_SHADING);
+    s.skip_cells_visited = counter(ISOCAST_COUNTER_CELLS);
     s.growth.pixels = counter(ISOCAST_COUNTER_GROWN);
     for (int c = 0; c < kPixelClassCount; ++c)
       s.classes[c].samples = counter(ISOCAST_COUNTER_CLASS_SAMPLES + c);
@@ -415,6 +460,7 @@ class GlRenderer final : public Renderer {
     if (!volume_.texture || held.get() != &volume.cache() ||
         volume_.brick_size != options_.max_brick_size) {
       volume_.texture.reset();  // free the old one first: two large volumes may not fit together
+      if (volume_.pyramid) glDeleteBuffers(1, &volume_.pyramid), volume_.pyramid = 0;
       volume_.texture = gl::VolumeTexture::upload(volume, options_.max_brick_size);
       volume_.identity = volume.cache_identity();
       volume_.brick_size = options_.max_brick_size;
@@ -443,8 +489,9 @@ class GlRenderer final : public Renderer {
     for (const auto& d : defines) key += d + ";";
     auto it = programs_.find(key);
     if (it == programs_.end()) {
-      std::vector<std::string> files = {"shim.h", "contract.h", "gl_volume.glsl",
-                                        "kernel_lattice.glsl", "kernel_ray.glsl"};
+      std::vector<std::string> files = {"shim.h",         "contract.h",         "gl_volume.glsl",
+                                        "kernel_lattice.glsl", "kernel_ray.glsl", "kernel_walk.glsl",
+                                        "kernel_march.glsl"};
       if (k == Kernel::Pass2) files.push_back("kernel_twopass.glsl");
       files.push_back("raycast.comp");
       it = programs_.emplace(key, gl::ShaderProgram::compute(defines, files)).first;
@@ -501,6 +548,8 @@ class GlRenderer final : public Renderer {
     std::weak_ptr<const VolumeCache> identity;
     int brick_size = 0;
     std::unique_ptr<gl::VolumeTexture> texture;
+    GLuint pyramid = 0;  // the min-max pyramid of cells pyramid_cells, a storage buffer
+    std::vector<int> pyramid_cells;
   };
 
   std::unique_ptr<gl::EglContext> context_;  // first member: destroyed last
@@ -513,6 +562,7 @@ class GlRenderer final : public Renderer {
   static constexpr int kQueries = 2 + ISOCAST_GROWTH_MAX_ROUNDS;
   GLuint params_ = 0, counters_ = 0, aux_ = 0, growth_ = 0, queries_[kQueries] = {};
   GLuint aux_stage_ = 0;  // T's copy for the CPU analysis, mapped at aux_stage_map_
+  GLuint no_pyramid_ = 0;
   void* aux_stage_map_ = nullptr;
   GLsync aux_fence_ = nullptr;
   GLuint color_ = 0, depth_ = 0, layer_ = 0, class_ = 0;

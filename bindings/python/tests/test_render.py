@@ -11,7 +11,7 @@ import pytest
 import isocast
 from conftest import read_png
 
-TIME_KEYS = {"time_ms", "time_pass1_ms", "time_pass2_ms", "time_growth_ms"}
+TIME_KEYS = {"time_ms", "time_pass1_ms", "time_pass2_ms", "time_growth_ms", "skip_build_ms"}
 
 
 def without_times(stats):

@@ -1,4 +1,4 @@
-// Runs a function over the image in square tiles on a few threads; tiles are handed out by an
+// Runs a function over a 2-D range in square tiles on a few threads; tiles are handed out by an
 // atomic counter so threads that finish early take more.
 #pragma once
 
@@ -7,7 +7,7 @@
 #include <thread>
 #include <vector>
 
-namespace isocast::cpu {
+namespace isocast {
 
 inline int resolve_threads(int requested) {
   if (requested > 0) return requested;
@@ -31,4 +31,4 @@ void parallel_tiles(int width, int height, int tile, int threads, F&& f) {
   for (auto& th : pool) th.join();
 }
 
-}  // namespace isocast::cpu
+}  // namespace isocast

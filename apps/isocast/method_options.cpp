@@ -1,0 +1,33 @@
+#include "method_options.h"
+
+#include "isocast/error.h"
+#include "volume_source.h"
+
+namespace isocast::cli {
+
+void add_method_options(CLI::App& app, MethodOptions& o) {
+  app.add_option("--skip", o.skip,
+                 "Empty-space skipping: minmax (the volume's min-max pyramid; the same image) "
+                 "or none (every sample)")
+      ->check(CLI::IsMember({"minmax", "none"}))
+      ->capture_default_str();
+  app.add_option("--skip-cells", o.skip_cells,
+                 "The pyramid's cell sides in voxel cells, finest first, e.g. 4,32 (powers of "
+                 "two, at most 4 levels)");
+}
+
+void apply_method_options(const MethodOptions& o, RenderSettings& s) {
+  s.skip = *parse_skip_mode(o.skip);  // CLI11 checked the name
+  if (o.skip_cells.empty()) return;
+  s.skip_cells.clear();
+  std::size_t p = 0;
+  while (p <= o.skip_cells.size()) {
+    const std::size_t q = std::min(o.skip_cells.find(',', p), o.skip_cells.size());
+    const double v = parse_number(o.skip_cells.substr(p, q - p), "--skip-cells");
+    if (v != int(v)) throw InputError("--skip-cells '" + o.skip_cells + "': give whole numbers");
+    s.skip_cells.push_back(int(v));
+    p = q + 1;
+  }
+}
+
+}  // namespace isocast::cli

@@ -1,0 +1,24 @@
+// Command-line options of the algorithm that render, sequence, view and bench share: how the
+// rays skip empty space.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "isocast/render.h"
+
+namespace isocast::cli {
+
+struct MethodOptions {
+  std::string skip = skip_mode_name(RenderSettings{}.skip);
+  std::string skip_cells;  // "" : the library's default
+};
+
+// Adds --skip minmax|none and --skip-cells S0,S1,... to `app`, writing into `options` (which must
+// outlive the parse).
+void add_method_options(CLI::App& app, MethodOptions& options);
+
+// Sets what the options name in `settings`; InputError for cell sides that are not numbers.
+void apply_method_options(const MethodOptions& options, RenderSettings& settings);
+
+}  // namespace isocast::cli

@@ -1,0 +1,292 @@
+// Empty-space skipping, shared by both backends (algorithm.md §6, docs/design.md): a walk of the
+// ray's lattice through the min-max pyramid, cut into chunks of consecutive samples, each chunk
+// the samples of one cell of some level and known active or not; and the marches that take
+// samples only where they must. Every sample stays on the lattice t_in + k*h, and the result is
+// the march over every sample's, bit for bit.
+//
+// Why it is exact. A cell is active when an isovalue lies in its range (min <= iso <= max over
+// its voxels, widened by 8 ulps for the float rounding of the trilinear lerps); a trilinear
+// sample lies in the range of the cell of its voxel cell, so a sample in an inactive cell is on
+// the side of every isovalue that all of that cell's voxels are on. Float rounding is monotone,
+// so along each axis the computed position of sample k, t_in + k*h and o + d*t in float exactly
+// as the sampler computes them, moves monotonically with k: the samples of a chunk lie in the
+// box of cells spanned by the cells of its first and last sample, computed from those samples'
+// own positions (cell_of), and the walk checks that whole box. A run of inactive chunks is
+// then connected (boxes that touch share voxels), so all its samples are on one side of every
+// isovalue; the march takes the run's first sample (after the active samples before it) and its
+// last one (before the active samples after it) and skips the rest: no crossing can lie
+// between any two of them. The walk's cell stepping is plain float DDA; it only decides where
+// chunks end, never what is skipped.
+//
+// Needs kernel_lattice.glsl and kernel_ray.glsl, and from the backend `pyr`, the pyramid's
+// words (a uint array in GLSL, a pointer in C++).
+
+bool skipping() {
+  return P.skip.x > 0;
+}
+
+// floor and ceil where x >= 0 is all that matters: by truncation, one instruction on both
+// backends (x86-64 before SSE4.1 calls libm for floor). Where rounding makes x slightly
+// negative the result only moves a chunk's end by a sample, which the check covers.
+int floor_pos(float x) {
+  return int(x);
+}
+int ceil_pos(float x) {
+  const int i = int(x);
+  return float(i) < x ? i + 1 : i;
+}
+
+// Componentwise min and max of cell indices, spelled out: GLM's vector forms go through
+// function pointers the compiler does not always inline.
+ivec3 min3(ivec3 a, ivec3 b) {
+  return ivec3(min(a.x, b.x), min(a.y, b.y), min(a.z, b.z));
+}
+ivec3 max3(ivec3 a, ivec3 b) {
+  return ivec3(max(a.x, b.x), max(a.y, b.y), max(a.z, b.z));
+}
+
+// The range of values of cell c of level l, in data units.
+vec2 cell_range(int l, ivec3 c) {
+  const ivec4 g = P.skip_grid[l];
+  const uint cell = (uint(c.z) * uint(g.y) + uint(c.y)) * uint(g.x) + uint(c.x);
+  const uint w = uint(P.skip_offset[l]) + cell * uint(P.skip.z);
+  if (P.skip.y == ISOCAST_RANGE_F32) return vec2(uintBitsToFloat(pyr[w]), uintBitsToFloat(pyr[w + 1u]));
+  const uint v = pyr[w];
+  if (P.skip.y == ISOCAST_RANGE_U16) return vec2(float(v & 0xFFFFu), float(v >> 16));
+  return vec2(float(int(v << 16) >> 16), float(int(v) >> 16));
+}
+
+bool range_active(vec2 r) {
+  const float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // 2^-20: 8 ulps
+  const float lo = r.x - pad;
+  const float hi = r.y + pad;
+  for (int s = 0; s < P.dims.w; ++s) {
+    const float iso = P.iso[s].y;
+    if (iso >= lo && iso <= hi) return true;
+  }
+  return false;
+}
+
+// Whether any cell of level l in the box [a, b] of cells is active.
+bool box_active(int l, ivec3 a, ivec3 b) {
+  if (a.x == b.x && a.y == b.y && a.z == b.z) return range_active(cell_range(l, a));
+  for (int z = a.z; z <= b.z; ++z)
+    for (int y = a.y; y <= b.y; ++y)
+      for (int x = a.x; x <= b.x; ++x)
+        if (range_active(cell_range(l, ivec3(x, y, z)))) return true;
+  return false;
+}
+
+// ---------------------------------------------------------------- the walk
+
+// The walk goes through samples c_k .. c_end (in steps of c_dir, +1 or -1), cell by cell of
+// each level: a float DDA along the ray (forwards: u = t; backwards: u = -t along -d).
+int c_dir = 1;
+int c_k = 0;    // the next sample to put in a chunk
+int c_end = 0;  // the last sample of the walk
+int c_level = 0;
+int c_limit[ISOCAST_MAX_LEVELS];     // the last sample of the current cell of the level above
+vec3 c_umax[ISOCAST_MAX_LEVELS];     // where the ray reaches the cell's next face along each axis
+vec3 c_delta[ISOCAST_MAX_LEVELS];    // u from one face to the next along each axis
+float c_uentry[ISOCAST_MAX_LEVELS];  // where the DDA entered its current cell
+int c_begin = 0;     // the walk's first sample
+bool c_gaps = false;  // consecutive samples may lie more than a voxel apart (a long step)
+float c_inv_h = 1.0f;
+vec3 c_inv_d = vec3(0);            // 1 / the walk's direction (0 where it is 0)
+int c_shift[ISOCAST_MAX_LEVELS];   // log2 of each level's cell side
+
+// The cell of level l whose voxels sample k reads, from the sample's position as the sampler
+// computes it (clamped to the box, truncated to its voxel cell). The texture unit's filter
+// (ISOCAST_HW_LINEAR, P.skip.w) places samples to 1/256 voxel, so there the cell may be the
+// neighbour's: lo and hi bound it.
+int cell_along(float x, float box_hi, int shift, int cells) {
+  return min(int(clamp(x, 0.0f, box_hi)) >> shift, cells - 1);
+}
+void cell_of(int l, int k, ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
+  const vec3 p = ray_at(ray_t(k));
+  const ivec4 g = P.skip_grid[l];
+  const int shift = c_shift[l];
+  lo = ivec3(cell_along(p.x, P.box_hi.x, shift, g.x), cell_along(p.y, P.box_hi.y, shift, g.y),
+             cell_along(p.z, P.box_hi.z, shift, g.z));
+  hi = lo;
+  if (P.skip.w == 0) return;
+  const float blur = 0.00390625f;
+  lo = ivec3(cell_along(p.x - blur, P.box_hi.x, shift, g.x),
+             cell_along(p.y - blur, P.box_hi.y, shift, g.y),
+             cell_along(p.z - blur, P.box_hi.z, shift, g.z));
+  hi = ivec3(cell_along(p.x + blur, P.box_hi.x, shift, g.x),
+             cell_along(p.y + blur, P.box_hi.y, shift, g.y),
+             cell_along(p.z + blur, P.box_hi.z, shift, g.z));
+}
+
+vec3 walk_dir() {
+  return c_dir > 0 ? r_d : -r_d;
+}
+
+// Where the DDA along one axis next reaches a face of a cell of `side` from position x at u,
+// and how far apart those faces are; 3e38 along an axis the ray does not move on.
+vec2 dda_axis(float x, float d, float inv_d, float side, float u) {
+  if (d == 0.0f) return vec2(3.0e38f);
+  const float c = float(int(max(x, 0.0f) * (1.0f / side)));  // the cell it starts in
+  const float bound = (d > 0.0f ? c + 1.0f : c) * side;
+  return vec2(u + max((bound - x) * inv_d, 0.0f), side * abs(inv_d));
+}
+
+// The DDA of level l from u (a point the ray passes). It only guides the walk: what is skipped
+// is checked on the samples' own positions.
+void dda_begin(int l, float u) {
+  const vec3 d = walk_dir();
+  const vec3 p = r_o + d * u;
+  const float side = float(P.skip_grid[l].w);
+  const vec2 x = dda_axis(p.x, d.x, c_inv_d.x, side, u);
+  const vec2 y = dda_axis(p.y, d.y, c_inv_d.y, side, u);
+  const vec2 z = dda_axis(p.z, d.z, c_inv_d.z, side, u);
+  c_umax[l] = vec3(x.x, y.x, z.x);
+  c_delta[l] = vec3(x.y, y.y, z.y);
+  c_uentry[l] = u;
+}
+
+void walk_begin(int k_first, int k_last, int dir) {
+  c_dir = dir;
+  c_k = k_first;
+  c_end = k_last;
+  c_level = P.skip.x - 1;
+  c_limit[c_level] = k_last;
+  c_begin = k_first;
+  const vec3 ad = abs(r_d);
+  c_gaps = max(max(ad.x, ad.y), ad.z) * r_h >= 1.0f;
+  c_inv_h = 1.0f / r_h;
+  const vec3 d = walk_dir();
+  c_inv_d = vec3(d.x != 0.0f ? 1.0f / d.x : 0.0f, d.y != 0.0f ? 1.0f / d.y : 0.0f,
+                 d.z != 0.0f ? 1.0f / d.z : 0.0f);
+  for (int l = 0; l < P.skip.x; ++l) c_shift[l] = findLSB(P.skip_grid[l].w);
+  dda_begin(c_level, float(dir) * ray_t(k_first));
+}
+
+// The last sample (in the walk's direction) at or before u.
+int last_sample_at(float u) {
+  return c_dir > 0 ? floor_pos((u - r_t_in) * c_inv_h) : ceil_pos((-u - r_t_in) * c_inv_h);
+}
+
+// The next chunk: samples ka .. kb (kb in the walk's direction from ka), all inside one cell
+// of the finest level that is active, or inside an inactive box of cells of some level.
+// False when the walk is through.
+bool walk_next(ISOCAST_OUT(int) ka, ISOCAST_OUT(int) kb, ISOCAST_OUT(bool) is_active) {
+  while ((c_end - c_k) * c_dir >= 0) {
+    const int l = c_level;
+    // The DDA moves on to the next cell of this level; a descent starts where this one began.
+    vec3 um = c_umax[l];
+    float u_exit = 0.0f;
+    if (um.x <= um.y && um.x <= um.z) {
+      u_exit = um.x;
+      um.x += c_delta[l].x;
+    } else if (um.y <= um.z) {
+      u_exit = um.y;
+      um.y += c_delta[l].y;
+    } else {
+      u_exit = um.z;
+      um.z += c_delta[l].z;
+    }
+    c_umax[l] = um;
+    const float u_entry = c_uentry[l];
+    c_uentry[l] = u_exit;
+    ISOCAST_COUNT(g_cells);
+    ka = c_k;
+    kb = last_sample_at(u_exit);
+    kb = c_dir > 0 ? min(kb, c_limit[l]) : max(kb, c_limit[l]);
+    if ((kb - ka) * c_dir < 0) continue;  // no sample in this cell
+    ivec3 alo, ahi, blo, bhi;
+    cell_of(l, ka, alo, ahi);
+    cell_of(l, kb, blo, bhi);
+    ivec3 lo = min3(alo, blo);
+    ivec3 hi = max3(ahi, bhi);
+    // Samples a voxel or more apart may read cells that do not touch: the box then reaches
+    // back to the sample before the chunk, so that a run of inactive chunks stays connected.
+    if (c_gaps && ka != c_begin) {
+      ivec3 plo, phi;
+      cell_of(l, ka - c_dir, plo, phi);
+      lo = min3(lo, plo);
+      hi = max3(hi, phi);
+    }
+    const bool act = box_active(l, lo, hi);
+    if (act && l > 0) {  // look closer: this cell's samples, at the next finer level
+      c_limit[l - 1] = kb;
+      c_level = l - 1;
+      dda_begin(l - 1, u_entry);
+      continue;
+    }
+    is_active = act;
+    c_k = kb + c_dir;
+    while (c_level < P.skip.x - 1 && (c_k - c_limit[c_level]) * c_dir > 0) ++c_level;
+    return true;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------- marches over the chunks
+
+// march() with skipping, from sample k (value fk, taken). An active chunk's samples are all
+// taken; of a run of inactive chunks only the first sample (compared with the one before, as
+// the full march compares it) and the last (taken afresh, for the samples after it).
+int march_skipping(int k, float fk, int stop_surface) {
+  if (k + 1 > r_count - 1) return r_count;
+  float prev = fk;
+  int taken = k;  // the last sample taken
+  bool in_run = false;
+  int run_last = k;
+  walk_begin(k + 1, r_count - 1, 1);
+  int ka = 0;
+  int kb = 0;
+  bool is_active = false;
+  while (walk_next(ka, kb, is_active)) {
+    if (!is_active && in_run) {
+      run_last = kb;
+      continue;
+    }
+    int from = ka;
+    int to = kb;
+    if (!is_active) {  // a run begins: its first sample
+      to = ka;
+      in_run = true;
+      run_last = kb;
+    } else if (in_run) {  // a run ends: its last sample, afresh
+      in_run = false;
+      if (run_last > taken) {
+        prev = sample_k(run_last);
+        taken = run_last;
+      }
+    }
+    for (int k2 = max(from, taken + 1); k2 <= to; ++k2) {
+      const float cur = sample_k(k2);
+      if (crossed_any(prev, cur)) {
+        const bool stop = composite_segment(k2, prev, cur, stop_surface);
+        if (stop || ray_done()) return k2;
+      }
+      prev = cur;
+      taken = k2;
+    }
+  }
+  return r_count;
+}
+
+// back_off() further back than its first samples, towards the eye from sample `from` (taken,
+// past the surface): of a run of inactive chunks only its first sample; the rest are on its
+// side, so none of them is the sample before the surface.
+int back_off_skipping(int from, int k_floor, float iso, bool rising, ISOCAST_OUT(float) fk) {
+  if (from - 1 < k_floor) return -1;
+  bool in_run = false;
+  walk_begin(from - 1, k_floor, -1);
+  int ka = 0;
+  int kb = 0;
+  bool is_active = false;
+  while (walk_next(ka, kb, is_active)) {
+    if (!is_active && in_run) continue;
+    in_run = !is_active;
+    const int to = is_active ? kb : ka;
+    for (int k2 = ka; k2 >= to; --k2) {
+      fk = sample_k(k2);
+      if (above(fk, iso) != rising) return k2;
+    }
+  }
+  return -1;
+}
