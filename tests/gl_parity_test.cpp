@@ -34,6 +34,7 @@
 #include "isocast/fidelity.h"
 #include "isocast/io.h"
 #include "isocast/render.h"
+#include "skipping_checks.h"
 #include "test_support.h"
 
 #ifdef ISOCAST_HAS_GL
@@ -45,7 +46,6 @@ namespace {
 constexpr double kMaxHitMissShare = 0.0005;
 constexpr double kMinPsnrDb = 50;
 constexpr double kCountTolerance = 0.001;
-
 
 // One renderer for the whole binary: a context and the compiled programs are reused.
 Renderer* gl_renderer(std::string* why) {
@@ -259,6 +259,60 @@ TEST(GlParity, TransparentLayersMatchTheCpuReference) {
   const BuiltinVolume b = make_builtin("shells", 64);
   for (const CameraParams& p : {view(10, 5, 128), view(60, -20, 112, true)})
     check_methods(*gl, b.volume, b.surfaces, p, "shells 64");
+}
+
+// Skipping on the GL backend: its renders with the pyramid equal its own renders marching every
+// sample, bit for bit (tests/skipping_test.cpp does the same on the CPU): every built-in, rays
+// along the axes, several cell layouts, transparent layers, int8 / uint16 / float data, the
+// texture unit's filter, bricks.
+TEST(GlSkipping, EqualsMarchingEverySampleOnTheGlBackend) {
+  REQUIRE_GL(gl);
+  for (const std::string& name : builtin_names()) {
+    const BuiltinVolume b = make_builtin(name, 37);
+    for (const CameraParams& p : {view(30, 20, 41), view(0, 0, 33, true)}) {
+      test::expect_skip_identical(*gl, b.volume, test::settings_for(b.surfaces), p);
+      for (int n : {1, 3, 8})
+        test::expect_skip_identical(*gl, b.volume,
+                                    test::settings_for(b.surfaces, Method::TwoPass, n), p);
+    }
+  }
+  const BuiltinVolume shells = make_builtin("shells", 33);
+  for (const std::vector<int>& cells : std::vector<std::vector<int>>{{1}, {2, 8}, {8, 64}}) {
+    RenderSettings s = test::settings_for(shells.surfaces, Method::TwoPass, 4, cells);
+    s.refine_iterations = 0;  // the depth is then the secant of the samples around a crossing
+    test::expect_skip_identical(*gl, shells.volume, s, view(45, 35.26439, 40));
+  }
+  for (ScalarType t : {ScalarType::Int8, ScalarType::UInt16, ScalarType::Float32}) {
+    const BuiltinVolume b = make_builtin("blobs", 31);
+    Volume v = Volume::allocate(b.volume.dims(), t);
+    for (std::size_t i = 0; i < v.voxel_count(); ++i) {
+      const float f = b.volume.as<float>()[i];
+      const double q = std::round(std::clamp(double(f) * 40, -100.0, 100.0));
+      if (t == ScalarType::Int8) v.as<std::int8_t>()[i] = std::int8_t(q);
+      if (t == ScalarType::UInt16) v.as<std::uint16_t>()[i] = std::uint16_t(q + 1000);
+      if (t == ScalarType::Float32) v.as<float>()[i] = float(q);
+    }
+    const double offset = t == ScalarType::UInt16 ? 1000 : 0;  // isovalues that voxels take
+    const Rgba half{0.8f, 0.6f, 0.4f, 0.4f}, solid{1, 1, 1, 1};
+    test::expect_skip_identical(
+        *gl, v, test::settings_for({{offset + 5, half}, {offset + 20, solid}}), view(15, 40, 35));
+  }
+}
+
+TEST(GlSkipping, TheTextureFilterAndBricksSkipAsTheyMarch) {
+  REQUIRE_GL(gl);
+  const BuiltinVolume b = make_builtin("torus", 41);
+  RendererOptions o;
+  o.gl.hardware_filtering = true;
+  gl->set_options(o);
+  test::expect_skip_identical(*gl, b.volume, test::settings_for(b.surfaces, Method::TwoPass, 3),
+                              view(20, 60, 40));
+  o.gl.hardware_filtering = false;
+  o.gl.max_brick_size = 16;
+  gl->set_options(o);
+  test::expect_skip_identical(*gl, b.volume, test::settings_for(b.surfaces, Method::TwoPass, 3),
+                              view(20, 60, 40));
+  gl->set_options({});
 }
 
 TEST(GlStats, TheFastPathGivesTheSameImagesWithoutCounters) {
