@@ -54,6 +54,7 @@ void apply_view_file(RenderOptions& o) {
   if (!given("--method")) o.method = method_name(v.method);
   if (!given("--n")) o.n_text = v.n == 0 ? "auto" : std::to_string(v.n);
   if (!given("--no-growth")) o.settings.growth = v.growth;
+  if (!given("--skip")) o.method_options.skip = skip_mode_name(v.skip);
 }
 
 int run(RenderOptions& o) {
@@ -98,20 +99,22 @@ int run(RenderOptions& o) {
               o.out.c_str());
 
   if (o.compare_baseline || !o.diff.empty()) {
-    RenderSettings base = rs;
-    base.method = Method::Baseline;
-    const Frame ref = renderer->render(opened.volume, camera, base);
-    s.comparison = compare_with_baseline(frame, ref);
+    Frame plain;
+    s.comparison = compare_with_baselines(*renderer, opened.volume, camera, rs, frame, &plain);
     const Comparison& c = *s.comparison;
     const Fidelity& f = c.fidelity;
     std::printf(
         "fidelity vs baseline: %llu hit/miss mismatches (%.4f%%), %llu layer mismatches, "
-        "max depth error %.3f steps, PSNR %s dB; speed-up %.2fx samples, %.2fx time\n",
+        "max depth error %.3f steps, PSNR %s dB; speed-up %.2fx samples, %.2fx time",
         static_cast<unsigned long long>(f.hit_miss_mismatch), 100 * f.hit_miss_share(),
         static_cast<unsigned long long>(f.layer_mismatch), f.max_depth_error_steps,
-        std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db).c_str(), c.speedup_samples,
-        c.speedup_time);
-    if (!o.diff.empty()) write_png(o.diff, difference_image(frame, ref));
+        std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db).c_str(), c.plain.samples,
+        c.plain.time);
+    if (c.skipping)
+      std::printf(" (over the skipping baseline %.2fx samples, %.2fx time)", c.skipping->samples,
+                  c.skipping->time);
+    std::printf("\n");
+    if (!o.diff.empty()) write_png(o.diff, difference_image(frame, plain));
   }
   if (!o.stats.empty()) write_text(o.stats, to_json(s) + "\n");
   return 0;

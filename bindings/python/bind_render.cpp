@@ -161,6 +161,13 @@ py::dict stats_dict(const PyFrame& f) {
   return py::module_::import("json").attr("loads")(to_json(f.frame.stats));
 }
 
+// 'minmax' or 'none'.
+SkipMode to_skip_mode(const py::object& v) {
+  const std::string name = py::str(v);
+  if (const std::optional<SkipMode> m = parse_skip_mode(name)) return *m;
+  throw InputError("skip '" + name + "': expected 'minmax' or 'none'");
+}
+
 py::dict fidelity_dict(const Fidelity& f) {
   py::dict d = py::module_::import("json").attr("loads")(to_json(f));
   d["psnr_db"] = f.psnr_db;  // inf rather than JSON's null, for Python's arithmetic
@@ -308,7 +315,8 @@ void bind_render(py::module_& m) {
                              "whole list (settings.surfaces = [...]), appending to it does not "
                              "change the settings.")
       .def(py::init([](std::vector<Surface> surfaces, Method method, int n, int cull_footprint,
-                       double step, int refine_iterations, Rgba background, bool growth) {
+                       double step, int refine_iterations, Rgba background, bool growth,
+                       const py::object& skip, std::vector<int> skip_cells) {
              RenderSettings s;
              s.surfaces = std::move(surfaces);
              s.method = method;
@@ -318,12 +326,15 @@ void bind_render(py::module_& m) {
              s.refine_iterations = refine_iterations;
              s.background = background;
              s.growth = growth;
+             s.skip = to_skip_mode(skip);
+             s.skip_cells = std::move(skip_cells);
              return s;
            }),
            py::arg("surfaces") = std::vector<Surface>{}, py::arg("method") = defaults.method,
            py::arg("n") = defaults.n, py::arg("cull_footprint") = defaults.cull_footprint,
            py::arg("step") = defaults.step, py::arg("refine_iterations") = defaults.refine_iterations,
-           py::arg("background") = defaults.background, py::arg("growth") = defaults.growth)
+           py::arg("background") = defaults.background, py::arg("growth") = defaults.growth,
+           py::arg("skip") = skip_mode_name(defaults.skip), py::arg("skip_cells") = defaults.skip_cells)
       .def_readwrite("surfaces", &RenderSettings::surfaces,
                      "List of Surface, front to back order "
                      "does not matter.")
@@ -341,7 +352,14 @@ void bind_render(py::module_& m) {
                      "Bisection steps inside the crossing step.")
       .def_readwrite("background", &RenderSettings::background, "(r, g, b, a) in 0..1.")
       .def_readwrite("shading", &RenderSettings::shading,
-                     "Shading coefficients (copied in and out).");
+                     "Shading coefficients (copied in and out).")
+      .def_property(
+          "skip", [](const RenderSettings& s) { return std::string(skip_mode_name(s.skip)); },
+          [](RenderSettings& s, const py::object& v) { s.skip = to_skip_mode(v); },
+          "'minmax' (skip what the volume's min-max pyramid proves empty; the same image) or "
+          "'none' (march every sample).")
+      .def_readwrite("skip_cells", &RenderSettings::skip_cells,
+                     "The pyramid's cell sides in voxel cells, finest first (powers of two).");
 
   py::class_<PyFrame>(m, "Frame",
                       "A rendered frame. The image properties are numpy views into the frame "
@@ -608,6 +626,10 @@ draws pass 2.)")
       .def_readwrite("method", &SavedView::method, "Method.Baseline or Method.TwoPass.")
       .def_readwrite("n", &SavedView::n, "Two-pass n in 1..64, or 0 for the adaptive n.")
       .def_readwrite("growth", &SavedView::growth, "Two-pass growth on or off.")
+      .def_property(
+          "skip", [](const SavedView& v) { return std::string(skip_mode_name(v.skip)); },
+          [](SavedView& v, const py::object& s) { v.skip = to_skip_mode(s); },
+          "'minmax' or 'none' (RenderSettings.skip).")
       .def("to_json", &view_to_json, "The view file's JSON text.");
   m.def("read_view", &read_view_file, py::arg("path"),
         "Reads a view file; InputError naming the file and the key for a bad one.");

@@ -13,9 +13,21 @@ namespace isocast {
 // `step` converts depth differences to lattice steps. Frames must have the same size.
 Fidelity compare_frames(const Frame& test, const Frame& reference, double step);
 
-// `test` against `baseline`, the plain baseline of the same view: the fidelity, what the
-// baseline cost, and the speed-ups (baseline / test, in samples and in time).
-Comparison compare_with_baseline(const Frame& test, const Frame& baseline);
+// What `baseline` cost against `test`, a render of the same view (baseline / test, in samples
+// and in time).
+Speedup speedup_over(const Frame& test, const Frame& baseline);
+
+// `test` against `plain`, the plain baseline of the same view (skip none): the fidelity and the
+// speed-up over it; `skipping`, when given, the skipping baseline's speed-up too.
+Comparison compare_with_baseline(const Frame& test, const Frame& plain,
+                                 const Frame* skipping = nullptr);
+
+// Renders the baselines of `frame`'s view with `renderer` (`settings` as the frame was made,
+// the method set to the baseline): the plain one, the reference, and, when `settings` skip, the
+// skipping one; compares `frame` with them. `plain_out`, when given, receives the plain frame.
+Comparison compare_with_baselines(Renderer& renderer, const Volume& volume, const Camera& camera,
+                                  const RenderSettings& settings, const Frame& frame,
+                                  Frame* plain_out = nullptr);
 
 // The paper's Fig. 6 e-g: black where equal, colour differences amplified by `gain`, hit/miss
 // mismatches in magenta and layer mismatches in yellow.

@@ -54,12 +54,20 @@ struct Fidelity {
   }
 };
 
-// A frame compared with the baseline: its fidelity and what the baseline cost.
-struct Comparison {
-  Fidelity fidelity;
+// What a baseline of the same view cost, and how much less this frame did (baseline / frame).
+struct Speedup {
   std::uint64_t baseline_samples = 0;
   double baseline_time_ms = 0;
-  double speedup_samples = 0, speedup_time = 0;  // baseline / this frame
+  double samples = 0, time = 0;
+};
+
+// A frame compared with the baselines of the same view: its fidelity against the plain
+// baseline (every sample marched), its speed-up over it, and, when rendered, over the skipping
+// baseline (RenderSettings::skip, the fair one).
+struct Comparison {
+  Fidelity fidelity;
+  Speedup plain;
+  std::optional<Speedup> skipping;
 };
 
 // Volume samples (trilinear fetches) spent finding crossings, marching and refining, and the

@@ -21,6 +21,7 @@ struct SavedView {
   Method method = Method::Baseline;
   int n = 4;           // two-pass reduction factor in 1..64; 0: adaptive (`--n auto`)
   bool growth = true;  // two-pass growth (RenderSettings::growth)
+  SkipMode skip = RenderSettings{}.skip;  // empty-space skipping (RenderSettings::skip)
 };
 
 // The view as JSON text (every key written). Colours keep their float values exactly.

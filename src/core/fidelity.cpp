@@ -48,14 +48,41 @@ Fidelity compare_frames(const Frame& test, const Frame& ref, double step) {
   return f;
 }
 
-Comparison compare_with_baseline(const Frame& test, const Frame& baseline) {
-  Comparison c;
-  c.fidelity = compare_frames(test, baseline, baseline.stats.step);
-  c.baseline_samples = baseline.stats.samples();
-  c.baseline_time_ms = baseline.stats.time_ms;
+Speedup speedup_over(const Frame& test, const Frame& baseline) {
+  Speedup s;
+  s.baseline_samples = baseline.stats.samples();
+  s.baseline_time_ms = baseline.stats.time_ms;
   const std::uint64_t samples = test.stats.samples();
-  c.speedup_samples = samples ? double(c.baseline_samples) / double(samples) : 0.0;
-  c.speedup_time = test.stats.time_ms > 0 ? c.baseline_time_ms / test.stats.time_ms : 0.0;
+  s.samples = samples ? double(s.baseline_samples) / double(samples) : 0.0;
+  s.time = test.stats.time_ms > 0 ? s.baseline_time_ms / test.stats.time_ms : 0.0;
+  return s;
+}
+
+Comparison compare_with_baseline(const Frame& test, const Frame& plain, const Frame* skipping) {
+  Comparison c;
+  c.fidelity = compare_frames(test, plain, plain.stats.step);
+  c.plain = speedup_over(test, plain);
+  if (skipping) c.skipping = speedup_over(test, *skipping);
+  return c;
+}
+
+Comparison compare_with_baselines(Renderer& renderer, const Volume& volume, const Camera& camera,
+                                  const RenderSettings& settings, const Frame& frame,
+                                  Frame* plain_out) {
+  RenderSettings base = settings;
+  base.method = Method::Baseline;
+  base.analyze_aux = false;
+  base.skip = SkipMode::None;
+  Frame plain = renderer.render(volume, camera, base);
+  Comparison c;
+  if (settings.skip == SkipMode::MinMax) {
+    base.skip = SkipMode::MinMax;
+    const Frame skipping = renderer.render(volume, camera, base);
+    c = compare_with_baseline(frame, plain, &skipping);
+  } else {
+    c = compare_with_baseline(frame, plain);
+  }
+  if (plain_out) *plain_out = std::move(plain);
   return c;
 }
 

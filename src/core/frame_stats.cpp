@@ -121,10 +121,15 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   if (s.comparison) {
     const Comparison& c = *s.comparison;
     nlohmann::ordered_json f = fidelity_json(c.fidelity);
-    f["baseline_samples"] = c.baseline_samples;
-    f["baseline_time_ms"] = c.baseline_time_ms;
-    f["speedup_samples"] = c.speedup_samples;
-    f["speedup_time"] = c.speedup_time;
+    f["baseline_samples"] = c.plain.baseline_samples;
+    f["baseline_time_ms"] = c.plain.baseline_time_ms;
+    f["speedup_samples"] = c.plain.samples;
+    f["speedup_time"] = c.plain.time;
+    if (c.skipping)
+      f["vs_skip"] = {{"baseline_samples", c.skipping->baseline_samples},
+                      {"baseline_time_ms", c.skipping->baseline_time_ms},
+                      {"speedup_samples", c.skipping->samples},
+                      {"speedup_time", c.skipping->time}};
     j["fidelity"] = f;
   }
   return j;

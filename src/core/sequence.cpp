@@ -87,12 +87,8 @@ std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& 
       f = renderer.render(*volume, camera, s);
     }
     rec.stats = f.stats;
-    if (options.compare_baseline) {
-      RenderSettings base = s;
-      base.method = Method::Baseline;
-      base.analyze_aux = false;
-      rec.stats.comparison = compare_with_baseline(f, renderer.render(*volume, camera, base));
-    }
+    if (options.compare_baseline)
+      rec.stats.comparison = compare_with_baselines(renderer, *volume, camera, s, f);
     if (options.on_frame) options.on_frame(rec, f);
     out.push_back(std::move(rec));
   }
@@ -119,7 +115,8 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
   o << "frame,iso,azimuth,zoom,n,next_n,S,lone,tooth,samples,samples_pass1,samples_pass2,"
        "time_ms,time_pass1_ms,time_pass2_ms,time_growth_ms,grown_hits,analysis_ms,analysis_wait_ms,"
        "hit_miss,layer_mismatch,"
-       "psnr_db,baseline_samples,baseline_time_ms\n";
+       "psnr_db,baseline_samples,baseline_time_ms,skip_baseline_samples,skip_baseline_time_ms,"
+       "skip_build_ms,skip_cells_visited\n";
   for (const auto& f : frames) {
     const FrameStats& s = f.stats;
     const AnalysisStats a = s.analysis.value_or(AnalysisStats{});
@@ -131,7 +128,10 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
       << s.growth.hits << "," << a.cpu_ms << "," << a.wait_ms << ","
       << c.fidelity.hit_miss_mismatch << "," << c.fidelity.layer_mismatch << ","
       << (std::isinf(c.fidelity.psnr_db) ? 999.0 : c.fidelity.psnr_db) << ","
-      << c.baseline_samples << "," << c.baseline_time_ms << "\n";
+      << c.plain.baseline_samples << "," << c.plain.baseline_time_ms << ","
+      << (c.skipping ? c.skipping->baseline_samples : 0) << ","
+      << (c.skipping ? c.skipping->baseline_time_ms : 0) << "," << s.skip_build_ms << ","
+      << s.skip_cells_visited << "\n";
   }
   return o.str();
 }

@@ -155,6 +155,7 @@ std::string view_to_json(const SavedView& v) {
   j["method"] = method_name(v.method);
   j["n"] = v.n == 0 ? Json("auto") : Json(v.n);
   j["growth"] = v.growth;
+  j["skip"] = skip_mode_name(v.skip);
   return j.dump(2) + "\n";
 }
 
@@ -203,6 +204,12 @@ SavedView view_from_json(const std::string& text, const std::string& origin) {
       v.n = n->get<int>();
   }
   r.boolean("growth", v.growth);
+  std::string skip = skip_mode_name(v.skip);
+  r.string("skip", skip);
+  if (const std::optional<SkipMode> m = parse_skip_mode(skip))
+    v.skip = *m;
+  else
+    r.fail("skip", "'" + skip + "': expected minmax or none");
   r.reject_unknown();
   return v;
 }

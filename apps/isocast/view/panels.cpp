@@ -72,6 +72,9 @@ void method_section(ViewerState& state) {
   }
   ImGui::Checkbox("growth", &v.growth);
   ImGui::EndDisabled();
+  bool skip = v.skip == SkipMode::MinMax;
+  ImGui::Checkbox("skip empty space (min-max pyramid, the same image)", &skip);
+  v.skip = skip ? SkipMode::MinMax : SkipMode::None;
   const char* current = overlay_label(state.overlay);
   if (ImGui::BeginCombo("overlay", current)) {
     for (Overlay o : kOverlays)
@@ -127,6 +130,9 @@ void frame_section(const PanelInputs& in) {
     if (s->growth.rounds > 0)
       ImGui::Text("growth: %llu pixels found in %d rounds",
                   static_cast<unsigned long long>(s->growth.hits), s->growth.rounds);
+    if (s->skip == SkipMode::MinMax)
+      ImGui::Text("skipping: %.3g cells visited, pyramid %.1f KiB%s", double(s->skip_cells_visited),
+                  double(s->skip_bytes) / 1024.0, s->skip_build_ms > 0 ? " (built this frame)" : "");
     ImGui::Text("%.3g samples, %.2f per pixel", double(s->samples()),
                 double(s->samples()) / (double(s->width) * s->height));
     if (s->analysis)

@@ -46,6 +46,10 @@ Script::Script(const std::string& text) {
       const std::optional<Method> m = parse_method(value);
       if (!m) bad("expected baseline or twopass");
       s.method = *m;
+    } else if (s.key == "skip") {
+      const std::optional<SkipMode> m = parse_skip_mode(value);
+      if (!m) bad("expected minmax or none");
+      s.skip = *m;
     } else if (s.key == "n") {
       s.a = value == "auto" ? 0 : number(value, item);
       if (s.a < 0 || s.a > kMaxN || s.a != std::floor(s.a) || (s.a == 0 && value != "auto"))
@@ -58,8 +62,8 @@ Script::Script(const std::string& text) {
     } else if (s.key == "screenshot" || s.key == "save-view" || s.key == "load-view") {
       s.text = value;
     } else if (s.key != "quit") {
-      bad("unknown step; the steps are frames, orbit, zoom, method, n, overlay, screenshot, "
-          "save-view, load-view, quit");
+      bad("unknown step; the steps are frames, orbit, zoom, method, skip, n, overlay, "
+          "screenshot, save-view, load-view, quit");
     }
     steps_.push_back(std::move(s));
   }
@@ -84,6 +88,8 @@ bool Script::advance(ViewerState& state) {
     c.zoom = std::clamp(c.zoom * s.a, 0.01, 1000.0);
   } else if (s.key == "method") {
     state.view.method = s.method;
+  } else if (s.key == "skip") {
+    state.view.skip = s.skip;
   } else if (s.key == "n") {
     state.view.n = int(s.a);
   } else if (s.key == "overlay") {

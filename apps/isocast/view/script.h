@@ -26,6 +26,7 @@ class Script {
     double a = 0, b = 0;    // orbit's angles, zoom's factor, frames' count, n (0: auto)
     Overlay overlay = Overlay::Image;
     Method method = Method::Baseline;
+    SkipMode skip = SkipMode::MinMax;
   };
   std::vector<Step> steps_;
   std::size_t next_ = 0;

@@ -13,6 +13,7 @@ ViewFrame ViewRenderer::render(const Volume& volume, const SavedView& view, Over
   rs.surfaces = view.surfaces;
   rs.method = view.method;
   rs.growth = view.growth;
+  rs.skip = view.skip;
   ViewFrame out;
   if (view.method == Method::TwoPass && view.n == 0) {
     out.frame = adaptive_.render(volume, camera, rs);
@@ -21,10 +22,9 @@ ViewFrame ViewRenderer::render(const Volume& volume, const SavedView& view, Over
     out.frame = renderer_->render(volume, camera, rs);
   }
   if (overlay == Overlay::Difference) {
-    rs.method = Method::Baseline;
-    out.baseline =
-        view.method == Method::Baseline ? out.frame : renderer_->render(volume, camera, rs);
-    out.frame.stats.comparison = compare_with_baseline(out.frame, *out.baseline);
+    out.baseline.emplace();
+    out.frame.stats.comparison =
+        compare_with_baselines(*renderer_, volume, camera, rs, out.frame, &*out.baseline);
   }
   out.picture = overlay_image(out.frame, out.baseline ? &*out.baseline : nullptr, overlay);
   return out;

@@ -109,7 +109,7 @@ def _method(method):
 def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=0.0, zoom=1.0,
            fov=30.0, orthographic=False, method="twopass", n=5, step=0.0, cull_footprint=4,
            refine_iterations=6, background=(0, 0, 0), threads=0, backend="cpu", auto_frames=8,
-           growth=True):
+           growth=True, skip="minmax"):
     """Renders one view of `volume` as `isocast render` does, and returns the Frame.
 
     volume: a Volume, or a BuiltinVolume (its own surfaces are the default).
@@ -119,6 +119,8 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
     view: 'anterior', 'posterior', 'left', 'right', 'superior', 'inferior' or None; azimuth and
       elevation (degrees) then turn from it, as the CLI's --view, --azimuth, --elevation.
     zoom, fov, orthographic: the orbit camera (CameraParams).
+    skip: 'minmax' (skip what the volume's min-max pyramid proves empty: the same image, fewer
+      samples) or 'none' (march every sample), as the CLI's --skip.
     method: 'twopass' or 'baseline' (or a Method); n, cull_footprint, growth: two-pass
       parameters (growth=False: the paper's two passes alone, as the CLI's --no-growth).
       n='auto': the adaptive controller, settling over up to `auto_frames` frames of this view
@@ -159,7 +161,7 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
     settings = RenderSettings(
         surfaces=surfaces, method=Method.TwoPass if auto else _method(method), n=4 if auto else n,
         cull_footprint=cull_footprint, step=step, refine_iterations=refine_iterations,
-        background=bg if len(bg) == 4 else bg + (1.0,), growth=growth)
+        background=bg if len(bg) == 4 else bg + (1.0,), growth=growth, skip=skip)
     renderer = _renderer(backend, threads)
     if not auto:
         return renderer.render(volume, params, settings)

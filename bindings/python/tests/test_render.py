@@ -296,3 +296,30 @@ def test_gl_bricks_render_the_same(sphere):
         np.testing.assert_array_equal(getattr(a, image), getattr(b, image))
     with pytest.raises(isocast.InputError, match="max_brick_size"):
         isocast.make_gl_renderer(max_brick_size=1)
+
+
+def test_skipping_draws_the_same_frame_with_fewer_samples(sphere):
+    frames = {skip: isocast.render(sphere, size=(48, 40), method="twopass", n=3, skip=skip)
+              for skip in ("none", "minmax")}
+    np.testing.assert_array_equal(frames["none"].color, frames["minmax"].color)
+    np.testing.assert_array_equal(frames["none"].depth, frames["minmax"].depth)
+    assert frames["minmax"].stats["skip"] == "minmax" and frames["none"].stats["skip"] == "none"
+    assert frames["minmax"].stats["samples"] * 2 < frames["none"].stats["samples"]
+    s = isocast.RenderSettings(skip="none", skip_cells=[2, 8])
+    assert s.skip == "none" and s.skip_cells == [2, 8]
+    assert isocast.RenderSettings().skip == "minmax"
+    with pytest.raises(isocast.InputError, match="skip"):
+        isocast.RenderSettings(skip="fast")
+
+
+def test_modified_makes_the_pyramid_again(sphere):
+    a = np.zeros((20, 20, 20), np.float32)
+    vol = isocast.Volume.from_numpy(a)
+    surfaces = [isocast.Surface(0.5, (1, 1, 1))]
+    first = isocast.render(vol, iso=surfaces, size=(24, 24), backend="cpu", method="baseline")
+    assert first.stats["hit_pixels"] == 0
+    a[8:12, 8:12, 8:12] = 1.0  # in place, through the view the Volume wraps
+    vol.modified()
+    second = isocast.render(vol, iso=surfaces, size=(24, 24), backend="cpu", method="baseline")
+    assert second.stats["hit_pixels"] > 0
+    assert second.stats["skip_build_ms"] > 0  # the pyramid was built again
