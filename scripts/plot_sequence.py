@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Plots an `isocast sequence --csv` file: n, S and frame time over the sequence, and the
-hit/miss mismatches against the baseline of each frame. Uses Debian's python3-matplotlib.
+"""Plots an `isocast sequence --csv` file: n, S and frame time over the sequence (beside the
+plain and the skipping baselines), and the wrong pixels against the plain baseline of each frame
+(hit/miss drawn inside them). Uses Debian's python3-matplotlib.
 
     scripts/plot_sequence.py SEQUENCE.csv OUT.png [--title TEXT]
 """
@@ -32,17 +33,22 @@ def main():
     axes[1].plot(frame, col("S"), color="tab:orange")
     axes[1].set_ylabel("S (lone+tooth)")
     axes[2].plot(frame, col("time_ms"), label="two-pass", color="tab:green")
-    if any(float(r["baseline_time_ms"]) > 0 for r in rows):
-        axes[2].plot(frame, col("baseline_time_ms"), label="baseline", color="tab:gray")
+    for key, label, color in (("baseline_time_ms", "plain baseline", "tab:gray"),
+                              ("skip_baseline_time_ms", "skipping baseline", "tab:purple")):
+        if any(float(r.get(key) or 0) > 0 for r in rows):
+            axes[2].plot(frame, col(key), label=label, color=color)
     axes[2].set_ylabel("frame ms")
     axes[2].legend(loc="upper right")
-    mismatches = col("hit_miss")
-    axes[3].bar(frame, mismatches, color="tab:red")
-    axes[3].set_ylabel("hit/miss px")
-    if not any(mismatches):  # an empty panel would look like a missing plot
+    wrong, hit_miss = col("wrong_pixels"), col("hit_miss")
+    axes[3].bar(frame, wrong, color="tab:red", label="wrong pixels")
+    axes[3].bar(frame, hit_miss, color="tab:brown", label="of them hit/miss")
+    axes[3].set_ylabel("wrong px")
+    if not any(wrong):  # an empty panel would look like a missing plot
         axes[3].set_ylim(0, 1)
-        axes[3].text(0.5, 0.5, "no hit/miss mismatch in any frame", ha="center", va="center",
+        axes[3].text(0.5, 0.5, "no wrong pixel in any frame", ha="center", va="center",
                      transform=axes[3].transAxes)
+    else:
+        axes[3].legend(loc="upper right")
     axes[3].set_xlabel("frame")
     fig.suptitle(a.title or a.csv)
     fig.tight_layout()

@@ -61,9 +61,12 @@ namespace isocast::shader {
 #define ISOCAST_COUNTER_PASS2 1
 #define ISOCAST_COUNTER_SHADING 2
 #define ISOCAST_COUNTER_GROWN 3          // pixels growth marched
-#define ISOCAST_COUNTER_CELLS 4          // walk steps of the skipping marches
-#define ISOCAST_COUNTER_CLASS_SAMPLES 5  // + pixel class (pass 2 and growth)
-#define ISOCAST_COUNTER_COUNT (5 + ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_CELLS 4          // walk steps of the skipping marches and the beams
+#define ISOCAST_COUNTER_CERTIFIED 5      // pixels started past their entry by a certificate
+#define ISOCAST_COUNTER_CORRECTED 6      // pixels whose T prediction the certificate refused
+#define ISOCAST_COUNTER_CLASS_SAMPLES 7  // + pixel class (pass 2 and growth)
+#define ISOCAST_COUNTER_FALLBACK (7 + ISOCAST_CLASS_COUNT)  // + class: marched from the entry
+#define ISOCAST_COUNTER_COUNT (7 + 2 * ISOCAST_CLASS_COUNT)
 
 // ---------------------------------------------------------------- T's packed texels
 // A crossing: bits 0..23 the lattice index k of the first sample past it, bit 24 rising,
@@ -86,6 +89,12 @@ namespace isocast::shader {
 #define ISOCAST_RANGE_U16 0
 #define ISOCAST_RANGE_I16 1
 #define ISOCAST_RANGE_F32 2
+// FrameParams::skip.w flags: the marches skip (else the pyramid serves certification alone);
+// samples come from the texture unit's filter (placed to 1/256 voxel).
+#define ISOCAST_SKIP_MARCHES 1
+#define ISOCAST_SKIP_FILTERED 2
+// ... and the walks look down to voxel cells, whose ranges come from their 8 voxels.
+#define ISOCAST_SKIP_VOXELS 4
 
 // ---------------------------------------------------------------- growth's buffer
 // Growth's storage buffer starts with these words, reset before every round: the hits of the
@@ -117,12 +126,16 @@ struct FrameParams {
   ivec4 image;         // width, height, T width, T height
   ivec4 bricks;        // GL bricked variant: bricks per axis (x fastest in the brick index)
   ivec4 brick_stride;  // GL bricked variant: brick b of an axis starts at voxel b * stride
-  // Empty-space skipping (kernel_walk.glsl). skip: x levels of the min-max pyramid (0: off),
-  // y its range format (ISOCAST_RANGE_*), z words per cell. skip_grid[l]: xyz cells per axis,
-  // w the cell side in voxel cells. skip_offset: the first word of each level.
+  // Empty-space skipping (kernel_walk.glsl). skip: x levels of the min-max pyramid (0: none),
+  // y its range format (ISOCAST_RANGE_*), z words per cell, w flags (ISOCAST_SKIP_*).
+  // skip_grid[l]: xyz cells per axis, w the cell side in voxel cells. skip_offset: the first
+  // word of each level.
   ivec4 skip;
   ivec4 skip_grid[ISOCAST_MAX_LEVELS];
   ivec4 skip_offset;
+  // Certified two-pass (kernel_certify.glsl): x, y bound the distance t of every sample of every
+  // ray of the frame (world mm; the volume's bounding sphere); z 1 to certify, 0 not.
+  vec4 beam;
 };
 
 // One texel of the auxiliary image T (storage buffer, std430): everything pass 2 reads, and
@@ -133,6 +146,9 @@ struct AuxTexel {
   uint header;  // see ISOCAST_HEADER_*
   float t_in;   // the ray's lattice origin: crossing k lies at t_in + k*h
   uint crossings[ISOCAST_MAX_CROSSINGS];  // see ISOCAST_CROSSING_*
+  // Certified two-pass: no ray of the pixels of the cell this texel starts (texels i..i+1,
+  // j..j+1) has a sample in an active cell before this distance; +inf: none anywhere.
+  float beam;
 };
 
 #ifdef __cplusplus

@@ -100,6 +100,29 @@ float sample_volume(vec3 p) {
 #endif
 }
 
+// The least and largest of voxel cell c's 8 voxels, as sample_volume reads them there (the far
+// neighbours clamped; through the atlas when bricked; normalized on the filtered path).
+vec2 voxel_range(ivec3 c) {
+  const ivec3 c1 = ivec3(c.x + 1 < P.dims.x ? c.x + 1 : c.x, c.y + 1 < P.dims.y ? c.y + 1 : c.y,
+                         c.z + 1 < P.dims.z ? c.z + 1 : c.z);
+#ifdef ISOCAST_BRICKED
+  const ivec3 o = atlas_offset(c);
+#else
+  const ivec3 o = ivec3(0);
+#endif
+  float lo = uintBitsToFloat(0x7F800000u);
+  float hi = -lo;
+  for (int v = 0; v < 8; ++v) {
+    const ivec3 q = ivec3((v & 1) != 0 ? c1.x : c.x, (v & 2) != 0 ? c1.y : c.y,
+                          (v & 4) != 0 ? c1.z : c.z);
+    const float f = fetch(q + o);
+    if (isnan(f)) return vec2(-uintBitsToFloat(0x7F800000u), uintBitsToFloat(0x7F800000u));
+    lo = min(lo, f);
+    hi = max(hi, f);
+  }
+  return vec2(lo, hi);
+}
+
 // ---------------------------------------------------------------- counters (stats variant)
 
 #ifdef ISOCAST_STATS

@@ -23,6 +23,36 @@ vec3 ray_at(float t) {
   return p;
 }
 
+// The ray through the centre of pixel (px, py) in float from the frame, per Camera::ray: origin
+// and direction in index space, and the unit world direction. The GL backend's rays; both
+// backends' beams of rays (kernel_certify.glsl).
+void camera_ray(float px, float py, ISOCAST_OUT(vec3) o, ISOCAST_OUT(vec3) d,
+                ISOCAST_OUT(vec3) dir_world) {
+  ISOCAST_PRECISE const float sx = (px + 0.5f) * P.screen.x + P.screen.y;
+  ISOCAST_PRECISE const float sy = (py + 0.5f) * P.screen.z + P.screen.w;
+  const vec3 eye = vec3(P.eye.x, P.eye.y, P.eye.z);
+  const vec3 forward = vec3(P.forward.x, P.forward.y, P.forward.z);
+  const vec3 right = vec3(P.right.x, P.right.y, P.right.z);
+  const vec3 up = vec3(P.up.x, P.up.y, P.up.z);
+  const vec3 world_forward = vec3(P.world_forward.x, P.world_forward.y, P.world_forward.z);
+  if (P.config.y != 0) {
+    ISOCAST_PRECISE const vec3 origin = eye + right * sx + up * sy;
+    o = origin;
+    d = forward;
+    dir_world = world_forward;
+  } else {
+    // |forward + right*sx + up*sy| = sqrt(1 + sx^2 + sy^2): the basis is orthonormal.
+    ISOCAST_PRECISE const float inv_len = 1.0f / sqrt(1.0f + sx * sx + sy * sy);
+    const vec3 world_right = vec3(P.world_right.x, P.world_right.y, P.world_right.z);
+    const vec3 world_up = vec3(P.world_up.x, P.world_up.y, P.world_up.z);
+    ISOCAST_PRECISE const vec3 dir = (forward + right * sx + up * sy) * inv_len;
+    ISOCAST_PRECISE const vec3 dw = (world_forward + world_right * sx + world_up * sy) * inv_len;
+    o = eye;
+    d = dir;
+    dir_world = dw;
+  }
+}
+
 // The lattice of the ray (r_o, r_d, step r_h): the slab test against the box of voxel centres,
 // in float on both backends. Leaves r_count = 0 when the ray misses the box.
 void clip_ray() {

@@ -190,5 +190,6 @@ AuxTexel make_texel() {
   t.t_in = r_t_in;
   for (int c = 0; c < ISOCAST_MAX_CROSSINGS; ++c)
     t.crossings[c] = c < g_crossing_count ? g_crossings[c] : 0u;
+  t.beam = inf_float();  // certified two-pass sets it (kernel_beam.glsl)
   return t;
 }

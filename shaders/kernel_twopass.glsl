@@ -1,8 +1,9 @@
 // The decisions of the two-pass method (algorithm.md §2; docs/design.md), shared by both
 // backends: T's packed texels, the predicted start, the crossing-sequence comparison, the cell
-// classification with the 4x4 footprint's poke band, and the search of an inner or outline
-// pixel. Needs kernel_ray.glsl, and from the backend `aux`, T's texels (an AuxTexel array in
-// GLSL, a pointer in C++), with P.image.zw its size.
+// classification with the 4x4 footprint's poke band, the search of an inner or outline pixel
+// (the paper's method), and the certified search that starts at the cell's beam depth
+// (kernel_beam.glsl). Needs kernel_march.glsl, and from the backend `aux`, T's texels (an
+// AuxTexel array in GLSL, a pointer in C++), with P.image.zw its size.
 
 // ---------------------------------------------------------------- T
 
@@ -187,4 +188,43 @@ void search_pixel(int cls) {
     search_inner();
   else
     search_from_nearest();
+}
+
+// ---------------------------------------------------------------- the pixel's search, certified
+
+uint g_certified = 0u;  // this pixel started past its entry, or was culled, by the certificate
+uint g_corrected = 0u;  // T's prediction for this pixel was refused by the certificate
+
+// Pass 2 of pixel (x, y) in cell (i, j), on the ray the backend has set, after
+// classify_cell(i, j): starts where the cell's beam is certified and marches with skipping to
+// the end. Returns the pixel's class (ISOCAST_CLASS_CULLED when the beam is empty).
+int search_certified(int i, int j, int x, int y) {
+  const float depth = aux[texel_index(i, j)].beam;
+  const int t_class = pixel_class(x, y, i, j);
+  g_certified = 0u;
+  g_corrected = 0u;
+  if (isinf(depth)) {
+    g_certified = 1u;
+    return ISOCAST_CLASS_CULLED;
+  }
+  // T's own start for this pixel, which it would have taken uncertified: the refused ones are
+  // the surfaces T did not see (a culled cell, or a surface in front of its prediction).
+  if (t_class == ISOCAST_CLASS_CULLED)
+    g_corrected = 1u;
+  else if (crossing_t(c_nearest, aux[c_nearest].crossings[0]) - 2.0f * r_h > depth)
+    g_corrected = 1u;
+  const int cls = t_class == ISOCAST_CLASS_CULLED ? ISOCAST_CLASS_OUTLINE : t_class;
+  if (r_count <= 0) return cls;
+  const int k0 = floor_pos((depth - r_t_in) / r_h) - 1;
+  if (k0 >= r_count) {  // the whole ray before the certified depth: it meets nothing
+    g_certified = 1u;
+    return cls;
+  }
+  if (k0 <= 0) {
+    march_all();
+    return cls;
+  }
+  g_certified = 1u;
+  march(k0, sample_k(k0), -1);
+  return cls;
 }

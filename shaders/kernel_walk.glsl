@@ -19,10 +19,11 @@
 // chunks end, never what is skipped.
 //
 // Needs kernel_lattice.glsl and kernel_ray.glsl, and from the backend `pyr`, the pyramid's
-// words (a uint array in GLSL, a pointer in C++).
+// words (a uint array in GLSL, a pointer in C++), and `vec2 voxel_range(ivec3 c)`, the least and
+// largest of voxel cell c's 8 voxels as the sampler reads them.
 
 bool skipping() {
-  return P.skip.x > 0;
+  return P.skip.x > 0 && (P.skip.w & ISOCAST_SKIP_MARCHES) != 0;
 }
 
 // floor and ceil where x >= 0 is all that matters: by truncation, one instruction on both
@@ -45,7 +46,7 @@ ivec3 max3(ivec3 a, ivec3 b) {
   return ivec3(max(a.x, b.x), max(a.y, b.y), max(a.z, b.z));
 }
 
-// The range of values of cell c of level l, in data units.
+// The range of values of cell c of pyramid level l, in data units.
 vec2 cell_range(int l, ivec3 c) {
   const ivec4 g = P.skip_grid[l];
   const uint cell = (uint(c.z) * uint(g.y) + uint(c.y)) * uint(g.x) + uint(c.x);
@@ -56,25 +57,50 @@ vec2 cell_range(int l, ivec3 c) {
   return vec2(float(int(v << 16) >> 16), float(int(v) >> 16));
 }
 
-bool range_active(vec2 r) {
+// Whether an isovalue lies in the range r; `data` says r is in data units (the pyramid's), else
+// in the sampler's (a voxel cell's corners as the sampler reads them).
+bool range_active(vec2 r, bool data) {
   const float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // 2^-20: 8 ulps
   const float lo = r.x - pad;
   const float hi = r.y + pad;
+  bool any = false;
   for (int s = 0; s < P.dims.w; ++s) {
-    const float iso = P.iso[s].y;
-    if (iso >= lo && iso <= hi) return true;
+    const float iso = data ? P.iso[s].y : P.iso[s].x;
+    any = any || (iso >= lo && iso <= hi);
   }
-  return false;
+  return any;
 }
 
-// Whether any cell of level l in the box [a, b] of cells is active.
-bool box_active(int l, ivec3 a, ivec3 b) {
-  if (a.x == b.x && a.y == b.y && a.z == b.z) return range_active(cell_range(l, a));
-  for (int z = a.z; z <= b.z; ++z)
-    for (int y = a.y; y <= b.y; ++y)
-      for (int x = a.x; x <= b.x; ++x)
-        if (range_active(cell_range(l, ivec3(x, y, z)))) return true;
-  return false;
+// ---------------------------------------------------------------- walk levels
+
+// The walks step through levels of cells: level 0 the voxel cells, whose ranges are those of
+// their 8 voxels (voxel_range, from the backend), used when ISOCAST_SKIP_VOXELS is set; levels
+// 1 .. P.skip.x the pyramid's, finest first.
+int level_top() {
+  return P.skip.x;
+}
+int level_bottom() {
+  return (P.skip.w & ISOCAST_SKIP_VOXELS) != 0 ? 0 : 1;
+}
+// Cells per axis (xyz) and the cell side in voxel cells (w) of level wl.
+ivec4 level_grid(int wl) {
+  if (wl > 0) return P.skip_grid[wl - 1];
+  return ivec4(max(P.dims.x - 1, 1), max(P.dims.y - 1, 1), max(P.dims.z - 1, 1), 1);
+}
+bool level_active(int wl, ivec3 c) {
+  return wl > 0 ? range_active(cell_range(wl - 1, c), true) : range_active(voxel_range(c), false);
+}
+
+// Whether any cell of level wl in the box [a, b] of cells is active. Like range_active, without a
+// return inside a loop (see beam_depth).
+bool box_active(int wl, ivec3 a, ivec3 b) {
+  if (a.x == b.x && a.y == b.y && a.z == b.z) return level_active(wl, a);  // the common case
+  bool any = false;
+  for (int z = a.z; z <= b.z && !any; ++z)
+    for (int y = a.y; y <= b.y && !any; ++y)
+      for (int x = a.x; x <= b.x && !any; ++x)
+        any = level_active(wl, ivec3(x, y, z));
+  return any;
 }
 
 // ---------------------------------------------------------------- the walk
@@ -85,31 +111,38 @@ int c_dir = 1;
 int c_k = 0;    // the next sample to put in a chunk
 int c_end = 0;  // the last sample of the walk
 int c_level = 0;
-int c_limit[ISOCAST_MAX_LEVELS];     // the last sample of the current cell of the level above
-vec3 c_umax[ISOCAST_MAX_LEVELS];     // where the ray reaches the cell's next face along each axis
-vec3 c_delta[ISOCAST_MAX_LEVELS];    // u from one face to the next along each axis
-float c_uentry[ISOCAST_MAX_LEVELS];  // where the DDA entered its current cell
-int c_begin = 0;     // the walk's first sample
+int c_limit[ISOCAST_MAX_LEVELS + 1];     // the last sample of the current cell of the level above
+vec3 c_umax[ISOCAST_MAX_LEVELS + 1];     // where the ray reaches the cell's next face per axis
+vec3 c_delta[ISOCAST_MAX_LEVELS + 1];    // u from one face to the next along each axis
+float c_uentry[ISOCAST_MAX_LEVELS + 1];  // where the DDA entered its current cell
+int c_begin = 0;      // the walk's first sample
 bool c_gaps = false;  // consecutive samples may lie more than a voxel apart (a long step)
 float c_inv_h = 1.0f;
-vec3 c_inv_d = vec3(0);            // 1 / the walk's direction (0 where it is 0)
-int c_shift[ISOCAST_MAX_LEVELS];   // log2 of each level's cell side
+vec3 c_o = vec3(0);  // the DDA's ray: c_o + c_dv * u
+vec3 c_dv = vec3(0);
+vec3 c_inv_d = vec3(0);                // 1 / c_dv (0 where it is 0)
+int c_shift[ISOCAST_MAX_LEVELS + 1];   // log2 of each level's cell side
 
-// The cell of level l whose voxels sample k reads, from the sample's position as the sampler
+void set_shifts() {
+  c_shift[0] = 0;
+  for (int l = 1; l <= P.skip.x; ++l) c_shift[l] = findLSB(P.skip_grid[l - 1].w);
+}
+
+// The cell of level wl whose voxels sample k reads, from the sample's position as the sampler
 // computes it (clamped to the box, truncated to its voxel cell). The texture unit's filter
-// (ISOCAST_HW_LINEAR, P.skip.w) places samples to 1/256 voxel, so there the cell may be the
-// neighbour's: lo and hi bound it.
+// (ISOCAST_HW_LINEAR, ISOCAST_SKIP_FILTERED) places samples to 1/256 voxel, so there the cell
+// may be the neighbour's: lo and hi bound it.
 int cell_along(float x, float box_hi, int shift, int cells) {
   return min(int(clamp(x, 0.0f, box_hi)) >> shift, cells - 1);
 }
-void cell_of(int l, int k, ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
+void cell_of(int wl, int k, ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
   const vec3 p = ray_at(ray_t(k));
-  const ivec4 g = P.skip_grid[l];
-  const int shift = c_shift[l];
+  const ivec4 g = level_grid(wl);
+  const int shift = c_shift[wl];
   lo = ivec3(cell_along(p.x, P.box_hi.x, shift, g.x), cell_along(p.y, P.box_hi.y, shift, g.y),
              cell_along(p.z, P.box_hi.z, shift, g.z));
   hi = lo;
-  if (P.skip.w == 0) return;
+  if ((P.skip.w & ISOCAST_SKIP_FILTERED) == 0) return;
   const float blur = 0.00390625f;
   lo = ivec3(cell_along(p.x - blur, P.box_hi.x, shift, g.x),
              cell_along(p.y - blur, P.box_hi.y, shift, g.y),
@@ -117,10 +150,6 @@ void cell_of(int l, int k, ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
   hi = ivec3(cell_along(p.x + blur, P.box_hi.x, shift, g.x),
              cell_along(p.y + blur, P.box_hi.y, shift, g.y),
              cell_along(p.z + blur, P.box_hi.z, shift, g.z));
-}
-
-vec3 walk_dir() {
-  return c_dir > 0 ? r_d : -r_d;
 }
 
 // Where the DDA along one axis next reaches a face of a cell of `side` from position x at u,
@@ -132,34 +161,58 @@ vec2 dda_axis(float x, float d, float inv_d, float side, float u) {
   return vec2(u + max((bound - x) * inv_d, 0.0f), side * abs(inv_d));
 }
 
-// The DDA of level l from u (a point the ray passes). It only guides the walk: what is skipped
-// is checked on the samples' own positions.
-void dda_begin(int l, float u) {
-  const vec3 d = walk_dir();
-  const vec3 p = r_o + d * u;
-  const float side = float(P.skip_grid[l].w);
+// The ray the DDA follows (it only guides the walks: what is skipped is checked elsewhere).
+void dda_ray(vec3 o, vec3 d) {
+  c_o = o;
+  c_dv = d;
+  c_inv_d = vec3(d.x != 0.0f ? 1.0f / d.x : 0.0f, d.y != 0.0f ? 1.0f / d.y : 0.0f,
+                 d.z != 0.0f ? 1.0f / d.z : 0.0f);
+}
+
+// The DDA's next face at level wl: where it leaves its current cell (the smallest of c_umax),
+// stepping it into the next one.
+float dda_step(int wl) {
+  vec3 um = c_umax[wl];
+  float u_exit = 0.0f;
+  if (um.x <= um.y && um.x <= um.z) {
+    u_exit = um.x;
+    um.x += c_delta[wl].x;
+  } else if (um.y <= um.z) {
+    u_exit = um.y;
+    um.y += c_delta[wl].y;
+  } else {
+    u_exit = um.z;
+    um.z += c_delta[wl].z;
+  }
+  c_umax[wl] = um;
+  return u_exit;
+}
+
+// The DDA of level wl from u (a point the ray passes).
+void dda_begin(int wl, float u) {
+  const vec3 d = c_dv;
+  const vec3 p = c_o + d * u;
+  const float side = float(level_grid(wl).w);
   const vec2 x = dda_axis(p.x, d.x, c_inv_d.x, side, u);
   const vec2 y = dda_axis(p.y, d.y, c_inv_d.y, side, u);
   const vec2 z = dda_axis(p.z, d.z, c_inv_d.z, side, u);
-  c_umax[l] = vec3(x.x, y.x, z.x);
-  c_delta[l] = vec3(x.y, y.y, z.y);
-  c_uentry[l] = u;
+  c_umax[wl] = vec3(x.x, y.x, z.x);
+  c_delta[wl] = vec3(x.y, y.y, z.y);
+  c_uentry[wl] = u;
 }
 
 void walk_begin(int k_first, int k_last, int dir) {
   c_dir = dir;
   c_k = k_first;
   c_end = k_last;
-  c_level = P.skip.x - 1;
+  c_level = level_top();
   c_limit[c_level] = k_last;
   c_begin = k_first;
   const vec3 ad = abs(r_d);
   c_gaps = max(max(ad.x, ad.y), ad.z) * r_h >= 1.0f;
   c_inv_h = 1.0f / r_h;
-  const vec3 d = walk_dir();
-  c_inv_d = vec3(d.x != 0.0f ? 1.0f / d.x : 0.0f, d.y != 0.0f ? 1.0f / d.y : 0.0f,
-                 d.z != 0.0f ? 1.0f / d.z : 0.0f);
-  for (int l = 0; l < P.skip.x; ++l) c_shift[l] = findLSB(P.skip_grid[l].w);
+  dda_ray(r_o, dir > 0 ? r_d : -r_d);
+  set_shifts();
   dda_begin(c_level, float(dir) * ray_t(k_first));
 }
 
@@ -172,22 +225,11 @@ int last_sample_at(float u) {
 // of the finest level that is active, or inside an inactive box of cells of some level.
 // False when the walk is through.
 bool walk_next(ISOCAST_OUT(int) ka, ISOCAST_OUT(int) kb, ISOCAST_OUT(bool) is_active) {
+  const int bottom = level_bottom();
   while ((c_end - c_k) * c_dir >= 0) {
     const int l = c_level;
     // The DDA moves on to the next cell of this level; a descent starts where this one began.
-    vec3 um = c_umax[l];
-    float u_exit = 0.0f;
-    if (um.x <= um.y && um.x <= um.z) {
-      u_exit = um.x;
-      um.x += c_delta[l].x;
-    } else if (um.y <= um.z) {
-      u_exit = um.y;
-      um.y += c_delta[l].y;
-    } else {
-      u_exit = um.z;
-      um.z += c_delta[l].z;
-    }
-    c_umax[l] = um;
+    const float u_exit = dda_step(l);
     const float u_entry = c_uentry[l];
     c_uentry[l] = u_exit;
     ISOCAST_COUNT(g_cells);
@@ -209,7 +251,7 @@ bool walk_next(ISOCAST_OUT(int) ka, ISOCAST_OUT(int) kb, ISOCAST_OUT(bool) is_ac
       hi = max3(hi, phi);
     }
     const bool act = box_active(l, lo, hi);
-    if (act && l > 0) {  // look closer: this cell's samples, at the next finer level
+    if (act && l > bottom) {  // look closer: this cell's samples, at the next finer level
       c_limit[l - 1] = kb;
       c_level = l - 1;
       dda_begin(l - 1, u_entry);
@@ -217,7 +259,7 @@ bool walk_next(ISOCAST_OUT(int) ka, ISOCAST_OUT(int) kb, ISOCAST_OUT(bool) is_ac
     }
     is_active = act;
     c_k = kb + c_dir;
-    while (c_level < P.skip.x - 1 && (c_k - c_limit[c_level]) * c_dir > 0) ++c_level;
+    while (c_level < level_top() && (c_k - c_limit[c_level]) * c_dir > 0) ++c_level;
     return true;
   }
   return false;

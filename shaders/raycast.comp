@@ -6,22 +6,10 @@
 
 layout(local_size_x = ISOCAST_LOCAL_SIZE, local_size_y = ISOCAST_LOCAL_SIZE) in;
 
-// The ray through the centre of pixel (px, py), in index space, per Camera::ray. The CPU builds
-// it in double and rounds once; here it is float throughout (a few ulps apart).
+// The ray through the centre of pixel (px, py), built in float from the frame
+// (kernel_lattice.glsl camera_ray); the CPU builds its rays in double and rounds once.
 void make_ray(float px, float py) {
-  precise const float sx = (px + 0.5) * P.screen.x + P.screen.y;
-  precise const float sy = (py + 0.5) * P.screen.z + P.screen.w;
-  if (P.config.y != 0) {
-    r_o = P.eye.xyz + P.right.xyz * sx + P.up.xyz * sy;
-    r_d = P.forward.xyz;
-    r_dir_world = P.world_forward.xyz;
-  } else {
-    // |forward + right*sx + up*sy| = sqrt(1 + sx^2 + sy^2): the basis is orthonormal.
-    precise const float inv_len = 1.0 / sqrt(1.0 + sx * sx + sy * sy);
-    r_o = P.eye.xyz;
-    r_d = (P.forward.xyz + P.right.xyz * sx + P.up.xyz * sy) * inv_len;
-    r_dir_world = (P.world_forward.xyz + P.world_right.xyz * sx + P.world_up.xyz * sy) * inv_len;
-  }
+  camera_ray(px, py, r_o, r_d, r_dir_world);
   r_h = P.box_hi.w;
   clip_ray();
 }
@@ -97,7 +85,11 @@ void main() {
     reset_result();
     make_ray(float(n * t.x), float(n * t.y));
     march_all();
-    aux[uint(t.y) * uint(P.image.z) + uint(t.x)] = make_texel();
+    AuxTexel texel = make_texel();
+    // Certified: the beam of the cell this texel starts, when it has pixels.
+    if (P.beam.z != 0.0 && n * t.x < P.image.x && n * t.y < P.image.y)
+      texel.beam = beam_depth(t.x, t.y);
+    aux[uint(t.y) * uint(P.image.z) + uint(t.x)] = texel;
     count_add(ISOCAST_COUNTER_PASS1, g_samples);
     count_add(ISOCAST_COUNTER_SHADING, g_shading);
     count_add(ISOCAST_COUNTER_CELLS, g_cells);
@@ -122,20 +114,29 @@ void main() {
       store_growth_state(p, 0, texel_hit(t));
     } else {
       classify_cell(i, j);
-      const int cls = pixel_class(p.x, p.y, i, j);
       reset_result();
       int searched = ISOCAST_NOT_SEARCHED;
-      if (cls != ISOCAST_CLASS_CULLED) {
+      int cls = ISOCAST_CLASS_CULLED;
+      if (P.beam.z != 0.0) {
         make_ray(float(p.x), float(p.y));
-        search_pixel(cls);
-        searched = g_k_first;
+        cls = search_certified(i, j, p.x, p.y);
+        count_add(ISOCAST_COUNTER_CERTIFIED, g_certified);
+        count_add(ISOCAST_COUNTER_CORRECTED, g_corrected);
+        if (g_certified == 0u) count_add(ISOCAST_COUNTER_FALLBACK + cls, 1u);
+      } else {
+        cls = pixel_class(p.x, p.y, i, j);
+        if (cls != ISOCAST_CLASS_CULLED) {
+          make_ray(float(p.x), float(p.y));
+          search_pixel(cls);
+          searched = g_k_first;
+        }
       }
       store_pixel(p, finalize_rgba8(), g_depth, g_layer, cls);
       store_growth_state(p, searched, g_layer >= 0);
       count_add(ISOCAST_COUNTER_PASS2, g_samples);
       count_add(ISOCAST_COUNTER_CLASS_SAMPLES + cls, g_samples);
       count_add(ISOCAST_COUNTER_SHADING, g_shading);
-    count_add(ISOCAST_COUNTER_CELLS, g_cells);
+      count_add(ISOCAST_COUNTER_CELLS, g_cells);
     }
   }
   counters_end();

@@ -332,14 +332,16 @@ TEST(SkippingWalk, InactiveChunksHoldOnlySamplesInInactiveCells) {
   std::mt19937 rng(14);
   std::uniform_real_distribution<double> jitter(-1e-6, 1e-6);
   std::uint64_t chunks = 0, inactive = 0;
-  for (int c = 0; c < 6; ++c) {
-    CameraParams p = view(c * 60.0, c % 2 ? 0 : 30, 32, c < 3);
-    if (c < 3) p.apply(std::array{ViewPreset::Anterior, ViewPreset::Left, ViewPreset::Superior}[c]);
+  for (int c = 0; c < 12; ++c) {
+    CameraParams p = view(c * 60.0, c % 2 ? 0 : 30, 32, c % 6 < 3);
+    if (c % 6 < 3)
+      p.apply(std::array{ViewPreset::Anterior, ViewPreset::Left, ViewPreset::Superior}[c % 6]);
     Camera cam = make_orbit_camera(v, p);
     cam.forward = normalize(cam.forward + Vec3{jitter(rng), jitter(rng), jitter(rng)});
     RenderSettings s = test::settings_for(surfaces, Method::Baseline, 1, cells);
+    s.skip_voxels = c >= 6;  // the walk down to voxel cells, and without it
     cpu::FrameSetup setup = cpu::make_frame_setup(v, cam, s);
-    set_skip_params(setup.params, pyr);
+    set_skip_params(setup.params, pyr, s);
     setup.pyramid = pyr.words.data();
     cpu::RayKernel<float> k(setup, sampler);
     for (int y = 0; y < 32; ++y)
@@ -359,9 +361,9 @@ TEST(SkippingWalk, InactiveChunksHoldOnlySamplesInInactiveCells) {
           ++inactive;
           for (int s2 = ka; s2 <= kb; ++s2) {
             shader::ivec3 lo, hi;
-            k.cell_of(0, s2, lo, hi);
-            ASSERT_FALSE(k.range_active(k.cell_range(0, lo)))
-                << "sample " << s2 << " of an inactive chunk reads an active cell";
+            k.cell_of(0, s2, lo, hi);  // its voxel cell
+            ASSERT_FALSE(k.level_active(0, lo))
+                << "sample " << s2 << " of an inactive chunk reads an active voxel cell";
           }
         }
         ASSERT_EQ(next, k.r_count) << "the chunks cover the whole ray";

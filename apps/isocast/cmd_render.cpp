@@ -104,11 +104,15 @@ int run(RenderOptions& o) {
     const Comparison& c = *s.comparison;
     const Fidelity& f = c.fidelity;
     std::printf(
-        "fidelity vs baseline: %llu hit/miss mismatches (%.4f%%), %llu layer mismatches, "
-        "max depth error %.3f steps, PSNR %s dB; speed-up %.2fx samples, %.2fx time",
-        static_cast<unsigned long long>(f.hit_miss_mismatch), 100 * f.hit_miss_share(),
-        static_cast<unsigned long long>(f.layer_mismatch), f.max_depth_error_steps,
-        std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db).c_str(), c.plain.samples,
+        "fidelity vs baseline: %llu wrong pixels (%.4f%%; %llu hit/miss, %llu layer, %llu too deep, "
+        "%llu colour over 2/255; max depth error %.3f steps, PSNR %s dB); speed-up %.2fx "
+        "samples, %.2fx time",
+        static_cast<unsigned long long>(f.wrong_pixels), 100 * f.wrong_share,
+        static_cast<unsigned long long>(f.hit_miss_mismatch),
+        static_cast<unsigned long long>(f.layer_mismatch),
+        static_cast<unsigned long long>(f.depth_mismatch),
+        static_cast<unsigned long long>(f.pixels_over_2), f.max_depth_error_steps,
+        std::isinf(f.psnr_db) ? "inf" : number_text(f.psnr_db).c_str(), c.plain.samples,
         c.plain.time);
     if (c.skipping)
       std::printf(" (over the skipping baseline %.2fx samples, %.2fx time)", c.skipping->samples,

@@ -71,12 +71,12 @@ int run(SequenceCliOptions& o) {
   if (!o.frames_dir.empty()) std::filesystem::create_directories(o.frames_dir);
   opts.on_frame = [&](const SequenceFrame& r, const Frame& f) {
     const double s = r.stats.analysis ? r.stats.analysis->aux.s : 0;
-    const std::uint64_t hit_miss =
-        r.stats.comparison ? r.stats.comparison->fidelity.hit_miss_mismatch : 0;
-    std::fprintf(stderr, "\rframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu samples  hit/miss %llu ",
+    const std::uint64_t wrong =
+        r.stats.comparison ? r.stats.comparison->fidelity.wrong_pixels : 0;
+    std::fprintf(stderr, "\rframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu samples  wrong %llu ",
                  r.index + 1, o.frames, r.stats.n, s, r.stats.time_ms,
                  static_cast<unsigned long long>(r.stats.samples()),
-                 static_cast<unsigned long long>(hit_miss));
+                 static_cast<unsigned long long>(wrong));
     if (!o.frames_dir.empty()) {
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%04d.png", r.index);
@@ -89,12 +89,13 @@ int run(SequenceCliOptions& o) {
   std::fprintf(stderr, "\n");
   const SequenceSummary sum = summarize(frames);
   std::printf(
-      "%s %s, %d frames %s, n=%s (mean %.2f): %.0f ms total, %llu samples, hit/miss "
-      "mismatches %llu total, %llu in the worst frame\n",
+      "%s %s, %d frames %s, n=%s (mean %.2f): %.0f ms total, %llu samples, wrong pixels "
+      "%llu total, %llu in the worst frame (hit/miss %llu total)\n",
       opened.volume.source.c_str(), o.kind.c_str(), o.frames, o.size.c_str(), o.n_text.c_str(),
       sum.mean_n, sum.time_ms, static_cast<unsigned long long>(sum.samples),
-      static_cast<unsigned long long>(sum.hit_miss_total),
-      static_cast<unsigned long long>(sum.hit_miss_worst));
+      static_cast<unsigned long long>(sum.wrong_total),
+      static_cast<unsigned long long>(sum.wrong_worst),
+      static_cast<unsigned long long>(sum.hit_miss_total));
   if (!o.csv.empty()) write_text(o.csv, sequence_csv(frames));
   if (!o.json.empty()) write_text(o.json, sequence_json(frames, o.kind, o.n_text) + "\n");
   return 0;

@@ -11,13 +11,26 @@ void add_method_options(CLI::App& app, MethodOptions& o) {
                  "or none (every sample)")
       ->check(CLI::IsMember({"minmax", "none"}))
       ->capture_default_str();
+  app.add_option("--skip-voxels", o.skip_voxels,
+                 "Inside an active cell, also skip the voxel cells whose 8 voxels cannot hold "
+                 "a crossing: on or off")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   app.add_option("--skip-cells", o.skip_cells,
                  "The pyramid's cell sides in voxel cells, finest first, e.g. 4,32 (powers of "
                  "two, at most 4 levels)");
+  app.add_option("--certify", o.certify,
+                 "Two-pass: on starts each pixel where the pyramid proves its cell's rays empty "
+                 "(the baseline's image, bit for bit); off trusts T as the paper does (faster "
+                 "at large n, may lose thin structures)")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
 }
 
 void apply_method_options(const MethodOptions& o, RenderSettings& s) {
   s.skip = *parse_skip_mode(o.skip);  // CLI11 checked the name
+  s.skip_voxels = o.skip_voxels == "on";
+  s.certify = o.certify == "on";
   if (o.skip_cells.empty()) return;
   s.skip_cells.clear();
   std::size_t p = 0;

@@ -1,5 +1,5 @@
 // Command-line options of the algorithm that render, sequence, view and bench share: how the
-// rays skip empty space.
+// rays skip empty space and whether two-pass certifies its starts.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -12,9 +12,11 @@ namespace isocast::cli {
 struct MethodOptions {
   std::string skip = skip_mode_name(RenderSettings{}.skip);
   std::string skip_cells;  // "" : the library's default
+  std::string skip_voxels = RenderSettings{}.skip_voxels ? "on" : "off";
+  std::string certify = RenderSettings{}.certify ? "on" : "off";
 };
 
-// Adds --skip minmax|none and --skip-cells S0,S1,... to `app`, writing into `options` (which must
+// Adds --skip minmax|none, --skip-voxels, --skip-cells S0,S1,... and --certify on|off to `app`, writing into `options` (which must
 // outlive the parse).
 void add_method_options(CLI::App& app, MethodOptions& options);
 

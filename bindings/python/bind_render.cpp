@@ -316,7 +316,8 @@ void bind_render(py::module_& m) {
                              "change the settings.")
       .def(py::init([](std::vector<Surface> surfaces, Method method, int n, int cull_footprint,
                        double step, int refine_iterations, Rgba background, bool growth,
-                       const py::object& skip, std::vector<int> skip_cells) {
+                       const py::object& skip, std::vector<int> skip_cells, bool skip_voxels,
+                       bool certify) {
              RenderSettings s;
              s.surfaces = std::move(surfaces);
              s.method = method;
@@ -328,13 +329,16 @@ void bind_render(py::module_& m) {
              s.growth = growth;
              s.skip = to_skip_mode(skip);
              s.skip_cells = std::move(skip_cells);
+             s.skip_voxels = skip_voxels;
+             s.certify = certify;
              return s;
            }),
            py::arg("surfaces") = std::vector<Surface>{}, py::arg("method") = defaults.method,
            py::arg("n") = defaults.n, py::arg("cull_footprint") = defaults.cull_footprint,
            py::arg("step") = defaults.step, py::arg("refine_iterations") = defaults.refine_iterations,
            py::arg("background") = defaults.background, py::arg("growth") = defaults.growth,
-           py::arg("skip") = skip_mode_name(defaults.skip), py::arg("skip_cells") = defaults.skip_cells)
+           py::arg("skip") = skip_mode_name(defaults.skip), py::arg("skip_cells") = defaults.skip_cells,
+           py::arg("skip_voxels") = defaults.skip_voxels, py::arg("certify") = defaults.certify)
       .def_readwrite("surfaces", &RenderSettings::surfaces,
                      "List of Surface, front to back order "
                      "does not matter.")
@@ -359,7 +363,13 @@ void bind_render(py::module_& m) {
           "'minmax' (skip what the volume's min-max pyramid proves empty; the same image) or "
           "'none' (march every sample).")
       .def_readwrite("skip_cells", &RenderSettings::skip_cells,
-                     "The pyramid's cell sides in voxel cells, finest first (powers of two).");
+                     "The pyramid's cell sides in voxel cells, finest first (powers of two).")
+      .def_readwrite("skip_voxels", &RenderSettings::skip_voxels,
+                     "Inside an active cell, also skip voxel cells whose 8 voxels cannot hold a "
+                     "crossing (the same image).")
+      .def_readwrite("certify", &RenderSettings::certify,
+                     "Two-pass: start each pixel where the pyramid proves its cell's rays empty "
+                     "(the baseline's image, bit for bit); False trusts T as the paper does.");
 
   py::class_<PyFrame>(m, "Frame",
                       "A rendered frame. The image properties are numpy views into the frame "

@@ -29,7 +29,7 @@ struct BuiltinVolume {
   std::vector<Capsule> features;
 };
 
-// sphere, torus, shells, filaments, blobs, noise, metaballs
+// sphere, torus, shells, filaments, blobs, noise, ribs, metaballs
 const std::vector<std::string>& builtin_names();
 // `size` voxels along each axis. Throws InputError for an unknown name (listing the known ones).
 // `time` animates the volumes that move (metaballs: one period is time 0..1); the others ignore it.

@@ -30,7 +30,8 @@ Comparison compare_with_baselines(Renderer& renderer, const Volume& volume, cons
                                   Frame* plain_out = nullptr);
 
 // The paper's Fig. 6 e-g: black where equal, colour differences amplified by `gain`, hit/miss
-// mismatches in magenta and layer mismatches in yellow.
+// mismatches in magenta, layer mismatches in yellow, and pixels of the same surface more than a
+// step (the reference's) too deep or too near in cyan.
 Image<Rgba8> difference_image(const Frame& test, const Frame& reference, float gain = 8);
 
 // The paper's Fig. 4: culled blue (with texel rays that missed), outline red, layer change

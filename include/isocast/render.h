@@ -49,10 +49,18 @@ struct RenderSettings {
   // skipped, round after round (src/cpu/growth.h), so every silhouette T saw ends where the
   // baseline's does; the pixels it marches get the baseline's result bit for bit.
   bool growth = true;
+  // Two-pass, certified (docs/design.md): every pixel starts where the min-max pyramid proves
+  // that no ray of its cell of T can have met a surface yet, and marches to its end; the image
+  // is the baseline's bit for bit at every n. Off: the paper's method, whose starts come from T
+  // alone (lossy where a surface lies between T's rays; growth then applies).
+  bool certify = true;
   SkipMode skip = SkipMode::MinMax;
   // The pyramid's cell sides in voxel cells, finest first: powers of two, each larger than the
   // one before, at most 4 levels (docs/design.md gives the measured choice).
   std::vector<int> skip_cells = {4, 32};
+  // Inside an active cell of the pyramid the walks look down to voxel cells, whose 8 voxels
+  // show whether a crossing can be there at all.
+  bool skip_voxels = true;
   double step = 0;            // world mm between samples; 0: half the smallest voxel spacing
   int refine_iterations = 6;  // bisection steps inside the crossing step
   Rgba background{0, 0, 0, 1};
@@ -71,6 +79,12 @@ void validate_settings(const Volume& volume, const Camera& camera, const RenderS
 // The sample step the settings resolve to for this volume (InputError when it is not positive
 // and finite, or under 1/64 of the smallest voxel spacing).
 double resolve_step(const Volume& volume, const RenderSettings& settings);
+
+// Whether the settings' frame needs the volume's min-max pyramid: to skip, or to certify.
+bool needs_pyramid(const RenderSettings& settings);
+// Whether a two-pass frame of these settings runs growth: only uncertified (certified frames
+// lose nothing to find again).
+bool runs_growth(const RenderSettings& settings);
 
 inline constexpr float kMissDepth = std::numeric_limits<float>::infinity();  // no hit
 inline constexpr std::int8_t kMissLayer = -1;

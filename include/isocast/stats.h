@@ -37,11 +37,18 @@ struct AuxAnalysis {
 };
 
 // A render against the plain baseline of the same camera, size and step (compare_frames).
+// The headline is wrong_pixels: every pixel that is not the baseline's, whatever the reason;
+// the rest are its parts.
 struct Fidelity {
   std::uint64_t pixels = 0;
+  // Hit/miss or the first layer differs, or the depth by more than one step, or a colour
+  // channel by more than 2/255.
+  std::uint64_t wrong_pixels = 0;
+  double wrong_share = 0;
   std::uint64_t hit_miss_mismatch = 0;                           // one hit where the other missed
   std::uint64_t layer_mismatch = 0;                              // both hit, different first layer
   double max_depth_error_steps = 0, mean_depth_error_steps = 0;  // both hit the same layer
+  std::uint64_t depth_mismatch = 0;  // both hit the same layer, depths more than a step apart
   double max_color_error = 0, mean_color_error = 0;              // RGB, 0..255, per channel
   double psnr_db = 0;               // +inf when the colours are identical
   std::uint64_t pixels_over_2 = 0;  // any channel differs by more than 2/255
@@ -120,6 +127,12 @@ struct FrameStats {
   std::uint64_t skip_cells_visited = 0;
   double skip_build_ms = 0;
   std::uint64_t skip_bytes = 0;
+  // Certified two-pass: whether the frame was certified; the pixels it started past their
+  // entry (or culled) by a certificate, those whose T prediction the certificate refused (a
+  // surface T did not see), and those marched from their entry, by class.
+  bool certified = false;
+  std::uint64_t certified_pixels = 0, corrected_pixels = 0;
+  std::array<std::uint64_t, kPixelClassCount> fallback_pixels{};
   double time_ms = 0;  // the whole frame, the pyramid's build included
   std::optional<AnalysisStats> analysis;
   int next_n = 0;                 // the n an adaptive controller chose for the next frame

@@ -38,8 +38,8 @@ Rgba rgb(float r, float g, float b, float a = 1) {
 }  // namespace
 
 const std::vector<std::string>& builtin_names() {
-  static const std::vector<std::string> names{"sphere",    "torus", "shells",
-                                              "filaments", "blobs", "noise"};
+  static const std::vector<std::string> names{"sphere", "torus", "shells", "filaments",
+                                              "blobs",  "noise", "ribs"};
   return names;
 }
 
@@ -107,6 +107,62 @@ BuiltinVolume make_builtin(const std::string& name, int size, double time) {
     });
     b.surfaces = {{0.0, rgb(0.6f, 0.95f, 0.6f)}};
     b.description = "60 small isolated spheres of radius 1..4 voxels; signed distance";
+  } else if (name == "ribs") {
+    // What breaks a lossy two-pass method: rods and plates 0.5..2 voxels thick, at several
+    // orientations, in front of and around a larger body (a chest's ribs, vessels and sternum),
+    // so that thin structures fall between the rays of a coarse image with surface behind them.
+    struct Rod {
+      Vec3 a, b;
+      double r;
+    };
+    struct Ring {  // a rib: a circle of radius R about axis n through c, tube radius r
+      Vec3 c, n;
+      double big_r, r;
+    };
+    struct Plate {  // a disc of radius rho, thickness t, normal n
+      Vec3 c, n;
+      double rho, t;
+    };
+    std::vector<Ring> rings;
+    for (int k = 0; k < 7; ++k) {
+      const double z = (-0.3 + 0.1 * k) * s, tilt = 0.15 * (k - 3);
+      rings.push_back({{0, 0, z}, normalize({0, std::sin(tilt), std::cos(tilt)}), 0.36 * s,
+                       0.25 + 0.125 * k});  // radii 0.25..1 voxel: 0.5..2 thick
+    }
+    const std::vector<Rod> rods = {
+        {{-0.4 * s, -0.42 * s, -0.05 * s}, {0.4 * s, -0.42 * s, 0.05 * s}, 0.25},
+        {{-0.05 * s, -0.44 * s, -0.4 * s}, {0.05 * s, -0.44 * s, 0.4 * s}, 0.5},
+        {{-0.35 * s, -0.4 * s, -0.35 * s}, {0.35 * s, -0.46 * s, 0.35 * s}, 0.75},
+        {{-0.3 * s, -0.3 * s, 0.42 * s}, {0.3 * s, 0.3 * s, 0.42 * s}, 1.0},
+        {{0.42 * s, -0.3 * s, -0.3 * s}, {0.42 * s, 0.3 * s, 0.3 * s}, 0.35}};
+    const std::vector<Plate> plates = {
+        {{0, -0.47 * s, 0}, normalize({0, 1, 0.1}), 0.12 * s, 0.5},
+        {{-0.44 * s, 0, 0.1 * s}, normalize({1, 0.3, 0}), 0.14 * s, 1.0},
+        {{0.2 * s, 0.2 * s, -0.45 * s}, normalize({0.2, 0.3, 1}), 0.1 * s, 2.0}};
+    b.min_feature_radius = 0.25;
+    for (const auto& r : rods) b.features.push_back({r.a, r.b, r.r});
+    b.volume = sample_field(name, size, [&](Vec3 p) {
+      const Vec3 q = {p.x / 0.22, p.y / 0.16, p.z / 0.3};  // the body, an ellipsoid
+      double f = (1 - length(q) / s) * 0.16 * s;
+      for (const auto& r : rods) f = std::max(f, r.r - distance_to_segment(p, r.a, r.b));
+      for (const auto& g : rings) {
+        const Vec3 d = p - g.c;
+        const double along = dot(d, g.n);
+        const double across = length(d - g.n * along) - g.big_r;
+        f = std::max(f, g.r - std::hypot(across, along));
+      }
+      for (const auto& pl : plates) {
+        const Vec3 d = p - pl.c;
+        const double along = dot(d, pl.n);
+        const double across = length(d - pl.n * along);
+        f = std::max(f, std::min(pl.t / 2 - std::abs(along), pl.rho - across));
+      }
+      return float(std::max(f, -8.0));
+    });
+    b.surfaces = {{0.0, rgb(0.95f, 0.92f, 0.85f)}};
+    b.description =
+        "a body inside rods, rings and plates 0.5..2 voxels thick at several orientations; "
+        "signed distance";
   } else if (name == "noise") {
     // A smooth band-limited field: the sum of a few fixed sinusoid octaves.
     std::mt19937 rng(3);

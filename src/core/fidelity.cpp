@@ -17,15 +17,19 @@ Fidelity compare_frames(const Frame& test, const Frame& ref, double step) {
   std::uint64_t depth_count = 0;
   for (std::size_t p = 0; p < f.pixels; ++p) {
     const bool ht = test.layer.pixels[p] != kMissLayer, hr = ref.layer.pixels[p] != kMissLayer;
+    bool wrong = false;
     if (ht != hr) {
       ++f.hit_miss_mismatch;
+      wrong = true;
     } else if (ht && test.layer.pixels[p] != ref.layer.pixels[p]) {
       ++f.layer_mismatch;
+      wrong = true;
     } else if (ht) {
       const double e = std::abs(double(test.depth.pixels[p]) - ref.depth.pixels[p]) / step;
       f.max_depth_error_steps = std::max(f.max_depth_error_steps, e);
       depth_sum += e;
       ++depth_count;
+      if (e > 1) ++f.depth_mismatch, wrong = true;
     }
     const Rgba8 a = test.color.pixels[p], b = ref.color.pixels[p];
     const int d[3] = {std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)};
@@ -37,6 +41,7 @@ Fidelity compare_frames(const Frame& test, const Frame& ref, double step) {
     }
     f.max_color_error = std::max(f.max_color_error, double(dmax));
     f.pixels_over_2 += dmax > 2;
+    f.wrong_pixels += wrong || dmax > 2;
   }
   const double channels = 3.0 * double(std::max<std::uint64_t>(f.pixels, 1));
   f.mean_depth_error_steps = depth_count ? depth_sum / depth_count : 0;
@@ -45,6 +50,7 @@ Fidelity compare_frames(const Frame& test, const Frame& ref, double step) {
   f.psnr_db =
       mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : std::numeric_limits<double>::infinity();
   f.share_over_2 = f.pixels ? double(f.pixels_over_2) / f.pixels : 0;
+  f.wrong_share = f.pixels ? double(f.wrong_pixels) / f.pixels : 0;
   return f;
 }
 
@@ -94,6 +100,8 @@ Image<Rgba8> difference_image(const Frame& test, const Frame& ref, float gain) {
       out.pixels[p] = {255, 0, 255, 255};
     } else if (test.layer.pixels[p] != ref.layer.pixels[p]) {
       out.pixels[p] = {255, 255, 0, 255};
+    } else if (ht && std::abs(double(test.depth.pixels[p]) - ref.depth.pixels[p]) > ref.stats.step) {
+      out.pixels[p] = {0, 255, 255, 255};  // the same surface, too deep (or too near)
     } else {
       const Rgba8 a = test.color.pixels[p], b = ref.color.pixels[p];
       auto amp = [&](int x, int y) {

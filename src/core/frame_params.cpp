@@ -1,5 +1,7 @@
 #include "core/frame_params.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 namespace isocast {
@@ -22,10 +24,12 @@ static_assert(offsetof(FrameParams, bricks) == 272 + 32 * ISOCAST_MAX_SURFACES);
 static_assert(offsetof(FrameParams, brick_stride) == 288 + 32 * ISOCAST_MAX_SURFACES);
 static_assert(offsetof(FrameParams, skip) == 304 + 32 * ISOCAST_MAX_SURFACES);
 static_assert(offsetof(FrameParams, skip_grid) == 320 + 32 * ISOCAST_MAX_SURFACES);
-static_assert(sizeof(FrameParams) == 336 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
+static_assert(offsetof(FrameParams, beam) == 336 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
+static_assert(sizeof(FrameParams) == 352 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
 static_assert(offsetof(AuxTexel, depth) == 0 && offsetof(AuxTexel, color) == 4);
 static_assert(offsetof(AuxTexel, header) == 8 && offsetof(AuxTexel, crossings) == 16);
-static_assert(sizeof(AuxTexel) == 16 + 4 * ISOCAST_MAX_CROSSINGS);
+static_assert(offsetof(AuxTexel, beam) == 16 + 4 * ISOCAST_MAX_CROSSINGS);
+static_assert(sizeof(AuxTexel) == 20 + 4 * ISOCAST_MAX_CROSSINGS);
 static_assert(ISOCAST_MAX_SURFACES <= 15 && ISOCAST_MAX_CROSSINGS <= 15, "4-bit header fields");
 static_assert(ISOCAST_MAX_SURFACES <= (1 << (32 - ISOCAST_CROSSING_SURFACE_SHIFT)),
               "the surface must fit a packed crossing");
@@ -103,6 +107,18 @@ FrameParams make_frame_params(const Volume& volume, const Camera& camera,
   p.skip = shader::ivec4(0);  // off until a backend sets its pyramid (set_skip_params)
   for (int l = 0; l < ISOCAST_MAX_LEVELS; ++l) p.skip_grid[l] = shader::ivec4(0);
   p.skip_offset = shader::ivec4(0);
+  // Every sample of every ray lies in the volume's bounding sphere (centre c, radius r), at a
+  // distance t from its ray's origin within [|c - eye| - r, |c - eye| + r] (perspective), or
+  // within the sphere's extent along the view (orthographic); widened for rounding.
+  Vec3 lo, hi;
+  volume.world_bounds(lo, hi);
+  const Vec3 centre = (lo + hi) * 0.5;
+  const double radius = 0.5 * length(hi - lo);
+  const double along =
+      camera.orthographic ? dot(centre - camera.eye, camera.forward) : length(centre - camera.eye);
+  const double slack = 1e-5 * (std::abs(along) + radius) + 1e-3;
+  p.beam = {float(std::max(0.0, along - radius - slack)), float(along + radius + slack),
+            settings.method == Method::TwoPass && settings.certify ? 1.0f : 0.0f, 0};
   p.bricks = {1, 1, 1, 0};
   p.brick_stride = {std::int32_t(d[0]), std::int32_t(d[1]), std::int32_t(d[2]), 0};
   return p;

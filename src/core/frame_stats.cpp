@@ -9,9 +9,12 @@ namespace isocast {
 nlohmann::ordered_json fidelity_json(const Fidelity& f) {
   nlohmann::ordered_json j;
   j["pixels"] = f.pixels;
+  j["wrong_pixels"] = f.wrong_pixels;
+  j["wrong_share"] = f.wrong_share;
   j["hit_miss_mismatch"] = f.hit_miss_mismatch;
   j["hit_miss_share"] = f.hit_miss_share();
   j["layer_mismatch"] = f.layer_mismatch;
+  j["depth_mismatch"] = f.depth_mismatch;
   j["max_depth_error_steps"] = f.max_depth_error_steps;
   j["mean_depth_error_steps"] = f.mean_depth_error_steps;
   j["max_color_error"] = f.max_color_error;
@@ -97,6 +100,15 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   j["skip_cells_visited"] = s.skip_cells_visited;
   j["skip_build_ms"] = s.skip_build_ms;
   j["skip_bytes"] = s.skip_bytes;
+  j["certify"] = s.certified;
+  if (s.certified) {
+    j["certified_pixels"] = s.certified_pixels;
+    j["corrected_pixels"] = s.corrected_pixels;
+    nlohmann::ordered_json fallback;
+    for (int i = 0; i < kPixelClassCount; ++i)
+      fallback[pixel_class_name(PixelClass(i))] = s.fallback_pixels[i];
+    j["fallback_pixels"] = fallback;
+  }
   const double pixels = double(s.width) * double(s.height);
   j["samples_per_pixel"] = pixels > 0 ? double(s.samples()) / pixels : 0.0;
   nlohmann::ordered_json classes;

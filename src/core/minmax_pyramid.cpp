@@ -80,7 +80,7 @@ void build_levels(const Volume& volume, const T* data, MinMaxPyramid& p, int thr
   // voxel row is folded into the row's cells along x, the rows overlapping by one voxel.
   {
     const int s = p.cells[0];
-    const auto [gx, gy, gz] = p.grid[0];
+    const int gx = p.grid[0][0], gy = p.grid[0][1], gz = p.grid[0][2];
     std::uint32_t* out = p.words.data() + p.offsets[0];
     parallel_tiles(gy, gz, 1, threads, [&](int cy, int cz, int, int, int) {
       std::vector<Range<V>> row(static_cast<std::size_t>(gx));
@@ -102,8 +102,8 @@ void build_levels(const Volume& volume, const T* data, MinMaxPyramid& p, int thr
   // Coarser levels: the ranges of their children.
   for (std::size_t l = 1; l < p.cells.size(); ++l) {
     const int f = p.cells[l] / p.cells[l - 1];
-    const auto [fx, fy, fz] = p.grid[l - 1];
-    const auto [gx, gy, gz] = p.grid[l];
+    const int fx = p.grid[l - 1][0], fy = p.grid[l - 1][1], fz = p.grid[l - 1][2];
+    const int gx = p.grid[l][0], gy = p.grid[l][1], gz = p.grid[l][2];
     const std::uint32_t* fine = p.words.data() + p.offsets[l - 1];
     std::uint32_t* out = p.words.data() + p.offsets[l];
     parallel_tiles(gy, gz, 1, threads, [&](int cy, int cz, int, int, int) {
@@ -186,8 +186,11 @@ std::shared_ptr<const MinMaxPyramid> cached_minmax_pyramid(const Volume& volume,
   return p;
 }
 
-void set_skip_params(shader::FrameParams& params, const MinMaxPyramid& p) {
-  params.skip = {int(p.cells.size()), p.format, p.words_per_cell, 0};
+void set_skip_params(shader::FrameParams& params, const MinMaxPyramid& p,
+                     const RenderSettings& settings) {
+  params.skip = {int(p.cells.size()), p.format, p.words_per_cell,
+                 (settings.skip == SkipMode::MinMax ? ISOCAST_SKIP_MARCHES : 0) |
+                     (settings.skip_voxels ? ISOCAST_SKIP_VOXELS : 0)};
   for (int l = 0; l < ISOCAST_MAX_LEVELS; ++l) {
     if (l < int(p.cells.size()))
       params.skip_grid[l] = {p.grid[l][0], p.grid[l][1], p.grid[l][2], p.cells[l]};

@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "isocast/render.h"
 #include "isocast/volume.h"
 #include "shaders/contract.h"
 
@@ -41,7 +42,10 @@ std::shared_ptr<const MinMaxPyramid> cached_minmax_pyramid(const Volume& volume,
                                                           const std::vector<int>& cells,
                                                           int threads, bool* built = nullptr);
 
-// The frame's skipping fields (FrameParams::skip, skip_grid, skip_offset) for this pyramid.
-void set_skip_params(shader::FrameParams& params, const MinMaxPyramid& pyramid);
+// The frame's skipping fields (FrameParams::skip, skip_grid, skip_offset) for this pyramid;
+// `settings` say whether the marches skip with it (else it serves certification only) and
+// whether the walks look down to voxel cells.
+void set_skip_params(shader::FrameParams& params, const MinMaxPyramid& pyramid,
+                     const RenderSettings& settings);
 
 }  // namespace isocast

@@ -22,6 +22,14 @@ double resolve_step(const Volume& volume, const RenderSettings& settings) {
   return settings.step;
 }
 
+bool needs_pyramid(const RenderSettings& s) {
+  return s.skip == SkipMode::MinMax || (s.method == Method::TwoPass && s.certify);
+}
+
+bool runs_growth(const RenderSettings& s) {
+  return s.method == Method::TwoPass && s.growth && !s.certify;
+}
+
 void validate_settings(const Volume& volume, const Camera& camera, const RenderSettings& s) {
   if (volume.empty()) throw InputError("no volume to render");
   if (camera.width < 1 || camera.height < 1 || camera.width > ISOCAST_MAX_IMAGE_SIDE ||
@@ -42,7 +50,7 @@ void validate_settings(const Volume& volume, const Camera& camera, const RenderS
       throw InputError("the culling footprint must be 2 or 4 texels, got " +
                        std::to_string(s.cull_footprint));
   }
-  if (s.skip == SkipMode::MinMax) check_pyramid_cells(s.skip_cells);
+  if (needs_pyramid(s)) check_pyramid_cells(s.skip_cells);
   const double h = resolve_step(volume, s);
   // A crossing's lattice index must fit T's 24 bits: bound the samples of any ray by the box
   // diagonal in mm over the step.

@@ -100,10 +100,11 @@ SequenceSummary summarize(const std::vector<SequenceFrame>& frames) {
   for (const auto& f : frames) {
     s.time_ms += f.stats.time_ms;
     s.samples += f.stats.samples();
-    const std::uint64_t hit_miss =
-        f.stats.comparison ? f.stats.comparison->fidelity.hit_miss_mismatch : 0;
-    s.hit_miss_total += hit_miss;
-    s.hit_miss_worst = std::max(s.hit_miss_worst, hit_miss);
+    const Fidelity fid = f.stats.comparison ? f.stats.comparison->fidelity : Fidelity{};
+    s.wrong_total += fid.wrong_pixels;
+    s.wrong_worst = std::max(s.wrong_worst, fid.wrong_pixels);
+    s.hit_miss_total += fid.hit_miss_mismatch;
+    s.hit_miss_worst = std::max(s.hit_miss_worst, fid.hit_miss_mismatch);
     s.mean_n += f.stats.n;
   }
   if (!frames.empty()) s.mean_n /= double(frames.size());
@@ -114,7 +115,7 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
   std::ostringstream o;
   o << "frame,iso,azimuth,zoom,n,next_n,S,lone,tooth,samples,samples_pass1,samples_pass2,"
        "time_ms,time_pass1_ms,time_pass2_ms,time_growth_ms,grown_hits,analysis_ms,analysis_wait_ms,"
-       "hit_miss,layer_mismatch,"
+       "wrong_pixels,hit_miss,layer_mismatch,depth_mismatch,"
        "psnr_db,baseline_samples,baseline_time_ms,skip_baseline_samples,skip_baseline_time_ms,"
        "skip_build_ms,skip_cells_visited\n";
   for (const auto& f : frames) {
@@ -126,7 +127,8 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
       << s.samples() << "," << s.pass1.samples << "," << s.pass2.samples << "," << s.time_ms << ","
       << s.pass1.time_ms << "," << s.pass2.time_ms << "," << s.growth.time_ms << ","
       << s.growth.hits << "," << a.cpu_ms << "," << a.wait_ms << ","
-      << c.fidelity.hit_miss_mismatch << "," << c.fidelity.layer_mismatch << ","
+      << c.fidelity.wrong_pixels << "," << c.fidelity.hit_miss_mismatch << ","
+      << c.fidelity.layer_mismatch << "," << c.fidelity.depth_mismatch << ","
       << (std::isinf(c.fidelity.psnr_db) ? 999.0 : c.fidelity.psnr_db) << ","
       << c.plain.baseline_samples << "," << c.plain.baseline_time_ms << ","
       << (c.skipping ? c.skipping->baseline_samples : 0) << ","
@@ -146,6 +148,8 @@ std::string sequence_json(const std::vector<SequenceFrame>& frames, const std::s
   j["backend"] = frames.empty() ? "" : backend_name(frames.front().stats.backend);
   j["summary"] = {{"time_ms", sum.time_ms},
                   {"samples", sum.samples},
+                  {"wrong_total", sum.wrong_total},
+                  {"wrong_worst", sum.wrong_worst},
                   {"hit_miss_total", sum.hit_miss_total},
                   {"hit_miss_worst", sum.hit_miss_worst},
                   {"mean_n", sum.mean_n}};

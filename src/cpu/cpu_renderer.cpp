@@ -28,9 +28,9 @@ class CpuRenderer final : public Renderer {
     // The pyramid lives with the volume: a frame pays for it only when it builds it.
     std::shared_ptr<const MinMaxPyramid> pyramid;
     bool built = false;
-    if (settings.skip == SkipMode::MinMax) {
+    if (needs_pyramid(settings)) {
       pyramid = cached_minmax_pyramid(volume, settings.skip_cells, threads, &built);
-      set_skip_params(setup.params, *pyramid);
+      set_skip_params(setup.params, *pyramid, settings);
       setup.pyramid = pyramid->words.data();
     }
 
@@ -65,13 +65,17 @@ class CpuRenderer final : public Renderer {
       s.samples_shading += c.shading;
       s.skip_cells_visited += c.cells;
       s.rescued_pixels += c.rescued;
+      s.certified_pixels += c.certified;
+      s.corrected_pixels += c.corrected;
       for (int i = 0; i < kPixelClassCount; ++i) {
         s.classes[i].pixels += c.class_pixels[i];
         s.classes[i].samples += c.class_samples[i];
+        s.fallback_pixels[i] += c.fallback[i];
       }
     }
     s.growth = {growth.traced, growth.hits, growth.rounds, times.growth_ms};
     s.skip = settings.skip;
+    s.certified = twopass && settings.certify;
     if (pyramid) {
       s.skip_build_ms = built ? pyramid->build_ms : 0;
       s.skip_bytes = pyramid->bytes();

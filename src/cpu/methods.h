@@ -15,6 +15,10 @@ struct alignas(64) Counters {
   std::uint64_t samples_pass1 = 0, samples_pass2 = 0, shading = 0, cells = 0;
   std::array<std::uint64_t, kPixelClassCount> class_pixels{}, class_samples{};
   std::uint64_t rescued = 0;
+  // Certified two-pass: pixels started past their entry (or culled) by the certificate, those
+  // whose T prediction it refused, and those marched from their entry, by class.
+  std::uint64_t certified = 0, corrected = 0;
+  std::array<std::uint64_t, kPixelClassCount> fallback{};
 };
 
 inline Rgba8 to_rgba8(shader::uvec4 c) {

@@ -68,6 +68,7 @@ class RayKernel : public RayLattice {
 
  private:
   float sample_volume(vec3 p) const { return sampler_.sample(p); }
+  vec2 voxel_range(ivec3 c) const { return sampler_.corner_range(c.x, c.y, c.z); }
   const cpu::Sampler<Voxel>& sampler_;
   const AuxTexel* aux;
   const uint* pyr;  // the min-max pyramid's words, when skipping
@@ -76,6 +77,7 @@ class RayKernel : public RayLattice {
 #include "shaders/kernel_ray.glsl"
 #include "shaders/kernel_walk.glsl"
 #include "shaders/kernel_march.glsl"
+#include "shaders/kernel_beam.glsl"
 #include "shaders/kernel_twopass.glsl"
 };
 

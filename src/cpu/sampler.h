@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cmath>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "isocast/volume.h"
@@ -20,6 +22,23 @@ class Sampler {
         nz_(int(v.dims()[2])),
         sy_(std::size_t(nx_)),
         sz_(std::size_t(nx_) * std::size_t(ny_)) {}
+
+  // The least and largest of voxel cell (i, j, k)'s 8 voxels, as sample() reads them there (the
+  // far neighbours clamped to the volume).
+  glm::vec2 corner_range(int i, int j, int k) const {
+    const std::size_t di = i + 1 < nx_ ? 1 : 0;
+    const std::size_t dj = j + 1 < ny_ ? sy_ : 0;
+    const std::size_t dk = k + 1 < nz_ ? sz_ : 0;
+    const T* c = data_ + std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i);
+    const std::size_t o[8] = {0, di, dj, dj + di, dk, dk + di, dk + dj, dk + dj + di};
+    float lo = float(c[0]), hi = lo;
+    for (std::size_t v : o) {
+      const float f = float(c[v]);
+      if (f != f) return {-INFINITY, INFINITY};  // NaN: unordered, always active
+      lo = std::min(lo, f), hi = std::max(hi, f);
+    }
+    return {lo, hi};
+  }
 
   // Voxel centres sit at integer coordinates; positions are clamped to [0, n-1] per axis.
   float sample(glm::vec3 p) const {

@@ -45,13 +45,18 @@ template <class T>
 [[gnu::flatten]] void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0,
                                      int j0, int i1, int j1, AuxImage& aux, Counters& c) {
   const int n = setup.params.config.z;
+  const bool certify = setup.params.beam.z != 0;
+  const int width = setup.params.image.x, height = setup.params.image.y;
   RayKernel<T> k(setup, sampler);
   for (int j = j0; j < j1; ++j)
     for (int i = i0; i < i1; ++i) {
       k.reset_result();
       k.make_ray(double(n) * i, double(n) * j);
       k.march_all();
-      aux.at(i, j) = k.make_texel();
+      AuxTexel& t = aux.at(i, j);
+      t = k.make_texel();
+      // The beam of the cell this texel starts, when it has pixels.
+      if (certify && n * i < width && n * j < height) t.beam = k.beam_depth(i, j);
       c.samples_pass1 += k.g_samples;
       c.shading += k.g_shading;
       c.cells += k.g_cells;
@@ -64,12 +69,17 @@ template <class T>
                                       Frame& frame, Counters& c, int* k_first) {
   const int width = frame.color.width, height = frame.color.height;
   const int n = setup.params.config.z;
+  const bool certify = setup.params.beam.z != 0;
   RayKernel<T> k(setup, sampler, aux.texels.data());
   for (int j = j0; j < j1; ++j)
     for (int i = i0; i < i1; ++i) {
       k.classify_cell(i, j);
       const int x_end = std::min(n * i + n, width), y_end = std::min(n * j + n, height);
-      if (k.c_class == ISOCAST_CLASS_CULLED && k.c_sides == 0) {
+      // Culled: by the certificate (an empty beam), or, uncertified, by T alone.
+      const bool culled = certify ? std::isinf(aux.at(i, j).beam)
+                                  : k.c_class == ISOCAST_CLASS_CULLED && k.c_sides == 0;
+      if (culled) {
+        if (certify) c.certified += (x_end - n * i) * (y_end - n * j) - 1;
         // The texel's own pixel missed too: it only changes class.
         frame.pixel_class.at(n * i, n * j) = std::uint8_t(PixelClass::Traced);
         if (k_first) k_first[std::size_t(n) * j * width + n * i] = 0;
@@ -85,12 +95,23 @@ template <class T>
             c.class_pixels[int(PixelClass::Traced)]++;
             continue;
           }
-          const int cls = k.pixel_class(x, y, i, j);
+          k.reset_result();
+          int cls = 0;
+          if (certify) {
+            k.make_ray(x, y);
+            cls = k.search_certified(i, j, x, y);
+            c.certified += k.g_certified;
+            c.corrected += k.g_corrected;
+            if (!k.g_certified) c.fallback[cls]++;
+          } else {
+            cls = k.pixel_class(x, y, i, j);
+            if (cls != ISOCAST_CLASS_CULLED) {
+              k.make_ray(x, y);
+              k.search_pixel(cls);
+            }
+          }
           c.class_pixels[cls]++;
           if (cls == ISOCAST_CLASS_CULLED) continue;  // the frame says so already
-          k.reset_result();
-          k.make_ray(x, y);
-          k.search_pixel(cls);
           if (k_first) k_first[std::size_t(y) * width + x] = k.g_k_first;
           store_result(frame, x, y, k, PixelClass(cls));
           // A hit no texel of its cell saw: the grid is coarser than this surface.
@@ -196,12 +217,12 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, const RenderS
     times.pass1_ms = ms_since(t0);
 
     t0 = std::chrono::steady_clock::now();
-    std::vector<int> k_first(settings.growth ? std::size_t(width) * height : 0,
-                             ISOCAST_NOT_SEARCHED);
-    steps.run_pass2(aux, settings.growth ? &k_first : nullptr);
+    const bool grow = runs_growth(settings);
+    std::vector<int> k_first(grow ? std::size_t(width) * height : 0, ISOCAST_NOT_SEARCHED);
+    steps.run_pass2(aux, grow ? &k_first : nullptr);
     times.pass2_ms = ms_since(t0);
 
-    if (settings.growth) {
+    if (grow) {
       t0 = std::chrono::steady_clock::now();
       steps.run_growth(k_first, growth);
       times.growth_ms = ms_since(t0);

@@ -169,7 +169,7 @@ class GlRenderer final : public Renderer {
     Job job;
     job.settings = &settings;
     job.twopass = settings.method == Method::TwoPass;
-    job.grow = job.twopass && settings.growth;
+    job.grow = runs_growth(settings);
     job.analyze = job.twopass && settings.analyze_aux;
     job.stats = options_.count_samples;
     job.width = camera.width;
@@ -221,6 +221,7 @@ class GlRenderer final : public Renderer {
     s.step = job.params.box_hi.w;
     s.bricks = vt.brick_count();
     s.skip = settings.skip;
+    s.certified = job.twopass && settings.certify;
     s.skip_build_ms = skip.build_ms;
     s.skip_bytes = skip.bytes;
     if (job.stats) read_counters(s);
@@ -260,7 +261,7 @@ class GlRenderer final : public Renderer {
   // fields point into it.
   SkipStats pyramid_for(const Volume& volume, const RenderSettings& settings, FrameParams& params) {
     SkipStats st;
-    if (settings.skip != SkipMode::MinMax) {
+    if (!needs_pyramid(settings)) {
       glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_PYRAMID, no_pyramid_);
       return st;
     }
@@ -275,8 +276,8 @@ class GlRenderer final : public Renderer {
       volume_.pyramid_cells = settings.skip_cells;
       st.upload_ms = ms_since(t0);
     }
-    set_skip_params(params, *pyramid);
-    params.skip.w = options_.hardware_filtering ? 1 : 0;
+    set_skip_params(params, *pyramid, settings);
+    if (options_.hardware_filtering) params.skip.w |= ISOCAST_SKIP_FILTERED;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_PYRAMID, volume_.pyramid);
     st.bytes = pyramid->bytes();
     return st;
@@ -446,6 +447,10 @@ class GlRenderer final : public Renderer {
     s.pass2.samples = counter(ISOCAST_COUNTER_PASS2);
     s.samples_shading = counter(ISOCAST_COUNTER_SHADING);
     s.skip_cells_visited = counter(ISOCAST_COUNTER_CELLS);
+    s.certified_pixels = counter(ISOCAST_COUNTER_CERTIFIED);
+    s.corrected_pixels = counter(ISOCAST_COUNTER_CORRECTED);
+    for (int c = 0; c < kPixelClassCount; ++c)
+      s.fallback_pixels[c] = counter(ISOCAST_COUNTER_FALLBACK + c);
     s.growth.pixels = counter(ISOCAST_COUNTER_GROWN);
     for (int c = 0; c < kPixelClassCount; ++c)
       s.classes[c].samples = counter(ISOCAST_COUNTER_CLASS_SAMPLES + c);
@@ -489,9 +494,9 @@ class GlRenderer final : public Renderer {
     for (const auto& d : defines) key += d + ";";
     auto it = programs_.find(key);
     if (it == programs_.end()) {
-      std::vector<std::string> files = {"shim.h",         "contract.h",         "gl_volume.glsl",
+      std::vector<std::string> files = {"shim.h",          "contract.h",       "gl_volume.glsl",
                                         "kernel_lattice.glsl", "kernel_ray.glsl", "kernel_walk.glsl",
-                                        "kernel_march.glsl"};
+                                        "kernel_march.glsl",   "kernel_beam.glsl"};
       if (k == Kernel::Pass2) files.push_back("kernel_twopass.glsl");
       files.push_back("raycast.comp");
       it = programs_.emplace(key, gl::ShaderProgram::compute(defines, files)).first;

@@ -143,9 +143,14 @@ void frame_section(const PanelInputs& in) {
   ImGui::TextWrapped("window: %s", in.window_renderer.c_str());
   if (in.last && in.last->comparison) {
     const Fidelity& f = in.last->comparison->fidelity;
-    ImGui::TextWrapped("vs baseline: %llu hit/miss, %llu layer mismatches, PSNR %.1f dB",
-                       static_cast<unsigned long long>(f.hit_miss_mismatch),
-                       static_cast<unsigned long long>(f.layer_mismatch), f.psnr_db);
+    ImGui::TextWrapped(
+        "vs baseline: %llu wrong pixels (%llu hit/miss, %llu layer, %llu too deep, %llu colour), "
+        "PSNR %.1f dB",
+        static_cast<unsigned long long>(f.wrong_pixels),
+        static_cast<unsigned long long>(f.hit_miss_mismatch),
+        static_cast<unsigned long long>(f.layer_mismatch),
+        static_cast<unsigned long long>(f.depth_mismatch),
+        static_cast<unsigned long long>(f.pixels_over_2), f.psnr_db);
   }
   const StatsHistory& h = in.history;
   using E = StatsHistory::Entry;
