@@ -41,5 +41,6 @@ for p in sys.argv[1:]:
     print(f"{os.path.splitext(p)[0] + '.png':34} {s['backend']:8} {s['samples']:>10} "
           f"{s['time_ms']:>8.1f} {f['speedup_samples']:>9.2f} {f['speedup_time']:>7.2f} "
           f"{f['hit_miss_mismatch']:>8}")
+print(f"backend: {s['backend_reason']}")  # why --backend auto chose it (the same for every image)
 PY
 echo "demo: images and stats in $PWD/$out/"

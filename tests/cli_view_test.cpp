@@ -11,6 +11,9 @@
 
 #include "io_fixtures.h"
 #include "isocast/io.h"
+#ifdef ISOCAST_HAS_GL
+#include "isocast/gl.h"
+#endif
 #include "test_support.h"
 
 namespace isocast {
@@ -148,14 +151,22 @@ TEST(CliView, ScreenshotUnderXvfbMatchesTheHeadlessRenderOfTheSavedView) {
   const std::string view = test::temp_path("xvfb_view.json"), shot = test::temp_path("shot.png"),
                     classes = test::temp_path("shot_classes.png"),
                     diff = test::temp_path("shot_diff.png");
-  const test::CliResult v = test::run_cli(
-      "view builtin:torus --builtin-size 48 --size 192x144 --script \"method=twopass;n=3;"
-      "orbit=35,20;zoom=1.8;frames=3;save-view=" +
-          view + ";screenshot=" + shot + ";overlay=classes;screenshot=" + classes +
-          ";overlay=diff;screenshot=" + diff + ";quit\"",
-      // An auth file of our own: xvfb-run then has no temporary folder to remove, whose removal
-      // can fail after the viewer has exited (xvfb-run's status 5).
-      "xvfb-run -a -f " + test::temp_path("xvfb_auth"));
+  // GL where a context can be made (llvmpipe here and in CI; auto would take the CPU there),
+  // on both sides.
+#ifdef ISOCAST_HAS_GL
+  const std::string backend = gl_available() ? " --backend gl" : " --backend cpu";
+#else
+  const std::string backend = " --backend cpu";
+#endif
+  const test::CliResult v =
+      test::run_cli("view builtin:torus --builtin-size 48 --size 192x144" + backend +
+                        " --script \"method=twopass;n=3;"
+                        "orbit=35,20;zoom=1.8;frames=3;save-view=" +
+                        view + ";screenshot=" + shot + ";overlay=classes;screenshot=" + classes +
+                        ";overlay=diff;screenshot=" + diff + ";quit\"",
+                    // An auth file of our own: xvfb-run then has no temporary folder to remove,
+                    // whose removal can fail after the viewer has exited (xvfb-run's status 5).
+                    "xvfb-run -a -f " + test::temp_path("xvfb_auth"));
   ASSERT_EQ(v.status, 0) << v.err;
 
   const nlohmann::json saved = nlohmann::json::parse(read_file(view));
@@ -168,7 +179,7 @@ TEST(CliView, ScreenshotUnderXvfbMatchesTheHeadlessRenderOfTheSavedView) {
   const std::string ref = test::temp_path("headless.png"),
                     ref_classes = test::temp_path("headless_classes.png"),
                     ref_diff = test::temp_path("headless_diff.png");
-  const test::CliResult r = test::run_cli("render --view-file " + view + " --out " + ref +
+  const test::CliResult r = test::run_cli("render --view-file " + view + backend + " --out " + ref +
                                           " --classes " + ref_classes + " --diff " + ref_diff);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_GT(covered_share(shot), 0.1) << "the screenshot shows no torus";
@@ -180,8 +191,10 @@ TEST(CliView, ScreenshotUnderXvfbMatchesTheHeadlessRenderOfTheSavedView) {
   }
   // The check can fail: 5 degrees of elevation apart is far outside the tolerance.
   const std::string turned = test::temp_path("turned.png");
-  ASSERT_EQ(test::run_cli("render --view-file " + view + " --elevation 25 --out " + turned).status,
-            0);
+  ASSERT_EQ(
+      test::run_cli("render --view-file " + view + backend + " --elevation 25 --out " + turned)
+          .status,
+      0);
   const ImageDifference far = compare_png(shot, turned);
   EXPECT_GT(far.share_over_2, 10 * kScreenshotTolerance);
   std::printf("5 degrees away: %.2f%% of pixels over 2/255\n", 100 * far.share_over_2);

@@ -553,8 +553,10 @@ draws pass 2.)")
         return make_py_renderer(name, o);
       },
       py::arg("name"), py::arg("threads") = CpuOptions{}.threads,
-      "'cpu', 'gl', or 'auto' (gl when a context can be made and the build has it, else cpu), "
-      "as the CLI's --backend; Renderer.reason says why. threads: the CPU backend's (0: all).");
+      "'cpu', 'gl', or 'auto' (gl when a context can be made on a GPU and the build has it, "
+      "else cpu: a software rasterizer such as llvmpipe is slower than the CPU reference), as "
+      "the CLI's --backend; Renderer.reason and every frame's stats['backend_reason'] say why. "
+      "threads: the CPU backend's (0: all).");
   m.def("gl_available", &gl_probe,
         "(ok, info): whether a headless OpenGL 4.5 context can be made here; info is the GL "
         "renderer string, or what was tried and why it failed.");

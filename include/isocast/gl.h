@@ -14,6 +14,19 @@ namespace isocast {
 // and, on failure, what was tried and why each attempt failed.
 bool gl_available(std::string* info = nullptr);
 
+// What a headless context here runs on, for make_renderer's "auto" (a software rasterizer is
+// slower than the CPU reference). A plain struct: src/api fills one without the GL backend too.
+struct GlProbe {
+  bool available = false;
+  // As gl_available's `info`: "GL_RENDERER, OpenGL GL_VERSION (EGL platform)", or what was
+  // tried and why each attempt failed.
+  std::string info;
+  std::string renderer;          // GL_RENDERER; empty when unavailable
+  bool software_device = false;  // EGL flags the device as software (EGL_MESA_device_software)
+};
+// The first call makes (and destroys) a context; later calls return the cached answer.
+const GlProbe& gl_probe();
+
 // A renderer with its own headless context (EGL device platform, then Mesa surfaceless, then
 // the default display). Throws InputError, saying what was tried, when no context can be made,
 // or for a max_brick_size of 1 or less than 0.

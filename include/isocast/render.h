@@ -124,8 +124,10 @@ std::unique_ptr<Renderer> make_cpu_renderer(const CpuOptions& options = {});
 
 // "cpu": the reference backend. "gl": OpenGL 4.5 through EGL (isocast/gl.h); without a usable
 // context an InputError says what was tried and suggests the cpu backend. "auto": gl when a
-// context can be made (and the build has GL), else cpu. `why`, when given, receives the reason
-// for the choice. InputError for another name.
+// context can be made on a GPU (and the build has GL), else cpu: a software rasteriser
+// (llvmpipe, SwiftShader, ...) is slower than the CPU reference, so auto leaves it to "gl".
+// The reason for the choice goes to `why`, when given, and to every frame's
+// FrameStats::backend_reason. InputError for another name.
 std::unique_ptr<Renderer> make_renderer(const std::string& backend = "auto",
                                         const RendererOptions& options = {},
                                         std::string* why = nullptr);

@@ -91,6 +91,9 @@ struct AnalysisStats {
 struct FrameStats {
   Backend backend = Backend::Cpu;
   std::string renderer;  // "cpu reference", or the GL renderer string
+  // Why make_renderer chose this backend, e.g. why auto took the CPU; empty for a renderer
+  // made by make_cpu_renderer or make_gl_renderer.
+  std::string backend_reason;
   std::string volume;    // the volume's source: a file or a built-in
   Method method = Method::Baseline;
   int width = 0, height = 0, n = 1, threads = 1;

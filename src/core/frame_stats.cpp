@@ -77,6 +77,7 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   nlohmann::ordered_json j;
   j["backend"] = backend_name(s.backend);
   j["renderer"] = s.renderer;
+  if (!s.backend_reason.empty()) j["backend_reason"] = s.backend_reason;
   j["method"] = method_name(s.method);
   j["width"] = s.width;
   j["height"] = s.height;

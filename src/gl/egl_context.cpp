@@ -4,6 +4,7 @@
 #include <epoxy/gl.h>
 
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include "isocast/error.h"
@@ -102,6 +103,23 @@ EGLContext try_display(EGLDisplay dpy, std::string& why) {
   return ctx;
 }
 
+bool device_is_software(EGLDeviceEXT device) {
+  return has_extension(eglQueryDeviceStringEXT(device, EGL_EXTENSIONS), "EGL_MESA_device_software");
+}
+
+// The device behind a display of another platform (Mesa's surfaceless one is llvmpipe here).
+bool display_is_software(EGLDisplay dpy, const char* client_extensions) {
+  if (!has_extension(client_extensions, "EGL_EXT_device_query")) return false;
+  EGLAttrib device = 0;
+  if (!eglQueryDisplayAttribEXT(dpy, EGL_DEVICE_EXT, &device) || !device) return false;
+  return device_is_software(reinterpret_cast<EGLDeviceEXT>(device));
+}
+
+const char* gl_text(GLenum name) {
+  const auto* s = reinterpret_cast<const char*>(glGetString(name));
+  return s ? s : "?";
+}
+
 }  // namespace
 
 std::unique_ptr<EglContext> EglContext::create() {
@@ -109,16 +127,20 @@ std::unique_ptr<EglContext> EglContext::create() {
   auto note = [&](const std::string& what, const std::string& why) {
     tried += (tried.empty() ? "" : "; ") + what + ": " + why;
   };
-  auto made = [](EGLDisplay dpy, EGLContext ctx, std::string platform) {
+  // Client extensions: queried on EGL_NO_DISPLAY (EGL_EXT_client_extensions).
+  const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+  // `ctx` is current (try_display made it so): what it runs on is read now.
+  auto made = [&](EGLDisplay dpy, EGLContext ctx, std::string platform,
+                  std::optional<bool> software = std::nullopt) {
     std::unique_ptr<EglContext> c(new EglContext);
     c->display_ = dpy;
     c->context_ = ctx;
     c->platform_ = std::move(platform);
+    c->software_device_ = software ? *software : display_is_software(dpy, client);
+    c->renderer_ = gl_text(GL_RENDERER);
+    c->description_ = c->renderer_ + ", OpenGL " + gl_text(GL_VERSION) + " (" + c->platform_ + ")";
     return c;
   };
-
-  // Client extensions: queried on EGL_NO_DISPLAY (EGL_EXT_client_extensions).
-  const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
   std::string why;
 
   // 1. The device platform: a GPU with no display server (NVIDIA's EGL, Mesa's devices).
@@ -131,17 +153,14 @@ std::unique_ptr<EglContext> EglContext::create() {
     if (count <= 0) note("EGL device platform", "no devices");
     // GPUs before Mesa's software device (llvmpipe), which glvnd may list first.
     const bool query = has_extension(client, "EGL_EXT_device_query");
-    auto software = [&](EGLint d) {
-      return query && has_extension(eglQueryDeviceStringEXT(devices[d], EGL_EXTENSIONS),
-                                    "EGL_MESA_device_software");
-    };
+    auto software = [&](EGLint d) { return query && device_is_software(devices[d]); };
     for (bool want_software : {false, true})
       for (EGLint d = 0; d < count; ++d) {
         if (software(d) != want_software) continue;
         const std::string what =
             "EGL device " + std::to_string(d) + (want_software ? " (software)" : "");
         EGLDisplay dpy = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[d], nullptr);
-        if (EGLContext ctx = try_display(dpy, why)) return made(dpy, ctx, what);
+        if (EGLContext ctx = try_display(dpy, why)) return made(dpy, ctx, what, want_software);
         note(what, why);
       }
   } else {

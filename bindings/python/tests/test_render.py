@@ -185,6 +185,21 @@ def test_bad_render_input(sphere):
         isocast.render(sphere, iso=["a", "b", "c"])
 
 
+def test_stats_say_why_the_backend_was_chosen(sphere):
+    params = isocast.CameraParams(width=16, height=16)
+    settings = isocast.RenderSettings(surfaces=sphere.surfaces)
+    for name in ["cpu", "auto"] + gl_backends()[1:]:
+        r = isocast.make_backend(name)
+        stats = r.render(sphere.volume, params, settings).stats
+        assert stats["backend_reason"] == r.reason != ""
+    assert isocast.make_cpu_renderer().reason == "asked for the cpu backend"
+    ok, info = isocast.gl_available()
+    if ok and "llvmpipe" in info:  # here and in CI: auto leaves the software rasterizer to "gl"
+        auto = isocast.make_backend("auto")
+        assert auto.render(sphere.volume, params, settings).stats["backend"] == "cpu"
+        assert "llvmpipe" in auto.reason and "software rasterizer" in auto.reason
+
+
 @pytest.mark.parametrize("backend", gl_backends())
 def test_render_from_another_thread_while_one_runs(backend):
     vol = isocast.make_builtin("torus", 96).volume
