@@ -11,6 +11,7 @@
 #include "bench/runner.h"
 #include "bench/writers.h"
 #include "commands.h"
+#include "option_checks.h"
 #include "volume_source.h"
 
 namespace isocast::cli {
@@ -135,8 +136,9 @@ Action add_bench_command(CLI::App& app) {
   c->add_option("--out", o->out, "Output folder (default out/bench/<manifest name>)");
   c->add_option("--backend", o->backend, "Run on this backend instead of the manifest's")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}));
-  c->add_option("--threads", o->threads, "CPU threads (0: all; default: the manifest's)")
-      ->check(CLI::Range(0, 1024));
+  integer_in(
+      c->add_option("--threads", o->threads, "CPU threads (0: all; default: the manifest's)"), 0,
+      1024);
   c->add_option("--only", o->only, "Only these models, comma separated");
   c->add_flag("--peers", o->peers, "Run the VTK peers (scripts/vtk_peer.py)");
   c->add_flag("--no-peers", o->no_peers, "Skip the VTK peers")->excludes("--peers");

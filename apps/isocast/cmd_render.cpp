@@ -5,12 +5,13 @@
 #include <cmath>
 
 #include "commands.h"
-#include "method_options.h"
 #include "isocast/adaptive.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
 #include "isocast/io.h"
 #include "isocast/view.h"
+#include "method_options.h"
+#include "option_checks.h"
 #include "volume_options.h"
 #include "volume_source.h"
 
@@ -67,6 +68,8 @@ int run(RenderOptions& o) {
   apply_method_options(o.method_options, rs);
   parse_size(o.size, o.camera.width, o.camera.height);
   apply_view(o.camera, o.view);
+  check_step(opened.volume, rs);
+  warn_empty_surfaces(opened.volume, rs.surfaces);
 
   const Camera camera = make_orbit_camera(opened.volume, o.camera);
   auto renderer = open_renderer(o.backend, o.backend_options);
@@ -125,8 +128,9 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--volume", o->volume_spec,
                 "Volume file (NRRD, MetaImage, NIfTI, raw) or builtin:NAME")
       ->capture_default_str();
-  c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume")
-      ->check(CLI::Range(8, 1024))
+  integer_in(
+      c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume"), 8,
+      1024)
       ->capture_default_str();
   add_volume_options(*c, o->volume);
   c->add_option("--iso", o->iso,
@@ -142,20 +146,20 @@ Action add_render_command(CLI::App& app) {
       ->check(CLI::IsMember({"anterior", "posterior", "left", "right", "superior", "inferior"}));
   c->add_option("--azimuth", o->camera.azimuth_deg,
                 "Degrees about the superior axis (0: anterior)");
-  c->add_option("--elevation", o->camera.elevation_deg, "Degrees towards superior")
-      ->check(CLI::Range(-90.0, 90.0));
-  c->add_option("--zoom", o->camera.zoom, "Magnification, 1 frames the volume")
-      ->check(CLI::Range(0.01, 1000.0))
+  number_in(c->add_option("--elevation", o->camera.elevation_deg, "Degrees towards superior"),
+            -90.0, 90.0);
+  number_in(c->add_option("--zoom", o->camera.zoom, "Magnification, 1 frames the volume"), 0.01,
+            1000.0)
       ->capture_default_str();
-  c->add_option("--fov", o->camera.fov_deg, "Vertical field of view, degrees")
-      ->check(CLI::Range(1.0, 170.0))
+  number_in(c->add_option("--fov", o->camera.fov_deg, "Vertical field of view, degrees"), 1.0,
+            170.0)
       ->capture_default_str();
   c->add_flag("--ortho", o->camera.orthographic, "Orthographic projection");
-  c->add_option("--step", o->settings.step,
-                "Sample step in mm (default: half the smallest spacing)")
-      ->check(CLI::PositiveNumber);
-  c->add_option("--refine", o->settings.refine_iterations, "Bisection steps per crossing")
-      ->check(CLI::Range(0, kMaxRefineIterations))
+  positive_number(c->add_option("--step", o->settings.step,
+                                "Sample step in mm (default: half the smallest spacing)"));
+  integer_in(
+      c->add_option("--refine", o->settings.refine_iterations, "Bisection steps per crossing"), 0,
+      kMaxRefineIterations)
       ->capture_default_str();
   c->add_option("--background", o->background, "Background colour RRGGBB")->capture_default_str();
   c->add_option("--method", o->method, "baseline or twopass")
@@ -165,8 +169,8 @@ Action add_render_command(CLI::App& app) {
                 "Two-pass reduction factor 1..64, or auto (the adaptive "
                 "controller, settling over up to --auto-frames frames)")
       ->capture_default_str();
-  c->add_option("--auto-frames", o->auto_frames, "Frames --n auto may render to settle")
-      ->check(CLI::Range(1, 100))
+  integer_in(c->add_option("--auto-frames", o->auto_frames, "Frames --n auto may render to settle"),
+             1, 100)
       ->capture_default_str();
   c->add_option("--cull-footprint", o->settings.cull_footprint,
                 "Texels per side read before culling a pixel: 2 (the paper's) or 4")
@@ -181,8 +185,8 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--gl-brick-size", o->backend_options.gl.max_brick_size,
                 "GL: split the volume into bricks of at most N voxels a side (0: only beyond "
                 "GL_MAX_3D_TEXTURE_SIZE); renders the same, for testing bricking");
-  c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)")
-      ->check(CLI::Range(0, 1024))
+  integer_in(c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)"), 0,
+             1024)
       ->capture_default_str();
   c->add_option("--out", o->out, "Output PNG")->capture_default_str();
   c->add_option("--depth", o->depth, "Depth image (.pfm or .nrrd, float, misses +inf)");

@@ -4,11 +4,12 @@
 #include <filesystem>
 
 #include "commands.h"
-#include "method_options.h"
 #include "isocast/builtin.h"
 #include "isocast/error.h"
 #include "isocast/io.h"
 #include "isocast/sequence.h"
+#include "method_options.h"
+#include "option_checks.h"
 #include "volume_options.h"
 #include "volume_source.h"
 
@@ -62,9 +63,19 @@ int run(SequenceCliOptions& o) {
       spec.iso_to = spec.iso_from + 0.25 * (r.max - spec.iso_from);
     }
   }
+  // An animated volume's values change from frame to frame; the others' are those opened.
+  if (spec.kind != SequenceKind::Animated) {
+    std::vector<Surface> shown = spec.surfaces;
+    if (spec.kind == SequenceKind::IsoSweep) {  // surface 1 takes the sweep's values
+      shown[0].value = spec.iso_from;
+      shown.push_back({spec.iso_to, shown[0].color});
+    }
+    warn_empty_surfaces(opened.volume, shown);
+  }
 
   SequenceOptions opts;
   apply_method_options(o.method_options, o.settings);
+  check_step(opened.volume, o.settings);
   opts.settings = o.settings;
   opts.compare_baseline = !o.no_compare;
   opts.n = parse_n(o.n_text);  // 0: the adaptive controller
@@ -108,35 +119,33 @@ Action add_sequence_command(CLI::App& app) {
       "sequence",
       "Render a frame sequence with fixed or adaptive n, each frame against its baseline");
   c->add_option("--volume", o->volume_spec, "Volume file or builtin:NAME")->capture_default_str();
-  c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume")
-      ->check(CLI::Range(8, 1024))
+  integer_in(
+      c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume"), 8,
+      1024)
       ->capture_default_str();
   add_volume_options(*c, o->volume);
   c->add_option("--kind", o->kind, "orbit, zoom, isosweep or animated")
       ->check(CLI::IsMember({"orbit", "zoom", "isosweep", "animated"}))
       ->capture_default_str();
-  c->add_option("--frames", o->frames, "Frames")
-      ->check(CLI::Range(1, 100000))
-      ->capture_default_str();
+  integer_in(c->add_option("--frames", o->frames, "Frames"), 1, 100000)->capture_default_str();
   c->add_option("--iso", o->iso, "Isosurface VALUE[:RRGGBB[:OPACITY]], repeatable");
   c->add_option("--sweep", o->sweep, "Isovalue sweep: FROM TO (surface 1 goes there and back)")
       ->expected(2);
-  c->add_option("--zoom-max", o->zoom_max, "Zoom sequence: largest zoom")
-      ->check(CLI::Range(1.0, 100.0))
+  number_in(c->add_option("--zoom-max", o->zoom_max, "Zoom sequence: largest zoom"), 1.0, 100.0)
       ->capture_default_str();
   c->add_option("--size", o->size, "Image size WxH")->capture_default_str();
   c->add_option("--view", o->view, "Anatomical view preset to start from")
       ->check(CLI::IsMember({"anterior", "posterior", "left", "right", "superior", "inferior"}));
   c->add_option("--azimuth", o->camera.azimuth_deg, "Start azimuth, degrees");
-  c->add_option("--elevation", o->camera.elevation_deg, "Elevation, degrees")
-      ->check(CLI::Range(-90.0, 90.0));
+  number_in(c->add_option("--elevation", o->camera.elevation_deg, "Elevation, degrees"), -90.0,
+            90.0);
   c->add_option("--n", o->n_text, "Fixed n 1..64, or auto")->capture_default_str();
-  c->add_option("--step", o->settings.step, "Sample step in mm")->check(CLI::PositiveNumber);
+  positive_number(c->add_option("--step", o->settings.step, "Sample step in mm"));
   c->add_flag("!--no-growth", o->settings.growth,
               "Two-pass: skip growth, the search again of missed pixels next to a hit");
   add_method_options(*c, o->method_options);
-  c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)")
-      ->check(CLI::Range(0, 1024));
+  integer_in(c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)"), 0,
+             1024);
   c->add_option("--backend", o->backend, "cpu, gl or auto")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}))
       ->capture_default_str();

@@ -2,6 +2,7 @@
 // is on; without it the command still parses and says how to get it.
 #include "commands.h"
 #include "isocast/error.h"
+#include "option_checks.h"
 #include "view/viewer.h"
 
 namespace isocast::cli {
@@ -16,8 +17,9 @@ Action add_view_command(CLI::App& app) {
   c->add_option("volume", o->volume_spec,
                 "Volume file (NRRD, MetaImage, NIfTI, DICOM, raw) or builtin:NAME "
                 "(default: the view file's volume, else builtin:torus)");
-  c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume (128)")
-      ->check(CLI::Range(8, 1024));
+  integer_in(c->add_option("--builtin-size", o->builtin_size,
+                           "Voxels per axis of a built-in volume (128)"),
+             8, 1024);
   add_volume_options(*c, o->volume);
   c->add_option("--iso", o->iso,
                 "Isosurface VALUE[:RRGGBB[:OPACITY]], repeatable; default: the view file's, "

@@ -7,6 +7,16 @@
 
 #include "commands.h"
 #include "isocast/error.h"
+#include "option_checks.h"
+
+namespace {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "isocast: error: %s\n", message.c_str());
+  return 2;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"isocast: fast, exact isosurface ray casting straight from volume data", "isocast"};
@@ -29,11 +39,8 @@ int main(int argc, char** argv) {
       known |= sub->get_name() == argv[1];
       names += (names.empty() ? "" : ", ") + sub->get_name();
     }
-    if (!known) {
-      std::fprintf(stderr, "isocast: unknown command '%s'; the commands are %s\n", argv[1],
-                   names.c_str());
-      return 2;
-    }
+    if (!known)
+      return fail("unknown command '" + std::string(argv[1]) + "'; the commands are " + names);
   }
   try {
     app.parse(argc, argv);
@@ -42,15 +49,15 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
+    return fail(isocast::cli::parse_error_text(app, e));
+  } catch (const isocast::InputError& e) {  // from the options' range checks (option_checks.h)
+    return fail(e.what());
   }
   try {
     for (auto& [sub, act] : actions)
       if (sub->parsed()) return act();
   } catch (const isocast::InputError& e) {
-    std::fprintf(stderr, "isocast: error: %s\n", e.what());
-    return 2;
+    return fail(e.what());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "isocast: internal error: %s\n", e.what());
     return 1;

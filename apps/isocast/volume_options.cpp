@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "isocast/error.h"
+#include "option_checks.h"
 
 namespace isocast::cli {
 
@@ -20,31 +21,17 @@ std::vector<std::string> type_names() {
   return names;
 }
 
-// CLI11's PositiveNumber and NonNegativeNumber print their range up to DBL_MAX in full; this
-// says it plainly.
-CLI::Validator sign_check(bool zero_allowed) {
-  return CLI::Validator(
-      [zero_allowed](std::string& text) {
-        double v = 0;
-        const bool ok = CLI::detail::lexical_cast(text, v) && (zero_allowed ? v >= 0 : v > 0);
-        return ok ? std::string()
-                  : (zero_allowed ? "must not be negative, not " : "must be positive, not ") + text;
-      },
-      zero_allowed ? "NONNEGATIVE" : "POSITIVE");
-}
-
 }  // namespace
 
 void add_volume_options(CLI::App& app, VolumeOptions& options) {
   app.add_option("--memory-limit", options.memory_limit,
                  "refuse volumes needing more memory than this (e.g. 512M, 8G, none; default: "
                  "this machine's memory)");
-  CLI::Option* dims = app.add_option("--raw-dims", options.raw_dims,
-                                     "read FILE as headerless raw voxels of these dimensions "
-                                     "(X,Y,Z; x fastest)")
+  CLI::Option* dims = positive_integer(app.add_option("--raw-dims", options.raw_dims,
+                                                      "read FILE as headerless raw voxels of "
+                                                      "these dimensions (X,Y,Z; x fastest)"))
                           ->delimiter(',')
                           ->expected(3)
-                          ->check(sign_check(false))
                           ->group("Raw volumes");
   app.add_option("--raw-type", options.raw_type, "raw scalar type")
       ->check(CLI::IsMember(type_names()))
@@ -56,15 +43,15 @@ void add_volume_options(CLI::App& app, VolumeOptions& options) {
       ->capture_default_str()
       ->needs(dims)
       ->group("Raw volumes");
-  app.add_option("--raw-skip", options.raw_skip, "bytes to skip before the raw voxels")
-      ->check(sign_check(true))
+  non_negative_integer(
+      app.add_option("--raw-skip", options.raw_skip, "bytes to skip before the raw voxels"))
       ->capture_default_str()
       ->needs(dims)
       ->group("Raw volumes");
-  app.add_option("--raw-spacing", options.raw_spacing, "raw voxel spacing in mm (x,y,z)")
+  positive_number(
+      app.add_option("--raw-spacing", options.raw_spacing, "raw voxel spacing in mm (x,y,z)"))
       ->delimiter(',')
       ->expected(3)
-      ->check(sign_check(false))
       ->needs(dims)
       ->group("Raw volumes");
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "isocast/builtin.h"
@@ -26,6 +27,27 @@ std::unique_ptr<Renderer> open_renderer(const std::string& backend, const Render
     return make_renderer(backend, options, why);
   } catch (const InputError& e) {
     throw InputError(std::string("--") + e.what() + " (--backend cpu)");
+  }
+}
+
+void warn_empty_surfaces(const Volume& volume, const std::vector<Surface>& surfaces) {
+  const ValueRange r = volume.range();
+  const std::string range = number_text(r.min) + ".." + number_text(r.max);
+  for (const Surface& s : surfaces) {
+    // A crossing is a change of value >= iso along the ray: none where every value is >= iso.
+    if (s.value > r.min && s.value <= r.max) continue;
+    const std::string where =
+        s.value == r.min ? "is the smallest value of " : "is outside the values of ";
+    std::fprintf(stderr, "isocast: warning: isovalue %s %s%s, %s: its surface is empty\n",
+                 number_text(s.value).c_str(), where.c_str(), volume.source.c_str(), range.c_str());
+  }
+}
+
+void check_step(const Volume& volume, const RenderSettings& settings) {
+  try {
+    resolve_step(volume, settings);
+  } catch (const InputError& e) {
+    throw InputError(std::string("--") + e.what());  // the library says "step ..."
   }
 }
 

@@ -19,6 +19,14 @@ struct OpenedVolume {
 
 OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size);
 
+// Warns on stderr for each surface whose isovalue no voxel value crosses (at or beyond the
+// volume's range), naming the value and the range: such a surface is empty, and an empty image
+// would otherwise pass in silence. Not an error: the exit status stays 0.
+void warn_empty_surfaces(const Volume& volume, const std::vector<Surface>& surfaces);
+
+// --step against the volume (resolve_step), as an InputError that names the option.
+void check_step(const Volume& volume, const RenderSettings& settings);
+
 // make_renderer() for `--backend NAME`; its errors name the option. `why` as make_renderer's.
 std::unique_ptr<Renderer> open_renderer(const std::string& backend, const RendererOptions& options,
                                         std::string* why = nullptr);

@@ -14,11 +14,12 @@ double resolve_step(const Volume& volume, const RenderSettings& settings) {
   const double smallest = std::min({sp.x, sp.y, sp.z});
   if (settings.step == 0) return 0.5 * smallest;
   if (!(settings.step > 0) || !std::isfinite(settings.step))
-    throw InputError("step must be positive, got " + number_text(settings.step));
+    throw InputError("step " + number_text(settings.step) + ": give a positive number of mm");
   // A step under 1/64 voxel only burns samples; it also bounds the samples a ray can take.
   if (settings.step < smallest / ISOCAST_MIN_STEP_VOXELS)
-    throw InputError("step " + number_text(settings.step) + " mm is under 1/64 voxel (" +
-                     number_text(smallest / ISOCAST_MIN_STEP_VOXELS) + " mm)");
+    throw InputError("step " + number_text(settings.step) + ": give at least " +
+                     number_text(smallest / ISOCAST_MIN_STEP_VOXELS) +
+                     " mm (1/64 of the smallest voxel spacing)");
   return settings.step;
 }
 

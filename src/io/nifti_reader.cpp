@@ -1,11 +1,14 @@
 // NIfTI-1 and NIfTI-2 reader (.nii, .nii.gz) through niftilib, which parses the header and
 // inflates the data; this file checks it, takes over its voxel buffer and decodes the geometry.
 #include <nifti2_io.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include "io/file_util.h"
@@ -69,6 +72,60 @@ Geometry geometry_of(const nifti_image& nim) {
   return g;
 }
 
+// niftilib prints its errors to stderr whatever its debug level ("** ERROR:
+// nifti_convert_n1hdr2nim: bad dim[0]"), before ours, which name the file. While one lives,
+// stderr (the process's fd 2, so other threads' output too) goes to a temporary file, and
+// said() tells what niftilib wrote. One at a time, as fd 2 is the process's.
+class CapturedStderr {
+ public:
+  CapturedStderr() : lock_(mutex()) {
+    std::fflush(stderr);
+    file_ = std::tmpfile();
+    saved_ = file_ ? ::dup(STDERR_FILENO) : -1;
+    if (saved_ >= 0 && ::dup2(::fileno(file_), STDERR_FILENO) < 0) restore();
+  }
+  ~CapturedStderr() {
+    restore();
+    if (file_) std::fclose(file_);
+  }
+  CapturedStderr(const CapturedStderr&) = delete;
+  CapturedStderr& operator=(const CapturedStderr&) = delete;
+
+  // niftilib's first line without its "** ERROR: function: " prefix ("bad dim[0]"); stderr is
+  // stderr again from here on.
+  std::string said() {
+    restore();
+    std::string text;
+    char line[512];
+    if (file_ && (std::rewind(file_), std::fgets(line, sizeof line, file_))) text = line;
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    const std::size_t colon = text.rfind(": ");
+    return colon == std::string::npos ? text : text.substr(colon + 2);
+  }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  void restore() {
+    if (saved_ < 0) return;
+    std::fflush(stderr);
+    ::dup2(saved_, STDERR_FILENO);
+    ::close(saved_);
+    saved_ = -1;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+};
+
+// What niftilib said, to follow our own words: "; niftilib: bad dim[0]", or nothing.
+std::string reason(CapturedStderr& captured) {
+  const std::string said = captured.said();
+  return said.empty() ? "" : "; niftilib: " + said;
+}
+
 // value * slope + inter into float32 (float64 data stays float64): the scaled values are what
 // the file means, and float32 holds any scaled 8- or 16-bit value exactly enough to render.
 template <class T, class U>
@@ -80,11 +137,16 @@ void rescale(const T* in, U* out, std::size_t n, double slope, double inter) {
 
 Volume read_nifti(const std::string& path, const LoadOptions& options) {
   detail::require_file(path);
-  nifti_set_debug_level(0);       // niftilib would print its own errors; ours name the file instead
+  nifti_set_debug_level(0);       // its notes; its errors it prints anyway (CapturedStderr)
   nifti_set_allow_upper_fext(1);  // load_volume accepts .NII.GZ as well
-  NiftiPtr nim(nifti_image_read(path.c_str(), 0));
-  if (!nim)
-    throw_file_error(path, "not a readable NIfTI-1 or NIfTI-2 file (bad or truncated header)");
+  NiftiPtr nim;
+  {
+    CapturedStderr captured;
+    nim.reset(nifti_image_read(path.c_str(), 0));
+    if (!nim)
+      throw_file_error(path, "not a readable NIfTI-1 or NIfTI-2 file (bad or truncated header" +
+                                 reason(captured) + ")");
+  }
 
   const std::int64_t* dim = nim->dim;
   bool extra_axes = false;
@@ -122,9 +184,12 @@ Volume read_nifti(const std::string& path, const LoadOptions& options) {
     detail::File in = detail::open_data(path, layout);
     detail::locate_data(in, layout, bytes);
   }
-  if (nifti_image_load(nim.get()) < 0 || !nim->data)
-    throw_file_error(path, "truncated or corrupt data: could not read " + std::to_string(bytes) +
-                               " bytes of voxel data");
+  {
+    CapturedStderr captured;
+    if (nifti_image_load(nim.get()) < 0 || !nim->data)
+      throw_file_error(path, "truncated or corrupt data: could not read " + std::to_string(bytes) +
+                                 " bytes of voxel data" + reason(captured));
+  }
 
   // Take over niftilib's calloc'ed buffer instead of copying it.
   void* data = nim->data;

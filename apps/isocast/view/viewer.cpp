@@ -212,6 +212,7 @@ int run_viewer(const ViewerOptions& o) {
   LoadOptions load = to_load_options(o.volume);
   Shown shown = open_shown(spec, load, builtin_size);
   ViewerState state = initial_state(o, file ? &*file : nullptr, shown);
+  warn_empty_surfaces(shown.opened.volume, state.view.surfaces);
   Viewer viewer(o.backend, std::move(script), std::move(load), std::move(shown), std::move(state));
   return viewer.run();
 }
