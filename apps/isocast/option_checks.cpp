@@ -13,8 +13,8 @@ namespace {
 
 constexpr double kNone = std::numeric_limits<double>::infinity();
 
-// Accepts a value in [lo, hi] (above lo when `above`), an integer when `integer`. `wanted` finishes
-// "give ..." in the message; `shown` is the help's text after the type.
+// Accepts a value in [lo, hi] (above lo when `above`), an integer when `integer`. `wanted`
+// finishes "give ..." in the message; `shown` is the help's text after the type.
 CLI::Option* check(CLI::Option* option, bool integer, double lo, double hi, bool above,
                    const std::string& wanted, const std::string& shown) {
   const std::string name = option->get_name();
@@ -22,9 +22,14 @@ CLI::Option* check(CLI::Option* option, bool integer, double lo, double hi, bool
       [=](std::string& text) {
         // Read as CLI11 then converts it, so that what passes here converts.
         double v = 0;
-        std::int64_t i = 0;
-        const bool read = integer ? CLI::detail::lexical_cast(text, i) && (v = double(i), true)
-                                  : CLI::detail::lexical_cast(text, v) && std::isfinite(v);
+        bool read = false;
+        if (integer) {
+          std::int64_t i = 0;
+          read = CLI::detail::lexical_cast(text, i);
+          v = double(i);
+        } else {
+          read = CLI::detail::lexical_cast(text, v) && std::isfinite(v);
+        }
         const bool ok = read && (above ? v > lo : v >= lo) && v <= hi;
         if (!ok) throw InputError(name + " '" + text + "': give " + wanted);
         return std::string();

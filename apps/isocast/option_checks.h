@@ -8,7 +8,6 @@
 namespace isocast::cli {
 
 // Range checks: a failure throws InputError out of the parse; bounds as number_text() prints.
-
 CLI::Option* number_in(CLI::Option* option, double lo, double hi);  // lo..hi
 CLI::Option* integer_in(CLI::Option* option, double lo, double hi);
 CLI::Option* positive_number(CLI::Option* option);  // > 0
