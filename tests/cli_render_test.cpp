@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "test_support.h"
 
@@ -89,6 +90,33 @@ TEST(CliRender, BadOptionsAndValuesExitTwo) {
     EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
     EXPECT_NE((r.err + r.out).find(c.says), std::string::npos) << c.args << "\n" << r.err;
   }
+}
+
+// On a terminal the steps show on one line redrawn in place, which is erased at the end; the
+// output on stdout is the same as without a terminal.
+TEST(CliRender, ShowsItsStepsOnATerminalAndErasesThem) {
+  if (!test::has_script()) GTEST_SKIP() << "script(1) (util-linux) is not installed";
+  const std::string args =
+      "render --backend cpu --volume builtin:sphere --builtin-size 24 --size 48x48 --method "
+      "twopass --n auto --compare-baseline --out " +
+      test::temp_path("tty.png");
+  const test::CliResult t = test::run_cli_on_terminal(args);
+  ASSERT_EQ(t.status, 0) << t.err;
+  for (const char* step :
+       {"] 0/4", "loading builtin:sphere", "] 1/4", "rendering 48x48 twopass, n auto", "] 2/4",
+        "writing ", "] 3/4", "rendering 48x48 baseline, to compare"})
+    EXPECT_NE(t.err.find(step), std::string::npos) << step << " in\n" << t.err;
+  EXPECT_EQ(t.err.find('\n'), std::string::npos) << "the bar is redrawn in place:\n" << t.err;
+  const std::string erase = "\r\033[K";
+  ASSERT_GE(t.err.size(), erase.size());
+  EXPECT_EQ(t.err.substr(t.err.size() - erase.size()), erase) << "the bar is left on screen";
+  const test::CliResult plain = test::run_cli(args);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.err, "");
+  auto without_times = [](const std::string& s) {
+    return std::regex_replace(s, std::regex("[0-9.]+ ms|[0-9.]+x time"), "T");
+  };
+  EXPECT_EQ(without_times(t.out), without_times(plain.out));
 }
 
 TEST(CliRender, HelpOnEveryCommand) {

@@ -163,6 +163,48 @@ TEST(Dicom, SortsSlicesByPositionNotName) {
   EXPECT_EQ(std::memcmp(r.data(), v.data(), v.byte_size()), 0);
 }
 
+TEST(Dicom, ReportsEveryFileReadToTheProgressCallback) {
+  const std::string dir = fresh_dir("dicom_progress");
+  write_shuffled(dir, stack(6));
+  test::write_file(dir + "/README.txt", "not DICOM, ignored\n");
+  struct Call {
+    std::size_t done, total;
+    std::string what;
+  };
+  std::vector<Call> calls;
+  LoadOptions o;
+  o.progress = [&](std::size_t done, std::size_t total, const std::string& what) {
+    calls.push_back({done, total, what});
+  };
+  ASSERT_EQ(load_volume(dir, o).dims(), (Dims{4, 3, 6}));
+  // 7 files' headers, then the 6 slices' pixels: 13 calls, each file once.
+  ASSERT_EQ(calls.size(), 13u);
+  EXPECT_EQ(calls.front().what, "header 1/7");
+  EXPECT_EQ(calls[6].what, "header 7/7");
+  EXPECT_EQ(calls[7].what, "slice 1/6");
+  EXPECT_EQ(calls.back().what, "slice 6/6");
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(calls[i].done, i) << calls[i].what;
+    EXPECT_LT(calls[i].done, calls[i].total) << calls[i].what;
+  }
+  EXPECT_EQ(calls.back().total, 13u);
+}
+
+// `info` on a series shows the files as it reads them when stderr is a terminal, else nothing.
+TEST(Dicom, InfoShowsTheFilesItReadsOnATerminalOnly) {
+  const std::string dir = fresh_dir("dicom_info_progress");
+  write_shuffled(dir, stack(4));
+  const test::CliResult plain = test::run_cli("info " + dir);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.err, "");
+  if (!test::has_script()) GTEST_SKIP() << "script(1) (util-linux) is not installed";
+  const test::CliResult t = test::run_cli_on_terminal("info " + dir);
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.err.find("reading " + dir), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("histogram and percentiles"), std::string::npos) << t.err;
+  EXPECT_EQ(t.out, plain.out);
+}
+
 TEST(Dicom, RescaleSlopeAndIntercept) {
   // CT: 12 bits stored, unsigned, intercept -1024: exact in int16.
   std::vector<SliceSpec> ct = stack(3);

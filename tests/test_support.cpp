@@ -9,6 +9,14 @@
 #include <iterator>
 
 namespace isocast::test {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
 
 std::string temp_path(const std::string& name) {
   static const std::filesystem::path dir = [] {
@@ -27,11 +35,25 @@ CliResult run_cli(const std::string& args, const std::string& prefix) {
   const std::string command = prefix + (prefix.empty() ? "" : " ") + "\"" + ISOCAST_CLI + "\" " +
                               args + " >\"" + out + "\" 2>\"" + err + "\"";
   const int raw = std::system(command.c_str());
-  auto slurp = [](const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-  };
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+bool has_script() {
+  return std::system("command -v script >/dev/null 2>&1") == 0;
+}
+
+CliResult run_cli_on_terminal(const std::string& args) {
+  if (!has_script()) return {127, "", ""};
+  static int calls = 0;
+  const std::string tag = std::to_string(++calls);
+  const std::string sh = temp_path("tty" + tag + ".sh"), out = temp_path("tty" + tag + ".out"),
+                    term = temp_path("tty" + tag + ".term");
+  // A script file keeps the arguments' own quoting out of script's -c string.
+  std::ofstream(sh) << "exec \"" << ISOCAST_CLI << "\" " << args << " >\"" << out << "\"\n";
+  const std::string command =
+      "script -qec 'sh \"" + sh + "\"' /dev/null >\"" + term + "\" 2>&1 </dev/null";
+  const int raw = std::system(command.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(term)};
 }
 
 std::string data_dir() {

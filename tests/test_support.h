@@ -17,6 +17,11 @@ struct CliResult {
   std::string out, err;
 };
 CliResult run_cli(const std::string& args, const std::string& prefix = "");
+// The same with stderr on a pseudo-terminal (util-linux's script(1)), as a user at a terminal
+// sees it: `err` holds what the terminal got (stderr, with "\r\n" line ends), `out` stdout,
+// which goes to a file. Status 127 when script(1) is missing (has_script()).
+CliResult run_cli_on_terminal(const std::string& args);
+bool has_script();
 
 // An orbit camera at azimuth `az`, elevation `el` (degrees), size x size pixels.
 inline CameraParams view(double az, double el, int size, bool ortho = false, double zoom = 1) {

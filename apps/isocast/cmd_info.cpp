@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "isocast/histogram.h"
 #include "isocast/io.h"
+#include "stderr_progress.h"
 #include "volume_options.h"
 
 namespace isocast::cli {
@@ -190,7 +191,15 @@ Action add_info_command(CLI::App& app) {
   add_volume_options(*cmd, state->volume);
   cmd->add_flag("--json", state->json, "print JSON instead of text");
   return [state] {
-    Info info = describe(load_volume(state->file, to_load_options(state->volume)));
+    // Reading, then the statistics (histogram, exact percentiles): each can take seconds.
+    Progress progress("info", 2, 0, stderr_progress(Progress::Output::Off));
+    progress.note("reading " + state->file);
+    LoadOptions load = to_load_options(state->volume);
+    load.progress = progress.files("reading " + state->file);
+    Volume volume = load_volume(state->file, load);
+    progress.advance(0, "histogram and percentiles");
+    Info info = describe(std::move(volume));
+    progress.clear();
     if (state->json)
       print_json(state->file, info);
     else

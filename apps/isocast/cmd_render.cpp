@@ -12,6 +12,7 @@
 #include "isocast/view.h"
 #include "method_options.h"
 #include "option_checks.h"
+#include "stderr_progress.h"
 #include "volume_options.h"
 #include "volume_source.h"
 
@@ -59,7 +60,13 @@ void apply_view_file(RenderOptions& o) {
 
 int run(RenderOptions& o) {
   if (!o.view_file.empty()) apply_view_file(o);
-  OpenedVolume opened = open_volume(o.volume_spec, to_load_options(o.volume), o.builtin_size);
+  const bool compare = o.compare_baseline || !o.diff.empty();
+  // Loading, the render (every frame --n auto settles over), writing, the baseline.
+  Progress progress("render", compare ? 4 : 3, 0, stderr_progress(Progress::Output::Off));
+  progress.note("loading " + o.volume_spec);
+  LoadOptions load = to_load_options(o.volume);
+  load.progress = progress.files("loading " + o.volume_spec);
+  OpenedVolume opened = open_volume(o.volume_spec, load, o.builtin_size);
   RenderSettings& rs = o.settings;
   for (const auto& text : o.iso) rs.surfaces.push_back(parse_surface(text));
   if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces;
@@ -69,20 +76,32 @@ int run(RenderOptions& o) {
   parse_size(o.size, o.camera.width, o.camera.height);
   apply_view(o.camera, o.view);
   check_step(opened.volume, rs);
+  progress.clear();
   warn_empty_surfaces(opened.volume, rs.surfaces);
 
   const Camera camera = make_orbit_camera(opened.volume, o.camera);
+  const std::string image = std::to_string(o.camera.width) + "x" + std::to_string(o.camera.height);
   auto renderer = open_renderer(o.backend, o.backend_options);
   Frame frame;
   if (o.n_text == "auto") {
+    progress.advance(0, "rendering " + image + " twopass, n auto: frame 1");
     AdaptiveRenderer adaptive(*renderer);
-    frame = adaptive.settle(opened.volume, camera, rs, o.auto_frames);
+    int frames = 0;
+    frame = adaptive.settle(opened.volume, camera, rs, o.auto_frames, nullptr, [&](const Frame& f) {
+      ++frames;
+      progress.note("rendering " + image + " twopass, n auto: frame " + std::to_string(frames + 1) +
+                        " (n=" + std::to_string(f.stats.next_n) + ")",
+                    double(frames) / o.auto_frames);
+    });
     rs.method = Method::TwoPass;
     rs.n = frame.stats.n;
   } else {
     rs.n = parse_n(o.n_text);
+    progress.advance(0, "rendering " + image + " " + method_name(rs.method) +
+                            (rs.method == Method::TwoPass ? " n=" + o.n_text : ""));
     frame = renderer->render(opened.volume, camera, rs);
   }
+  progress.advance(0, "writing " + o.out);
   write_png(o.out, frame.color);
   if (!o.depth.empty()) write_depth(o.depth, frame.depth);
   if (!o.classes.empty()) write_png(o.classes, class_image(frame));
@@ -94,19 +113,22 @@ int run(RenderOptions& o) {
   FrameStats& s = frame.stats;
   const std::string where =
       s.backend == Backend::Cpu ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
+  progress.clear();
   std::printf("%s: %dx%d %s n=%d, %llu samples (%.1f per pixel), %.1f ms on %s -> %s\n",
               opened.volume.source.c_str(), s.width, s.height, method_name(s.method), s.n,
               static_cast<unsigned long long>(s.samples()),
               double(s.samples()) / (double(s.width) * s.height), s.time_ms, where.c_str(),
               o.out.c_str());
 
-  if (o.compare_baseline || !o.diff.empty()) {
+  if (compare) {
     RenderSettings base = rs;
     base.method = Method::Baseline;
+    progress.advance(0, "rendering " + image + " baseline, to compare");
     const Frame ref = renderer->render(opened.volume, camera, base);
     s.comparison = compare_with_baseline(frame, ref);
     const Comparison& c = *s.comparison;
     const Fidelity& f = c.fidelity;
+    progress.clear();
     std::printf(
         "fidelity vs baseline: %llu hit/miss mismatches (%.4f%%), %llu layer mismatches, "
         "max depth error %.3f steps, PSNR %s dB; speed-up %.2fx samples, %.2fx time\n",

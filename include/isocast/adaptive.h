@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "isocast/image.h"
@@ -62,8 +63,10 @@ class AdaptiveRenderer {
   Frame render(const Volume& volume, const Camera& camera, RenderSettings settings);
   // Renders the same view until the controller keeps its n (or max_frames); returns the last
   // frame, and the n of each frame in `history` when given. `--n auto` for a still image.
+  // `on_frame`, when given, sees each frame as it is made (for a progress display).
   Frame settle(const Volume& volume, const Camera& camera, const RenderSettings& settings,
-               int max_frames, std::vector<int>* history = nullptr);
+               int max_frames, std::vector<int>* history = nullptr,
+               const std::function<void(const Frame&)>& on_frame = {});
   const AdaptiveController& controller() const { return c_; }
 
  private:

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -25,6 +26,10 @@ struct LoadOptions {
   // Refuse, before allocating, a volume that needs more bytes than this. 0: the machine's
   // physical memory (default_memory_limit()); SIZE_MAX: no limit.
   std::size_t memory_limit = 0;
+  // Called as a reader of many files (a DICOM folder) goes, for a progress display: `done` of
+  // `total` files read so far, headers and then slices (a series of N files counts 2N), and
+  // what it reads now, e.g. "slice 12/300". May be empty.
+  std::function<void(std::size_t done, std::size_t total, const std::string& what)> progress;
 };
 
 // The memory limit when LoadOptions gives none: the machine's physical memory (MemTotal in

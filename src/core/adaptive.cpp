@@ -68,12 +68,14 @@ Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
 
 Frame AdaptiveRenderer::settle(const Volume& volume, const Camera& camera,
                                const RenderSettings& settings, int max_frames,
-                               std::vector<int>* history) {
+                               std::vector<int>* history,
+                               const std::function<void(const Frame&)>& on_frame) {
   Frame f;
   std::vector<int> ns;
   for (int i = 0; i < std::max(1, max_frames); ++i) {
     f = render(volume, camera, settings);
     ns.push_back(f.stats.n);
+    if (on_frame) on_frame(f);
     if (f.stats.next_n == f.stats.n) break;
   }
   f.stats.auto_history = ns;

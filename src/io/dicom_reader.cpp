@@ -776,6 +776,14 @@ Vec3 to_ras(Vec3 v) {
   return {-v.x, -v.y, v.z};
 }
 
+// LoadOptions::progress: file `done` of `total` read, which is `kind` `index` of `count`.
+void report(const LoadOptions& o, std::size_t done, std::size_t total, const char* kind,
+            std::size_t index, std::size_t count) {
+  if (o.progress)
+    o.progress(done, total,
+               std::string(kind) + " " + std::to_string(index) + "/" + std::to_string(count));
+}
+
 }  // namespace
 
 Volume read_dicom(const std::string& path, const LoadOptions& options) {
@@ -791,7 +799,9 @@ Volume read_dicom(const std::string& path, const LoadOptions& options) {
     if (ec) throw_file_error(path, "cannot list the folder: " + ec.message());
     std::sort(files.begin(), files.end());  // a stable order for messages only
     looked_at = files.size();
-    for (const std::string& f : files) {
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const std::string& f = files[i];
+      report(options, i, 2 * looked_at, "header", i + 1, looked_at);
       // Files without the DICM marker are not DICOM (notes, thumbnails) and ignored; one with it
       // that does not parse is an error, as a slice would be lost.
       if (!has_dicom_magic(f)) continue;
@@ -898,7 +908,10 @@ Volume read_dicom(const std::string& path, const LoadOptions& options) {
   Volume v = Volume::allocate(dims, type, path);
   std::vector<char> scratch;
   const std::size_t slice_voxels = std::size_t(first.rows) * first.columns * first.frames;
-  for (std::size_t i = 0; i < n; ++i) decode_into(slices[i], stored, v, i * slice_voxels, scratch);
+  for (std::size_t i = 0; i < n; ++i) {
+    report(options, looked_at + i, looked_at + n, "slice", i + 1, n);
+    decode_into(slices[i], stored, v, i * slice_voxels, scratch);
+  }
 
   Geometry g;
   g.spacing = {first.pixel_spacing[0], first.pixel_spacing[1], slice_distance};
