@@ -140,18 +140,28 @@ TEST(CliBench, TinySuiteOutputsAgree) {
                                           m + " --out " + out + " --page " + page);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto rows = read_csv(out + "/results.csv");
-  // 2 models x 2 views x (baseline, n = 1, 2, 4, auto).
-  ASSERT_EQ(rows.size(), 2u * 2 * 5);
+  // 2 models x 2 views x (baseline, skipping, n = 1, 2, 4, auto, paper).
+  ASSERT_EQ(rows.size(), 2u * 2 * 7);
   auto num = [](const std::map<std::string, std::string>& row, const char* key) {
     return std::stod(row.at(key));
   };
-  std::map<std::string, std::map<std::string, std::string>> baseline;  // model/view -> row
-  for (const auto& row : rows)
+  std::map<std::string, std::map<std::string, std::string>> baseline, skipping;  // model/view
+  for (const auto& row : rows) {
     if (row.at("method") == "baseline") baseline[row.at("model") + "/" + row.at("view")] = row;
+    if (row.at("method") == "skipping") skipping[row.at("model") + "/" + row.at("view")] = row;
+  }
   ASSERT_EQ(baseline.size(), 4u);
+  ASSERT_EQ(skipping.size(), 4u);
   std::map<std::string, std::vector<double>> accel_by_cell;  // model/n -> per view
   for (const auto& row : rows) {
     const auto& b = baseline.at(row.at("model") + "/" + row.at("view"));
+    const auto& sk = skipping.at(row.at("model") + "/" + row.at("view"));
+    if (row.at("method") != "baseline") {
+      EXPECT_NEAR(num(row, "skip_accel_samples"), num(sk, "samples") / num(row, "samples"), 1e-6);
+    }
+    if (row.at("method") != "paper") {  // every exact configuration: not one wrong pixel
+      EXPECT_EQ(row.at("wrong_pixels"), "0") << row.at("model") << " " << row.at("method");
+    }
     EXPECT_NEAR(num(row, "accel_time"), num(b, "min_ms") / num(row, "min_ms"),
                 1e-6 * num(row, "accel_time"));
     EXPECT_NEAR(num(row, "accel_samples"), num(b, "samples") / num(row, "samples"), 1e-6);
@@ -161,8 +171,11 @@ TEST(CliBench, TinySuiteOutputsAgree) {
     EXPECT_NEAR(num(row, "limit_samples"), num(b, "hit_pixels") * 7, 1e-6);  // refine 6
     EXPECT_NEAR(num(row, "efficiency"), num(row, "samples") / num(row, "limit_samples"), 1e-6);
     EXPECT_GT(num(b, "hit_pixels"), 0) << row.at("model");
+    if (row.at("method") == "skipping") {
+      EXPECT_LE(num(row, "samples"), num(b, "samples"));
+      accel_by_cell[row.at("model") + "/skipping"].push_back(num(row, "accel_time"));
+    }
     if (row.at("method") == "twopass" && row.at("n") == "1") {  // n = 1 is the baseline exactly
-      EXPECT_EQ(row.at("samples"), b.at("samples"));
       EXPECT_EQ(row.at("hit_miss"), "0");
       EXPECT_EQ(row.at("layer_mismatch"), "0");
       EXPECT_EQ(row.at("psnr_db"), "inf");
@@ -190,7 +203,7 @@ TEST(CliBench, TinySuiteOutputsAgree) {
   // Markdown: Table 1's torus row holds the mean over views of the CSV's accelerations.
   const std::string md = slurp(out + "/table1.md");
   std::string expect = "| torus | torus |";
-  for (const char* n : {"1", "2", "4"}) {
+  for (const char* n : {"skipping", "1", "2", "4"}) {
     const auto& v = accel_by_cell.at(std::string("torus/") + n);
     char cell[32];
     std::snprintf(cell, sizeof cell, " %.2f |", (v[0] + v[1]) / 2);

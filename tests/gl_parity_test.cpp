@@ -34,6 +34,7 @@
 #include "isocast/fidelity.h"
 #include "isocast/io.h"
 #include "isocast/render.h"
+#include "certify_checks.h"
 #include "skipping_checks.h"
 #include "test_support.h"
 
@@ -156,6 +157,11 @@ void check_methods(Renderer& gl, const Volume& v, const std::vector<Surface>& su
   const Camera cam = make_orbit_camera(v, p);
   RenderSettings s;
   s.surfaces = surfaces;
+  s.method = Method::Baseline;
+  // The paper's method: the class and sample counts then follow T alone. Certified starts
+  // depend on the beam walk's float steps, which round differently on the GPU; its images are
+  // checked against the GL baseline bit for bit (GlCertify).
+  s.certify = false;
   const std::string where = name + " " + std::to_string(p.width) + "px az " +
                             std::to_string(int(p.azimuth_deg)) + (p.orthographic ? " ortho" : "");
   const Frame base = check_parity(gl, v, cam, s, where + " baseline");
@@ -234,8 +240,10 @@ TEST(GlParity, GrowthMatchesTheCpuReference) {
   const BuiltinVolume b = make_builtin("filaments", 96);
   for (int n : {4, 8}) {
     const Camera cam = make_orbit_camera(b.volume, view(25, 10, 160));
-    RenderSettings s;
+    RenderSettings s;  // growth serves the paper's method: certified two-pass needs none
     s.surfaces = b.surfaces;
+    s.method = Method::Baseline;
+    s.certify = false;
     const Frame base = gl->render(b.volume, cam, s);
     s.method = Method::TwoPass;
     s.n = n;
@@ -297,6 +305,23 @@ TEST(GlSkipping, EqualsMarchingEverySampleOnTheGlBackend) {
     test::expect_skip_identical(
         *gl, v, test::settings_for({{offset + 5, half}, {offset + 20, solid}}), view(15, 40, 35));
   }
+}
+
+// Certified two-pass on the GL backend equals the GL plain baseline bit for bit: every built-in
+// (ribs too), the CT head, n = 2..10.
+TEST(GlCertify, EqualsThePlainBaselineOnTheGlBackend) {
+  REQUIRE_GL(gl);
+  for (const std::string& name : builtin_names()) {
+    const BuiltinVolume b = make_builtin(name, 45);
+    for (const CameraParams& p : {view(30, 20, 77), view(0, 0, 64, true)})
+      for (int n : {2, 3, 5, 7, 10}) test::expect_certified_exact(*gl, b.volume, b.surfaces, n, p);
+  }
+  const std::string path = test::data_dir() + "/ct/cranium.nrrd";
+  if (!std::ifstream(path)) GTEST_SKIP() << "no CT head in " << test::data_dir();
+  const Volume v = load_volume(path);
+  for (double iso : {-400.0, 400.0})
+    for (int n : {2, 5, 9})
+      test::expect_certified_exact(*gl, v, {{iso, {0.95f, 0.9f, 0.85f, 1}}}, n, view(120, 0, 128));
 }
 
 TEST(GlSkipping, TheTextureFilterAndBricksSkipAsTheyMarch) {

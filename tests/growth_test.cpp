@@ -24,8 +24,10 @@ Renders render_three(const Volume& v, const std::vector<Surface>& surfaces, cons
                      int n, int threads = 0) {
   const Camera cam = make_orbit_camera(v, p);
   auto r = make_cpu_renderer({threads});
-  RenderSettings s;
+  RenderSettings s;  // growth serves the paper's method: certified two-pass needs none
   s.surfaces = surfaces;
+  s.method = Method::Baseline;
+  s.certify = false;
   Renders out;
   out.base = r->render(v, cam, s);
   s.method = Method::TwoPass;

@@ -18,7 +18,14 @@ double ray_sphere(Vec3 o, Vec3 d, Vec3 c, double r) {
   return t >= 0 ? t : std::nan("");
 }
 
-Frame render(const BuiltinVolume& b, const CameraParams& p, RenderSettings s = {},
+// The plain ray caster, the subject of these tests (the library's default is two-pass).
+RenderSettings baseline() {
+  RenderSettings s;
+  s.method = Method::Baseline;
+  return s;
+}
+
+Frame render(const BuiltinVolume& b, const CameraParams& p, RenderSettings s = baseline(),
              int threads = 0) {
   if (s.surfaces.empty()) s.surfaces = b.surfaces;
   return make_cpu_renderer({threads})->render(b.volume, make_orbit_camera(b.volume, p), s);
@@ -140,7 +147,7 @@ TEST(Determinism, SameRenderTwiceIsBitIdentical) {
   p.azimuth_deg = 30;
   p.elevation_deg = 10;
   p.width = p.height = 96;
-  const Frame a = render(b, p, {}, 2), c = render(b, p, {}, 2);
+  const Frame a = render(b, p, baseline(), 2), c = render(b, p, baseline(), 2);
   EXPECT_EQ(a.color.pixels, c.color.pixels);
   EXPECT_EQ(a.depth.pixels, c.depth.pixels);
   EXPECT_EQ(a.stats.samples(), c.stats.samples());

@@ -297,6 +297,7 @@ TEST(Skipping, TakesFarFewerSamplesAndSaysSoInItsStats) {
   const BuiltinVolume b = make_builtin("sphere", 64);
   RenderSettings s;
   s.surfaces = b.surfaces;
+  s.method = Method::Baseline;
   const Camera cam = make_orbit_camera(b.volume, view(0, 0, 64));
   s.skip = SkipMode::None;
   const Frame plain = cpu->render(b.volume, cam, s);

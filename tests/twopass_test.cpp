@@ -20,8 +20,10 @@ struct Pair {
 
 Pair render_pair(const BuiltinVolume& b, const CameraParams& p, int n,
                  std::vector<Surface> surfaces = {}) {
-  RenderSettings s;
+  RenderSettings s;  // the paper's method: T's predictions uncertified
   s.surfaces = surfaces.empty() ? b.surfaces : surfaces;
+  s.method = Method::Baseline;
+  s.certify = false;
   const Camera cam = make_orbit_camera(b.volume, p);
   auto r = make_cpu_renderer();
   Pair out;

@@ -79,8 +79,9 @@ TEST(ViewFile, LeftOutKeysTakeTheDefaults) {
   EXPECT_EQ(v.camera.width, d.camera.width);
   EXPECT_TRUE(v.surfaces.empty());
   EXPECT_TRUE(v.volume.empty());
-  EXPECT_EQ(v.method, Method::Baseline);
+  EXPECT_EQ(v.method, d.method);
   EXPECT_EQ(v.n, d.n);
+  EXPECT_EQ(v.certify, d.certify);
 }
 
 TEST(ViewFile, BadFilesNameTheFileAndTheKey) {

@@ -5,12 +5,14 @@
 #include <cmath>
 
 #include "commands.h"
-#include "method_options.h"
 #include "isocast/adaptive.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
 #include "isocast/io.h"
 #include "isocast/view.h"
+#include "method_options.h"
+#include "option_checks.h"
+#include "stderr_progress.h"
 #include "volume_options.h"
 #include "volume_source.h"
 
@@ -22,12 +24,12 @@ struct RenderOptions {
   std::string volume_spec = "builtin:torus";
   int builtin_size = 128;
   std::vector<std::string> iso;
-  std::string size = "512x512", view, background = "000000", method = "baseline", backend = "auto";
+  std::string size = "512x512", view, background = "000000", method = method_name(RenderSettings{}.method), backend = "auto";
   CameraParams camera;
   RenderSettings settings;
   std::string out = "isocast.png", depth, stats, classes, aux, diff;
   bool compare_baseline = false;
-  std::string n_text = "4";
+  std::string n_text = kDefaultAdaptiveN ? "auto" : std::to_string(RenderSettings{}.n);
   int auto_frames = 8;
   RendererOptions backend_options;
   MethodOptions method_options;
@@ -55,11 +57,18 @@ void apply_view_file(RenderOptions& o) {
   if (!given("--n")) o.n_text = v.n == 0 ? "auto" : std::to_string(v.n);
   if (!given("--no-growth")) o.settings.growth = v.growth;
   if (!given("--skip")) o.method_options.skip = skip_mode_name(v.skip);
+  if (!given("--certify")) o.method_options.certify = v.certify ? "on" : "off";
 }
 
 int run(RenderOptions& o) {
   if (!o.view_file.empty()) apply_view_file(o);
-  OpenedVolume opened = open_volume(o.volume_spec, to_load_options(o.volume), o.builtin_size);
+  const bool compare = o.compare_baseline || !o.diff.empty();
+  // Loading, the render (every frame --n auto settles over), writing, the baseline.
+  Progress progress("render", compare ? 4 : 3, 0, stderr_progress(Progress::Output::Off));
+  progress.note("loading " + o.volume_spec);
+  LoadOptions load = to_load_options(o.volume);
+  load.progress = progress.files("loading " + o.volume_spec);
+  OpenedVolume opened = open_volume(o.volume_spec, load, o.builtin_size);
   RenderSettings& rs = o.settings;
   for (const auto& text : o.iso) rs.surfaces.push_back(parse_surface(text));
   if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces;
@@ -68,19 +77,33 @@ int run(RenderOptions& o) {
   apply_method_options(o.method_options, rs);
   parse_size(o.size, o.camera.width, o.camera.height);
   apply_view(o.camera, o.view);
+  check_step(opened.volume, rs);
+  progress.clear();
+  warn_empty_surfaces(opened.volume, rs.surfaces);
 
   const Camera camera = make_orbit_camera(opened.volume, o.camera);
+  const std::string image = std::to_string(o.camera.width) + "x" + std::to_string(o.camera.height);
   auto renderer = open_renderer(o.backend, o.backend_options);
   Frame frame;
-  if (o.n_text == "auto") {
+  if (o.n_text == "auto" && rs.method == Method::TwoPass) {
+    progress.advance(0, "rendering " + image + " twopass, n auto: frame 1");
     AdaptiveRenderer adaptive(*renderer);
-    frame = adaptive.settle(opened.volume, camera, rs, o.auto_frames);
+    int frames = 0;
+    frame = adaptive.settle(opened.volume, camera, rs, o.auto_frames, nullptr, [&](const Frame& f) {
+      ++frames;
+      progress.note("rendering " + image + " twopass, n auto: frame " + std::to_string(frames + 1) +
+                        " (n=" + std::to_string(f.stats.next_n) + ")",
+                    double(frames) / o.auto_frames);
+    });
     rs.method = Method::TwoPass;
     rs.n = frame.stats.n;
   } else {
-    rs.n = parse_n(o.n_text);
+    rs.n = o.n_text == "auto" ? RenderSettings{}.n : parse_n(o.n_text);  // baseline: unused
+    progress.advance(0, "rendering " + image + " " + method_name(rs.method) +
+                            (rs.method == Method::TwoPass ? " n=" + o.n_text : ""));
     frame = renderer->render(opened.volume, camera, rs);
   }
+  progress.advance(0, "writing " + o.out);
   write_png(o.out, frame.color);
   if (!o.depth.empty()) write_depth(o.depth, frame.depth);
   if (!o.classes.empty()) write_png(o.classes, class_image(frame));
@@ -92,17 +115,20 @@ int run(RenderOptions& o) {
   FrameStats& s = frame.stats;
   const std::string where =
       s.backend == Backend::Cpu ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
+  progress.clear();
   std::printf("%s: %dx%d %s n=%d, %llu samples (%.1f per pixel), %.1f ms on %s -> %s\n",
               opened.volume.source.c_str(), s.width, s.height, method_name(s.method), s.n,
               static_cast<unsigned long long>(s.samples()),
               double(s.samples()) / (double(s.width) * s.height), s.time_ms, where.c_str(),
               o.out.c_str());
 
-  if (o.compare_baseline || !o.diff.empty()) {
+  if (compare) {
     Frame plain;
+    progress.advance(0, "rendering " + image + " baselines, to compare");
     s.comparison = compare_with_baselines(*renderer, opened.volume, camera, rs, frame, &plain);
     const Comparison& c = *s.comparison;
     const Fidelity& f = c.fidelity;
+    progress.clear();
     std::printf(
         "fidelity vs baseline: %llu wrong pixels (%.4f%%; %llu hit/miss, %llu layer, %llu too deep, "
         "%llu colour over 2/255; max depth error %.3f steps, PSNR %s dB); speed-up %.2fx "
@@ -132,8 +158,9 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--volume", o->volume_spec,
                 "Volume file (NRRD, MetaImage, NIfTI, raw) or builtin:NAME")
       ->capture_default_str();
-  c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume")
-      ->check(CLI::Range(8, 1024))
+  integer_in(
+      c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume"), 8,
+      1024)
       ->capture_default_str();
   add_volume_options(*c, o->volume);
   c->add_option("--iso", o->iso,
@@ -149,20 +176,20 @@ Action add_render_command(CLI::App& app) {
       ->check(CLI::IsMember({"anterior", "posterior", "left", "right", "superior", "inferior"}));
   c->add_option("--azimuth", o->camera.azimuth_deg,
                 "Degrees about the superior axis (0: anterior)");
-  c->add_option("--elevation", o->camera.elevation_deg, "Degrees towards superior")
-      ->check(CLI::Range(-90.0, 90.0));
-  c->add_option("--zoom", o->camera.zoom, "Magnification, 1 frames the volume")
-      ->check(CLI::Range(0.01, 1000.0))
+  number_in(c->add_option("--elevation", o->camera.elevation_deg, "Degrees towards superior"),
+            -90.0, 90.0);
+  number_in(c->add_option("--zoom", o->camera.zoom, "Magnification, 1 frames the volume"), 0.01,
+            1000.0)
       ->capture_default_str();
-  c->add_option("--fov", o->camera.fov_deg, "Vertical field of view, degrees")
-      ->check(CLI::Range(1.0, 170.0))
+  number_in(c->add_option("--fov", o->camera.fov_deg, "Vertical field of view, degrees"), 1.0,
+            170.0)
       ->capture_default_str();
   c->add_flag("--ortho", o->camera.orthographic, "Orthographic projection");
-  c->add_option("--step", o->settings.step,
-                "Sample step in mm (default: half the smallest spacing)")
-      ->check(CLI::PositiveNumber);
-  c->add_option("--refine", o->settings.refine_iterations, "Bisection steps per crossing")
-      ->check(CLI::Range(0, kMaxRefineIterations))
+  positive_number(c->add_option("--step", o->settings.step,
+                                "Sample step in mm (default: half the smallest spacing)"));
+  integer_in(
+      c->add_option("--refine", o->settings.refine_iterations, "Bisection steps per crossing"), 0,
+      kMaxRefineIterations)
       ->capture_default_str();
   c->add_option("--background", o->background, "Background colour RRGGBB")->capture_default_str();
   c->add_option("--method", o->method, "baseline or twopass")
@@ -172,8 +199,8 @@ Action add_render_command(CLI::App& app) {
                 "Two-pass reduction factor 1..64, or auto (the adaptive "
                 "controller, settling over up to --auto-frames frames)")
       ->capture_default_str();
-  c->add_option("--auto-frames", o->auto_frames, "Frames --n auto may render to settle")
-      ->check(CLI::Range(1, 100))
+  integer_in(c->add_option("--auto-frames", o->auto_frames, "Frames --n auto may render to settle"),
+             1, 100)
       ->capture_default_str();
   c->add_option("--cull-footprint", o->settings.cull_footprint,
                 "Texels per side read before culling a pixel: 2 (the paper's) or 4")
@@ -188,8 +215,8 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--gl-brick-size", o->backend_options.gl.max_brick_size,
                 "GL: split the volume into bricks of at most N voxels a side (0: only beyond "
                 "GL_MAX_3D_TEXTURE_SIZE); renders the same, for testing bricking");
-  c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)")
-      ->check(CLI::Range(0, 1024))
+  integer_in(c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)"), 0,
+             1024)
       ->capture_default_str();
   c->add_option("--out", o->out, "Output PNG")->capture_default_str();
   c->add_option("--depth", o->depth, "Depth image (.pfm or .nrrd, float, misses +inf)");

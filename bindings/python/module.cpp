@@ -92,6 +92,8 @@ PYBIND11_MODULE(_isocast, m) {
   if (!copy_warning) throw py::error_already_set();
   m.attr("CopyWarning") = py::reinterpret_borrow<py::object>(copy_warning);
 
+  // RenderSettings() with the adaptive n: the defaults of render() and of the CLI.
+  m.attr("DEFAULT_ADAPTIVE_N") = isocast::kDefaultAdaptiveN;
 #ifdef ISOCAST_HAS_GL
   m.attr("HAS_GL") = true;
 #else

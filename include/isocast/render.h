@@ -37,10 +37,11 @@ struct Shading {
   float ambient = 0.15f, diffuse = 0.75f, specular = 0.3f, shininess = 40.0f;
 };
 
-// What is drawn and how: the algorithm, the same on every backend.
+// What is drawn and how: the algorithm, the same on every backend. The defaults are the fastest
+// exact method: certified two-pass with skipping, the plain ray caster's image bit for bit.
 struct RenderSettings {
   std::vector<Surface> surfaces;
-  Method method = Method::Baseline;
+  Method method = Method::TwoPass;
   int n = 4;  // two-pass reduction factor of the auxiliary image T
   // Texels per side that two-pass reads before culling a pixel: 2 is the paper's 2x2; 4 adds
   // the ring around it, so a surface poking between two missing texels is still traced.
@@ -69,6 +70,11 @@ struct RenderSettings {
   // backend does it on the CPU while the GPU runs pass 2.
   bool analyze_aux = false;
 };
+
+// Every entry point (isocast render, view and sequence, the viewer, saved views, Python's
+// render()) starts from RenderSettings{} with the n chosen by the adaptive controller
+// (adaptive.h) frame by frame: with certification no n loses a pixel, so n decides speed only.
+inline constexpr bool kDefaultAdaptiveN = true;
 
 // Throws InputError for what no backend can render: no volume, an image side outside
 // 1..kMaxImageSide, no surface or more than kMaxSurfaces, refinement outside 0..30, n outside
@@ -138,8 +144,10 @@ std::unique_ptr<Renderer> make_cpu_renderer(const CpuOptions& options = {});
 
 // "cpu": the reference backend. "gl": OpenGL 4.5 through EGL (isocast/gl.h); without a usable
 // context an InputError says what was tried and suggests the cpu backend. "auto": gl when a
-// context can be made (and the build has GL), else cpu. `why`, when given, receives the reason
-// for the choice. InputError for another name.
+// context can be made on a GPU (and the build has GL), else cpu: a software rasteriser
+// (llvmpipe, SwiftShader, ...) is slower than the CPU reference, so auto leaves it to "gl".
+// The reason for the choice goes to `why`, when given, and to every frame's
+// FrameStats::backend_reason. InputError for another name.
 std::unique_ptr<Renderer> make_renderer(const std::string& backend = "auto",
                                         const RendererOptions& options = {},
                                         std::string* why = nullptr);

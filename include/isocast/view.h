@@ -18,10 +18,11 @@ struct SavedView {
   int builtin_size = 128;  // voxels per axis, when `volume` is a built-in
   CameraParams camera;
   std::vector<Surface> surfaces;  // empty: none saved (the renderer's defaults apply)
-  Method method = Method::Baseline;
-  int n = 4;           // two-pass reduction factor in 1..64; 0: adaptive (`--n auto`)
-  bool growth = true;  // two-pass growth (RenderSettings::growth)
-  SkipMode skip = RenderSettings{}.skip;  // empty-space skipping (RenderSettings::skip)
+  Method method = RenderSettings{}.method;
+  int n = kDefaultAdaptiveN ? 0 : RenderSettings{}.n;  // 1..64; 0: adaptive (`--n auto`)
+  bool growth = RenderSettings{}.growth;    // two-pass growth (RenderSettings::growth)
+  SkipMode skip = RenderSettings{}.skip;    // empty-space skipping (RenderSettings::skip)
+  bool certify = RenderSettings{}.certify;  // certified two-pass (RenderSettings::certify)
 };
 
 // The view as JSON text (every key written). Colours keep their float values exactly.

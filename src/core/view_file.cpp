@@ -156,6 +156,7 @@ std::string view_to_json(const SavedView& v) {
   j["n"] = v.n == 0 ? Json("auto") : Json(v.n);
   j["growth"] = v.growth;
   j["skip"] = skip_mode_name(v.skip);
+  j["certify"] = v.certify;
   return j.dump(2) + "\n";
 }
 
@@ -210,6 +211,7 @@ SavedView view_from_json(const std::string& text, const std::string& origin) {
     v.skip = *m;
   else
     r.fail("skip", "'" + skip + "': expected minmax or none");
+  r.boolean("certify", v.certify);
   r.reject_unknown();
   return v;
 }

@@ -38,7 +38,7 @@ std::string rows_csv(const Results& r) {
   for (PixelClass c : kClasses) o << ",pixels_" << pixel_class_name(c);
   for (PixelClass c : kClasses) o << ",samples_" << pixel_class_name(c);
   o << ",hit_pixels,covered_pixels,limit_samples,efficiency,accel_time,accel_time_median,"
-       "accel_samples,hit_miss,hit_miss_share,layer_mismatch,max_depth_steps,mean_depth_steps,"
+       "accel_samples,skip_accel_time,skip_accel_samples,wrong_pixels,hit_miss,hit_miss_share,layer_mismatch,max_depth_steps,mean_depth_steps,"
        "max_color_error,mean_color_error,psnr_db,share_over_2,aux_s\n";
   for (const Row& x : r.rows) {
     const FrameStats& s = x.stats;
@@ -53,7 +53,8 @@ std::string rows_csv(const Results& r) {
     for (PixelClass c : kClasses) o << "," << s.classes[int(c)].samples;
     o << "," << s.hit_pixels << "," << x.covered_pixels << "," << x.limit_samples << ","
       << x.efficiency << "," << x.accel_time << "," << x.accel_time_median << "," << x.accel_samples
-      << "," << f.hit_miss_mismatch << "," << f.hit_miss_share() << "," << f.layer_mismatch << ","
+      << "," << x.skip_accel_time << "," << x.skip_accel_samples << "," << f.wrong_pixels << ","
+      << f.hit_miss_mismatch << "," << f.hit_miss_share() << "," << f.layer_mismatch << ","
       << f.max_depth_error_steps << "," << f.mean_depth_error_steps << "," << f.max_color_error
       << "," << f.mean_color_error << ","
       << (std::isinf(f.psnr_db) ? "inf" : std::to_string(f.psnr_db)) << "," << f.share_over_2 << ","
@@ -122,6 +123,8 @@ std::string results_json(const Results& r) {
     e["accel_time"] = x.accel_time;
     e["accel_time_median"] = x.accel_time_median;
     e["accel_samples"] = x.accel_samples;
+    e["skip_accel_time"] = x.skip_accel_time;
+    e["skip_accel_samples"] = x.skip_accel_samples;
     e["fidelity"] = fidelity_json(x.fidelity);
     j["rows"].push_back(e);
   }
@@ -169,6 +172,9 @@ std::string results_json(const Results& r) {
                             {"mean_auto_accel", t.mean_auto_accel},
                             {"models", t.models},
                             {"accel_met", t.accel_met},
+                            {"mean_auto_over_skipping", t.mean_auto_over_skipping},
+                            {"mean_skipping_accel", t.mean_skipping_accel},
+                            {"certified_wrong_pixels", t.certified_wrong_pixels},
                             {"vtk", t.vtk}});
   j["sheets"] = r.sheets;
   return j.dump(2) + "\n";

@@ -87,36 +87,53 @@ std::string views_of(const Group& g) {
   return v;
 }
 
-// One table with a column per n (and auto): `cell` formats the rows of one model and config.
+// One table with a column per configuration: the skipping baseline, each n, auto and the
+// paper's method, where the run has them; `cell` formats the rows of one model and config.
 template <class Cell>
 void n_table(std::ostringstream& o, const Group& g, const std::string& title, Cell cell,
-             bool with_mean) {
-  const bool has_auto = g.cells.at(g.models.front()).count("auto") > 0;
+             bool with_mean, bool with_skipping = true) {
+  const auto& first = g.cells.at(g.models.front());
+  std::vector<std::pair<std::string, std::string>> cols;  // key, header
+  if (with_skipping && first.count("skipping")) cols.push_back({"skipping", "skipping baseline"});
+  for (int n : g.ns) cols.push_back({"n=" + std::to_string(n), "n=" + std::to_string(n)});
+  if (first.count("auto")) cols.push_back({"auto", "auto"});
+  if (first.count("paper")) cols.push_back({"paper", "paper's method, auto"});
   o << title << "\n\n| model | paper's model |";
-  for (int n : g.ns) o << " n=" << n << " |";
-  if (has_auto) o << " auto |";
+  for (const auto& c : cols) o << " " << c.second << " |";
   o << "\n|---|---|";
-  for (std::size_t i = 0; i < g.ns.size() + (has_auto ? 1 : 0); ++i) o << "---|";
+  for (std::size_t i = 0; i < cols.size(); ++i) o << "---|";
   o << "\n";
-  std::vector<double> sums(g.ns.size() + 1, 0);
+  std::vector<double> sums(cols.size(), 0);
   for (const std::string& m : g.models) {
     const auto& c = g.cells.at(m);
     o << "| " << m << " | " << g.paper.at(m) << " |";
-    for (std::size_t i = 0; i < g.ns.size(); ++i) {
-      const auto it = c.find("n=" + std::to_string(g.ns[i]));
+    for (std::size_t i = 0; i < cols.size(); ++i) {
+      const auto it = c.find(cols[i].first);
       o << " " << (it == c.end() ? "" : cell(it->second, sums[i])) << " |";
     }
-    if (has_auto) o << " " << cell(c.at("auto"), sums.back()) << " |";
     o << "\n";
   }
   if (with_mean) {
     o << "| **mean** | |";
-    for (std::size_t i = 0; i < g.ns.size(); ++i)
-      o << " **" << fmt("%.2f", sums[i] / double(g.models.size())) << "** |";
-    if (has_auto) o << " **" << fmt("%.2f", sums.back() / double(g.models.size())) << "** |";
+    for (double sum : sums) o << " **" << fmt("%.2f", sum / double(g.models.size())) << "** |";
     o << "\n";
   }
   o << "\n";
+}
+
+// The mean over models of f over the rows of config `key` (and how many models have it).
+template <class F>
+double model_mean(const Group& g, const std::string& key, F f, int* models = nullptr) {
+  double sum = 0;
+  int k = 0;
+  for (const std::string& m : g.models) {
+    const auto& c = g.cells.at(m);
+    if (!c.count(key)) continue;
+    sum += mean(c.at(key), f);
+    ++k;
+  }
+  if (models) *models = k;
+  return k ? sum / k : 0;
 }
 
 }  // namespace
@@ -149,6 +166,14 @@ std::vector<Targets> targets(const Results& r) {
     if (t.models == 0) continue;
     t.mean_auto_accel = sum / t.models;
     t.accel_met = t.mean_auto_accel >= 8;
+    t.mean_auto_over_skipping =
+        model_mean(g, "auto", [](const Row& x) { return x.skip_accel_time; });
+    t.mean_skipping_accel = model_mean(g, "skipping", [](const Row& x) { return x.accel_time; });
+    for (const auto& [model, cells] : g.cells)
+      for (const auto& [key, rows] : cells)
+        if (key != "paper")
+          for (const Row* x : rows)
+            t.certified_wrong_pixels = std::max(t.certified_wrong_pixels, x->fidelity.wrong_pixels);
     // VTK: our auto against VTK's ray cast isosurface at the peer's size, on every model.
     int compared = 0, faster = 0;
     std::string why, sizes;
@@ -179,8 +204,8 @@ std::string table1_markdown(const Results& r) {
     const std::string where = "backend " + g.backend + ", " + g.size + ", views " + views_of(g);
     n_table(
         o, g,
-        "**Table 1: acceleration in time** (baseline / two-pass, fastest of the repetitions; " +
-            where + ")",
+        "**Table 1: acceleration in time** (plain baseline, every sample / this, fastest of the "
+        "repetitions; " + where + ")",
         [](const std::vector<const Row*>& rows, double& sum) {
           const double v = mean(rows, [](const Row& x) { return x.accel_time; });
           sum += v;
@@ -189,14 +214,29 @@ std::string table1_markdown(const Results& r) {
         true);
     n_table(
         o, g,
-        "**Fidelity beside it: hit/miss mismatches, % of pixels** (worst view; " + where + ")",
+        "**Fidelity beside it: wrong pixels** (hit/miss, layer, depth over a step or colour over "
+        "2/255 against the plain baseline; worst view, count and % of pixels; " + where + ")",
         [](const std::vector<const Row*>& rows, double&) {
-          return fmt("%.4f",
-                     100 * worst(rows, [](const Row& x) { return x.fidelity.hit_miss_share(); }));
+          return fmt("%.0f", worst(rows, [](const Row& x) {
+                       return double(x.fidelity.wrong_pixels);
+                     })) +
+                 " (" +
+                 fmt("%.4f", 100 * worst(rows, [](const Row& x) { return x.fidelity.wrong_share; })) +
+                 ")";
         },
         false);
     n_table(
-        o, g, "**Acceleration in samples** (baseline / two-pass volume samples; " + where + ")",
+        o, g,
+        "**Acceleration in time over the skipping baseline** (the exact method to beat: skipping "
+        "baseline / this; " + where + ")",
+        [](const std::vector<const Row*>& rows, double& sum) {
+          const double v = mean(rows, [](const Row& x) { return x.skip_accel_time; });
+          sum += v;
+          return fmt("%.2f", v);
+        },
+        true, false);
+    n_table(
+        o, g, "**Acceleration in samples** (plain baseline / this, volume samples; " + where + ")",
         [](const std::vector<const Row*>& rows, double& sum) {
           const double v = mean(rows, [](const Row& x) { return x.accel_samples; });
           sum += v;
@@ -208,9 +248,9 @@ std::string table1_markdown(const Results& r) {
       << "): baseline cost, the adaptive n, fidelity, efficiency against the limit "
          "(samples / (covered pixels x (1 + refinement steps)))\n\n"
          "| model | baseline ms (min / median) | baseline samples/px | auto n | auto ms (min / "
-         "median) | auto speed-up time (median) | hit/miss px | layer px | max depth steps | "
+         "median) | auto speed-up time (median) | wrong px | hit/miss px | layer px | max depth steps | "
          "PSNR dB | efficiency baseline | efficiency auto | best fixed n (speed-up) |\n"
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const std::string& m : g.models) {
       const auto& c = g.cells.at(m);
       const auto& base = c.at("baseline");
@@ -237,6 +277,8 @@ std::string table1_markdown(const Results& r) {
         o << ns << " | " << fmt("%.1f", mean(a, [](const Row& x) { return x.time.min_ms; }))
           << " / " << fmt("%.1f", mean(a, [](const Row& x) { return x.time.median_ms; })) << " | "
           << fmt("%.2f", mean(a, [](const Row& x) { return x.accel_time_median; })) << " | "
+          << fmt("%.0f", worst(a, [](const Row& x) { return double(x.fidelity.wrong_pixels); }))
+          << " | "
           << fmt("%.0f",
                  worst(a, [](const Row& x) { return double(x.fidelity.hit_miss_mismatch); }))
           << " | "
@@ -247,7 +289,7 @@ std::string table1_markdown(const Results& r) {
           << fmt("%.2f", mean(base, [](const Row& x) { return x.efficiency; })) << " | "
           << fmt("%.2f", mean(a, [](const Row& x) { return x.efficiency; })) << " | ";
       } else {
-        o << "| | | | | | | " << fmt("%.2f", mean(base, [](const Row& x) { return x.efficiency; }))
+        o << "| | | | | | | | " << fmt("%.2f", mean(base, [](const Row& x) { return x.efficiency; }))
           << " |  | ";
       }
       o << best << " (" << fmt("%.2f", best_v) << ") |\n";
@@ -257,7 +299,14 @@ std::string table1_markdown(const Results& r) {
   for (const Targets& t : targets(r))
     o << "**Targets** (" << t.backend << ", " << t.size << "): two-pass auto "
       << fmt("%.2f", t.mean_auto_accel) << "x faster than the baseline on average over " << t.models
-      << " models (target 8x: " << (t.accel_met ? "met" : "not met")
+      << " models (target 8x: " << (t.accel_met ? "met" : "not met") << "), "
+      << fmt("%.2f", t.mean_auto_over_skipping)
+      << "x faster than the skipping baseline (target 1.5x: "
+      << (t.mean_auto_over_skipping >= 1.5 ? "met" : "not met") << "); the skipping baseline "
+      << fmt("%.2f", t.mean_skipping_accel) << "x faster than the plain one; wrong pixels of "
+      << "every exact configuration (all but the paper's method): at most "
+      << t.certified_wrong_pixels << " (target 0: "
+      << (t.certified_wrong_pixels == 0 ? "met" : "not met")
       << "); faster than VTK's isosurface ray casting on every model: " << t.vtk << ".\n\n";
   return o.str();
 }

@@ -23,7 +23,10 @@ Timing make_timing(std::vector<double> ms);
 struct Row {
   std::string model, paper, backend, renderer, view;
   int width = 0, height = 0;
-  std::string method;             // "baseline", "twopass" or "auto"
+  // "baseline" (the plain ray caster: every sample, the reference), "skipping" (the baseline
+  // with the min-max pyramid), "twopass" (certified, skipping), "auto" (the same, adaptive n) or
+  // "paper" (the paper's method: adaptive n, uncertified, no skipping)
+  std::string method;
   int n = 0;                      // 0 for the baseline
   std::vector<int> auto_history;  // auto: the n of each settling frame
   Timing time;
@@ -32,6 +35,7 @@ struct Row {
   // algorithm.md §5: the least work is about covered x (1 + refinement steps) samples.
   double limit_samples = 0, efficiency = 0;                         // efficiency: samples / limit
   double accel_time = 0, accel_time_median = 0, accel_samples = 0;  // baseline / this
+  double skip_accel_time = 0, skip_accel_samples = 0;               // skipping baseline / this
   Fidelity fidelity;  // against the baseline (the baseline row: against itself)
 };
 

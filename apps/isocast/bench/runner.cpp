@@ -90,7 +90,8 @@ Measured measure(Renderer& r, RendererOptions& options, const Volume& v, const C
 }
 
 Row make_row(const ModelSpec& model, const std::string& backend, const ViewSpec& view,
-             const std::string& method, const Measured& m, const Measured& base, int refine) {
+             const std::string& method, const Measured& m, const Measured& base, int refine,
+             const Measured* skipping = nullptr) {
   Row row;
   row.model = model.name;
   row.paper = model.paper;
@@ -100,7 +101,7 @@ Row make_row(const ModelSpec& model, const std::string& backend, const ViewSpec&
   row.width = m.frame.stats.width;
   row.height = m.frame.stats.height;
   row.method = method;
-  row.n = method == "baseline" ? 0 : m.frame.stats.n;
+  row.n = m.frame.stats.method == Method::Baseline ? 0 : m.frame.stats.n;
   row.time = m.time;
   row.stats = m.frame.stats;
   row.covered_pixels = base.frame.stats.hit_pixels;
@@ -111,6 +112,12 @@ Row make_row(const ModelSpec& model, const std::string& backend, const ViewSpec&
   row.accel_samples = row.stats.samples() ? double(base.frame.stats.samples()) /
                                                 double(row.stats.samples())
                                           : 0;
+  if (skipping) {
+    row.skip_accel_time = row.time.min_ms > 0 ? skipping->time.min_ms / row.time.min_ms : 0;
+    row.skip_accel_samples = row.stats.samples() ? double(skipping->frame.stats.samples()) /
+                                                       double(row.stats.samples())
+                                                 : 0;
+  }
   row.fidelity = compare_frames(m.frame, base.frame, base.frame.stats.step);
   return row;
 }
@@ -147,10 +154,11 @@ std::vector<Step> steps_of(const Manifest& m, const RunOptions& o) {
     for (const std::string& b : backends)
       for (const ImageSize& size : m.sizes)
         for (const ViewSpec& view : views_of(m, model)) {
-          // The baseline, each n, auto: one step for the lot, as they share the baseline.
-          double w = cost(size, per, true);
+          // The baselines, each n, auto and the paper's: one step for the lot, as they share
+          // the baseline.
+          double w = 2 * cost(size, per, true);
           for (int n : m.n) w += cost(size, per, n == 1);
-          if (m.n_auto) w += cost(size, per + m.auto_frames / 2, false);
+          if (m.n_auto) w += 2 * cost(size, per + m.auto_frames / 2, false);
           steps.push_back({Step::Config, &model, b, size, &view, 0, w});
           if (b == backends.front() && &view == &views_of(m, model).front() && peers_on(m, o) &&
               peer_size(m, size))
@@ -316,40 +324,63 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
 
     if (step.kind == Step::Config) {
       const Camera cam = camera_for(v, *step.view, model, step.size);
-      const Measured base = measure(r, options, v, cam, s, m.warmup, m.reps);
+      // The plain baseline (every sample) is the reference of every figure; the skipping one
+      // is the exact method to beat.
+      RenderSettings plain = s;
+      plain.method = Method::Baseline;
+      plain.skip = SkipMode::None;
+      const Measured base = measure(r, options, v, cam, plain, m.warmup, m.reps);
       const std::string desc = step.backend + ": " + renderer_description(base.frame.stats);
       if (std::find(res.renderers.begin(), res.renderers.end(), desc) == res.renderers.end())
         res.renderers.push_back(desc);
       res.rows.push_back(make_row(model, step.backend, *step.view, "baseline", base, base, refine));
-      RenderSettings t = s;
+      RenderSettings skipping_settings = s;
+      skipping_settings.method = Method::Baseline;
+      progress.note(what + " skipping baseline");
+      const Measured skipping = measure(r, options, v, cam, skipping_settings, m.warmup, m.reps);
+      res.rows.push_back(make_row(model, step.backend, *step.view, "skipping", skipping, base,
+                                  refine, &skipping));
+      RenderSettings t = s;  // the defaults: certified two-pass with skipping
       t.method = Method::TwoPass;
       for (int n : m.n) {
         progress.note(what + " n=" + std::to_string(n));
         t.n = n;
         res.rows.push_back(make_row(model, step.backend, *step.view, "twopass",
-                                    measure(r, options, v, cam, t, m.warmup, m.reps), base, refine));
+                                    measure(r, options, v, cam, t, m.warmup, m.reps), base, refine,
+                                    &skipping));
       }
-      if (m.n_auto) {
-        progress.note(what + " n=auto");
+      // The adaptive n: settled, then timed at the settled n with T's analysis, as the
+      // controller runs it frame by frame.
+      auto measure_auto = [&](RenderSettings a_settings, const std::string& label) {
+        progress.note(what + " " + label);
         AdaptiveRenderer adaptive(r);
         std::vector<int> history;
         Measured a;
-        a.frame = adaptive.settle(v, cam, s, m.auto_frames, &history);
-        // Timed at the settled n with T's analysis, as the controller runs it frame by frame.
-        t.n = a.frame.stats.n;
-        t.analyze_aux = true;
+        a.frame = adaptive.settle(v, cam, a_settings, m.auto_frames, &history);
+        a_settings.n = a.frame.stats.n;
+        a_settings.analyze_aux = true;
         count_samples(r, options, false);
         std::vector<double> ms;
-        for (int i = 0; i < m.reps; ++i) ms.push_back(r.render(v, cam, t).stats.time_ms);
+        for (int i = 0; i < m.reps; ++i) ms.push_back(r.render(v, cam, a_settings).stats.time_ms);
         count_samples(r, options, true);
         a.time = make_timing(ms);
-        Row row = make_row(model, step.backend, *step.view, "auto", a, base, refine);
+        Row row = make_row(model, step.backend, *step.view, label, a, base, refine, &skipping);
         row.auto_history = history;
         res.rows.push_back(std::move(row));
+      };
+      if (m.n_auto) {
+        measure_auto(t, "auto");
+        RenderSettings paper = t;
+        paper.skip = SkipMode::None;
+        paper.certify = false;
+        measure_auto(paper, "paper");
       }
     } else if (step.kind == Step::Peer) {
       const Camera cam = camera_for(v, *step.view, model, step.size);
-      const Frame ours = r.render(v, cam, s);
+      RenderSettings plain = s;
+      plain.method = Method::Baseline;
+      plain.skip = SkipMode::None;
+      const Frame ours = r.render(v, cam, plain);
       double auto_ms = 0, base_ms = 0;  // ours, from this step's configuration
       for (const Row& row : res.rows) {
         if (row.model != model.name || row.backend != step.backend || row.view != step.view->name ||
@@ -407,7 +438,10 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
       if (step.kind == Step::VolumeScaling) resampled = resample_cube(v, step.volume_n, options.cpu.threads);
       const Volume& sv = step.kind == Step::VolumeScaling ? resampled : v;
       const Camera cam = camera_for(sv, *step.view, model, step.size);
-      const Measured base = measure(r, options, sv, cam, s, m.warmup, sc.reps);
+      RenderSettings plain = s;
+      plain.method = Method::Baseline;
+      plain.skip = SkipMode::None;
+      const Measured base = measure(r, options, sv, cam, plain, m.warmup, sc.reps);
       RenderSettings t = s;
       t.method = Method::TwoPass;
       t.n = sc.n;

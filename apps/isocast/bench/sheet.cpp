@@ -6,8 +6,12 @@ namespace isocast::bench {
 
 Image<Rgba8> image_sheet(Renderer& renderer, const Volume& volume, const Camera& camera,
                          const RenderSettings& settings, const std::vector<int>& ns) {
+  // The paper's method at each n against the plain baseline: what certification (the default,
+  // whose difference images would all be black) saves.
   RenderSettings s = settings;
   s.method = Method::Baseline;
+  s.skip = SkipMode::None;
+  s.certify = false;
   const Frame base = renderer.render(volume, camera, s);
   s.method = Method::TwoPass;
   std::vector<Image<Rgba8>> tiles(2);

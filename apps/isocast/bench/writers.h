@@ -20,6 +20,10 @@ struct Targets {
   double mean_auto_accel = 0;  // mean over models of auto's time acceleration (mean over views)
   int models = 0;
   bool accel_met = false;
+  // Against the exact method to beat: auto over the skipping baseline (target 1.5x), and the
+  // skipping baseline over the plain one; the worst wrong-pixel count of any certified row.
+  double mean_auto_over_skipping = 0, mean_skipping_accel = 0;
+  std::uint64_t certified_wrong_pixels = 0;
   // Faster than VTK's ray cast isosurface on every model: "met", "not met" or why unknown.
   std::string vtk;
 };

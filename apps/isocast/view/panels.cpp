@@ -65,12 +65,15 @@ void method_section(ViewerState& state) {
   v.method = method ? Method::TwoPass : Method::Baseline;
   ImGui::BeginDisabled(v.method == Method::Baseline);
   bool automatic = v.n == 0;
-  if (ImGui::Checkbox("n auto", &automatic)) v.n = automatic ? 0 : 4;
+  if (ImGui::Checkbox("n auto", &automatic)) v.n = automatic ? 0 : RenderSettings{}.n;
   if (!automatic) {
     ImGui::SameLine();
     ImGui::SliderInt("n", &v.n, 1, 16, "%d", ImGuiSliderFlags_AlwaysClamp);
   }
+  ImGui::Checkbox("certify (the baseline's image, bit for bit)", &v.certify);
+  ImGui::BeginDisabled(v.certify);  // certified two-pass needs no growth
   ImGui::Checkbox("growth", &v.growth);
+  ImGui::EndDisabled();
   ImGui::EndDisabled();
   bool skip = v.skip == SkipMode::MinMax;
   ImGui::Checkbox("skip empty space (min-max pyramid, the same image)", &skip);

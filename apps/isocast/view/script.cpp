@@ -50,6 +50,9 @@ Script::Script(const std::string& text) {
       const std::optional<SkipMode> m = parse_skip_mode(value);
       if (!m) bad("expected minmax or none");
       s.skip = *m;
+    } else if (s.key == "certify") {
+      if (value != "on" && value != "off") bad("expected on or off");
+      s.on = value == "on";
     } else if (s.key == "n") {
       s.a = value == "auto" ? 0 : number(value, item);
       if (s.a < 0 || s.a > kMaxN || s.a != std::floor(s.a) || (s.a == 0 && value != "auto"))
@@ -62,7 +65,7 @@ Script::Script(const std::string& text) {
     } else if (s.key == "screenshot" || s.key == "save-view" || s.key == "load-view") {
       s.text = value;
     } else if (s.key != "quit") {
-      bad("unknown step; the steps are frames, orbit, zoom, method, skip, n, overlay, "
+      bad("unknown step; the steps are frames, orbit, zoom, method, skip, certify, n, overlay, "
           "screenshot, save-view, load-view, quit");
     }
     steps_.push_back(std::move(s));
@@ -90,6 +93,8 @@ bool Script::advance(ViewerState& state) {
     state.view.method = s.method;
   } else if (s.key == "skip") {
     state.view.skip = s.skip;
+  } else if (s.key == "certify") {
+    state.view.certify = s.on;
   } else if (s.key == "n") {
     state.view.n = int(s.a);
   } else if (s.key == "overlay") {

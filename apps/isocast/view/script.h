@@ -27,6 +27,7 @@ class Script {
     Overlay overlay = Overlay::Image;
     Method method = Method::Baseline;
     SkipMode skip = SkipMode::MinMax;
+    bool on = true;  // certify
   };
   std::vector<Step> steps_;
   std::size_t next_ = 0;

@@ -16,6 +16,7 @@ Bad input raises isocast.InputError (a ValueError) with the C++ message.
 import threading as _threading
 
 from ._isocast import (  # noqa: F401
+    DEFAULT_ADAPTIVE_N,
     HAS_GL,
     AdaptiveRenderer,
     ControllerParams,
@@ -107,9 +108,9 @@ def _method(method):
 
 
 def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=0.0, zoom=1.0,
-           fov=30.0, orthographic=False, method="twopass", n=5, step=0.0, cull_footprint=4,
-           refine_iterations=6, background=(0, 0, 0), threads=0, backend="cpu", auto_frames=8,
-           growth=True, skip="minmax"):
+           fov=30.0, orthographic=False, method=None, n=None, step=0.0, cull_footprint=4,
+           refine_iterations=6, background=(0, 0, 0), threads=0, backend="auto", auto_frames=8,
+           growth=True, skip=None, certify=None):
     """Renders one view of `volume` as `isocast render` does, and returns the Frame.
 
     volume: a Volume, or a BuiltinVolume (its own surfaces are the default).
@@ -119,8 +120,12 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
     view: 'anterior', 'posterior', 'left', 'right', 'superior', 'inferior' or None; azimuth and
       elevation (degrees) then turn from it, as the CLI's --view, --azimuth, --elevation.
     zoom, fov, orthographic: the orbit camera (CameraParams).
+    The defaults are the library's (RenderSettings(), as `isocast render` uses them): certified
+    two-pass with skipping and the adaptive n, the plain ray caster's image bit for bit.
     skip: 'minmax' (skip what the volume's min-max pyramid proves empty: the same image, fewer
       samples) or 'none' (march every sample), as the CLI's --skip.
+    certify: True (each pixel starts where the pyramid proves its rays empty: exact) or False
+      (the paper's method, lossy), as the CLI's --certify.
     method: 'twopass' or 'baseline' (or a Method); n, cull_footprint, growth: two-pass
       parameters (growth=False: the paper's two passes alone, as the CLI's --no-growth).
       n='auto': the adaptive controller, settling over up to `auto_frames` frames of this view
@@ -157,11 +162,18 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
         params.elevation_deg = min(90.0, max(-90.0, elevation + preset.elevation_deg))
 
     bg = tuple(background)
+    defaults = RenderSettings()
+    method = defaults.method if method is None else _method(method)
+    if n is None:
+        n = "auto" if DEFAULT_ADAPTIVE_N and method == Method.TwoPass else defaults.n
     auto = n == "auto"
     settings = RenderSettings(
-        surfaces=surfaces, method=Method.TwoPass if auto else _method(method), n=4 if auto else n,
-        cull_footprint=cull_footprint, step=step, refine_iterations=refine_iterations,
-        background=bg if len(bg) == 4 else bg + (1.0,), growth=growth, skip=skip)
+        surfaces=surfaces,
+        method=Method.TwoPass if auto else method,
+        n=defaults.n if auto else n, cull_footprint=cull_footprint, step=step,
+        refine_iterations=refine_iterations, background=bg if len(bg) == 4 else bg + (1.0,),
+        growth=growth, skip=defaults.skip if skip is None else skip,
+        certify=defaults.certify if certify is None else certify)
     renderer = _renderer(backend, threads)
     if not auto:
         return renderer.render(volume, params, settings)

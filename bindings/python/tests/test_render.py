@@ -11,7 +11,8 @@ import pytest
 import isocast
 from conftest import read_png
 
-TIME_KEYS = {"time_ms", "time_pass1_ms", "time_pass2_ms", "time_growth_ms", "skip_build_ms"}
+TIME_KEYS = {"time_ms", "time_pass1_ms", "time_pass2_ms", "time_growth_ms", "skip_build_ms",
+             "analysis_ms", "analysis_wait_ms"}
 
 
 def without_times(stats):
@@ -72,7 +73,7 @@ def test_stats_match_the_cli_keys(sphere, cli, tmp_path):
                     "--size", "32x32", "--backend", "cpu", "--out", str(tmp_path / "c.png"),
                     "--stats", str(stats_path)], check=True, capture_output=True)
     cli_stats = json.loads(stats_path.read_text())
-    stats = isocast.render(sphere, size=(32, 32), method="baseline").stats
+    stats = isocast.render(sphere, size=(32, 32), backend="cpu").stats  # both the defaults
     assert list(stats) == list(cli_stats)
 
 
@@ -90,7 +91,7 @@ def test_parity_with_cli_builtin(cli, tmp_path, sphere):
     color, depth, stats = cli_render(cli, tmp_path, ["--volume", "builtin:sphere",
                                                      "--builtin-size", "40"], view)
     f = isocast.render(sphere, size=(72, 56), view="left", azimuth=20, elevation=15,
-                       method="twopass", n=4)
+                       method="twopass", n=4, backend="cpu")
     np.testing.assert_array_equal(f.color, color)
     np.testing.assert_array_equal(f.depth, depth)
     assert without_times(f.stats) == without_times(stats)
@@ -115,7 +116,8 @@ def test_parity_with_cli_numpy_volume(cli, tmp_path):
     color, depth, stats = cli_render(cli, tmp_path, ["--volume", str(path)], view)
     f = isocast.render(vol, iso=[(600, (1.0, 0x80 / 255, 0x40 / 255)),
                                  (200, (0x40 / 255, 0x80 / 255, 1.0, 0.4))],
-                       size=(64, 64), azimuth=35, elevation=-20, method="baseline")
+                       size=(64, 64), azimuth=35, elevation=-20, method="baseline",
+                       backend="cpu")
     assert f.stats["hit_pixels"] > 100
     np.testing.assert_array_equal(f.color, color)
     np.testing.assert_array_equal(f.depth, depth)
@@ -183,6 +185,21 @@ def test_bad_render_input(sphere):
         isocast.render(sphere, backend="vulkan")
     with pytest.raises(isocast.InputError, match="iso"):
         isocast.render(sphere, iso=["a", "b", "c"])
+
+
+def test_stats_say_why_the_backend_was_chosen(sphere):
+    params = isocast.CameraParams(width=16, height=16)
+    settings = isocast.RenderSettings(surfaces=sphere.surfaces)
+    for name in ["cpu", "auto"] + gl_backends()[1:]:
+        r = isocast.make_backend(name)
+        stats = r.render(sphere.volume, params, settings).stats
+        assert stats["backend_reason"] == r.reason != ""
+    assert isocast.make_cpu_renderer().reason == "asked for the cpu backend"
+    ok, info = isocast.gl_available()
+    if ok and "llvmpipe" in info:  # here and in CI: auto leaves the software rasterizer to "gl"
+        auto = isocast.make_backend("auto")
+        assert auto.render(sphere.volume, params, settings).stats["backend"] == "cpu"
+        assert "llvmpipe" in auto.reason and "software rasterizer" in auto.reason
 
 
 @pytest.mark.parametrize("backend", gl_backends())
@@ -257,11 +274,25 @@ def test_adaptive_n_records_the_analysis_and_settles(sphere):
     assert (a["lone"], a["tooth"], a["hits"]) == (1, 2, 3)
 
 
-def test_growth_is_on_by_default_and_finds_what_pass_two_loses():
+def test_the_defaults_are_certified_two_pass_with_the_adaptive_n_and_exact():
+    ribs = isocast.make_builtin("ribs", 64)
+    frame = isocast.render(ribs, size=(96, 96))
+    s = frame.stats
+    assert (s["method"], s["certify"], s["skip"]) == ("twopass", True, "minmax")
+    assert isocast.DEFAULT_ADAPTIVE_N and "auto_history" in s
+    plain = isocast.render(ribs, size=(96, 96), method="baseline", skip="none")
+    assert isocast.compare_frames(frame, plain)["wrong_pixels"] == 0
+    assert (frame.color == plain.color).all() and (frame.depth == plain.depth).all()
+    settings = isocast.RenderSettings()
+    assert settings.method == isocast.Method.TwoPass and settings.certify
+
+
+def test_growth_finds_what_the_papers_pass_two_loses():
     filaments = isocast.make_builtin("filaments", 96)
     base = isocast.render(filaments, size=(160, 160), method="baseline", backend="cpu")
-    grown = isocast.render(filaments, size=(160, 160), n=8, backend="cpu")
-    plain = isocast.render(filaments, size=(160, 160), n=8, growth=False, backend="cpu")
+    grown = isocast.render(filaments, size=(160, 160), n=8, certify=False, backend="cpu")
+    plain = isocast.render(filaments, size=(160, 160), n=8, certify=False, growth=False,
+                           backend="cpu")
     assert grown.stats["grown_hits"] > 0 and plain.stats["growth_rounds"] == 0
     assert (isocast.compare_frames(grown, base)["hit_miss_mismatch"]
             < isocast.compare_frames(plain, base)["hit_miss_mismatch"])
