@@ -77,6 +77,22 @@ TEST(Controller, LowersNWhenSRisesAndRaisesItWhenSFalls) {
   EXPECT_EQ(c.update(with_s(0.9 * p.s_low), stats_at(5, 10)), 5);
 }
 
+// Certified two-pass loses no pixel at any n: S does not hold n down, the cost model alone
+// (with all of pass 2 as the work that grows with n) decides.
+TEST(Controller, CertifiedFramesFollowTheCostModelAlone) {
+  ControllerParams p;
+  p.n_start = 8;
+  AdaptiveController c(p);
+  FrameStats s = stats_at(8, 10);
+  s.certified = true;
+  s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
+  EXPECT_EQ(c.update(with_s(2 * p.s_high), s), 9) << "S far above s_high, yet n rises";
+  s = stats_at(9, 6);
+  s.certified = true;
+  s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
+  EXPECT_EQ(c.update(with_s(0), s), 6) << "straight to the fastest n";
+}
+
 TEST(Controller, StaysWithinItsBounds) {
   ControllerParams p;
   p.n_min = 2;

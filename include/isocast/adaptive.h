@@ -25,7 +25,9 @@ struct ControllerParams {
   double s_high = 7.0e-4, s_low = 3.5e-4;
 };
 
-// Picks frame i+1's n from frame i's T analysis and sample counts:
+// Picks frame i+1's n from frame i's T analysis and sample counts. Certified two-pass loses no
+// pixel at any n, so there the quality ceiling is off (c = n + 1) and O is all of pass 2's
+// work (its starts come nearer as the beam of an n x n cell widens). Otherwise:
 //
 //   quality ceiling  c = max(n_min, min(n - 1, floor(n * s_high / S)))   if S > s_high
 //                        n + 1                                          if S * (n + 1) / n < s_low

@@ -31,9 +31,14 @@ AdaptiveController::AdaptiveController(ControllerParams p)
 int AdaptiveController::fastest_n(const FrameStats& s) const {
   const double n = s.n;
   const double pass1 = double(s.pass1.samples) * n * n;
-  const double band = double(s.classes[int(PixelClass::Outline)].samples +
-                             s.classes[int(PixelClass::LayerChange)].samples) /
-                      n;
+  // Certified, every pixel of pass 2 starts at its cell's beam depth, which comes nearer as the
+  // beam widens with n: all of pass 2's work is counted as growing with n (an upper bound,
+  // which leans to the smaller n).
+  const double grows =
+      s.certified ? double(s.pass2.samples)
+                  : double(s.classes[int(PixelClass::Outline)].samples +
+                           s.classes[int(PixelClass::LayerChange)].samples);
+  const double band = grows / n;
   if (band <= 0) return p_.n_max;
   const double best = std::cbrt(2 * pass1 / band);
   return std::clamp(int(std::lround(best)), p_.n_min, p_.n_max);
@@ -42,7 +47,9 @@ int AdaptiveController::fastest_n(const FrameStats& s) const {
 int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
   const int n = n_;
   int ceiling = n;
-  if (a.s > p_.s_high)
+  if (stats.certified)  // no n loses a pixel: speed alone decides
+    ceiling = n + 1;
+  else if (a.s > p_.s_high)
     ceiling = std::min(n - 1, int(std::floor(n * p_.s_high / a.s)));
   else if (a.s * (n + 1) / n < p_.s_low)
     ceiling = n + 1;
