@@ -78,7 +78,7 @@ TEST(Controller, LowersNWhenSRisesAndRaisesItWhenSFalls) {
 }
 
 // Certified two-pass loses no pixel at any n: S does not hold n down, the cost model alone
-// (with all of pass 2 as the work that grows with n) decides.
+// decides, from the pass times when there are any.
 TEST(Controller, CertifiedFramesFollowTheCostModelAlone) {
   ControllerParams p;
   p.n_start = 8;
@@ -91,6 +91,13 @@ TEST(Controller, CertifiedFramesFollowTheCostModelAlone) {
   s.certified = true;
   s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
   EXPECT_EQ(c.update(with_s(0), s), 6) << "straight to the fastest n";
+  s = stats_at(6, 6);
+  s.certified = true;
+  s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
+  // Timed: P1 = 1 ms * 6^2, O = 8 ms * (all of pass 2 is band) / 6: n* = cbrt(2 * 36 / (8/6)) = 3.8.
+  s.pass1.time_ms = 1;
+  s.pass2.time_ms = 8;
+  EXPECT_EQ(c.update(with_s(0), s), 4) << "the times, not the samples, split the work";
 }
 
 TEST(Controller, StaysWithinItsBounds) {
@@ -131,8 +138,10 @@ TEST(Controller, SettlesOnTheFilamentsWhereN2IsAsExact) {
   cp.width = cp.height = 256;
   const Camera cam = make_orbit_camera(b.volume, cp);
   auto cpu = make_cpu_renderer();
-  RenderSettings s;
+  RenderSettings s;  // the quality band serves the paper's method (certified: no n loses a pixel)
   s.surfaces = b.surfaces;
+  s.method = Method::Baseline;
+  s.certify = false;
   const Frame base = cpu->render(b.volume, cam, s);
   s.method = Method::TwoPass;
   s.n = 2;

@@ -30,15 +30,17 @@ AdaptiveController::AdaptiveController(ControllerParams p)
 
 int AdaptiveController::fastest_n(const FrameStats& s) const {
   const double n = s.n;
-  const double pass1 = double(s.pass1.samples) * n * n;
-  // Certified, every pixel of pass 2 starts at its cell's beam depth, which comes nearer as the
-  // beam widens with n: all of pass 2's work is counted as growing with n (an upper bound,
-  // which leans to the smaller n).
-  const double grows =
-      s.certified ? double(s.pass2.samples)
-                  : double(s.classes[int(PixelClass::Outline)].samples +
-                           s.classes[int(PixelClass::LayerChange)].samples);
-  const double band = grows / n;
+  const double grows = double(s.classes[int(PixelClass::Outline)].samples +
+                              s.classes[int(PixelClass::LayerChange)].samples);
+  double pass1 = double(s.pass1.samples) * n * n;
+  double band = grows / n;
+  if (s.certified && s.pass1.time_ms > 0 && s.pass2.time_ms > 0 && s.pass2.samples > 0) {
+    // Certified, pass 1 also walks every cell's beam through the pyramid: work that samples do
+    // not count, and that falls as 1/n^2 with T. Pass times then split the work; the band's
+    // share of pass 2 is its share of pass 2's samples.
+    pass1 = s.pass1.time_ms * n * n;
+    band = s.pass2.time_ms * (grows / double(s.pass2.samples)) / n;
+  }
   if (band <= 0) return p_.n_max;
   const double best = std::cbrt(2 * pass1 / band);
   return std::clamp(int(std::lround(best)), p_.n_min, p_.n_max);
