@@ -117,8 +117,14 @@ TEST(CliRender, ShowsItsStepsOnATerminalAndErasesThem) {
   const test::CliResult plain = test::run_cli(args);
   ASSERT_EQ(plain.status, 0) << plain.err;
   EXPECT_EQ(plain.err, "");
+  // Certified --n auto picks n from the pass times, so n and the sample counts may differ run to
+  // run (the image does not).
   auto without_times = [](const std::string& s) {
-    return std::regex_replace(s, std::regex("[0-9.]+ ms|[0-9.]+x time"), "T");
+    return std::regex_replace(
+        s,
+        std::regex("[0-9.]+ ms|[0-9.]+x time|n=[0-9]+|[0-9]+ samples \\([0-9.]+ per pixel\\)|"
+                   "[0-9.]+x samples"),
+        "T");
   };
   EXPECT_EQ(without_times(t.out), without_times(plain.out));
 }

@@ -238,7 +238,7 @@ def test_concurrent_convenience_renders(sphere):
     frames = [None] * 4
 
     def work(i):
-        frames[i] = isocast.render(sphere, size=(48, 40), azimuth=10 * (i % 2), threads=1)
+        frames[i] = isocast.render(sphere, size=(48, 40), azimuth=10 * (i % 2), threads=1, n=4)
 
     threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
     for t in threads:
@@ -320,8 +320,8 @@ def test_view_files_round_trip_and_name_the_file(tmp_path):
 def test_gl_bricks_render_the_same(sphere):
     bricked = isocast.make_gl_renderer(max_brick_size=20)
     whole = isocast.make_gl_renderer()
-    a = isocast.render(sphere, size=(64, 64), backend=bricked)
-    b = isocast.render(sphere, size=(64, 64), backend=whole)
+    a = isocast.render(sphere, size=(64, 64), backend=bricked, n=4)
+    b = isocast.render(sphere, size=(64, 64), backend=whole, n=4)
     assert a.stats["bricks"] > 1 and b.stats["bricks"] == 1
     for image in ("color", "depth", "layer", "pixel_class"):
         np.testing.assert_array_equal(getattr(a, image), getattr(b, image))
