@@ -235,17 +235,8 @@ TEST(Skipping, VoxelsExactlyAtTheIsovalueAndTransparentLayers) {
 
 TEST(Skipping, TheRealScansEqualMarchingEverySample) {
   auto cpu = make_cpu_renderer();
-  struct Scan {
-    std::string file;
-    std::vector<Surface> surfaces;
-  };
-  const Rgba skin{0.91f, 0.77f, 0.66f, 0.3f}, bone{0.95f, 0.94f, 0.9f, 1};
-  const std::vector<Scan> scans = {{"/ct/cranium.nrrd", {{-400, skin}, {400, bone}}},
-                                   {"/ct/cranium.nrrd", {{400, bone}}},
-                                   {"/mri/ch2better.nii.gz", {{60, bone}}},
-                                   {"/mri/aal.nii.gz", {{1, bone}}}};
   int found = 0;
-  for (const Scan& s : scans) {
+  for (const test::SampleScan& s : test::sample_scans()) {
     const std::string path = test::data_dir() + s.file;
     if (!std::ifstream(path)) continue;
     ++found;

@@ -2,8 +2,10 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "isocast/camera.h"
+#include "isocast/render.h"
 
 namespace isocast::test {
 
@@ -36,5 +38,19 @@ inline CameraParams view(double az, double el, int size, bool ortho = false, dou
 
 // Where the sample data lives: $ISOCAST_DATA_DIR, else <source>/data.
 std::string data_dir();
+
+// The real scans the exactness tests render, each with its surfaces: the CT head's skin over
+// bone and its bone alone, the MRI brain, the AAL atlas (files relative to data_dir()).
+struct SampleScan {
+  std::string file;
+  std::vector<Surface> surfaces;
+};
+inline std::vector<SampleScan> sample_scans() {
+  const Rgba skin{0.91f, 0.77f, 0.66f, 0.3f}, bone{0.95f, 0.94f, 0.9f, 1};
+  return {{"/ct/cranium.nrrd", {{-400, skin}, {400, bone}}},
+          {"/ct/cranium.nrrd", {{400, bone}}},
+          {"/mri/ch2better.nii.gz", {{60, bone}}},
+          {"/mri/aal.nii.gz", {{1, bone}}}};
+}
 
 }  // namespace isocast::test
