@@ -159,8 +159,9 @@ TEST(CliView, ScreenshotUnderXvfbMatchesTheHeadlessRenderOfTheSavedView) {
   const std::string backend = " --backend cpu";
 #endif
   const test::CliResult v =
-      test::run_cli("view builtin:torus --builtin-size 48 --size 192x144" + backend +
-                        " --script \"method=twopass;n=3;"
+      test::run_cli("view builtin:torus --builtin-size 48 --size 192x144 --skip none "
+                    "--certify on" + backend +
+                        " --script \"method=twopass;n=3;certify=off;"
                         "orbit=35,20;zoom=1.8;frames=3;save-view=" +
                         view + ";screenshot=" + shot + ";overlay=classes;screenshot=" + classes +
                         ";overlay=diff;screenshot=" + diff + ";quit\"",
@@ -175,6 +176,8 @@ TEST(CliView, ScreenshotUnderXvfbMatchesTheHeadlessRenderOfTheSavedView) {
   EXPECT_EQ(saved["camera"]["azimuth"], 35.0);
   EXPECT_EQ(saved["method"], "twopass");
   EXPECT_EQ(saved["n"], 3);
+  EXPECT_EQ(saved["skip"], "none");    // --skip
+  EXPECT_EQ(saved["certify"], false);  // the script's step after --certify on
 
   const std::string ref = test::temp_path("headless.png"),
                     ref_classes = test::temp_path("headless_classes.png"),

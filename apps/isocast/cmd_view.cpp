@@ -29,6 +29,12 @@ Action add_view_command(CLI::App& app) {
                 "Start from a saved view (JSON, as `isocast render --view-file` reads); the "
                 "options given here replace its values");
   c->add_option("--size", o->size, "Window size WxH (default: the view file's, else 960x640)");
+  c->add_option("--skip", o->skip,
+                "Empty-space skipping: minmax or none (default: the view file's, else minmax)")
+      ->check(CLI::IsMember({"minmax", "none"}));
+  c->add_option("--certify", o->certify,
+                "Certified two-pass: on or off (default: the view file's, else on)")
+      ->check(CLI::IsMember({"on", "off"}));
   c->add_option("--backend", o->backend, "Rendering backend (auto: gl when a context can be made)")
       ->check(CLI::IsMember({"cpu", "gl", "auto"}))
       ->capture_default_str();
