@@ -66,7 +66,8 @@ namespace isocast::shader {
 #define ISOCAST_COUNTER_CORRECTED 6      // pixels whose T prediction the certificate refused
 #define ISOCAST_COUNTER_CLASS_SAMPLES 7  // + pixel class (pass 2 and growth)
 #define ISOCAST_COUNTER_FALLBACK (7 + ISOCAST_CLASS_COUNT)  // + class: marched from the entry
-#define ISOCAST_COUNTER_COUNT (7 + 2 * ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_CELLS_PASS1 (7 + 2 * ISOCAST_CLASS_COUNT)  // pass 1's share of CELLS
+#define ISOCAST_COUNTER_COUNT (8 + 2 * ISOCAST_CLASS_COUNT)
 
 // ---------------------------------------------------------------- T's packed texels
 // A crossing: bits 0..23 the lattice index k of the first sample past it, bit 24 rising,

@@ -68,6 +68,7 @@ void main() {
     count_add(ISOCAST_COUNTER_CLASS_SAMPLES + ISOCAST_CLASS_TRACED, g_samples);
     count_add(ISOCAST_COUNTER_SHADING, g_shading);
     count_add(ISOCAST_COUNTER_CELLS, g_cells);
+    count_add(ISOCAST_COUNTER_CELLS_PASS1, g_cells);
   }
   counters_end();
 }
@@ -93,6 +94,7 @@ void main() {
     count_add(ISOCAST_COUNTER_PASS1, g_samples);
     count_add(ISOCAST_COUNTER_SHADING, g_shading);
     count_add(ISOCAST_COUNTER_CELLS, g_cells);
+    count_add(ISOCAST_COUNTER_CELLS_PASS1, g_cells);
   }
   counters_end();
 }

@@ -94,10 +94,11 @@ TEST(Controller, CertifiedFramesFollowTheCostModelAlone) {
   s = stats_at(6, 6);
   s.certified = true;
   s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
-  // Timed: P1 = 1 ms * 6^2, O = 8 ms * (all of pass 2 is band) / 6: n* = cbrt(2 * 36 / (8/6)) = 3.8.
-  s.pass1.time_ms = 1;
-  s.pass2.time_ms = 8;
-  EXPECT_EQ(c.update(with_s(0), s), 4) << "the times, not the samples, split the work";
+  // Cell steps count as work: pass 1's beams (3x its samples) pull n up, pass 2's push it down.
+  // P1 = (1e6 + 3 * 3e6) * 6^2, O = 2e6 * (1 + 1) / 6: n* = cbrt(2 * 360e6 / 0.67e6) = 10.3.
+  s.pass1.cells = 3'000'000;
+  s.skip_cells_visited = s.pass1.cells + s.pass2.samples;  // pass 2: one cell step a sample
+  EXPECT_EQ(c.update(with_s(0), s), 7) << "n rises one step a frame towards the new optimum";
 }
 
 TEST(Controller, StaysWithinItsBounds) {

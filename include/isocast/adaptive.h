@@ -26,9 +26,11 @@ struct ControllerParams {
 };
 
 // Picks frame i+1's n from frame i's T analysis and sample counts. Certified two-pass loses no
-// pixel at any n, so there the quality ceiling is off (c = n + 1), and P1 and O come from the
-// pass times (pass 1 also walks each cell's beam, work that samples do not count; O is the
-// band's share of pass 2's samples times pass 2's time). Otherwise:
+// pixel at any n, so there the quality ceiling is off (c = n + 1), and the walks' cell steps
+// count as work beside the samples (pass 1 also walks each cell's beam, a step of which counts
+// 3); O takes the band's
+// share of pass 2's cell steps. Counts, not times: the same frame gives the same n on every
+// run. Otherwise:
 //
 //   quality ceiling  c = max(n_min, min(n - 1, floor(n * s_high / S)))   if S > s_high
 //                        n + 1                                          if S * (n + 1) / n < s_low

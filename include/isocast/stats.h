@@ -81,6 +81,9 @@ struct Comparison {
 // time they took. Shading's gradient fetches are counted apart (FrameStats::samples_shading).
 struct PassStats {
   std::uint64_t samples = 0;
+  // The walks' cell steps (skip_cells_visited is their sum over the passes and growth): pass 1's
+  // include the beams of certified two-pass.
+  std::uint64_t cells = 0;
   double time_ms = 0;
 };
 

@@ -90,6 +90,7 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   j["step"] = s.step;
   j["samples"] = s.samples();
   j["samples_pass1"] = s.pass1.samples;
+  j["skip_cells_pass1"] = s.pass1.cells;
   j["samples_pass2"] = s.pass2.samples;
   j["samples_shading"] = s.samples_shading;
   j["hit_pixels"] = s.hit_pixels;

@@ -22,6 +22,7 @@ template <class T>
       c.samples_pass1 += k.g_samples;
       c.shading += k.g_shading;
       c.cells += k.g_cells;
+      c.cells_pass1 += k.g_cells;
       c.class_pixels[int(PixelClass::Traced)]++;
       c.class_samples[int(PixelClass::Traced)] += k.g_samples;
     }

@@ -64,6 +64,7 @@ class CpuRenderer final : public Renderer {
       s.pass2.samples += c.samples_pass2;
       s.samples_shading += c.shading;
       s.skip_cells_visited += c.cells;
+      s.pass1.cells += c.cells_pass1;
       s.rescued_pixels += c.rescued;
       s.certified_pixels += c.certified;
       s.corrected_pixels += c.corrected;

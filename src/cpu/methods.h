@@ -12,7 +12,8 @@ namespace isocast::cpu {
 
 // Per-thread counters, summed after the frame, so the hot loop never shares a cache line.
 struct alignas(64) Counters {
-  std::uint64_t samples_pass1 = 0, samples_pass2 = 0, shading = 0, cells = 0;
+  std::uint64_t samples_pass1 = 0, samples_pass2 = 0, shading = 0, cells = 0,
+                cells_pass1 = 0;
   std::array<std::uint64_t, kPixelClassCount> class_pixels{}, class_samples{};
   std::uint64_t rescued = 0;
   // Certified two-pass: pixels started past their entry (or culled) by the certificate, those

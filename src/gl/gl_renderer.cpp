@@ -447,6 +447,7 @@ class GlRenderer final : public Renderer {
     s.pass2.samples = counter(ISOCAST_COUNTER_PASS2);
     s.samples_shading = counter(ISOCAST_COUNTER_SHADING);
     s.skip_cells_visited = counter(ISOCAST_COUNTER_CELLS);
+    s.pass1.cells = counter(ISOCAST_COUNTER_CELLS_PASS1);
     s.certified_pixels = counter(ISOCAST_COUNTER_CERTIFIED);
     s.corrected_pixels = counter(ISOCAST_COUNTER_CORRECTED);
     for (int c = 0; c < kPixelClassCount; ++c)
