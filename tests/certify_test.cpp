@@ -38,15 +38,10 @@ INSTANTIATE_TEST_SUITE_P(Builtins, CertifyEveryBuiltin, testing::ValuesIn(builti
 
 TEST(Certify, TheRealScansEqualThePlainBaseline) {
   auto cpu = make_cpu_renderer();
-  int found = 0;
-  for (const test::SampleScan& s : test::sample_scans()) {
-    const std::string path = test::data_dir() + s.file;
-    if (!std::ifstream(path)) continue;
-    ++found;
-    const Volume v = load_volume(path);
+  const int found = test::for_each_sample_scan([&](const Volume& v, const test::SampleScan& s) {
     for (const CameraParams& p : {view(35, 20, 160), view(180, 0, 128, true)})
       for (int n : {2, 3, 5, 8, 10}) test::expect_certified_exact(*cpu, v, s.surfaces, n, p);
-  }
+  });
   if (!found)
     GTEST_SKIP() << "no sample scans in " << test::data_dir() << " (scripts/fetch_data.sh)";
 }

@@ -235,18 +235,13 @@ TEST(Skipping, VoxelsExactlyAtTheIsovalueAndTransparentLayers) {
 
 TEST(Skipping, TheRealScansEqualMarchingEverySample) {
   auto cpu = make_cpu_renderer();
-  int found = 0;
-  for (const test::SampleScan& s : test::sample_scans()) {
-    const std::string path = test::data_dir() + s.file;
-    if (!std::ifstream(path)) continue;
-    ++found;
-    const Volume v = load_volume(path);
+  const int found = test::for_each_sample_scan([&](const Volume& v, const test::SampleScan& s) {
     for (const CameraParams& p : {view(35, 20, 96), view(180, 0, 64, true)}) {
       test::expect_skip_identical(*cpu, v, test::settings_for(s.surfaces, Method::Baseline, 1), p);
       for (int n : {2, 5, 9})
         test::expect_skip_identical(*cpu, v, test::settings_for(s.surfaces, Method::TwoPass, n), p);
     }
-  }
+  });
   if (!found)
     GTEST_SKIP() << "no sample scans in " << test::data_dir() << " (scripts/fetch_data.sh)";
 }

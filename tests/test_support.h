@@ -1,10 +1,12 @@
 // Small helpers shared by the tests.
 #pragma once
 
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "isocast/camera.h"
+#include "isocast/io.h"
 #include "isocast/render.h"
 
 namespace isocast::test {
@@ -51,6 +53,18 @@ inline std::vector<SampleScan> sample_scans() {
           {"/ct/cranium.nrrd", {{400, bone}}},
           {"/mri/ch2better.nii.gz", {{60, bone}}},
           {"/mri/aal.nii.gz", {{1, bone}}}};
+}
+// Calls f(volume, scan) for each sample scan that is present; returns how many were.
+template <class F>
+int for_each_sample_scan(F f) {
+  int found = 0;
+  for (const SampleScan& s : sample_scans()) {
+    const std::string path = data_dir() + s.file;
+    if (!std::ifstream(path)) continue;
+    ++found;
+    f(load_volume(path), s);
+  }
+  return found;
 }
 
 }  // namespace isocast::test
