@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "frame_checks.h"
 #include "isocast/render.h"
 
 namespace isocast::test {
@@ -20,12 +21,6 @@ inline RenderSettings certified(const std::vector<Surface>& surfaces, int n) {
   s.certify = true;
   s.skip = SkipMode::MinMax;
   return s;
-}
-
-inline void expect_same_image(const Frame& test, const Frame& plain, const std::string& what) {
-  EXPECT_EQ(test.color.pixels, plain.color.pixels) << what;
-  EXPECT_EQ(test.depth.pixels, plain.depth.pixels) << what;
-  EXPECT_EQ(test.layer.pixels, plain.layer.pixels) << what;
 }
 
 // Certified two-pass at n against the plain baseline of the same view.

@@ -32,6 +32,7 @@
 #include "isocast/fidelity.h"
 #include "isocast/io.h"
 #include "isocast/render.h"
+#include "frame_checks.h"
 #include "test_support.h"
 
 #ifdef ISOCAST_HAS_GL
@@ -144,12 +145,7 @@ void check_bricked(const Volume& v, const std::vector<Surface>& surfaces, int br
       EXPECT_EQ(b.stats.bricks, expected_bricks) << what;
       EXPECT_GT(a.stats.hit_pixels, 0u) << what;
       if (!hw) {
-        EXPECT_EQ(b.color.pixels, a.color.pixels) << what;
-        EXPECT_EQ(b.depth.pixels, a.depth.pixels) << what;
-        EXPECT_EQ(b.layer.pixels, a.layer.pixels) << what;
-        EXPECT_EQ(b.pixel_class.pixels, a.pixel_class.pixels) << what;
-        EXPECT_EQ(b.aux_depth.pixels, a.aux_depth.pixels) << what;
-        EXPECT_EQ(b.aux_layer.pixels, a.aux_layer.pixels) << what;
+        test::expect_same_frame(b, a, what);
         EXPECT_EQ(b.stats.samples(), a.stats.samples()) << what;
         EXPECT_EQ(b.stats.samples_shading, a.stats.samples_shading) << what;
         EXPECT_EQ(b.stats.classes, a.stats.classes) << what;

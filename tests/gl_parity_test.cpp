@@ -169,11 +169,7 @@ void check_methods(Renderer& gl, const Volume& v, const std::vector<Surface>& su
   for (int n : {1, 3, 5}) {
     s.n = n;
     const Frame two = check_parity(gl, v, cam, s, where + " two-pass n=" + std::to_string(n));
-    if (n == 1) {  // GL two-pass at n = 1 is the GL baseline, bit for bit
-      EXPECT_EQ(two.color.pixels, base.color.pixels) << where;
-      EXPECT_EQ(two.depth.pixels, base.depth.pixels) << where;
-      EXPECT_EQ(two.layer.pixels, base.layer.pixels) << where;
-    }
+    if (n == 1) test::expect_same_image(two, base, where);  // GL two-pass at n = 1: the baseline
   }
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "frame_checks.h"
 #include "isocast/render.h"
 
 namespace isocast::test {
@@ -43,12 +44,7 @@ inline void expect_skip_identical(Renderer& r, const Volume& v, RenderSettings s
   settings.skip = SkipMode::MinMax;
   const Frame skipped = r.render(v, cam, settings);
   const std::string what = describe(v, settings);
-  EXPECT_EQ(skipped.color.pixels, plain.color.pixels) << what;
-  EXPECT_EQ(skipped.depth.pixels, plain.depth.pixels) << what;
-  EXPECT_EQ(skipped.layer.pixels, plain.layer.pixels) << what;
-  EXPECT_EQ(skipped.pixel_class.pixels, plain.pixel_class.pixels) << what;
-  EXPECT_EQ(skipped.aux_depth.pixels, plain.aux_depth.pixels) << what;
-  EXPECT_EQ(skipped.aux_layer.pixels, plain.aux_layer.pixels) << what;
+  expect_same_frame(skipped, plain, what);
   EXPECT_LE(skipped.stats.samples(), plain.stats.samples()) << what;
 }
 

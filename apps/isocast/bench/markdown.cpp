@@ -121,6 +121,15 @@ void n_table(std::ostringstream& o, const Group& g, const std::string& title, Ce
   o << "\n";
 }
 
+// A table cell: the mean over views of a row's figure, added to the column's sum.
+auto mean_cell(double Row::*figure) {
+  return [figure](const std::vector<const Row*>& rows, double& sum) {
+    const double v = mean(rows, [figure](const Row& x) { return x.*figure; });
+    sum += v;
+    return fmt("%.2f", v);
+  };
+}
+
 // The mean over models of f over the rows of config `key` (and how many models have it).
 template <class F>
 double model_mean(const Group& g, const std::string& key, F f, int* models = nullptr) {
@@ -156,15 +165,9 @@ std::vector<Targets> targets(const Results& r) {
     Targets t;
     t.backend = g.backend;
     t.size = g.size;
-    double sum = 0;
-    for (const std::string& m : g.models) {
-      const auto& c = g.cells.at(m);
-      if (!c.count("auto")) continue;
-      sum += mean(c.at("auto"), [](const Row& x) { return x.accel_time; });
-      ++t.models;
-    }
+    t.mean_auto_accel =
+        model_mean(g, "auto", [](const Row& x) { return x.accel_time; }, &t.models);
     if (t.models == 0) continue;
-    t.mean_auto_accel = sum / t.models;
     t.accel_met = t.mean_auto_accel >= 8;
     t.mean_auto_over_skipping =
         model_mean(g, "auto", [](const Row& x) { return x.skip_accel_time; });
@@ -206,11 +209,7 @@ std::string table1_markdown(const Results& r) {
         o, g,
         "**Table 1: acceleration in time** (plain baseline, every sample / this, fastest of the "
         "repetitions; " + where + ")",
-        [](const std::vector<const Row*>& rows, double& sum) {
-          const double v = mean(rows, [](const Row& x) { return x.accel_time; });
-          sum += v;
-          return fmt("%.2f", v);
-        },
+        mean_cell(&Row::accel_time),
         true);
     n_table(
         o, g,
@@ -229,19 +228,11 @@ std::string table1_markdown(const Results& r) {
         o, g,
         "**Acceleration in time over the skipping baseline** (the exact method to beat: skipping "
         "baseline / this; " + where + ")",
-        [](const std::vector<const Row*>& rows, double& sum) {
-          const double v = mean(rows, [](const Row& x) { return x.skip_accel_time; });
-          sum += v;
-          return fmt("%.2f", v);
-        },
+        mean_cell(&Row::skip_accel_time),
         true, false);
     n_table(
         o, g, "**Acceleration in samples** (plain baseline / this, volume samples; " + where + ")",
-        [](const std::vector<const Row*>& rows, double& sum) {
-          const double v = mean(rows, [](const Row& x) { return x.accel_samples; });
-          sum += v;
-          return fmt("%.2f", v);
-        },
+        mean_cell(&Row::accel_samples),
         true);
     const bool has_auto = g.cells.at(g.models.front()).count("auto") > 0;
     o << "**Per model** (" << where
