@@ -27,8 +27,8 @@ struct ControllerParams {
 
 // Picks frame i+1's n from frame i's T analysis and sample counts. Certified two-pass loses no
 // pixel at any n, so there the quality ceiling is off (c = n + 1), and the walks' cell steps
-// count as work beside the samples (pass 1 also walks each cell's beam, a step of which counts
-// 3); O takes the band's
+// count as work beside the samples (pass 1 also walks each cell's beam; its steps count 3, pass
+// 2's 1); O takes the band's
 // share of pass 2's cell steps. Counts, not times: the same frame gives the same n on every
 // run. Otherwise:
 //

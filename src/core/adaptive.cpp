@@ -36,12 +36,13 @@ int AdaptiveController::fastest_n(const FrameStats& s) const {
   double band = grows / n;
   if (s.certified && s.pass2.samples > 0) {
     // Certified, pass 1 also walks every cell's beam through the pyramid, work that falls as
-    // 1/n^2 with T and that samples do not count: a cell step of the marches counts as much as
-    // a sample (a voxel cell's range reads its 8 voxels, as a trilinear sample does), one of a
-    // beam as three (it checks the box of cells the beam spans; 3 measured best on the quick
-    // bench, docs/design.md). The band's share of pass 2's cell steps is its share of pass 2's
-    // samples.
-    const double cells2 = double(s.skip_cells_visited - std::min(s.skip_cells_visited, s.pass1.cells));
+    // 1/n^2 with T and that samples do not count. A cell step of pass 2 counts as much as a
+    // sample (a voxel cell's range reads its 8 voxels, as a trilinear sample does), one of pass
+    // 1 (its marches and the beams, whose steps check the box of cells a beam spans) as three:
+    // measured best on the quick bench (docs/design.md). The band's share of pass 2's cell
+    // steps is its share of pass 2's samples.
+    const double cells2 =
+        double(s.skip_cells_visited - std::min(s.skip_cells_visited, s.pass1.cells));
     pass1 = double(s.pass1.samples + 3 * s.pass1.cells) * n * n;
     band = grows * (1 + cells2 / double(s.pass2.samples)) / n;
   }
