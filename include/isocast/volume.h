@@ -45,6 +45,17 @@ struct ValueRange {
   double min = 0, max = 0;
 };
 
+// A box of voxels of a grid: `size` voxels per axis from voxel `origin`.
+struct VoxelBox {
+  Dims origin{0, 0, 0};
+  Dims size{0, 0, 0};
+  friend bool operator==(const VoxelBox&, const VoxelBox&) = default;
+};
+
+// Checks that `box` is non-empty and lies inside a grid of `full` voxels (InputError naming
+// `what` otherwise).
+void check_voxel_box(const VoxelBox& box, const Dims& full, const std::string& what);
+
 // Data derived from a volume's voxels (its value range, a renderer's min-max pyramid), kept as
 // long as the voxels: copies of a Volume share it, and it is released with the last of them.
 // Entries are made on first use and never change, so a caller that rewrites voxels in place
@@ -98,6 +109,16 @@ class Volume {
     return static_cast<T*>(data_);
   }
 
+  // A brick of a larger volume (distributed rendering, isocast/distributed.h): these voxels
+  // are the box `window()` of a grid of `full_dims()` voxels, and the geometry is the whole
+  // grid's (its voxel (0, 0, 0) at the origin), so that index space is the whole volume's.
+  // A volume that is not a brick is its own window.
+  bool is_brick() const { return full_dims_ != dims_; }
+  const VoxelBox& window() const { return window_; }
+  Dims full_dims() const { return full_dims_; }
+  // Makes these voxels the box `window` (size: dims()) of a grid of `full` voxels.
+  void set_window(const VoxelBox& window, const Dims& full);
+
   const Geometry& geometry() const { return geometry_; }
   void set_geometry(const Geometry& g);  // validates spacing > 0 and a non-singular direction
 
@@ -118,7 +139,7 @@ class Volume {
   Mat3 index_to_world() const;  // direction * diag(spacing)
   Vec3 to_world(Vec3 index) const;
   Vec3 to_index(Vec3 world) const;
-  // World-space bounding box of the voxel centres.
+  // World-space bounding box of the voxel centres (of the whole grid for a brick).
   void world_bounds(Vec3& lo, Vec3& hi) const;
 
   std::string source;  // file or built-in name, for messages and stats
@@ -128,6 +149,8 @@ class Volume {
 
  private:
   Dims dims_{0, 0, 0};
+  VoxelBox window_;    // {0, dims_} unless a brick
+  Dims full_dims_{0, 0, 0};
   ScalarType type_ = ScalarType::UInt8;
   void* data_ = nullptr;
   std::shared_ptr<void> owner_;

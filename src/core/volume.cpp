@@ -79,10 +79,34 @@ Volume Volume::allocate(Dims dims, ScalarType type, const std::string& what) {
 Volume Volume::wrap(Dims dims, ScalarType type, void* data, std::shared_ptr<void> owner) {
   Volume v;
   v.dims_ = dims;
+  v.window_ = {{0, 0, 0}, dims};
+  v.full_dims_ = dims;
   v.type_ = type;
   v.data_ = data;
   v.owner_ = std::move(owner);
   return v;
+}
+
+void check_voxel_box(const VoxelBox& box, const Dims& full, const std::string& what) {
+  for (int a = 0; a < 3; ++a)
+    if (box.size[a] < 1 || box.origin[a] < 0 || box.origin[a] > full[a] - box.size[a])
+      throw InputError(what + ": the box of " + std::to_string(box.size[0]) + "x" +
+                       std::to_string(box.size[1]) + "x" + std::to_string(box.size[2]) +
+                       " voxels at (" + std::to_string(box.origin[0]) + ", " +
+                       std::to_string(box.origin[1]) + ", " + std::to_string(box.origin[2]) +
+                       ") is not inside the volume's " + std::to_string(full[0]) + "x" +
+                       std::to_string(full[1]) + "x" + std::to_string(full[2]));
+}
+
+void Volume::set_window(const VoxelBox& window, const Dims& full) {
+  if (window.size != dims_)
+    throw InputError(source + ": a window of " + std::to_string(window.size[0]) + "x" +
+                     std::to_string(window.size[1]) + "x" + std::to_string(window.size[2]) +
+                     " voxels for a volume of " + std::to_string(dims_[0]) + "x" +
+                     std::to_string(dims_[1]) + "x" + std::to_string(dims_[2]));
+  check_voxel_box(window, full, source);
+  window_ = window;
+  full_dims_ = full;
 }
 
 void Volume::set_geometry(const Geometry& g) {
@@ -130,8 +154,8 @@ void Volume::world_bounds(Vec3& lo, Vec3& hi) const {
   lo = {1e300, 1e300, 1e300};
   hi = {-1e300, -1e300, -1e300};
   for (int c = 0; c < 8; ++c) {
-    Vec3 idx{(c & 1) ? double(dims_[0] - 1) : 0.0, (c & 2) ? double(dims_[1] - 1) : 0.0,
-             (c & 4) ? double(dims_[2] - 1) : 0.0};
+    Vec3 idx{(c & 1) ? double(full_dims_[0] - 1) : 0.0,
+             (c & 2) ? double(full_dims_[1] - 1) : 0.0, (c & 4) ? double(full_dims_[2] - 1) : 0.0};
     Vec3 w = to_world(idx);
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], w[a]);
