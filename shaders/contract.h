@@ -137,6 +137,17 @@ struct FrameParams {
   // Certified two-pass (kernel_certify.glsl): x, y bound the distance t of every sample of every
   // ray of the frame (world mm; the volume's bounding sphere); z 1 to certify, 0 not.
   vec4 beam;
+  // Distributed rendering (isocast/distributed.h). window: xyz the first voxel the sampler and
+  // the pyramid hold, in the whole volume's index space (0 unless a brick); w 1 when every ray
+  // takes only its part: the samples p with own_lo <= p < own_hi (xyz, per axis), and the one
+  // before the first of them. window_dims: xyz the voxels held per axis. region_lo ..
+  // region_hi (xyz) hold every sample of every ray's part (the beams look no further).
+  ivec4 window;
+  ivec4 window_dims;
+  vec4 own_lo;
+  vec4 own_hi;
+  vec4 region_lo;
+  vec4 region_hi;
 };
 
 // One texel of the auxiliary image T (storage buffer, std430): everything pass 2 reads, and

@@ -16,7 +16,8 @@
 // ulps of the CPU's rays rounded from double or the GPU's built in float).
 
 // The beam of cell (i, j): its corner rays, kappa, and the box of the pixels' points for t in
-// [t0, t1], clipped to the volume's box (empty when lo > hi on an axis).
+// [t0, t1], clipped to the region of the rays' samples (P.region_lo .. region_hi: the volume's
+// box, or what holds a distributed part's samples), empty when lo > hi on an axis.
 vec3 b_o[4];
 vec3 b_d[4];
 float b_kappa = 1.0f;
@@ -32,9 +33,8 @@ void beam_box(float t0, float t1, ISOCAST_OUT(vec3) lo, ISOCAST_OUT(vec3) hi) {
     lo = min(lo, min(p0, p1));
     hi = max(hi, max(p0, p1));
   }
-  const vec3 box = vec3(P.box_hi.x, P.box_hi.y, P.box_hi.z);
-  lo = max(lo - vec3(b_eps), vec3(0));
-  hi = min(hi + vec3(b_eps), box);
+  lo = max(lo - vec3(b_eps), vec3(P.region_lo.x, P.region_lo.y, P.region_lo.z));
+  hi = min(hi + vec3(b_eps), vec3(P.region_hi.x, P.region_hi.y, P.region_hi.z));
 }
 
 // Whether a cell of walk level wl that the box touches is active; false for an empty box.
@@ -43,8 +43,9 @@ bool beam_active(int wl, vec3 lo, vec3 hi) {
   const ivec4 g = level_grid(wl);
   const int shift = c_shift[wl];
   const ivec3 last = ivec3(g.x - 1, g.y - 1, g.z - 1);
-  const ivec3 a = min3(ivec3(lo) >> shift, last);
-  const ivec3 b = min3(ivec3(hi) >> shift, last);
+  const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
+  const ivec3 a = min3(max3(ivec3(lo) - w, ivec3(0)) >> shift, last);
+  const ivec3 b = min3(max3(ivec3(hi) - w, ivec3(0)) >> shift, last);
   return box_active(wl, a, b);
 }
 

@@ -9,6 +9,7 @@ vec3 r_dir_world = vec3(0);  // unit world direction, for the headlight
 float r_t_in = 0.0f;         // the lattice origin: sample k sits at t_in + k*h
 float r_h = 1.0f;
 int r_count = 0;             // samples k = 0 .. count-1; 0 when the ray misses the box
+int r_first = 0;  // the first sample the ray takes: 0, or the one before its part (clip_part)
 
 float inf_float() {
   return uintBitsToFloat(0x7F800000u);
@@ -53,11 +54,65 @@ void camera_ray(float px, float py, ISOCAST_OUT(vec3) o, ISOCAST_OUT(vec3) d,
   }
 }
 
+// ---------------------------------------------------------------- the ray's part (distributed)
+
+// One of the six tests of the part's box (P.own_lo <= p < P.own_hi) on sample k's position, as
+// every sample's position is computed. Positions move monotonically with k along each axis
+// (float rounding is monotone), so each test changes its answer at most once along the ray.
+bool part_test(int k, int a, bool upper) {
+  const vec3 p = ray_at(ray_t(k));
+  return upper ? p[a] < P.own_hi[a] : p[a] >= P.own_lo[a];
+}
+
+// The first sample k in 0 .. r_count from which the test answers `becomes` (r_count: none),
+// searched from the estimate k_est: at most a few steps, as the estimate is off by rounding.
+int part_boundary(int a, bool upper, bool becomes, float k_est) {
+  int k = int(clamp(k_est, 0.0f, float(r_count)));
+  while (k > 0 && part_test(k - 1, a, upper) == becomes) --k;
+  while (k < r_count && part_test(k, a, upper) != becomes) ++k;
+  return k;
+}
+
+// Where the ray along axis a reaches `bound`, in samples (an estimate).
+float part_estimate(int a, float bound) {
+  const float t = (bound - r_o[a]) / r_d[a];
+  return clamp((t - r_t_in) / r_h, -1.0f, float(r_count) + 1.0f);
+}
+
+// Keeps the samples of the ray's part, kb .. ke-1, and the one before them, whose segment to
+// the first is the part's too: every lattice segment (k-1, k] belongs to the part holding
+// sample k, so every crossing is found in exactly one part. r_count = 0 when the part has none.
+void clip_part() {
+  int kb = 0;
+  int ke = r_count;
+  for (int a = 0; a < 3; ++a) {
+    const float da = r_d[a];
+    if (da == 0.0f) {  // the position along a is r_o[a] for every sample
+      if (!(r_o[a] >= P.own_lo[a] && r_o[a] < P.own_hi[a])) ke = 0;
+      continue;
+    }
+    const float k_lo = part_estimate(a, P.own_lo[a]);
+    const float k_hi = part_estimate(a, P.own_hi[a]);
+    if (da > 0.0f) {
+      kb = max(kb, part_boundary(a, false, true, k_lo));
+      ke = min(ke, part_boundary(a, true, false, k_hi));
+    } else {
+      kb = max(kb, part_boundary(a, true, true, k_hi));
+      ke = min(ke, part_boundary(a, false, false, k_lo));
+    }
+  }
+  r_first = ke > kb ? max(kb - 1, 0) : 0;
+  r_count = ke > kb ? ke : 0;
+}
+
+// ---------------------------------------------------------------- the lattice
+
 // The lattice of the ray (r_o, r_d, step r_h): the slab test against the box of voxel centres,
-// in float on both backends. Leaves r_count = 0 when the ray misses the box.
+// in float on both backends. Leaves r_count = 0 when the ray misses the box (or its part).
 void clip_ray() {
   r_t_in = 0.0f;
   r_count = 0;
+  r_first = 0;
   float t0 = 0.0f;
   float t1 = uintBitsToFloat(0x7F7FFFFFu);  // the largest float
   for (int a = 0; a < 3; ++a) {
@@ -83,5 +138,6 @@ void clip_ray() {
   r_t_in = t0;
   ISOCAST_PRECISE const float span = (t1 - t0) / r_h;
   r_count = int(span) + 1;
+  if (P.window.w != 0) clip_part();
 }
 

@@ -19,12 +19,12 @@ int march(int k, float fk, int stop_surface) {
   return r_count;
 }
 
-// The whole ray, as the baseline marches it.
+// The whole ray (or its part), as the baseline marches it.
 void march_all() {
-  if (r_count > 0) march(0, sample_k(0), -1);
+  if (r_count > 0) march(r_first, sample_k(r_first), -1);
 }
 
-// The front of the ray, from the box entry up to sample `last` (ISOCAST_NOT_SEARCHED: the
+// The front of the ray, from the box entry (or its part's first sample) up to sample `last` (ISOCAST_NOT_SEARCHED: the
 // whole ray): what growth marches of a missed pixel (src/cpu/growth.h).
 void march_front(int last) {
   if (last != ISOCAST_NOT_SEARCHED) r_count = min(r_count, last + 1);

@@ -161,23 +161,8 @@ bool composite_segment(int k, float f_prev, float f_cur, int stop_surface) {
 
 // ---------------------------------------------------------------- the finished pixel
 
-// Un-premultiplies over the background and rounds to 8 bits.
 uvec4 finalize_rgba8() {
-  const vec4 bg = P.background;
-  ISOCAST_PRECISE const float rest = (1.0f - g_acc.a) * bg.a;
-  ISOCAST_PRECISE const float a = g_acc.a + rest;
-  ISOCAST_PRECISE const vec3 premul = vec3(g_acc.r, g_acc.g, g_acc.b) + rest * vec3(bg.r, bg.g, bg.b);
-  ISOCAST_PRECISE const vec3 v = a > 0.0f ? premul / a : vec3(0);
-  ISOCAST_PRECISE const vec3 rgb = clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f;
-  ISOCAST_PRECISE const float a8 = clamp(a, 0.0f, 1.0f) * 255.0f + 0.5f;
-  return uvec4(uvec3(rgb), uint(a8));
-}
-
-uint pack_rgba8(uvec4 c) {
-  return c.r | (c.g << 8) | (c.b << 16) | (c.a << 24);
-}
-uvec4 unpack_rgba8(uint p) {
-  return uvec4(p & 0xFFu, (p >> 8) & 0xFFu, (p >> 16) & 0xFFu, p >> 24);
+  return premultiplied_to_rgba8(g_acc);
 }
 
 // This ray's result as a texel of T.

@@ -142,7 +142,7 @@ void march_rest(int k) {
 void search_inner() {
   const uint q0 = c_q[0];
   const int count = texel_count(q0);
-  int k_floor = 0;
+  int k_floor = r_first;
   for (int j = 0; j < count; ++j) {
     const uint c0 = aux[q0].crossings[j];
     int k_pred = predicted_k(q0, c0);
@@ -151,7 +151,7 @@ void search_inner() {
     const int start = clamp(k_pred - 1 - ISOCAST_MARGIN_SAMPLES, k_floor, r_count - 1);
     float fk = 0.0f;
     const int kb = back_off(start, k_floor, s, crossing_rising(c0), fk);
-    if (j == 0) g_k_first = max(kb, 0);
+    if (j == 0) g_k_first = max(kb, r_first);
     if (kb < 0) {  // not where T said: march on
       march_rest(k_floor);
       return;
@@ -169,12 +169,12 @@ void search_inner() {
 void search_from_nearest() {
   const uint nearest = aux[c_nearest].crossings[0];
   const int start =
-      clamp(predicted_k(c_nearest, nearest) - 1 - ISOCAST_MARGIN_SAMPLES, 0, r_count - 1);
+      clamp(predicted_k(c_nearest, nearest) - 1 - ISOCAST_MARGIN_SAMPLES, r_first, r_count - 1);
   float fk = 0.0f;
-  const int kb = back_off(start, 0, crossing_surface(nearest), crossing_rising(nearest), fk);
-  g_k_first = max(kb, 0);
+  const int kb = back_off(start, r_first, crossing_surface(nearest), crossing_rising(nearest), fk);
+  g_k_first = max(kb, r_first);
   if (kb < 0) {
-    march_rest(0);
+    march_rest(r_first);
     return;
   }
   march(kb, fk, -1);
@@ -182,7 +182,7 @@ void search_from_nearest() {
 
 // Pass 2's search of a pixel of class cls (not culled), on the ray the backend has set.
 void search_pixel(int cls) {
-  g_k_first = 0;
+  g_k_first = r_first;
   if (r_count <= 0) return;
   if (cls == ISOCAST_CLASS_INNER)
     search_inner();
@@ -220,7 +220,7 @@ int search_certified(int i, int j, int x, int y) {
     g_certified = 1u;
     return cls;
   }
-  if (k0 <= 0) {
+  if (k0 <= r_first) {
     march_all();
     return cls;
   }

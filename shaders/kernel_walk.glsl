@@ -85,7 +85,8 @@ int level_bottom() {
 // Cells per axis (xyz) and the cell side in voxel cells (w) of level wl.
 ivec4 level_grid(int wl) {
   if (wl > 0) return P.skip_grid[wl - 1];
-  return ivec4(max(P.dims.x - 1, 1), max(P.dims.y - 1, 1), max(P.dims.z - 1, 1), 1);
+  return ivec4(max(P.window_dims.x - 1, 1), max(P.window_dims.y - 1, 1),
+               max(P.window_dims.z - 1, 1), 1);
 }
 bool level_active(int wl, ivec3 c) {
   return wl > 0 ? range_active(cell_range(wl - 1, c), true) : range_active(voxel_range(c), false);
@@ -129,27 +130,26 @@ void set_shifts() {
 }
 
 // The cell of level wl whose voxels sample k reads, from the sample's position as the sampler
-// computes it (clamped to the box, truncated to its voxel cell). The texture unit's filter
+// computes it (clamped to the box, truncated to its voxel cell, counted from the window's first
+// voxel). The texture unit's filter
 // (ISOCAST_HW_LINEAR, ISOCAST_SKIP_FILTERED) places samples to 1/256 voxel, so there the cell
 // may be the neighbour's: lo and hi bound it.
-int cell_along(float x, float box_hi, int shift, int cells) {
-  return min(int(clamp(x, 0.0f, box_hi)) >> shift, cells - 1);
+int cell_along(float x, int a, int shift, int cells) {
+  return min(max(int(clamp(x, 0.0f, P.box_hi[a])) - P.window[a], 0) >> shift, cells - 1);
 }
 void cell_of(int wl, int k, ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
   const vec3 p = ray_at(ray_t(k));
   const ivec4 g = level_grid(wl);
   const int shift = c_shift[wl];
-  lo = ivec3(cell_along(p.x, P.box_hi.x, shift, g.x), cell_along(p.y, P.box_hi.y, shift, g.y),
-             cell_along(p.z, P.box_hi.z, shift, g.z));
+  lo = ivec3(cell_along(p.x, 0, shift, g.x), cell_along(p.y, 1, shift, g.y),
+             cell_along(p.z, 2, shift, g.z));
   hi = lo;
   if ((P.skip.w & ISOCAST_SKIP_FILTERED) == 0) return;
   const float blur = 0.00390625f;
-  lo = ivec3(cell_along(p.x - blur, P.box_hi.x, shift, g.x),
-             cell_along(p.y - blur, P.box_hi.y, shift, g.y),
-             cell_along(p.z - blur, P.box_hi.z, shift, g.z));
-  hi = ivec3(cell_along(p.x + blur, P.box_hi.x, shift, g.x),
-             cell_along(p.y + blur, P.box_hi.y, shift, g.y),
-             cell_along(p.z + blur, P.box_hi.z, shift, g.z));
+  lo = ivec3(cell_along(p.x - blur, 0, shift, g.x), cell_along(p.y - blur, 1, shift, g.y),
+             cell_along(p.z - blur, 2, shift, g.z));
+  hi = ivec3(cell_along(p.x + blur, 0, shift, g.x), cell_along(p.y + blur, 1, shift, g.y),
+             cell_along(p.z + blur, 2, shift, g.z));
 }
 
 // Where the DDA along one axis next reaches a face of a cell of `side` from position x at u,
@@ -188,10 +188,10 @@ float dda_step(int wl) {
   return u_exit;
 }
 
-// The DDA of level wl from u (a point the ray passes).
+// The DDA of level wl from u (a point the ray passes), in the window's cells.
 void dda_begin(int wl, float u) {
   const vec3 d = c_dv;
-  const vec3 p = c_o + d * u;
+  const vec3 p = c_o + d * u - vec3(float(P.window.x), float(P.window.y), float(P.window.z));
   const float side = float(level_grid(wl).w);
   const vec2 x = dda_axis(p.x, d.x, c_inv_d.x, side, u);
   const vec2 y = dda_axis(p.y, d.y, c_inv_d.y, side, u);

@@ -279,8 +279,10 @@ read-only when the array the Volume wraps was.)")
         return "<isocast.BuiltinVolume '" + b.volume.source + "': " + b.description + ">";
       });
 
-  m.def("make_builtin", &make_builtin, py::arg("name"), py::arg("size") = 128,
-        py::arg("time") = 0.0,
+  m.def(
+      "make_builtin",
+      [](const std::string& name, int size, double time) { return make_builtin(name, size, time); },
+      py::arg("name"), py::arg("size") = 128, py::arg("time") = 0.0,
         "A procedural volume with `size` voxels per axis: one of builtin_names(). `time` "
         "animates the ones that move (metaballs: one period is 0..1). Raises InputError for an "
         "unknown name.");

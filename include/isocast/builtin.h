@@ -2,6 +2,7 @@
 // CLI works with no data at all. Each is float32 with unit spacing, centred on the world origin.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,8 +32,13 @@ struct BuiltinVolume {
 
 // sphere, torus, shells, filaments, blobs, noise, ribs, metaballs
 const std::vector<std::string>& builtin_names();
+inline constexpr int kMaxBuiltinSize = 1024;         // voxels per axis of a whole built-in
+inline constexpr int kMaxBuiltinBrickedSize = 2048;  // of one made brick by brick
 // `size` voxels along each axis. Throws InputError for an unknown name (listing the known ones).
 // `time` animates the volumes that move (metaballs: one period is time 0..1); the others ignore it.
-BuiltinVolume make_builtin(const std::string& name, int size = 128, double time = 0);
+// `region`: make only that box of the voxels, a brick (Volume::window()) of the size^3 volume
+// for distributed rendering, which never exists whole.
+BuiltinVolume make_builtin(const std::string& name, int size = 128, double time = 0,
+                           const std::optional<VoxelBox>& region = std::nullopt);
 
 }  // namespace isocast

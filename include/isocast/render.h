@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +36,14 @@ struct Surface {
 // Blinn-Phong with a headlight (the light sits at the eye), two-sided.
 struct Shading {
   float ambient = 0.15f, diffuse = 0.75f, specular = 0.3f, shininess = 40.0f;
+};
+
+// A ray's part in distributed rendering (isocast/distributed.h): the lattice samples whose
+// positions lie in the half-open box lo <= p < hi of the whole volume's index space (an
+// infinite bound at the volume's faces), and the segment to the first of them from the sample
+// before it. The parts of a split partition space, so each crossing is found in one part.
+struct RayPart {
+  Vec3 lo, hi;
 };
 
 // What is drawn and how: the algorithm, the same on every backend. The defaults are the fastest
@@ -69,6 +78,11 @@ struct RenderSettings {
   // Two-pass: count T's lone and tooth texels for the adaptive n (FrameStats::analysis). The GL
   // backend does it on the CPU while the GPU runs pass 2.
   bool analyze_aux = false;
+  // Distributed rendering (isocast/distributed.h): draw only this part of every ray, from a
+  // volume that holds its voxels (a brick with its ghost voxels: part_voxels()); the frame
+  // then keeps each pixel's premultiplied colour for compositing (Frame::premultiplied).
+  // Unset: the whole ray. The CPU backend only.
+  std::optional<RayPart> part;
 };
 
 // Every entry point (isocast render, view and sequence, the viewer, saved views, Python's
@@ -100,6 +114,9 @@ struct Frame {
   Image<float> depth;               // world distance from the ray origin to the first hit
   Image<std::int8_t> layer;         // index in RenderSettings::surfaces of the first hit, or -1
   Image<std::uint8_t> pixel_class;  // PixelClass per pixel
+  // With RenderSettings::part: each pixel's colour before the background, premultiplied by
+  // its alpha (what compositing the parts sums front to back).
+  Image<Rgba> premultiplied;
   // Two-pass only: the auxiliary image T at 1/n resolution (first-hit depth and layer).
   Image<float> aux_depth;
   Image<std::int8_t> aux_layer;

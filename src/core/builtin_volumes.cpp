@@ -4,6 +4,8 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <thread>
+#include <vector>
 
 #include "isocast/builtin.h"
 #include "isocast/error.h"
@@ -11,17 +13,34 @@
 namespace isocast {
 namespace {
 
-// Fills a size^3 float volume centred on the origin with f(world position).
-Volume sample_field(const std::string& name, int size, const std::function<float(Vec3)>& f) {
-  Volume v = Volume::allocate({size, size, size}, ScalarType::Float32, "builtin:" + name);
+// Fills a float volume centred on the origin with f(world position): the whole size^3 grid, or
+// only the voxels of `region` (a brick, which never exists whole), slices spread over threads.
+Volume field_volume(const std::string& name, int size, const std::optional<VoxelBox>& region,
+                    const std::function<float(Vec3)>& f) {
+  const Dims full{size, size, size};
+  const VoxelBox box = region.value_or(VoxelBox{{0, 0, 0}, full});
+  if (region) check_voxel_box(box, full, "builtin:" + name);
+  Volume v = Volume::allocate(box.size, ScalarType::Float32, "builtin:" + name);
   Geometry g;
   const double c = (size - 1) * 0.5;
   g.origin = {-c, -c, -c};
   v.set_geometry(g);
-  float* p = v.as<float>();
-  for (int k = 0; k < size; ++k)
-    for (int j = 0; j < size; ++j)
-      for (int i = 0; i < size; ++i) *p++ = f({i - c, j - c, k - c});
+  if (region) v.set_window(box, full);
+  float* data = v.as<float>();
+  const std::int64_t nx = box.size[0], ny = box.size[1], nz = box.size[2];
+  const int threads = int(std::clamp<std::int64_t>(std::thread::hardware_concurrency(), 1, nz));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      for (std::int64_t k = t; k < nz; k += threads) {
+        float* p = data + std::size_t(k * ny * nx);
+        const double z = double(box.origin[2] + k) - c;
+        for (std::int64_t j = 0; j < ny; ++j)
+          for (std::int64_t i = 0; i < nx; ++i)
+            *p++ = f({double(box.origin[0] + i) - c, double(box.origin[1] + j) - c, z});
+      }
+    });
+  for (auto& th : pool) th.join();
   return v;
 }
 
@@ -43,9 +62,17 @@ const std::vector<std::string>& builtin_names() {
   return names;
 }
 
-BuiltinVolume make_builtin(const std::string& name, int size, double time) {
-  if (size < 8 || size > 1024)
-    throw InputError("builtin:" + name + ": size " + std::to_string(size) + " is outside 8..1024");
+BuiltinVolume make_builtin(const std::string& name, int size, double time,
+                           const std::optional<VoxelBox>& region) {
+  const int max_size = region ? kMaxBuiltinBrickedSize : kMaxBuiltinSize;
+  if (size < 8 || size > max_size)
+    throw InputError("builtin:" + name + ": size " + std::to_string(size) + " is outside 8.." +
+                     std::to_string(max_size));
+  // Every field below is a function of the position alone (their random features are drawn
+  // from fixed seeds first), so a brick's voxels are the whole volume's.
+  auto sample_field = [&](const std::string& n, int sz, const std::function<float(Vec3)>& f) {
+    return field_volume(n, sz, region, f);
+  };
   BuiltinVolume b;
   const double s = size;
   if (name == "sphere") {

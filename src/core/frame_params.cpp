@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "isocast/distributed.h"
+
 namespace isocast {
 
 // The layouts std140 / std430 give the contract's structs in GLSL.
@@ -25,7 +27,9 @@ static_assert(offsetof(FrameParams, brick_stride) == 288 + 32 * ISOCAST_MAX_SURF
 static_assert(offsetof(FrameParams, skip) == 304 + 32 * ISOCAST_MAX_SURFACES);
 static_assert(offsetof(FrameParams, skip_grid) == 320 + 32 * ISOCAST_MAX_SURFACES);
 static_assert(offsetof(FrameParams, beam) == 336 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
-static_assert(sizeof(FrameParams) == 352 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
+static_assert(offsetof(FrameParams, window) == 352 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
+static_assert(offsetof(FrameParams, region_hi) == 432 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
+static_assert(sizeof(FrameParams) == 448 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
 static_assert(offsetof(AuxTexel, depth) == 0 && offsetof(AuxTexel, color) == 4);
 static_assert(offsetof(AuxTexel, header) == 8 && offsetof(AuxTexel, crossings) == 16);
 static_assert(offsetof(AuxTexel, beam) == 16 + 4 * ISOCAST_MAX_CROSSINGS);
@@ -52,6 +56,37 @@ shader::vec4 v4(Vec3 v, double w = 0) {
 
 }  // namespace
 
+namespace {
+
+// The frame's distributed fields (FrameParams::window .. region_hi): the voxels held and the
+// rays' part, or the whole volume.
+void set_part_params(FrameParams& p, const Volume& volume, const RenderSettings& settings,
+                     double step) {
+  const VoxelBox& w = volume.window();
+  p.window = {std::int32_t(w.origin[0]), std::int32_t(w.origin[1]), std::int32_t(w.origin[2]),
+              settings.part ? 1 : 0};
+  p.window_dims = {std::int32_t(w.size[0]), std::int32_t(w.size[1]), std::int32_t(w.size[2]), 0};
+  constexpr float kFar = 3.0e38f;  // an infinite bound, finite for the kernels' arithmetic
+  p.own_lo = shader::vec4(-kFar);
+  p.own_hi = shader::vec4(kFar);
+  p.region_lo = shader::vec4(0);
+  p.region_hi = p.box_hi;
+  if (!settings.part) return;
+  // The part's planes are voxel planes, exact in float; its samples lie within a sample's
+  // move of them (lattice_margin), and a voxel more covers the rounding.
+  const Vec3 m = lattice_margin(volume, step);
+  for (int a = 0; a < 3; ++a) {
+    const double lo = settings.part->lo[a], hi = settings.part->hi[a];
+    p.own_lo[a] = std::isfinite(lo) ? float(lo) : -kFar;
+    p.own_hi[a] = std::isfinite(hi) ? float(hi) : kFar;
+    p.region_lo[a] = std::isfinite(lo) ? float(std::max(0.0, lo - m[a] - 1)) : 0.0f;
+    p.region_hi[a] =
+        std::isfinite(hi) ? float(std::min(double(p.box_hi[a]), hi + m[a] + 1)) : p.box_hi[a];
+  }
+}
+
+}  // namespace
+
 int aux_extent(int pixels, int n) {
   return (pixels - 1) / n + 1 + ((pixels - 1) % n != 0);
 }
@@ -62,7 +97,7 @@ FrameParams make_frame_params(const Volume& volume, const Camera& camera,
   const double h = resolve_step(volume, settings);
   const Mat3 w2i = inverse(volume.index_to_world());
   const Vec3 origin = volume.geometry().origin;
-  const Dims& d = volume.dims();
+  const Dims d = volume.full_dims();  // a brick's rays are the whole volume's
 
   FrameParams p;
   const double aspect = double(camera.width) / double(camera.height);
@@ -119,8 +154,10 @@ FrameParams make_frame_params(const Volume& volume, const Camera& camera,
   const double slack = 1e-5 * (std::abs(along) + radius) + 1e-3;
   p.beam = {float(std::max(0.0, along - radius - slack)), float(along + radius + slack),
             settings.method == Method::TwoPass && settings.certify ? 1.0f : 0.0f, 0};
+  const Dims& held = volume.dims();
   p.bricks = {1, 1, 1, 0};
-  p.brick_stride = {std::int32_t(d[0]), std::int32_t(d[1]), std::int32_t(d[2]), 0};
+  p.brick_stride = {std::int32_t(held[0]), std::int32_t(held[1]), std::int32_t(held[2]), 0};
+  set_part_params(p, volume, settings, h);
   return p;
 }
 

@@ -4,6 +4,7 @@
 
 #include "core/frame_params.h"
 #include "core/minmax_pyramid.h"
+#include "isocast/distributed.h"
 #include "isocast/error.h"
 #include "isocast/render.h"
 
@@ -58,10 +59,27 @@ void validate_settings(const Volume& volume, const Camera& camera, const RenderS
   double diagonal = 0;
   const Mat3 i2w = volume.index_to_world();
   for (int a = 0; a < 3; ++a)
-    diagonal += length(i2w.column(a) * double(volume.dims()[a] - 1));
+    diagonal += length(i2w.column(a) * double(volume.full_dims()[a] - 1));
   if (diagonal / h + 2 > double(ISOCAST_CROSSING_MAX_K))
     throw InputError("step " + number_text(h) + " mm gives rays of more than " +
                      std::to_string(ISOCAST_CROSSING_MAX_K) + " samples");
+  // A brick draws only a part of the rays, and only the part its voxels hold.
+  if (volume.is_brick() && !s.part)
+    throw InputError(volume.source + ": a brick of a volume draws only a part of the rays "
+                     "(RenderSettings::part)");
+  if (s.part) {
+    const VoxelBox need = part_voxels(volume, *s.part, h);
+    const VoxelBox& held = volume.window();
+    for (int a = 0; a < 3; ++a)
+      if (need.origin[a] < held.origin[a] ||
+          need.origin[a] + need.size[a] > held.origin[a] + held.size[a])
+        throw InputError(volume.source + ": the ray part needs voxels " +
+                         std::to_string(need.origin[a]) + ".." +
+                         std::to_string(need.origin[a] + need.size[a] - 1) + " along axis " +
+                         std::to_string(a) + ", the brick holds " +
+                         std::to_string(held.origin[a]) + ".." +
+                         std::to_string(held.origin[a] + held.size[a] - 1));
+  }
 }
 
 }  // namespace isocast

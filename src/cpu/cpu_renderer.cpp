@@ -39,6 +39,7 @@ class CpuRenderer final : public Renderer {
     frame.depth = Image<float>(camera.width, camera.height, kMissDepth);
     frame.layer = Image<std::int8_t>(camera.width, camera.height, kMissLayer);
     frame.pixel_class = Image<std::uint8_t>(camera.width, camera.height);
+    if (settings.part) frame.premultiplied = Image<Rgba>(camera.width, camera.height, {0, 0, 0, 0});
 
     std::vector<cpu::Counters> counters(threads);
     cpu::PassTimes times;

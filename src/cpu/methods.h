@@ -30,6 +30,8 @@ inline Rgba8 to_rgba8(shader::uvec4 c) {
 template <class Kernel>
 void store_result(Frame& frame, int x, int y, Kernel& k, PixelClass c) {
   frame.color.at(x, y) = to_rgba8(k.finalize_rgba8());
+  if (!frame.premultiplied.empty())
+    frame.premultiplied.at(x, y) = {k.g_acc.r, k.g_acc.g, k.g_acc.b, k.g_acc.a};
   frame.depth.at(x, y) = k.g_depth;
   frame.layer.at(x, y) = std::int8_t(k.g_layer);
   frame.pixel_class.at(x, y) = std::uint8_t(c);
@@ -53,6 +55,7 @@ void render_baseline(const Volume& volume, const FrameSetup& setup, int threads,
 struct AuxImage {
   int width = 0, height = 0;
   std::vector<AuxTexel> texels;
+  std::vector<Rgba> premultiplied;  // with a ray part: each texel's (Frame::premultiplied)
   AuxTexel& at(int i, int j) { return texels[std::size_t(j) * width + i]; }
   const AuxTexel& at(int i, int j) const { return texels[std::size_t(j) * width + i]; }
 };

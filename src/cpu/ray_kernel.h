@@ -28,7 +28,8 @@ FrameSetup make_frame_setup(const Volume& volume, const Camera& camera,
 
 namespace isocast::shader {
 
-// One ray's lattice (kernel_lattice.glsl): r_o, r_d, r_t_in, r_h, r_count.
+// One ray's lattice (kernel_lattice.glsl): r_o, r_d, r_t_in, r_h, r_first, r_count; and the
+// finished pixel (kernel_pixel.glsl).
 class RayLattice {
  public:
   explicit RayLattice(const cpu::FrameSetup& setup) : setup_(setup), P(setup.params) {}
@@ -55,6 +56,7 @@ class RayLattice {
 
  public:
 #include "shaders/kernel_lattice.glsl"
+#include "shaders/kernel_pixel.glsl"
 };
 
 // The march, refinement, shading and two-pass search of one ray at a time over a volume of

@@ -22,8 +22,11 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 
 // A texel of T as pixel (x, y): pass 2 copies the pixels whose rays T traced.
 template <class Kernel>
-void store_texel(Frame& frame, int x, int y, const AuxTexel& t, Kernel& k) {
+void store_texel(Frame& frame, int x, int y, const AuxImage& aux, int i, int j, Kernel& k) {
+  const AuxTexel& t = aux.at(i, j);
   frame.color.at(x, y) = to_rgba8(k.unpack_rgba8(t.color));
+  if (!frame.premultiplied.empty())
+    frame.premultiplied.at(x, y) = aux.premultiplied[std::size_t(j) * aux.width + i];
   frame.depth.at(x, y) = t.depth;
   frame.layer.at(x, y) = std::int8_t(int(t.header & ISOCAST_HEADER_LAYER_MASK) - 1);
   frame.pixel_class.at(x, y) = std::uint8_t(PixelClass::Traced);
@@ -55,6 +58,9 @@ template <class T>
       k.march_all();
       AuxTexel& t = aux.at(i, j);
       t = k.make_texel();
+      if (!aux.premultiplied.empty())
+        aux.premultiplied[std::size_t(j) * aux.width + i] = {k.g_acc.r, k.g_acc.g, k.g_acc.b,
+                                                            k.g_acc.a};
       // The beam of the cell this texel starts, when it has pixels.
       if (certify && n * i < width && n * j < height) t.beam = k.beam_depth(i, j);
       c.samples_pass1 += k.g_samples;
@@ -92,7 +98,7 @@ template <class T>
         for (int x = n * i; x < x_end; ++x) {
           if (x == n * i && y == n * j) {  // this pixel's ray is a texel of T: reuse it
             if (k_first) k_first[std::size_t(y) * width + x] = 0;
-            store_texel(frame, x, y, aux.at(i, j), k);
+            store_texel(frame, x, y, aux, i, j, k);
             c.class_pixels[int(PixelClass::Traced)]++;
             continue;
           }
@@ -210,6 +216,7 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, const RenderS
                     GrowthTotals& growth, AuxImage* aux_out) {
   const int width = frame.color.width, height = frame.color.height;
   AuxImage aux = make_aux_image(width, height, settings.n);
+  if (settings.part) aux.premultiplied.resize(aux.texels.size());
   visit_scalar(volume, [&](const auto* data) {
     using T = std::remove_cv_t<std::remove_pointer_t<decltype(data)>>;
     TwoPassFrame<T> steps(volume, setup, threads, frame, counters);

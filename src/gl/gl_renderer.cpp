@@ -165,6 +165,9 @@ class GlRenderer final : public Renderer {
                const RenderSettings& settings) override {
     // One frame at a time, from any thread: the context is current only inside render().
     validate_settings(volume, camera, settings);
+    if (settings.part)
+      throw InputError("distributed rendering (a part of the rays) runs on the cpu backend; "
+                       "the gl backend draws whole volumes");
     std::lock_guard<std::mutex> lock(mutex_);
     Job job;
     job.settings = &settings;
@@ -496,7 +499,8 @@ class GlRenderer final : public Renderer {
     auto it = programs_.find(key);
     if (it == programs_.end()) {
       std::vector<std::string> files = {"shim.h",          "contract.h",       "gl_volume.glsl",
-                                        "kernel_lattice.glsl", "kernel_ray.glsl", "kernel_walk.glsl",
+                                        "kernel_lattice.glsl", "kernel_pixel.glsl", "kernel_ray.glsl",
+                                        "kernel_walk.glsl",
                                         "kernel_march.glsl",   "kernel_beam.glsl"};
       if (k == Kernel::Pass2) files.push_back("kernel_twopass.glsl");
       files.push_back("raycast.comp");

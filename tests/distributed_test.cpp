@@ -1,0 +1,177 @@
+// Distributed rendering without MPI (isocast/distributed.h): the k-d split, and frames drawn
+// brick by brick, each from its own brick's voxels, composited in visibility order, against
+// the frame one process draws of the whole volume. Opaque surfaces must match bit for bit,
+// transparent ones within 1/255 per channel. The MPI transport is tested in
+// cli_distributed_test.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "frame_checks.h"
+#include "isocast/builtin.h"
+#include "isocast/distributed.h"
+#include "isocast/error.h"
+#include "test_support.h"
+
+namespace isocast {
+namespace {
+
+// The frame of `count` bricks of a built-in, each made on its own (make_builtin's region).
+Frame render_bricks(const std::string& name, int size, const Camera& camera,
+                    RenderSettings settings, int count) {
+  const BrickSplit split = split_bricks({size, size, size}, count);
+  // Any brick serves as the header: geometry and full_dims are the whole volume's.
+  const Volume header = make_builtin(name, size, 0, VoxelBox{{0, 0, 0}, {1, 1, 1}}).volume;
+  const double h = resolve_step(header, settings);
+  const std::vector<int> order = visibility_order(split, header, camera);
+  std::vector<std::vector<PartPixel>> parts(count);
+  auto renderer = make_cpu_renderer();
+  for (int b = 0; b < count; ++b) {
+    settings.part = split.bricks[b].part;
+    const VoxelBox box = part_voxels(header, *settings.part, h);
+    const Volume brick = make_builtin(name, size, 0, box).volume;
+    parts[b] = part_pixels(renderer->render(brick, camera, settings));
+  }
+  std::vector<const PartPixel*> in_order;
+  for (int b : order) in_order.push_back(parts[b].data());
+  Frame f;
+  f.color = Image<Rgba8>(camera.width, camera.height);
+  f.depth = Image<float>(camera.width, camera.height);
+  f.layer = Image<std::int8_t>(camera.width, camera.height);
+  composite_parts(in_order, f.color.pixels.size(), settings.background, f.color.pixels.data(),
+                  f.depth.pixels.data(), f.layer.pixels.data());
+  return f;
+}
+
+int max_channel_difference(const Image<Rgba8>& a, const Image<Rgba8>& b) {
+  int worst = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const Rgba8 p = a.pixels[i], q = b.pixels[i];
+    worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
+                      std::abs(p.a - q.a)});
+  }
+  return worst;
+}
+
+TEST(BrickSplit, PartitionsTheGridIntoBoxes) {
+  for (const Dims full : {Dims{13, 7, 5}, Dims{64, 64, 64}, Dims{256, 256, 113}})
+    for (int count = 1; count <= 9; ++count) {
+      const BrickSplit split = split_bricks(full, count);
+      ASSERT_EQ(int(split.bricks.size()), count);
+      std::int64_t voxels = 0;
+      for (const Brick& b : split.bricks) {
+        check_voxel_box(b.owned, full, "brick");
+        voxels += b.owned.size[0] * b.owned.size[1] * b.owned.size[2];
+        for (int a = 0; a < 3; ++a) {
+          // Inner faces are voxel planes; outer ones reach to infinity.
+          EXPECT_EQ(b.part.lo[a], b.owned.origin[a] == 0 ? -INFINITY : double(b.owned.origin[a]));
+          const std::int64_t end = b.owned.origin[a] + b.owned.size[a];
+          EXPECT_EQ(b.part.hi[a], end == full[a] ? INFINITY : double(end));
+        }
+      }
+      EXPECT_EQ(voxels, full[0] * full[1] * full[2]) << count;
+    }
+  // The longest axis is cut first.
+  const BrickSplit two = split_bricks({10, 40, 20}, 2);
+  EXPECT_EQ(two.nodes[0].axis, 1);
+  EXPECT_EQ(two.nodes[0].plane, 20);
+  EXPECT_THROW(split_bricks({2, 1, 1}, 3), InputError);
+  EXPECT_THROW(split_bricks({64, 64, 64}, 0), InputError);
+}
+
+TEST(BrickSplit, VisibilityOrderPutsTheEyesSideFirst) {
+  const BrickSplit split = split_bricks({64, 64, 64}, 2);  // cut along x at 32
+  const Volume v = make_builtin("sphere", 64).volume;
+  Camera c = make_orbit_camera(v, test::view(90, 0, 16));  // the patient's left: -x
+  EXPECT_EQ(visibility_order(split, v, c), (std::vector<int>{0, 1}));
+  c = make_orbit_camera(v, test::view(270, 0, 16));
+  EXPECT_EQ(visibility_order(split, v, c), (std::vector<int>{1, 0}));
+  c = make_orbit_camera(v, test::view(270, 0, 16, true));
+  EXPECT_EQ(visibility_order(split, v, c), (std::vector<int>{1, 0}));
+}
+
+TEST(PartVoxels, CoverTheSamplesGhostsAndClipToTheGrid) {
+  const Volume v = make_builtin("sphere", 40).volume;
+  const BrickSplit split = split_bricks({40, 40, 40}, 2);
+  const VoxelBox low = part_voxels(v, split.bricks[0].part, 0.5);
+  EXPECT_EQ(low.origin, (Dims{0, 0, 0}));
+  EXPECT_EQ(low.size, (Dims{20 + 4 + 1, 40, 40}));  // the plane at 20, half a voxel's step
+  const VoxelBox high = part_voxels(v, split.bricks[1].part, 0.5);
+  EXPECT_EQ(high.origin, (Dims{20 - 1 - 3, 0, 0}));
+  EXPECT_EQ(high.origin[0] + high.size[0], 40);
+}
+
+// A brick cannot draw without its part, nor a part its voxels do not hold.
+TEST(DistributedRender, RefusesABrickWithoutItsVoxels) {
+  auto renderer = make_cpu_renderer();
+  const BuiltinVolume b = make_builtin("sphere", 40, 0, VoxelBox{{0, 0, 0}, {20, 40, 40}});
+  RenderSettings s;
+  s.surfaces = b.surfaces;
+  const Camera c = make_orbit_camera(b.volume, test::view(0, 0, 16));
+  EXPECT_THROW(renderer->render(b.volume, c, s), InputError);
+  s.part = split_bricks({40, 40, 40}, 2).bricks[0].part;  // needs voxels up to 24
+  EXPECT_THROW(renderer->render(b.volume, c, s), InputError);
+}
+
+struct Case {
+  std::string name;
+  int size;
+};
+
+// Every built-in (shells is transparent), sizes that no cell side divides, 1..5 bricks, the
+// baseline and certified two-pass with and without skipping, views along and across the cuts,
+// a grazing one and an orthographic one.
+TEST(DistributedRender, BricksCompositeToTheSingleProcessFrame) {
+  auto renderer = make_cpu_renderer();
+  const std::vector<CameraParams> views = {test::view(0, 0, 48), test::view(90, 0, 48),
+                                           test::view(33, 41, 48), test::view(90, 0.5, 48),
+                                           test::view(200, -20, 48, true)};
+  for (const Case& k : std::vector<Case>{{"sphere", 37}, {"torus", 45}, {"filaments", 45},
+                                         {"ribs", 50}, {"blobs", 41}, {"noise", 39},
+                                         {"shells", 43}}) {
+    const BuiltinVolume whole = make_builtin(k.name, k.size);
+    const bool transparent = k.name == "shells";
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      const Camera camera = make_orbit_camera(whole.volume, views[v]);
+      for (int mode = 0; mode < 3; ++mode) {
+        RenderSettings s;
+        s.surfaces = whole.surfaces;
+        s.method = mode == 0 ? Method::Baseline : Method::TwoPass;
+        s.n = 3 + int(v);
+        if (mode == 2) s.skip = SkipMode::None;
+        const Frame ref = renderer->render(whole.volume, camera, s);
+        for (int count : {1, 2, 3, 5}) {
+          const Frame f = render_bricks(k.name, k.size, camera, s, count);
+          const std::string what = k.name + " view " + std::to_string(v) + " mode " +
+                                   std::to_string(mode) + " bricks " + std::to_string(count);
+          if (transparent) {
+            EXPECT_LE(max_channel_difference(f.color, ref.color), 1) << what;
+            EXPECT_EQ(f.depth.pixels, ref.depth.pixels) << what;
+            EXPECT_EQ(f.layer.pixels, ref.layer.pixels) << what;
+          } else {
+            test::expect_same_image(f, ref, what);
+          }
+        }
+      }
+    }
+  }
+}
+
+// The eye inside the volume, close to a cut: rays leave the eye's brick in every direction.
+TEST(DistributedRender, EyeInsideTheVolume) {
+  auto renderer = make_cpu_renderer();
+  const BuiltinVolume whole = make_builtin("ribs", 48);
+  Camera camera = make_orbit_camera(whole.volume, test::view(90, 10, 40));
+  camera.eye = Vec3{0.3, 2.0, -1.0};  // world; the cut along x sits at the centre
+  camera.half_height = 1.2;
+  RenderSettings s;
+  s.surfaces = whole.surfaces;
+  const Frame ref = renderer->render(whole.volume, camera, s);
+  ASSERT_GT(ref.stats.hit_pixels, 400u);  // the ribs around the eye fill much of the view
+  for (int count : {2, 4}) test::expect_same_image(render_bricks("ribs", 48, camera, s, count), ref,
+                                                   "bricks " + std::to_string(count));
+}
+
+}  // namespace
+}  // namespace isocast
