@@ -24,6 +24,8 @@ find_package(GDCM 3 REQUIRED CONFIG)  # Debian libgdcm-dev: DICOM (targets gdcmM
 find_package(CLI11 REQUIRED CONFIG)   # command-line parsing, header-only
 find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED CONFIG)     # Debian libglm-dev: GLSL's types and functions in C++
+# Debian libopenmpi-dev: `isocast render --distributed` (apps/isocast/distributed/); optional.
+find_package(MPI COMPONENTS CXX QUIET)
 
 set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
 if(ISOCAST_WERROR)

@@ -6,6 +6,13 @@ target_include_directories(isocast_cli_support PUBLIC isocast isocast/bench)
 target_link_libraries(isocast_cli_support PUBLIC isocast PRIVATE nlohmann_json::nlohmann_json)
 
 file(GLOB ISOCAST_CLI_SOURCES CONFIGURE_DEPENDS isocast/*.cpp isocast/bench/*.cpp)
+# `isocast render --distributed` over MPI (found at the top): its transport is built when MPI
+# is there; without it the option says so.
+list(APPEND ISOCAST_CLI_SOURCES isocast/distributed/distributed_render.cpp)
+if(MPI_CXX_FOUND)
+  list(APPEND ISOCAST_CLI_SOURCES isocast/distributed/mpi_session.cpp
+    isocast/distributed/direct_send.cpp)
+endif()
 list(REMOVE_ITEM ISOCAST_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/isocast/volume_source.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/isocast/bench/manifest.cpp)
 add_executable(isocast_cli ${ISOCAST_CLI_SOURCES})
@@ -13,6 +20,10 @@ set_target_properties(isocast_cli PROPERTIES OUTPUT_NAME isocast RUNTIME_OUTPUT_
 target_compile_options(isocast_cli PRIVATE ${ISOCAST_WARNINGS})
 target_link_libraries(isocast_cli PRIVATE isocast_cli_support nlohmann_json::nlohmann_json
   CLI11::CLI11)
+if(MPI_CXX_FOUND)
+  target_link_libraries(isocast_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(isocast_cli PRIVATE ISOCAST_HAS_MPI)
+endif()
 target_include_directories(isocast_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)  # core/stats_json.h
 install(TARGETS isocast_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

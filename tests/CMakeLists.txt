@@ -12,6 +12,10 @@ target_compile_definitions(isocast_tests PRIVATE
   ISOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ISOCAST_CLI="$<TARGET_FILE:isocast_cli>")
 add_dependencies(isocast_tests isocast_cli)  # the CLI tests run the built binary
+if(MPI_CXX_FOUND)  # cli_distributed_test.cpp runs `isocast render --distributed` under mpiexec
+  target_compile_definitions(isocast_tests PRIVATE ISOCAST_HAS_MPI
+    ISOCAST_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 if(ISOCAST_WITH_VIEWER)  # cli_view_test.cpp runs `isocast view` under xvfb-run
   target_compile_definitions(isocast_tests PRIVATE ISOCAST_HAS_VIEWER)
 endif()

@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "commands.h"
+#include "distributed/distributed_render.h"
+#include "isocast/builtin.h"
 #include "isocast/adaptive.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
@@ -34,6 +36,7 @@ struct RenderOptions {
   RendererOptions backend_options;
   MethodOptions method_options;
   std::string view_file;
+  bool distributed = false;
   const CLI::App* command = nullptr;  // to ask which options were given explicitly
 };
 
@@ -60,8 +63,49 @@ void apply_view_file(RenderOptions& o) {
   if (!given("--certify")) o.method_options.certify = v.certify ? "on" : "off";
 }
 
+// The settings the options give, before any volume is opened.
+void parse_settings(RenderOptions& o) {
+  RenderSettings& rs = o.settings;
+  for (const auto& text : o.iso) rs.surfaces.push_back(parse_surface(text));
+  rs.background = parse_rgb(o.background, "--background");
+  rs.method = *parse_method(o.method);  // CLI11 checked the name
+  apply_method_options(o.method_options, rs);
+  parse_size(o.size, o.camera.width, o.camera.height);
+  apply_view(o.camera, o.view);
+}
+
+// --distributed: this process is one rank of an MPI job (distributed/distributed_render.h).
+int run_distributed_render(RenderOptions& o) {
+  for (const char* option : {"--compare-baseline", "--diff", "--classes", "--aux"})
+    if (o.command->count(option) > 0)
+      throw InputError(std::string(option) + " is not available with --distributed: no rank "
+                       "holds the whole volume");
+  if (o.backend == "gl")
+    throw InputError("--distributed runs on the cpu backend (--backend cpu or auto)");
+  parse_settings(o);
+  DistributedJob job;
+  job.volume_spec = o.volume_spec;
+  job.builtin_size = o.builtin_size;
+  job.load = to_load_options(o.volume);
+  job.settings = o.settings;
+  job.camera = o.camera;
+  job.n_auto = o.n_text == "auto";
+  job.settings.n = job.n_auto ? RenderSettings{}.n : parse_n(o.n_text);
+  job.auto_frames = o.auto_frames;
+  job.cpu = o.backend_options.cpu;
+  job.out = o.out;
+  job.depth = o.depth;
+  job.stats = o.stats;
+  return run_distributed(job);
+}
+
 int run(RenderOptions& o) {
   if (!o.view_file.empty()) apply_view_file(o);
+  if (o.distributed) return run_distributed_render(o);
+  if (o.builtin_size > kMaxBuiltinSize)
+    throw InputError("--builtin-size " + std::to_string(o.builtin_size) + ": at most " +
+                     std::to_string(kMaxBuiltinSize) + " in one process (up to " +
+                     std::to_string(kMaxBuiltinBrickedSize) + " with --distributed)");
   const bool compare = o.compare_baseline || !o.diff.empty();
   // Loading, the render (every frame --n auto settles over), writing, the baseline.
   Progress progress("render", compare ? 4 : 3, 0, stderr_progress(Progress::Output::Off));
@@ -70,13 +114,8 @@ int run(RenderOptions& o) {
   load.progress = progress.files("loading " + o.volume_spec);
   OpenedVolume opened = open_volume(o.volume_spec, load, o.builtin_size);
   RenderSettings& rs = o.settings;
-  for (const auto& text : o.iso) rs.surfaces.push_back(parse_surface(text));
+  parse_settings(o);
   if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces;
-  rs.background = parse_rgb(o.background, "--background");
-  rs.method = *parse_method(o.method);  // CLI11 checked the name
-  apply_method_options(o.method_options, rs);
-  parse_size(o.size, o.camera.width, o.camera.height);
-  apply_view(o.camera, o.view);
   check_step(opened.volume, rs);
   progress.clear();
   warn_empty_surfaces(opened.volume, rs.surfaces);
@@ -159,8 +198,9 @@ Action add_render_command(CLI::App& app) {
                 "Volume file (NRRD, MetaImage, NIfTI, raw) or builtin:NAME")
       ->capture_default_str();
   integer_in(
-      c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume"), 8,
-      1024)
+      c->add_option("--builtin-size", o->builtin_size,
+                    "Voxels per axis of a built-in volume (up to 1024; 2048 with --distributed)"),
+      8, kMaxBuiltinBrickedSize)
       ->capture_default_str();
   add_volume_options(*c, o->volume);
   c->add_option("--iso", o->iso,
@@ -226,6 +266,10 @@ Action add_render_command(CLI::App& app) {
   c->add_flag("--compare-baseline", o->compare_baseline,
               "Also render the baseline and report the fidelity");
   c->add_option("--diff", o->diff, "Difference image against the baseline (Fig. 6 e-g)");
+  c->add_flag("--distributed", o->distributed,
+              "Run as one rank of an MPI job (mpirun -np P isocast render --distributed ...): "
+              "each rank reads only its brick, draws its part of the rays on the cpu backend, "
+              "and rank 0 writes the composited image");
   return [o] { return run(*o); };
 }
 

@@ -1,0 +1,217 @@
+#include "distributed/distributed_render.h"
+
+#include "isocast/error.h"
+
+#ifdef ISOCAST_HAS_MPI
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "distributed/direct_send.h"
+#include "distributed/mpi_session.h"
+#include "isocast/adaptive.h"
+#include "isocast/builtin.h"
+#include "isocast/distributed.h"
+#include "volume_source.h"
+#endif
+
+namespace isocast::cli {
+
+#ifndef ISOCAST_HAS_MPI
+
+bool have_mpi() { return false; }
+
+int run_distributed(const DistributedJob&) {
+  throw InputError("--distributed: this isocast was built without MPI (install Debian's "
+                   "libopenmpi-dev and openmpi-bin, then rebuild)");
+}
+
+#else
+
+namespace {
+
+const std::string kBuiltin = "builtin:";
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The volume's box `box` (a one-voxel box: its header), from the file or the built-in.
+BuiltinVolume open_box(const DistributedJob& job, const VoxelBox& box) {
+  if (job.volume_spec.rfind(kBuiltin, 0) == 0)
+    return make_builtin(job.volume_spec.substr(kBuiltin.size()), job.builtin_size, 0, box);
+  LoadOptions load = job.load;
+  load.region = box;
+  BuiltinVolume b;
+  b.volume = load_volume(job.volume_spec, load);
+  return b;
+}
+
+// What each rank reports, gathered to rank 0 as plain bytes.
+struct RankStats {
+  double read_ms = 0, render_ms = 0, composite_ms = 0;
+  std::uint64_t voxels = 0, samples = 0, cells = 0, hit_pixels = 0, bytes_sent = 0;
+  std::int64_t brick_origin[3] = {0, 0, 0}, brick_size[3] = {0, 0, 0};
+  int n = 0, frames = 0;
+};
+
+nlohmann::json rank_json(int rank, const RankStats& r) {
+  return {{"rank", rank},
+          {"brick_origin", {r.brick_origin[0], r.brick_origin[1], r.brick_origin[2]}},
+          {"brick_size", {r.brick_size[0], r.brick_size[1], r.brick_size[2]}},
+          {"voxels", r.voxels},
+          {"read_ms", r.read_ms},
+          {"render_ms", r.render_ms},
+          {"n", r.n},
+          {"frames", r.frames},
+          {"samples", r.samples},
+          {"skip_cells_visited", r.cells},
+          {"hit_pixels", r.hit_pixels},
+          {"composite_ms", r.composite_ms},
+          {"bytes_sent", r.bytes_sent}};
+}
+
+void print_table(const std::vector<RankStats>& ranks, const Camera& camera, double total_ms,
+                 const std::string& source, const std::string& out) {
+  std::printf("%-5s %-28s %9s %10s %3s %14s %10s %10s\n", "rank", "brick (voxels, with ghosts)",
+              "read ms", "render ms", "n", "samples", "comp. ms", "sent MB");
+  RankStats sum;
+  double slowest = 0, comp = 0;
+  for (std::size_t r = 0; r < ranks.size(); ++r) {
+    const RankStats& s = ranks[r];
+    char brick[64];
+    std::snprintf(brick, sizeof brick, "%lldx%lldx%lld at %lld,%lld,%lld",
+                  (long long)s.brick_size[0], (long long)s.brick_size[1],
+                  (long long)s.brick_size[2], (long long)s.brick_origin[0],
+                  (long long)s.brick_origin[1], (long long)s.brick_origin[2]);
+    std::printf("%-5zu %-28s %9.1f %10.1f %3d %14llu %10.1f %10.2f\n", r, brick, s.read_ms,
+                s.render_ms, s.n, (unsigned long long)s.samples, s.composite_ms,
+                double(s.bytes_sent) / 1e6);
+    sum.samples += s.samples;
+    sum.bytes_sent += s.bytes_sent;
+    slowest = std::max(slowest, s.render_ms);
+    comp = std::max(comp, s.composite_ms);
+  }
+  std::printf("%s: %dx%d on %zu ranks, %llu samples, render %.1f ms (slowest rank), "
+              "compositing %.1f ms, %.2f MB sent, %.1f ms in all -> %s\n",
+              source.c_str(), camera.width, camera.height, ranks.size(),
+              (unsigned long long)sum.samples, slowest, comp, double(sum.bytes_sent) / 1e6,
+              total_ms, out.c_str());
+}
+
+}  // namespace
+
+bool have_mpi() { return true; }
+
+int run_distributed(const DistributedJob& job) {
+  const auto start = std::chrono::steady_clock::now();
+  MpiSession mpi;
+  const int rank = mpi.rank(), ranks = mpi.size();
+  RenderSettings settings = job.settings;
+  Camera camera;
+  Volume header;
+  BrickSplit split;
+  std::vector<Surface> builtin_surfaces;
+  // The header: the whole volume's geometry, from a one-voxel brick; the split and the camera
+  // follow from it alike on every rank.
+  mpi.all([&] {
+    BuiltinVolume b = open_box(job, {{0, 0, 0}, {1, 1, 1}});
+    header = std::move(b.volume);
+    if (settings.surfaces.empty()) settings.surfaces = b.surfaces;
+    if (settings.surfaces.empty())
+      throw InputError("--distributed needs --iso for a volume file: no rank holds the whole "
+                       "volume's histogram to suggest one");
+    split = split_bricks(header.full_dims(), ranks);
+    camera = make_orbit_camera(header, job.camera);
+    settings.part = split.bricks[rank].part;
+  });
+  const double step = resolve_step(header, settings);
+  const VoxelBox box = part_voxels(header, *settings.part, step);
+
+  RankStats mine;
+  for (int a = 0; a < 3; ++a) {
+    mine.brick_origin[a] = box.origin[a];
+    mine.brick_size[a] = box.size[a];
+  }
+  mine.voxels = std::uint64_t(box.size[0] * box.size[1] * box.size[2]);
+  Volume brick;
+  mpi.all([&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    brick = open_box(job, box).volume;
+    mine.read_ms = ms_since(t0);
+  });
+
+  Frame frame;
+  mpi.all([&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto renderer = make_cpu_renderer(job.cpu);
+    if (job.n_auto && settings.method == Method::TwoPass) {
+      AdaptiveRenderer adaptive(*renderer);
+      frame = adaptive.settle(brick, camera, settings, job.auto_frames, nullptr,
+                              [&](const Frame&) { ++mine.frames; });
+    } else {
+      frame = renderer->render(brick, camera, settings);
+    }
+    ++mine.frames;
+    mine.render_ms = ms_since(t0);
+    mine.n = frame.stats.n;
+    mine.samples = frame.stats.samples();
+    mine.cells = frame.stats.skip_cells_visited;
+    mine.hit_pixels = frame.stats.hit_pixels;
+  });
+
+  const std::vector<int> order = visibility_order(split, header, camera);
+  CompositeResult composed;
+  mpi.all([&] {
+    composed = composite_direct_send(mpi, part_pixels(frame), order, camera.width,
+                                     camera.height, settings.background);
+    mine.composite_ms = composed.ms;
+    mine.bytes_sent = composed.bytes_sent;
+  });
+
+  std::vector<RankStats> all(rank == 0 ? ranks : 0);
+  MPI_Gather(&mine, sizeof(RankStats), MPI_BYTE, all.data(), sizeof(RankStats), MPI_BYTE, 0,
+             MPI_COMM_WORLD);
+  mpi.all([&] {
+    if (rank != 0) return;
+    write_png(job.out, composed.frame.color);
+    if (!job.depth.empty()) write_depth(job.depth, composed.frame.depth);
+    const double total_ms = ms_since(start);
+    print_table(all, camera, total_ms, header.source, job.out);
+    if (job.stats.empty()) return;
+    nlohmann::json ranks_json = nlohmann::json::array();
+    RankStats sum;
+    double slowest = 0, comp = 0;
+    for (int r = 0; r < ranks; ++r) {
+      ranks_json.push_back(rank_json(r, all[r]));
+      sum.samples += all[r].samples;
+      sum.bytes_sent += all[r].bytes_sent;
+      slowest = std::max(slowest, all[r].render_ms);
+      comp = std::max(comp, all[r].composite_ms);
+    }
+    std::uint64_t hits = 0;
+    for (auto l : composed.frame.layer.pixels) hits += l != kMissLayer;
+    const nlohmann::json j = {
+        {"volume", header.source},
+        {"width", camera.width},
+        {"height", camera.height},
+        {"ranks", ranks},
+        {"compositing", "direct send"},
+        {"order", order},
+        {"total", {{"samples", sum.samples},
+                   {"render_ms", slowest},
+                   {"composite_ms", comp},
+                   {"bytes_sent", sum.bytes_sent},
+                   {"hit_pixels", hits},
+                   {"time_ms", total_ms}}},
+        {"per_rank", ranks_json}};
+    write_text(job.stats, j.dump(2) + "\n");
+  });
+  return 0;
+}
+
+#endif
+
+}  // namespace isocast::cli

@@ -1,0 +1,147 @@
+// `mpirun -np P isocast render --distributed` (the MPI transport of isocast/distributed.h) on
+// this machine, P = 1..4 oversubscribed: every rank reads or makes only its brick, and rank 0's
+// image and depth are the single-process render's, bit for bit for opaque surfaces and within
+// 1/255 per channel for transparent ones. A rank that cannot read its brick stops all of them.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "isocast/io.h"
+#include "test_support.h"
+
+namespace isocast {
+namespace {
+
+#ifdef ISOCAST_HAS_MPI
+
+std::string mpirun(int ranks) {
+  // As root (CI's containers) OpenMPI must be told so; --oversubscribe: more ranks than cores.
+  return std::string("\"") + ISOCAST_MPIEXEC + "\" -np " + std::to_string(ranks) +
+         " --oversubscribe --allow-run-as-root";
+}
+
+struct Outputs {
+  Image<Rgba8> color;
+  Image<float> depth;
+};
+
+Outputs render(const std::string& args, const std::string& tag, int ranks) {
+  const std::string png = test::temp_path(tag + ".png"), depth = test::temp_path(tag + ".pfm");
+  const std::string json = test::temp_path(tag + ".json");
+  const std::string all = "render --backend cpu " + args + " --out " + png + " --depth " + depth;
+  const test::CliResult r = ranks == 0 ? test::run_cli(all)
+                                       : test::run_cli(all + " --distributed --stats " + json,
+                                                       mpirun(ranks));
+  EXPECT_EQ(r.status, 0) << tag << ": " << r.err << r.out;
+  if (r.status != 0) return {};
+  if (ranks > 0) {
+    std::ifstream f(json);
+    const nlohmann::json s = nlohmann::json::parse(f);
+    EXPECT_EQ(s["ranks"], ranks) << tag;
+    EXPECT_EQ(s["per_rank"].size(), std::size_t(ranks)) << tag;
+    for (const auto& rank : s["per_rank"]) {
+      EXPECT_GT(rank["voxels"].get<double>(), 0) << tag;
+      EXPECT_TRUE(rank.contains("render_ms") && rank.contains("composite_ms") &&
+                  rank.contains("bytes_sent") && rank.contains("samples"))
+          << tag;
+    }
+    EXPECT_GT(s["total"]["samples"].get<double>(), 0) << tag;
+  }
+  return {read_png(png), read_depth(depth)};
+}
+
+int max_channel_difference(const Image<Rgba8>& a, const Image<Rgba8>& b) {
+  int worst = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const Rgba8 p = a.pixels[i], q = b.pixels[i];
+    worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
+                      std::abs(p.a - q.a)});
+  }
+  return worst;
+}
+
+void expect_same(const std::string& args, const std::string& tag, std::vector<int> ranks,
+                 bool transparent) {
+  const Outputs one = render(args, tag + "_single", 0);
+  ASSERT_FALSE(one.color.empty());
+  for (int p : ranks) {
+    const Outputs many = render(args, tag + "_np" + std::to_string(p), p);
+    ASSERT_EQ(many.color.pixels.size(), one.color.pixels.size()) << tag << " np " << p;
+    if (transparent)
+      EXPECT_LE(max_channel_difference(many.color, one.color), 1) << tag << " np " << p;
+    else
+      EXPECT_EQ(many.color.pixels, one.color.pixels) << tag << " np " << p;
+    EXPECT_EQ(many.depth.pixels, one.depth.pixels) << tag << " np " << p;
+  }
+}
+
+TEST(CliDistributed, BuiltInsMatchOneProcess) {
+  // The default method (certified two-pass, skipping, each rank's own adaptive n), the
+  // baseline, and a view across the cuts.
+  expect_same("--volume builtin:ribs --builtin-size 61 --size 96x80 --azimuth 30 --elevation 20",
+              "ribs", {1, 2, 3, 4}, false);
+  expect_same("--volume builtin:filaments --builtin-size 53 --size 64x64 --method baseline "
+              "--azimuth 90",
+              "filaments", {2, 4}, false);
+  expect_same("--volume builtin:torus --builtin-size 45 --size 64x64 --ortho --elevation 60 --n 5",
+              "torus", {3}, false);
+}
+
+TEST(CliDistributed, TransparentLayersWithinOneLevel) {
+  expect_same("--volume builtin:shells --builtin-size 47 --size 80x80 --azimuth 45", "shells",
+              {2, 3, 4}, true);
+}
+
+TEST(CliDistributed, CtHeadMatchesOneProcess) {
+  const std::string ct = test::data_dir() + "/ct/cranium.nrrd";
+  if (!std::ifstream(ct)) GTEST_SKIP() << ct << " is not there (scripts/fetch_data.sh)";
+  expect_same("--volume " + ct + " --iso 400 --size 96x96 --azimuth 200", "ct_bone", {2, 4},
+              false);
+  expect_same("--volume " + ct + " --iso -400:e8c4a8:0.3 --iso 400 --size 96x96", "ct_skin",
+              {3}, true);
+}
+
+// A rank whose brick lies past the end of a truncated file fails; every rank stops with its
+// message and exit status 2, none waits for it.
+TEST(CliDistributed, ARankThatCannotReadItsBrickStopsAll) {
+  const std::string raw = test::temp_path("truncated.raw");
+  {
+    std::vector<char> bytes(16 * 16 * 40, 7);  // of 16x16x64: the far bricks' rows are missing
+    std::ofstream(raw, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+  }
+  const test::CliResult r = test::run_cli(
+      "render --distributed --volume " + raw + " --raw-dims 16,16,64 --raw-type uint8 --iso 3 "
+      "--size 32x32 --out " + test::temp_path("truncated.png"),
+      mpirun(2));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("rank 1 of 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(raw), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+  // Both ranks said so.
+  std::size_t lines = 0;
+  for (std::size_t at = r.err.find("rank 1 of 2"); at != std::string::npos;
+       at = r.err.find("rank 1 of 2", at + 1))
+    ++lines;
+  EXPECT_EQ(lines, 2u) << r.err;
+}
+
+#endif
+
+// Without mpirun, the options that need the whole volume or a GPU are refused up front.
+TEST(CliDistributed, RefusesWhatNoRankCanDo) {
+  for (const char* extra : {"--compare-baseline", "--backend gl"}) {
+    const test::CliResult r =
+        test::run_cli(std::string("render --distributed --builtin-size 16 --size 8x8 ") + extra +
+                      " --out " + test::temp_path("refused.png"));
+    EXPECT_EQ(r.status, 2) << extra << ": " << r.err;
+    EXPECT_NE(r.err.find("--distributed"), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace isocast
