@@ -109,15 +109,17 @@ TEST(CliDistributed, CtHeadMatchesOneProcess) {
 // A rank whose brick lies past the end of a truncated file fails; every rank stops with its
 // message and exit status 2, none waits for it.
 TEST(CliDistributed, ARankThatCannotReadItsBrickStopsAll) {
-  const std::string raw = test::temp_path("truncated.raw");
+  const std::string raw = test::temp_path("truncated.nrrd");
   {
-    std::vector<char> bytes(16 * 16 * 40, 7);  // of 16x16x64: the far bricks' rows are missing
-    std::ofstream(raw, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+    std::ofstream f(raw, std::ios::binary);
+    f << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 16 16 64\nencoding: raw\n\n";
+    std::vector<char> bytes(16 * 16 * 40, 7);  // of 64 slices: the far brick's are missing
+    f.write(bytes.data(), std::streamsize(bytes.size()));
   }
-  const test::CliResult r = test::run_cli(
-      "render --distributed --volume " + raw + " --raw-dims 16,16,64 --raw-type uint8 --iso 3 "
-      "--size 32x32 --out " + test::temp_path("truncated.png"),
-      mpirun(2));
+  const test::CliResult r = test::run_cli("render --distributed --volume " + raw +
+                                              " --iso 3 --size 32x32 --out " +
+                                              test::temp_path("truncated.png"),
+                                          mpirun(2));
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("rank 1 of 2"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(raw), std::string::npos) << r.err;
