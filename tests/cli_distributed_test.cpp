@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "frame_checks.h"
 #include "isocast/io.h"
 #include "test_support.h"
 
@@ -21,8 +22,14 @@ namespace {
 
 std::string mpirun(int ranks) {
   // As root (CI's containers) OpenMPI must be told so; --oversubscribe: more ranks than cores.
-  return std::string("\"") + ISOCAST_MPIEXEC + "\" -np " + std::to_string(ranks) +
-         " --oversubscribe --allow-run-as-root";
+  std::string command = std::string("\"") + ISOCAST_MPIEXEC + "\" -np " + std::to_string(ranks) +
+                        " --oversubscribe --allow-run-as-root";
+  // Under the sanitizers (scripts/test_sanitizers.sh): OpenMPI's plugins leak at exit and are
+  // unloaded before LeakSanitizer looks, so their leaks cannot be suppressed by library name;
+  // the ranks run with AddressSanitizer's other checks and without leak detection.
+  if (const char* asan = std::getenv("ASAN_OPTIONS"))
+    command += " -x ASAN_OPTIONS=" + std::string(asan) + ":detect_leaks=0";
+  return command;
 }
 
 struct Outputs {
@@ -55,16 +62,6 @@ Outputs render(const std::string& args, const std::string& tag, int ranks) {
   return {read_png(png), read_depth(depth)};
 }
 
-int max_channel_difference(const Image<Rgba8>& a, const Image<Rgba8>& b) {
-  int worst = 0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
-    const Rgba8 p = a.pixels[i], q = b.pixels[i];
-    worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
-                      std::abs(p.a - q.a)});
-  }
-  return worst;
-}
-
 void expect_same(const std::string& args, const std::string& tag, std::vector<int> ranks,
                  bool transparent) {
   const Outputs one = render(args, tag + "_single", 0);
@@ -73,7 +70,7 @@ void expect_same(const std::string& args, const std::string& tag, std::vector<in
     const Outputs many = render(args, tag + "_np" + std::to_string(p), p);
     ASSERT_EQ(many.color.pixels.size(), one.color.pixels.size()) << tag << " np " << p;
     if (transparent)
-      EXPECT_LE(max_channel_difference(many.color, one.color), 1) << tag << " np " << p;
+      EXPECT_LE(test::max_channel_difference(many.color, one.color), 1) << tag << " np " << p;
     else
       EXPECT_EQ(many.color.pixels, one.color.pixels) << tag << " np " << p;
     EXPECT_EQ(many.depth.pixels, one.depth.pixels) << tag << " np " << p;

@@ -44,16 +44,6 @@ Frame render_bricks(const std::string& name, int size, const Camera& camera,
   return f;
 }
 
-int max_channel_difference(const Image<Rgba8>& a, const Image<Rgba8>& b) {
-  int worst = 0;
-  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
-    const Rgba8 p = a.pixels[i], q = b.pixels[i];
-    worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
-                      std::abs(p.a - q.a)});
-  }
-  return worst;
-}
-
 TEST(BrickSplit, PartitionsTheGridIntoBoxes) {
   for (const Dims full : {Dims{13, 7, 5}, Dims{64, 64, 64}, Dims{256, 256, 113}})
     for (int count = 1; count <= 9; ++count) {
@@ -146,7 +136,7 @@ TEST(DistributedRender, BricksCompositeToTheSingleProcessFrame) {
           const std::string what = k.name + " view " + std::to_string(v) + " mode " +
                                    std::to_string(mode) + " bricks " + std::to_string(count);
           if (transparent) {
-            EXPECT_LE(max_channel_difference(f.color, ref.color), 1) << what;
+            EXPECT_LE(test::max_channel_difference(f.color, ref.color), 1) << what;
             EXPECT_EQ(f.depth.pixels, ref.depth.pixels) << what;
             EXPECT_EQ(f.layer.pixels, ref.layer.pixels) << what;
           } else {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <string>
 
 #include "isocast/render.h"
@@ -22,6 +24,17 @@ inline void expect_same_frame(const Frame& test, const Frame& ref, const std::st
   EXPECT_EQ(test.pixel_class.pixels, ref.pixel_class.pixels) << what;
   EXPECT_EQ(test.aux_depth.pixels, ref.aux_depth.pixels) << what;
   EXPECT_EQ(test.aux_layer.pixels, ref.aux_layer.pixels) << what;
+}
+
+// The largest difference of two images in any channel of any pixel (the same size).
+inline int max_channel_difference(const Image<Rgba8>& a, const Image<Rgba8>& b) {
+  int worst = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const Rgba8 p = a.pixels[i], q = b.pixels[i];
+    worst = std::max({worst, std::abs(p.r - q.r), std::abs(p.g - q.g), std::abs(p.b - q.b),
+                      std::abs(p.a - q.a)});
+  }
+  return worst;
 }
 
 }  // namespace isocast::test
