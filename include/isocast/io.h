@@ -23,8 +23,20 @@ struct RawOptions {
 
 struct LoadOptions {
   std::optional<RawOptions> raw;  // set: read the file as raw, whatever its extension
-  // Refuse, before allocating, a volume that needs more bytes than this. 0: the machine's
-  // physical memory (default_memory_limit()); SIZE_MAX: no limit.
+  // Set: read only this box of voxels (a brick for distributed rendering,
+  // isocast/distributed.h); the result is a brick Volume (Volume::window()) with the whole
+  // volume's geometry, source and metadata, and its voxels are exactly those of the box in a
+  // whole read. A box outside the volume is an InputError naming the file. Uncompressed data is
+  // read by seeking to each row of the box (each slice, or once, where it spans whole rows or
+  // slices), and only the bytes up to the box's last voxel must be in the file (headerless raw
+  // files, and data placed at the end of its file, are still checked whole); a compressed stream
+  // (NRRD gzip, MetaImage CompressedData, .nii.gz) is inflated from its start up to the box's last
+  // byte and the rest discarded, so every rank inflates most of the file. DICOM decodes only the
+  // files of the box's slices (a multi-frame file whole), then crops.
+  std::optional<VoxelBox> region;
+  // Refuse, before allocating, a volume that needs more bytes than this (of a region: its
+  // bytes; DICOM: those of the slices it decodes). 0: the machine's physical memory
+  // (default_memory_limit()); SIZE_MAX: no limit.
   std::size_t memory_limit = 0;
   // Called as a reader of many files (a DICOM folder) goes, for a progress display: `done` of
   // `total` files read so far, headers and then slices (a series of N files counts 2N), and

@@ -33,9 +33,10 @@ Image<float> read_floats(const std::string& path, std::int64_t w, std::int64_t h
   const std::size_t bytes = Volume::checked_byte_size({w, h, 1}, ScalarType::Float32, path);
   if (w > INT32_MAX || h > INT32_MAX) throw_file_error(path, "image dimensions are too large");
   detail::File in = detail::open_data(path, layout);
-  const std::uint64_t offset = detail::locate_data(in, layout, bytes);
+  const detail::ByteRuns all = detail::ByteRuns::all(bytes);
+  const std::uint64_t offset = detail::locate_data(in, layout, all);
   Image<float> image(static_cast<int>(w), static_cast<int>(h));
-  detail::read_data(in, layout, offset, image.pixels.data(), bytes, sizeof(float));
+  detail::read_data(in, layout, offset, all, image.pixels.data(), sizeof(float));
   return image;
 }
 

@@ -98,8 +98,7 @@ std::string read_prefix(const std::string& path, std::size_t max_bytes) {
   return text;
 }
 
-void inflate_into(File& in, std::uint64_t offset, std::uint64_t skip, void* dst,
-                  std::size_t bytes) {
+void inflate_runs(File& in, std::uint64_t offset, const ByteRuns& wanted, void* dst) {
   z_stream z{};
   // 15 + 32: a 32 KiB window, gzip or zlib header detected automatically.
   if (inflateInit2(&z, 15 + 32) != Z_OK) throw_file_error(in.label(), "zlib initialisation failed");
@@ -107,18 +106,17 @@ void inflate_into(File& in, std::uint64_t offset, std::uint64_t skip, void* dst,
   in.seek(offset);
   std::vector<unsigned char> input(kChunk), scratch(kChunk);
   auto* out = static_cast<unsigned char*>(dst);
-  std::size_t written = 0;
+  std::uint64_t inflated = 0, written = 0, run = 0;  // run: the one being filled, or next
   bool input_done = false, stream_end = false;
   auto corrupt = [&](int rc) {
     throw_file_error(in.label(),
                      std::string("corrupt gzip/zlib data: ") + (z.msg ? z.msg : zError(rc)));
   };
-  // Output goes to the scratch buffer while skipping, then into dst; after dst is full, one more
-  // probe into scratch tells whether the stream holds more than the header promised.
+  // Output goes into dst within a run and to the scratch buffer before one; after the last run
+  // ends the data, one more probe into scratch tells whether the stream holds more than that.
   while (true) {
-    const bool skipping = skip > 0;
-    const bool probing = !skipping && written == bytes;
-    if (probing && stream_end) return;
+    const bool probing = run == wanted.count;
+    if (probing && (stream_end || !wanted.to_the_end())) return;
     if (z.avail_in == 0 && !input_done) {
       z.avail_in = uInt(in.read_some(input.data(), input.size()));
       z.next_in = input.data();
@@ -130,32 +128,36 @@ void inflate_into(File& in, std::uint64_t offset, std::uint64_t skip, void* dst,
       if (inflateReset(&z) != Z_OK) corrupt(Z_STREAM_ERROR);
       stream_end = false;
     }
-    const std::size_t span = skipping  ? std::size_t(std::min<std::uint64_t>(skip, scratch.size()))
-                             : probing ? scratch.size()
-                                       : std::min(bytes - written, kMaxZlibSpan);
-    z.next_out = skipping || probing ? scratch.data() : out + written;
+    const std::uint64_t start = probing ? inflated : wanted.start(run);
+    const bool keeping = !probing && inflated >= start;
+    const std::size_t span =
+        keeping ? std::size_t(std::min<std::uint64_t>(start + wanted.run - inflated, kMaxZlibSpan))
+        : probing ? scratch.size()
+                  : std::size_t(std::min<std::uint64_t>(start - inflated, scratch.size()));
+    z.next_out = keeping ? out + written : scratch.data();
     z.avail_out = uInt(span);
     const int rc = inflate(&z, Z_NO_FLUSH);
     const std::size_t produced = span - z.avail_out;
     if (rc == Z_DATA_ERROR || rc == Z_NEED_DICT || rc == Z_MEM_ERROR || rc == Z_STREAM_ERROR)
       corrupt(rc);
-    if (skipping) {
-      skip -= produced;
-    } else if (probing) {
-      if (produced > 0)
-        throw_file_error(in.label(),
-                         "header and size disagree: the compressed data holds more than " +
-                             std::to_string(bytes) + " bytes of voxel data");
-    } else {
+    if (probing && produced > 0)
+      throw_file_error(in.label(),
+                       "header and size disagree: the compressed data holds more than " +
+                           std::to_string(wanted.bytes()) + " bytes of voxel data");
+    inflated += produced;
+    if (keeping) {
       written += produced;
+      if (inflated == start + wanted.run) ++run;
     }
     if (rc == Z_STREAM_END) stream_end = true;
     if (rc == Z_BUF_ERROR && input_done) break;  // no progress and no input left
   }
-  if (written < bytes || skip > 0)
+  if (run < wanted.count)
     throw_file_error(in.label(), "truncated: the compressed data ends after " +
-                                     std::to_string(written) + " of " + std::to_string(bytes) +
-                                     " bytes of voxel data");
+                                     std::to_string(written) + " of the " +
+                                     std::to_string(wanted.bytes()) +
+                                     " bytes of voxel data to read (" + std::to_string(inflated) +
+                                     " bytes inflated)");
   if (!stream_end)
     throw_file_error(in.label(), "truncated: the compressed stream ends before its trailer");
 }

@@ -43,11 +43,31 @@ void require_file(const std::string& path);
 // The first min(file size, max_bytes) bytes: header text to parse.
 std::string read_prefix(const std::string& path, std::size_t max_bytes);
 
+// The bytes a reader wants of `total` bytes of data (a file's voxels, an inflated stream):
+// `count` runs of `run` bytes, run r starting at byte start(r), in increasing order and not
+// overlapping, stored one after another. Runs come in groups of `per_group`, `stride` apart
+// within a group and `group_stride` from group to group: the rows of a box of voxels, grouped
+// by slice (see box_runs in voxel_data.h).
+struct ByteRuns {
+  std::uint64_t total = 0;
+  std::uint64_t first = 0, run = 0, count = 1;
+  std::uint64_t per_group = 1, stride = 0, group_stride = 0;
+
+  static ByteRuns all(std::uint64_t total) { return {total, 0, total}; }  // as one run
+  std::uint64_t start(std::uint64_t r) const {
+    return first + r % per_group * stride + r / per_group * group_stride;
+  }
+  std::uint64_t end() const { return start(count - 1) + run; }  // past the last wanted byte
+  std::uint64_t bytes() const { return count * run; }
+  bool to_the_end() const { return end() == total; }
+};
+
 // Inflates the zlib or gzip stream (detected from its first bytes) that starts at `offset` in
-// `in`, drops the first `skip` bytes of output and writes the next `bytes` into dst, chunk by
-// chunk so no copy of the compressed data is held. Throws on corrupt, truncated or over-long
-// streams ("header and size disagree").
-void inflate_into(File& in, std::uint64_t offset, std::uint64_t skip, void* dst, std::size_t bytes);
+// `in` and writes the runs of its output that `wanted` names into dst, discarding the rest,
+// chunk by chunk so no copy of the compressed data is held; stops after the last run unless it
+// ends the data (to_the_end()), when the stream must end there too. Throws on corrupt or
+// truncated streams, and on over-long ones ("header and size disagree").
+void inflate_runs(File& in, std::uint64_t offset, const ByteRuns& wanted, void* dst);
 // Writes `bytes` from src to `out` as one gzip member.
 void write_gzip(File& out, const void* src, std::size_t bytes);
 

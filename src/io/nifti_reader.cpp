@@ -133,6 +133,46 @@ void rescale(const T* in, U* out, std::size_t n, double slope, double inter) {
   for (std::size_t i = 0; i < n; ++i) out[i] = U(double(in[i]) * slope + inter);
 }
 
+// Where niftilib says the voxels are: in `iname` from byte `iname_offset`, or that many bytes into
+// its inflated data when it is gzipped, in the file's byte order.
+detail::DataLayout data_layout(const nifti_image& nim) {
+  detail::DataLayout layout;
+  layout.file = nim.iname;
+  if (detail::to_lower(layout.file).ends_with(".gz")) {
+    layout.compression = detail::Compression::Zlib;
+    layout.skip = std::uint64_t(nim.iname_offset);
+  } else {
+    layout.offset = std::uint64_t(nim.iname_offset);
+  }
+  // byteorder is the file's, in niftilib's terms (nifti_short_order() is the host's).
+  layout.big_endian = detail::host_is_big_endian() != (nim.byteorder != nifti_short_order());
+  return layout;
+}
+
+// The whole volume, read (and byte-swapped) by niftilib into a buffer the result takes over.
+Volume load_whole(const std::string& path, nifti_image& nim, ScalarType stored,
+                  const detail::DataLayout& layout) {
+  const Dims dims{nim.nx, nim.ny, nim.nz};
+  const std::size_t bytes = Volume::checked_byte_size(dims, stored, path);
+  // niftilib fails on short data but cannot say by how much, and would first allocate whatever
+  // the header claims; the shared checks report missing data (or compressed data too small to
+  // hold it) before that.
+  detail::File in = detail::open_data(path, layout);
+  detail::locate_data(in, layout, detail::ByteRuns::all(bytes));
+  {
+    CapturedStderr captured;
+    if (nifti_image_load(&nim) < 0 || !nim.data)
+      throw_file_error(path, "truncated or corrupt data: could not read " + std::to_string(bytes) +
+                                 " bytes of voxel data" + reason(captured));
+  }
+  // Take over niftilib's calloc'ed buffer instead of copying it.
+  void* data = nim.data;
+  nim.data = nullptr;
+  Volume v = Volume::wrap(dims, stored, data, std::shared_ptr<void>(data, std::free));
+  v.source = path;
+  return v;
+}
+
 }  // namespace
 
 Volume read_nifti(const std::string& path, const LoadOptions& options) {
@@ -159,51 +199,32 @@ Volume read_nifti(const std::string& path, const LoadOptions& options) {
     throw_file_error(path, std::string("unsupported scalar type '") +
                                nifti_datatype_to_string(nim->datatype) + "'");
   const Dims dims{nim->nx, nim->ny, nim->nz};
-  const std::size_t bytes = Volume::checked_byte_size(dims, *stored, path);
+  Volume::checked_byte_size(dims, *stored, path);
+  const VoxelBox box = detail::box_to_read(options, dims, path);
+  const std::size_t bytes = Volume::checked_byte_size(box.size, *stored, path);
 
   const double slope = nim->scl_slope, inter = nim->scl_inter;
   const bool scaled =
       std::isfinite(slope) && std::isfinite(inter) && slope != 0 && (slope != 1 || inter != 0);
   const ScalarType type = scaled && *stored != ScalarType::Float64 ? ScalarType::Float32 : *stored;
   // Scaling into a new float buffer holds both while converting.
-  const std::size_t out_bytes = Volume::checked_byte_size(dims, type, path);
+  const std::size_t out_bytes = Volume::checked_byte_size(box.size, type, path);
   detail::check_memory_limit(path, type == *stored ? bytes : bytes + out_bytes, options);
 
-  // niftilib fails on short data but cannot say by how much, and would first allocate whatever
-  // the header claims; the shared checks report missing data (or compressed data too small to
-  // hold it) before that.
-  if (nim->iname) {
-    detail::DataLayout layout;
-    layout.file = nim->iname;
-    if (detail::to_lower(layout.file).ends_with(".gz")) {
-      layout.compression = detail::Compression::Zlib;
-      layout.skip = std::uint64_t(nim->iname_offset);
-    } else {
-      layout.offset = std::uint64_t(nim->iname_offset);
-    }
-    detail::File in = detail::open_data(path, layout);
-    detail::locate_data(in, layout, bytes);
-  }
-  {
-    CapturedStderr captured;
-    if (nifti_image_load(nim.get()) < 0 || !nim->data)
-      throw_file_error(path, "truncated or corrupt data: could not read " + std::to_string(bytes) +
-                                 " bytes of voxel data" + reason(captured));
-  }
-
-  // Take over niftilib's calloc'ed buffer instead of copying it.
-  void* data = nim->data;
-  nim->data = nullptr;
-  Volume v = Volume::wrap(dims, *stored, data, std::shared_ptr<void>(data, std::free));
-  v.source = path;
+  if (!nim->iname) throw_file_error(path, "niftilib found no file holding its voxels");
+  const detail::DataLayout layout = data_layout(*nim);
+  // A box through the shared path, which reads only its rows, or inflates only up to its end.
+  Volume v = options.region ? detail::load_voxels(path, dims, *stored, layout, options)
+                            : load_whole(path, *nim, *stored, layout);
   if (scaled) {
-    Volume out = type == *stored ? v : Volume::allocate(dims, type, path);
+    Volume out = type == *stored ? v : Volume::allocate(v.dims(), type, path);
     visit_scalar(v, [&](const auto* in) {
       if (type == ScalarType::Float64)
         rescale(in, out.as<double>(), v.voxel_count(), slope, inter);
       else
         rescale(in, out.as<float>(), v.voxel_count(), slope, inter);
     });
+    out.set_window(v.window(), v.full_dims());
     v = out;
   }
   const Geometry g = geometry_of(*nim);

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
 
@@ -32,48 +33,90 @@ File open_data(const std::string& header_path, const DataLayout& layout) {
   return File::open_read(layout.file, data_label(header_path, layout));
 }
 
-std::uint64_t locate_data(File& in, const DataLayout& layout, std::size_t bytes) {
+std::uint64_t locate_data(File& in, const DataLayout& layout, const ByteRuns& wanted) {
   const std::uint64_t size = in.size();
-  const std::string expected = std::to_string(bytes) + " bytes of voxel data";
+  const std::string expected = std::to_string(wanted.total) + " bytes of voxel data";
+  // What a read needs, for messages: all the voxels, or those up to a box's last one.
+  const std::string needs = wanted.bytes() == wanted.total
+                                ? expected
+                                : "bytes " + std::to_string(wanted.first) + " to " +
+                                      std::to_string(wanted.end() - 1) + " (the box read) of the " +
+                                      expected;
   if (layout.compression == Compression::Zlib) {
     const std::uint64_t stream = size > layout.offset ? size - layout.offset : 0;
     if (stream == 0 || (stream < UINT64_MAX / kMaxDeflateRatio &&
-                        stream * kMaxDeflateRatio + 64 < layout.skip + bytes))
+                        stream * kMaxDeflateRatio + 64 < layout.skip + wanted.end()))
       throw_file_error(in.label(), "truncated: " + std::to_string(stream) +
-                                       " bytes of compressed data cannot hold " + expected);
+                                       " bytes of compressed data cannot hold " + needs);
     return layout.offset;
   }
   if (layout.at_end) {
-    if (size < bytes)
+    if (size < wanted.total)
       throw_file_error(in.label(), "truncated: expected " + expected + " at the end of the file, " +
                                        "found only " + std::to_string(size) + " bytes in all");
-    return size - bytes;
+    return size - wanted.total;
   }
   const std::uint64_t found = size > layout.offset ? size - layout.offset : 0;
-  if (found < bytes)
-    throw_file_error(in.label(), "truncated: expected " + expected + " after byte " +
-                                     std::to_string(layout.offset) + ", found " +
-                                     std::to_string(found));
-  if (layout.exact_size && found > bytes)
-    throw_file_error(in.label(), "header and size disagree: expected " + expected + " after byte " +
-                                     std::to_string(layout.offset) + ", found " +
-                                     std::to_string(found));
+  const std::string after = " after byte " + std::to_string(layout.offset);
+  // Headerless raw data is checked whole: the file size is the only check on its dimensions.
+  if (layout.exact_size ? found < wanted.total : found < wanted.end())
+    throw_file_error(in.label(), "truncated: expected " + (layout.exact_size ? expected : needs) +
+                                     after + ", found " + std::to_string(found));
+  if (layout.exact_size && found > wanted.total)
+    throw_file_error(in.label(), "header and size disagree: expected " + expected + after +
+                                     ", found " + std::to_string(found));
   return layout.offset;
 }
 
-void read_data(File& in, const DataLayout& layout, std::uint64_t offset, void* dst,
-               std::size_t bytes, std::size_t width) {
+void read_data(File& in, const DataLayout& layout, std::uint64_t offset, const ByteRuns& wanted,
+               void* dst, std::size_t width) {
   if (layout.compression == Compression::Zlib) {
-    inflate_into(in, offset, layout.skip, dst, bytes);
+    ByteRuns in_stream = wanted;  // the stream holds `skip` bytes before the voxels
+    in_stream.first += layout.skip;
+    in_stream.total += layout.skip;
+    inflate_runs(in, offset, in_stream, dst);
   } else {
-    in.seek(offset);
-    const std::size_t got = in.read_some(dst, bytes);
-    // locate_data checked the size; a file that shrank since is still reported, not read past.
-    if (got < bytes)
-      throw_file_error(in.label(), "truncated: expected " + std::to_string(bytes) +
-                                       " bytes of voxel data, read " + std::to_string(got));
+    auto* out = static_cast<unsigned char*>(dst);
+    for (std::uint64_t r = 0; r < wanted.count; ++r, out += wanted.run) {
+      const std::uint64_t at = offset + wanted.start(r);
+      in.seek(at);
+      const std::size_t got = in.read_some(out, std::size_t(wanted.run));
+      // locate_data checked the size; a file that shrank since is still reported, not read past.
+      if (got < wanted.run)
+        throw_file_error(in.label(), "truncated: expected " + std::to_string(wanted.run) +
+                                         " bytes of voxel data at byte " + std::to_string(at) +
+                                         ", read " + std::to_string(got));
+    }
   }
-  if (layout.big_endian != host_is_big_endian()) swap_bytes(dst, bytes / width, width);
+  if (layout.big_endian != host_is_big_endian()) swap_bytes(dst, wanted.bytes() / width, width);
+}
+
+ByteRuns box_runs(const VoxelBox& box, const Dims& full, std::size_t width) {
+  const auto n = [](std::int64_t v) { return std::uint64_t(v); };
+  const std::uint64_t row = n(full[0]) * width, slice = n(full[1]) * row;
+  ByteRuns r;
+  r.total = n(full[2]) * slice;
+  r.first = n(box.origin[2]) * slice + n(box.origin[1]) * row + n(box.origin[0]) * width;
+  if (box.size[0] < full[0]) {  // rows of the box, a slice's rows to a group
+    r.run = n(box.size[0]) * width;
+    r.count = n(box.size[1]) * n(box.size[2]);
+    r.per_group = n(box.size[1]);
+    r.stride = row;
+    r.group_stride = slice;
+  } else if (box.size[1] < full[1]) {  // whole rows: the box's part of each slice
+    r.run = n(box.size[1]) * row;
+    r.count = n(box.size[2]);
+    r.group_stride = slice;
+  } else {  // whole slices: one run
+    r.run = n(box.size[2]) * slice;
+  }
+  return r;
+}
+
+VoxelBox box_to_read(const LoadOptions& options, const Dims& dims, const std::string& path) {
+  if (!options.region) return {{0, 0, 0}, dims};
+  check_voxel_box(*options.region, dims, path);
+  return *options.region;
 }
 
 void check_memory_limit(const std::string& path, std::uint64_t bytes, const LoadOptions& options) {
@@ -88,15 +131,34 @@ void check_memory_limit(const std::string& path, std::uint64_t bytes, const Load
 
 Volume load_voxels(const std::string& header_path, Dims dims, ScalarType type,
                    const DataLayout& layout, const LoadOptions& options) {
-  const std::size_t bytes = Volume::checked_byte_size(dims, type, header_path);
+  Volume::checked_byte_size(dims, type, header_path);
+  const VoxelBox box = box_to_read(options, dims, header_path);
   // The limit first: a header claiming terabytes is told the size it needs, not just that the
   // file is short.
-  check_memory_limit(header_path, bytes, options);
+  check_memory_limit(header_path, Volume::checked_byte_size(box.size, type, header_path), options);
   File in = open_data(header_path, layout);
-  const std::uint64_t offset = locate_data(in, layout, bytes);
-  Volume v = Volume::allocate(dims, type, header_path);
-  read_data(in, layout, offset, v.data(), bytes, scalar_size(type));
+  const ByteRuns wanted = box_runs(box, dims, scalar_size(type));
+  const std::uint64_t offset = locate_data(in, layout, wanted);
+  Volume v = Volume::allocate(box.size, type, header_path);
+  read_data(in, layout, offset, wanted, v.data(), scalar_size(type));
+  v.set_window(box, dims);
   return v;
+}
+
+Volume crop_volume(const Volume& v, const VoxelBox& box) {
+  check_voxel_box(box, v.dims(), v.source);
+  Volume out = Volume::allocate(box.size, v.type(), v.source);
+  const ByteRuns rows = box_runs(box, v.dims(), scalar_size(v.type()));
+  const auto* in = static_cast<const unsigned char*>(v.data());
+  auto* dst = static_cast<unsigned char*>(out.data());
+  for (std::uint64_t r = 0; r < rows.count; ++r)
+    std::memcpy(dst + r * rows.run, in + rows.start(r), std::size_t(rows.run));
+  out.set_geometry(v.geometry());
+  out.metadata = v.metadata;
+  const Dims& at = v.window().origin;
+  out.set_window({{at[0] + box.origin[0], at[1] + box.origin[1], at[2] + box.origin[2]}, box.size},
+                 v.full_dims());
+  return out;
 }
 
 }  // namespace isocast::detail
