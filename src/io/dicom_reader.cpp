@@ -898,20 +898,30 @@ Volume read_dicom(const std::string& path, const LoadOptions& options) {
 
   const ScalarType stored = *stored_type(first.bits_allocated, first.pixel_representation);
   const ScalarType type = result_type(slices, stored);
-  const Dims dims{first.columns, first.rows, std::int64_t(first.frames) * std::int64_t(n)};
-  const std::size_t out_bytes = Volume::checked_byte_size(dims, type, path);
+  const std::int64_t frames = first.frames;
+  const Dims dims{first.columns, first.rows, frames * std::int64_t(n)};
+  Volume::checked_byte_size(dims, type, path);
+  // A box decodes only the files that hold its slices (the slab), then is cut out of them.
+  const VoxelBox box = detail::box_to_read(options, dims, path);
+  const std::size_t f0 = std::size_t(box.origin[2] / frames);
+  const std::size_t f1 = std::size_t((box.origin[2] + box.size[2] + frames - 1) / frames);
+  const VoxelBox slab{{0, 0, std::int64_t(f0) * frames},
+                      {dims[0], dims[1], std::int64_t(f1 - f0) * frames}};
+  const std::size_t slab_bytes = Volume::checked_byte_size(slab.size, type, path);
+  const std::size_t box_bytes = box == slab ? 0 : Volume::checked_byte_size(box.size, type, path);
   // Decoding holds one file's stored values beside the result (all frames for multi-frame).
   const std::size_t scratch_bytes =
       std::size_t(first.rows) * first.columns * first.frames * scalar_size(stored);
-  detail::check_memory_limit(path, out_bytes + scratch_bytes, options);
+  detail::check_memory_limit(path, slab_bytes + box_bytes + scratch_bytes, options);
 
-  Volume v = Volume::allocate(dims, type, path);
+  Volume v = Volume::allocate(slab.size, type, path);
   std::vector<char> scratch;
   const std::size_t slice_voxels = std::size_t(first.rows) * first.columns * first.frames;
-  for (std::size_t i = 0; i < n; ++i) {
-    report(options, looked_at + i, looked_at + n, "slice", i + 1, n);
-    decode_into(slices[i], stored, v, i * slice_voxels, scratch);
+  for (std::size_t i = f0; i < f1; ++i) {
+    report(options, looked_at + i - f0, looked_at + f1 - f0, "slice", i + 1, n);
+    decode_into(slices[i], stored, v, (i - f0) * slice_voxels, scratch);
   }
+  v.set_window(slab, dims);
 
   Geometry g;
   g.spacing = {first.pixel_spacing[0], first.pixel_spacing[1], slice_distance};
@@ -936,7 +946,9 @@ Volume read_dicom(const std::string& path, const LoadOptions& options) {
     std::snprintf(buf, sizeof buf, "%g", first.slice_thickness);
     v.metadata["dicom.slice_thickness_mm"] = buf;
   }
-  return v;
+  if (box == slab) return v;
+  return detail::crop_volume(
+      v, {{box.origin[0], box.origin[1], box.origin[2] - slab.origin[2]}, box.size});
 }
 
 }  // namespace isocast
