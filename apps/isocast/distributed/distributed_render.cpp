@@ -5,6 +5,8 @@
 #ifdef ISOCAST_HAS_MPI
 #include <nlohmann/json.hpp>
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -51,7 +53,7 @@ BuiltinVolume open_box(const DistributedJob& job, const VoxelBox& box) {
 
 // What each rank reports, gathered to rank 0 as plain bytes.
 struct RankStats {
-  double read_ms = 0, render_ms = 0, composite_ms = 0;
+  double read_ms = 0, render_ms = 0, composite_ms = 0, peak_rss_mb = 0;
   std::uint64_t voxels = 0, samples = 0, cells = 0, hit_pixels = 0, bytes_sent = 0;
   std::int64_t brick_origin[3] = {0, 0, 0}, brick_size[3] = {0, 0, 0};
   int n = 0, frames = 0;
@@ -70,13 +72,15 @@ nlohmann::json rank_json(int rank, const RankStats& r) {
           {"skip_cells_visited", r.cells},
           {"hit_pixels", r.hit_pixels},
           {"composite_ms", r.composite_ms},
-          {"bytes_sent", r.bytes_sent}};
+          {"bytes_sent", r.bytes_sent},
+          {"peak_rss_mb", r.peak_rss_mb}};
 }
 
 void print_table(const std::vector<RankStats>& ranks, const Camera& camera, double total_ms,
                  const std::string& source, const std::string& out) {
-  std::printf("%-5s %-28s %9s %10s %3s %14s %10s %10s\n", "rank", "brick (voxels, with ghosts)",
-              "read ms", "render ms", "n", "samples", "comp. ms", "sent MB");
+  std::printf("%-5s %-28s %9s %10s %3s %14s %10s %10s %10s\n", "rank",
+              "brick (voxels, with ghosts)", "read ms", "render ms", "n", "samples", "comp. ms",
+              "sent MB", "peak MB");
   RankStats sum;
   double slowest = 0, comp = 0;
   for (std::size_t r = 0; r < ranks.size(); ++r) {
@@ -86,9 +90,9 @@ void print_table(const std::vector<RankStats>& ranks, const Camera& camera, doub
                   (long long)s.brick_size[0], (long long)s.brick_size[1],
                   (long long)s.brick_size[2], (long long)s.brick_origin[0],
                   (long long)s.brick_origin[1], (long long)s.brick_origin[2]);
-    std::printf("%-5zu %-28s %9.1f %10.1f %3d %14llu %10.1f %10.2f\n", r, brick, s.read_ms,
-                s.render_ms, s.n, (unsigned long long)s.samples, s.composite_ms,
-                double(s.bytes_sent) / 1e6);
+    std::printf("%-5zu %-28s %9.1f %10.1f %3d %14llu %10.1f %10.2f %10.0f\n", r, brick,
+                s.read_ms, s.render_ms, s.n, (unsigned long long)s.samples, s.composite_ms,
+                double(s.bytes_sent) / 1e6, s.peak_rss_mb);
     sum.samples += s.samples;
     sum.bytes_sent += s.bytes_sent;
     slowest = std::max(slowest, s.render_ms);
@@ -171,6 +175,9 @@ int run_distributed(const DistributedJob& job) {
     mine.bytes_sent = composed.bytes_sent;
   });
 
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  mine.peak_rss_mb = double(usage.ru_maxrss) / 1024;  // kB on Linux
   std::vector<RankStats> all(rank == 0 ? ranks : 0);
   MPI_Gather(&mine, sizeof(RankStats), MPI_BYTE, all.data(), sizeof(RankStats), MPI_BYTE, 0,
              MPI_COMM_WORLD);
