@@ -55,18 +55,18 @@ def load(tag):
     with open(f"{out}/{tag}.json") as f:
         return json.load(f)
 names = {"ct": "CT head (256x256x108 int16), bone", "sphere1024": "builtin:sphere 1024^3 float32"}
-print("| Volume | Ranks | Render (slowest rank) ms | Compositing ms | Total ms | Speed-up (render) | Samples | Largest brick, Mvoxels | Peak memory per rank, MB | Sent MB |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+print("| Volume | Ranks | Render ms (slowest rank) | of which pyramid ms | Compositing ms | Total ms | Speed-up (render) | Samples | Largest brick, Mvoxels | Peak memory per rank, MB | Sent MB |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for m in models:
     base = load(f"{m}_np1")["total"]["render_ms"]
     one = load(f"{m}_single")
-    print(f"| {names[m]} | one process | {one['time_ms']:.0f} | - | - | - | {one['samples']} | - | - | - |")
+    print(f"| {names[m]} | one process | {one['time_ms']:.0f} | {one['skip_build_ms']:.0f} | - | - | - | {one['samples']} | - | - | - |")
     for p in (1, 2, 3, 4):
         s = load(f"{m}_np{p}")
         t = s["total"]
         big = max(r["voxels"] for r in s["per_rank"]) / 1e6
         rss = max(r["peak_rss_mb"] for r in s["per_rank"])
-        print(f"| {names[m]} | {p} | {t['render_ms']:.0f} | {t['composite_ms']:.1f} | "
+        print(f"| {names[m]} | {p} | {t['render_ms']:.0f} | {t['pyramid_ms']:.0f} | {t['composite_ms']:.1f} | "
               f"{t['time_ms']:.0f} | {base / t['render_ms']:.2f}x | {t['samples']} | {big:.1f} | "
               f"{rss:.0f} | {t['bytes_sent'] / 1e6:.1f} |")
 print()

@@ -53,7 +53,7 @@ BuiltinVolume open_box(const DistributedJob& job, const VoxelBox& box) {
 
 // What each rank reports, gathered to rank 0 as plain bytes.
 struct RankStats {
-  double read_ms = 0, render_ms = 0, composite_ms = 0, peak_rss_mb = 0;
+  double read_ms = 0, render_ms = 0, pyramid_ms = 0, composite_ms = 0, peak_rss_mb = 0;
   std::uint64_t voxels = 0, samples = 0, cells = 0, hit_pixels = 0, bytes_sent = 0;
   std::int64_t brick_origin[3] = {0, 0, 0}, brick_size[3] = {0, 0, 0};
   int n = 0, frames = 0;
@@ -66,6 +66,7 @@ nlohmann::json rank_json(int rank, const RankStats& r) {
           {"voxels", r.voxels},
           {"read_ms", r.read_ms},
           {"render_ms", r.render_ms},
+          {"pyramid_ms", r.pyramid_ms},
           {"n", r.n},
           {"frames", r.frames},
           {"samples", r.samples},
@@ -154,11 +155,15 @@ int run_distributed(const DistributedJob& job) {
     if (job.n_auto && settings.method == Method::TwoPass) {
       AdaptiveRenderer adaptive(*renderer);
       frame = adaptive.settle(brick, camera, settings, job.auto_frames, nullptr,
-                              [&](const Frame&) { ++mine.frames; });
+                              [&](const Frame& f) {
+                                ++mine.frames;
+                                mine.pyramid_ms += f.stats.skip_build_ms;
+                              });
     } else {
       frame = renderer->render(brick, camera, settings);
     }
     ++mine.frames;
+    mine.pyramid_ms += frame.stats.skip_build_ms;
     mine.render_ms = ms_since(t0);
     mine.n = frame.stats.n;
     mine.samples = frame.stats.samples();
@@ -190,12 +195,13 @@ int run_distributed(const DistributedJob& job) {
     if (job.stats.empty()) return;
     nlohmann::json ranks_json = nlohmann::json::array();
     RankStats sum;
-    double slowest = 0, comp = 0;
+    double slowest = 0, comp = 0, pyramid = 0;
     for (int r = 0; r < ranks; ++r) {
       ranks_json.push_back(rank_json(r, all[r]));
       sum.samples += all[r].samples;
       sum.bytes_sent += all[r].bytes_sent;
       slowest = std::max(slowest, all[r].render_ms);
+      pyramid = std::max(pyramid, all[r].pyramid_ms);
       comp = std::max(comp, all[r].composite_ms);
     }
     std::uint64_t hits = 0;
@@ -209,6 +215,7 @@ int run_distributed(const DistributedJob& job) {
         {"order", order},
         {"total", {{"samples", sum.samples},
                    {"render_ms", slowest},
+                   {"pyramid_ms", pyramid},
                    {"composite_ms", comp},
                    {"bytes_sent", sum.bytes_sent},
                    {"hit_pixels", hits},
