@@ -317,6 +317,9 @@ class StructureCheck {
              std::to_string(o));
       }
       const bool pixels = top && e.group == 0x7fe0 && e.element == 0x0010;
+      // Pixel data is a value (OB, OW, ...), never a sequence: GDCM asserts on VR SQ there.
+      if (pixels && explicit_ && e.vr[0] == 'S' && e.vr[1] == 'Q' && (e.undefined || e.length > 0))
+        fail("the pixel data (7FE0,0010) at byte " + std::to_string(o) + " has VR SQ");
       if (e.undefined) {
         // A sequence (SQ, UN or implicit VR) or encapsulated pixel data: items up to the sequence
         // delimiter. UN's items are implicit VR little endian (PS3.5 6.2.2). Any other VR of

@@ -36,7 +36,9 @@ class Node {
 
   void object(std::initializer_list<const char*> known) const {
     if (!j_.is_object()) fail("expected an object");
-    for (const auto& [k, v] : j_.items()) {
+    for (const auto& item : j_.items()) {
+      const std::string& k = item.key();
+      const Json& v = item.value();
       if (std::find_if(known.begin(), known.end(), [&](const char* n) { return k == n; }) ==
           known.end()) {
         std::string names;
