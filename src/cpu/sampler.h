@@ -22,14 +22,16 @@ class Sampler {
         nx_(int(v.dims()[0])),
         ny_(int(v.dims()[1])),
         nz_(int(v.dims()[2])),
-        ox_(int(v.window().origin[0])),
-        oy_(int(v.window().origin[1])),
-        oz_(int(v.window().origin[2])),
+        ex_(int(v.window().origin[0]) + nx_),
+        ey_(int(v.window().origin[1]) + ny_),
+        ez_(int(v.window().origin[2]) + nz_),
         hx_(float(v.full_dims()[0] - 1)),
         hy_(float(v.full_dims()[1] - 1)),
         hz_(float(v.full_dims()[2] - 1)),
         sy_(std::size_t(nx_)),
-        sz_(std::size_t(nx_) * std::size_t(ny_)) {}
+        sz_(std::size_t(nx_) * std::size_t(ny_)),
+        first_(std::size_t(v.window().origin[2]) * sz_ + std::size_t(v.window().origin[1]) * sy_ +
+               std::size_t(v.window().origin[0])) {}
 
   // The least and largest of voxel cell (i, j, k)'s 8 voxels (counted from the window's
   // origin), as sample() reads them there (the far neighbours clamped to the voxels held).
@@ -49,20 +51,21 @@ class Sampler {
   }
 
   // Voxel centres sit at integer coordinates; positions are clamped to [0, n-1] per axis. A
-  // brick reads the voxels it holds (its ghost voxels cover every sample of its part; a voxel
-  // beyond them would be read clamped, never out of bounds).
+  // brick reads the voxels it holds: its ghost voxels cover every sample of its part
+  // (part_voxels; validate_settings refuses a brick that lacks them), so a whole volume and a
+  // brick take the same instructions, the brick's index moved by its window's first voxel.
   float sample(glm::vec3 p) const {
     const float x = std::clamp(p.x, 0.0f, hx_);
     const float y = std::clamp(p.y, 0.0f, hy_);
     const float z = std::clamp(p.z, 0.0f, hz_);
     const int i = int(x), j = int(y), k = int(z);
     const float fx = x - float(i), fy = y - float(j), fz = z - float(k);
-    const int li = std::clamp(i - ox_, 0, nx_ - 1), lj = std::clamp(j - oy_, 0, ny_ - 1),
-              lk = std::clamp(k - oz_, 0, nz_ - 1);
-    const std::size_t di = li + 1 < nx_ ? 1 : 0;
-    const std::size_t dj = lj + 1 < ny_ ? sy_ : 0;
-    const std::size_t dk = lk + 1 < nz_ ? sz_ : 0;
-    const T* c = data_ + std::size_t(lk) * sz_ + std::size_t(lj) * sy_ + std::size_t(li);
+    const std::size_t di = i + 1 < ex_ ? 1 : 0;
+    const std::size_t dj = j + 1 < ey_ ? sy_ : 0;
+    const std::size_t dk = k + 1 < ez_ ? sz_ : 0;
+    // Unsigned arithmetic wraps, so subtracting the window's first voxel last is exact.
+    const T* c =
+        data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
     const float c00 = lerp(float(c[0]), float(c[di]), fx);
     const float c10 = lerp(float(c[dj]), float(c[dj + di]), fx);
     const float c01 = lerp(float(c[dk]), float(c[dk + di]), fx);
@@ -74,9 +77,10 @@ class Sampler {
   static float lerp(float a, float b, float t) { return a + (b - a) * t; }
   const T* data_;
   int nx_, ny_, nz_;  // the voxels held
-  int ox_, oy_, oz_;  // the first of them in the whole volume
+  int ex_, ey_, ez_;  // one past the last of them, in the whole volume
   float hx_, hy_, hz_;  // the whole volume's box of voxel centres
   std::size_t sy_, sz_;
+  std::size_t first_;  // the index the first voxel held would have in the window's rows
 };
 
 }  // namespace isocast::cpu

@@ -106,19 +106,14 @@ void print_table(const std::vector<RankStats>& ranks, const Camera& camera, doub
               total_ms, out.c_str());
 }
 
-}  // namespace
-
-bool have_mpi() { return true; }
-
-int run_distributed(const DistributedJob& job) {
+// One rank's whole job.
+int run_rank(MpiSession& mpi, const DistributedJob& job) {
   const auto start = std::chrono::steady_clock::now();
-  MpiSession mpi;
   const int rank = mpi.rank(), ranks = mpi.size();
   RenderSettings settings = job.settings;
   Camera camera;
   Volume header;
   BrickSplit split;
-  std::vector<Surface> builtin_surfaces;
   // The header: the whole volume's geometry, from a one-voxel brick; the split and the camera
   // follow from it alike on every rank.
   mpi.all([&] {
@@ -224,6 +219,19 @@ int run_distributed(const DistributedJob& job) {
     write_text(job.stats, j.dump(2) + "\n");
   });
   return 0;
+}
+
+}  // namespace
+
+bool have_mpi() { return true; }
+
+int run_distributed(const DistributedJob& job) {
+  MpiSession mpi;
+  try {
+    return run_rank(mpi, job);
+  } catch (const RankFailure&) {
+    return 2;  // every rank has printed the message (MpiSession::all)
+  }
 }
 
 #endif

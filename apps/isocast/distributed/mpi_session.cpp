@@ -1,8 +1,7 @@
 #include "distributed/mpi_session.h"
 
+#include <cstdio>
 #include <vector>
-
-#include "isocast/error.h"
 
 namespace isocast::cli {
 
@@ -29,8 +28,12 @@ void MpiSession::agree(const std::string& error) {
   std::vector<char> text(error.begin(), error.end());
   text.resize(std::size_t(length));
   MPI_Bcast(text.data(), length, MPI_CHAR, first, MPI_COMM_WORLD);
-  throw InputError("rank " + std::to_string(first) + " of " + std::to_string(size_) + ": " +
-                   std::string(text.begin(), text.end()));
+  const std::string message = "rank " + std::to_string(first) + " of " + std::to_string(size_) +
+                              ": " + std::string(text.begin(), text.end());
+  std::fprintf(stderr, "isocast: error: %s\n", message.c_str());
+  std::fflush(stderr);
+  MPI_Barrier(MPI_COMM_WORLD);
+  throw RankFailure(message);
 }
 
 }  // namespace isocast::cli

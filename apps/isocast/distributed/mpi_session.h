@@ -5,9 +5,16 @@
 
 #include <mpi.h>
 
+#include <stdexcept>
 #include <string>
 
 namespace isocast::cli {
+
+// A step failed on some rank and every rank has said so on stderr (MpiSession::all): the job
+// ends with exit status 2.
+struct RankFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class MpiSession {
  public:
@@ -20,8 +27,10 @@ class MpiSession {
   int size() const { return size_; }
 
   // Runs `step` on this rank, then agrees with all ranks on how it went: when it threw on any
-  // of them, every rank throws InputError "rank R of P: MESSAGE" with the first failed rank's
-  // message, so all of them stop (exit status 2) instead of waiting for the failed one.
+  // of them, every rank prints "isocast: error: rank R of P: MESSAGE" with the first failed
+  // rank's message, waits until all have, and throws RankFailure, so all of them stop instead
+  // of waiting for the failed one. (mpirun ends the job when the first rank exits non-zero:
+  // the wait lets every rank's message out first.)
   template <class F>
   void all(F&& step) {
     std::string error;
