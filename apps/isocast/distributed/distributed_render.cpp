@@ -77,13 +77,29 @@ nlohmann::json rank_json(int rank, const RankStats& r) {
           {"peak_rss_mb", r.peak_rss_mb}};
 }
 
+// The job's totals: samples and bytes summed, the slowest rank's render, pyramid and
+// compositing times.
+struct Totals {
+  std::uint64_t samples = 0, bytes_sent = 0;
+  double render_ms = 0, pyramid_ms = 0, composite_ms = 0;
+};
+Totals totals_of(const std::vector<RankStats>& ranks) {
+  Totals t;
+  for (const RankStats& r : ranks) {
+    t.samples += r.samples;
+    t.bytes_sent += r.bytes_sent;
+    t.render_ms = std::max(t.render_ms, r.render_ms);
+    t.pyramid_ms = std::max(t.pyramid_ms, r.pyramid_ms);
+    t.composite_ms = std::max(t.composite_ms, r.composite_ms);
+  }
+  return t;
+}
+
 void print_table(const std::vector<RankStats>& ranks, const Camera& camera, double total_ms,
                  const std::string& source, const std::string& out) {
   std::printf("%-5s %-28s %9s %10s %3s %14s %10s %10s %10s\n", "rank",
               "brick (voxels, with ghosts)", "read ms", "render ms", "n", "samples", "comp. ms",
               "sent MB", "peak MB");
-  RankStats sum;
-  double slowest = 0, comp = 0;
   for (std::size_t r = 0; r < ranks.size(); ++r) {
     const RankStats& s = ranks[r];
     char brick[64];
@@ -94,15 +110,12 @@ void print_table(const std::vector<RankStats>& ranks, const Camera& camera, doub
     std::printf("%-5zu %-28s %9.1f %10.1f %3d %14llu %10.1f %10.2f %10.0f\n", r, brick,
                 s.read_ms, s.render_ms, s.n, (unsigned long long)s.samples, s.composite_ms,
                 double(s.bytes_sent) / 1e6, s.peak_rss_mb);
-    sum.samples += s.samples;
-    sum.bytes_sent += s.bytes_sent;
-    slowest = std::max(slowest, s.render_ms);
-    comp = std::max(comp, s.composite_ms);
   }
+  const Totals t = totals_of(ranks);
   std::printf("%s: %dx%d on %zu ranks, %llu samples, render %.1f ms (slowest rank), "
               "compositing %.1f ms, %.2f MB sent, %.1f ms in all -> %s\n",
               source.c_str(), camera.width, camera.height, ranks.size(),
-              (unsigned long long)sum.samples, slowest, comp, double(sum.bytes_sent) / 1e6,
+              (unsigned long long)t.samples, t.render_ms, t.composite_ms, double(t.bytes_sent) / 1e6,
               total_ms, out.c_str());
 }
 
@@ -189,16 +202,8 @@ int run_rank(MpiSession& mpi, const DistributedJob& job) {
     print_table(all, camera, total_ms, header.source, job.out);
     if (job.stats.empty()) return;
     nlohmann::json ranks_json = nlohmann::json::array();
-    RankStats sum;
-    double slowest = 0, comp = 0, pyramid = 0;
-    for (int r = 0; r < ranks; ++r) {
-      ranks_json.push_back(rank_json(r, all[r]));
-      sum.samples += all[r].samples;
-      sum.bytes_sent += all[r].bytes_sent;
-      slowest = std::max(slowest, all[r].render_ms);
-      pyramid = std::max(pyramid, all[r].pyramid_ms);
-      comp = std::max(comp, all[r].composite_ms);
-    }
+    for (int r = 0; r < ranks; ++r) ranks_json.push_back(rank_json(r, all[r]));
+    const Totals t = totals_of(all);
     std::uint64_t hits = 0;
     for (auto l : composed.frame.layer.pixels) hits += l != kMissLayer;
     const nlohmann::json j = {
@@ -208,11 +213,11 @@ int run_rank(MpiSession& mpi, const DistributedJob& job) {
         {"ranks", ranks},
         {"compositing", "direct send"},
         {"order", order},
-        {"total", {{"samples", sum.samples},
-                   {"render_ms", slowest},
-                   {"pyramid_ms", pyramid},
-                   {"composite_ms", comp},
-                   {"bytes_sent", sum.bytes_sent},
+        {"total", {{"samples", t.samples},
+                   {"render_ms", t.render_ms},
+                   {"pyramid_ms", t.pyramid_ms},
+                   {"composite_ms", t.composite_ms},
+                   {"bytes_sent", t.bytes_sent},
                    {"hit_pixels", hits},
                    {"time_ms", total_ms}}},
         {"per_rank", ranks_json}};
