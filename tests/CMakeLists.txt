@@ -38,3 +38,9 @@ if(EXISTS /usr/bin/python3)
   endforeach()
   set_tests_properties(peer.vtk_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
+
+# The GPU bundle made from this build (scripts/gpu_bundle.sh) runs from a clean environment,
+# away from the build, on this machine's GL; skipped (77) without the GL backend.
+add_test(NAME gpu_bundle.clean_env COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bundle_check.sh
+  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gpu_bundle_check)
+set_tests_properties(gpu_bundle.clean_env PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
