@@ -67,9 +67,9 @@ def acceleration(rows, out):
         for backend, size in configs(mr):
             ns = sorted({int(r["n"]) for r in of(mr, backend, size, "twopass")})
             t = [mean([float(r["accel_time"]) for r in of(mr, backend, size, "twopass", n)]) for n in ns]
-            s = [mean([float(r["accel_samples"]) for r in of(mr, backend, size, "twopass", n)]) for n in ns]
+            s = [mean([float(r["accel_reads"]) for r in of(mr, backend, size, "twopass", n)]) for n in ns]
             line, = ax.plot(ns, t, marker="o", label=f"time {backend} {size}")
-            ax.plot(ns, s, linestyle="--", color=line.get_color(), label=f"samples {backend} {size}")
+            ax.plot(ns, s, linestyle="--", color=line.get_color(), label=f"voxel reads {backend} {size}")
             auto = of(mr, backend, size, "auto")
             if auto:
                 ax.plot([mean([int(r["n"]) for r in auto])],
@@ -82,7 +82,7 @@ def acceleration(rows, out):
     for ax in list(axes.flat)[len(models):]:
         ax.axis("off")
     axes.flat[0].legend(fontsize=6)
-    fig.suptitle("Acceleration against n (solid: time, dashed: samples, star: auto)")
+    fig.suptitle("Acceleration against n (solid: time, dashed: voxel reads, star: auto)")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "acceleration.png"), dpi=80)
 
@@ -143,11 +143,11 @@ def scaling(rows, out):
         first = rs[0]
         rel = lambda key: [float(r[key]) / max(float(first[key]), 1e-9) for r in rs]
         ax.plot(x, rel("baseline_ms"), marker="o", color="tab:blue", label="baseline ms")
-        ax.plot(x, rel("baseline_samples"), marker="x", linestyle="--", color="tab:blue",
-                label="baseline samples")
+        ax.plot(x, rel("baseline_reads"), marker="x", linestyle="--", color="tab:blue",
+                label="baseline voxel reads")
         ax.plot(x, rel("twopass_ms"), marker="o", color="tab:orange",
                 label=f'two-pass n={first["n"]} ms')
-        ax.plot(x, rel("twopass_samples"), marker="x", linestyle="--", color="tab:orange",
+        ax.plot(x, rel("twopass_reads"), marker="x", linestyle="--", color="tab:orange",
                 label="two-pass samples")
         ax.plot(x, rel("covered_pixels"), linestyle=":", color="black", label="covered pixels")
         ax.set_xscale("log")

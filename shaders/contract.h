@@ -67,7 +67,13 @@ namespace isocast::shader {
 #define ISOCAST_COUNTER_CLASS_SAMPLES 7  // + pixel class (pass 2 and growth)
 #define ISOCAST_COUNTER_FALLBACK (7 + ISOCAST_CLASS_COUNT)  // + class: marched from the entry
 #define ISOCAST_COUNTER_CELLS_PASS1 (7 + 2 * ISOCAST_CLASS_COUNT)  // pass 1's share of CELLS
-#define ISOCAST_COUNTER_COUNT (8 + 2 * ISOCAST_CLASS_COUNT)
+// Exact intersection: voxel values read and voxel cells tested, in all and in pass 1.
+#define ISOCAST_COUNTER_READS (8 + 2 * ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_READS_PASS1 (9 + 2 * ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_TESTS (10 + 2 * ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_TESTS_PASS1 (11 + 2 * ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_BEAM_CELLS (12 + 2 * ISOCAST_CLASS_COUNT)  // pass 1's beams' steps
+#define ISOCAST_COUNTER_COUNT (13 + 2 * ISOCAST_CLASS_COUNT)
 
 // ---------------------------------------------------------------- T's packed texels
 // A crossing: bits 0..23 the lattice index k of the first sample past it, bit 24 rising,
@@ -148,6 +154,8 @@ struct FrameParams {
   vec4 own_hi;
   vec4 region_lo;
   vec4 region_hi;
+  // x: 1 for the exact intersection (kernel_exact.glsl), 0 for the sampled lattice.
+  ivec4 mode;
 };
 
 // One texel of the auxiliary image T (storage buffer, std430): everything pass 2 reads, and

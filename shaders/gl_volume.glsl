@@ -123,6 +123,30 @@ vec2 voxel_range(ivec3 c) {
   return vec2(lo, hi);
 }
 
+// The exact intersection's reads (kernel_exact.glsl): a voxel cell's 8 voxels by texelFetch,
+// from the one brick that holds the cell, and single voxels, their index clamped.
+float e_v[8];
+void load_cell(ivec3 c) {
+  const ivec3 c1 = ivec3(c.x + 1 < P.dims.x ? c.x + 1 : c.x, c.y + 1 < P.dims.y ? c.y + 1 : c.y,
+                         c.z + 1 < P.dims.z ? c.z + 1 : c.z);
+#ifdef ISOCAST_BRICKED
+  const ivec3 o = atlas_offset(c);
+#else
+  const ivec3 o = ivec3(0);
+#endif
+  for (int v = 0; v < 8; ++v)
+    e_v[v] = fetch(ivec3((v & 1) != 0 ? c1.x : c.x, (v & 2) != 0 ? c1.y : c.y,
+                         (v & 4) != 0 ? c1.z : c.z) + o);
+}
+float voxel(ivec3 v) {
+  const ivec3 q = clamp(v, ivec3(0), ivec3(P.dims.x - 1, P.dims.y - 1, P.dims.z - 1));
+#ifdef ISOCAST_BRICKED
+  return fetch(q + atlas_offset(q));
+#else
+  return fetch(q);
+#endif
+}
+
 // ---------------------------------------------------------------- counters (stats variant)
 
 #ifdef ISOCAST_STATS

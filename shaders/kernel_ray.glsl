@@ -17,6 +17,8 @@ bool g_overflow = false;                  // more crossings than remembered
 uint g_samples = 0u;                      // marching and refinement samples of this ray
 uint g_shading = 0u;                      // gradient samples of this ray
 uint g_cells = 0u;                        // the skipping walk's steps (kernel_walk.glsl)
+uint g_reads = 0u;  // exact intersection (kernel_exact.glsl): voxel values fetched
+uint g_tests = 0u;  // ... and voxel cells tested
 
 // A fresh result; the ray itself is set by the backend.
 void reset_result() {
@@ -28,6 +30,8 @@ void reset_result() {
   g_samples = 0u;
   g_shading = 0u;
   g_cells = 0u;
+  g_reads = 0u;
+  g_tests = 0u;
 }
 
 bool ray_done() {
@@ -85,15 +89,13 @@ float refine(int k, float f_lo, float f_hi, float iso) {
   return t;
 }
 
-// Shades the crossing of surface s at distance t and composites it (Blinn-Phong headlight:
-// light and viewer at the eye, both sides of the surface lit).
-void composite(float t, int s) {
+// Shades the crossing of surface s at distance t, whose index-space gradient is g, and
+// composites it (Blinn-Phong headlight: light and viewer at the eye, both sides lit).
+void composite_shaded(float t, int s, vec3 g) {
   if (g_layer < 0) {
     g_depth = t;
     g_layer = s;
   }
-  const vec3 g = gradient(ray_at(t));
-  g_shading += 6u;
   ISOCAST_PRECISE const vec3 n =
       vec3(P.normal_row0.x * g.x + P.normal_row0.y * g.y + P.normal_row0.z * g.z,
            P.normal_row1.x * g.x + P.normal_row1.y * g.y + P.normal_row1.z * g.z,
@@ -108,6 +110,12 @@ void composite(float t, int s) {
   ISOCAST_PRECISE const vec3 lit = min(vec3(c.r, c.g, c.b) * light + spec, vec3(1.0f));
   ISOCAST_PRECISE const vec4 acc = g_acc + vec4(w * lit, w);
   g_acc = acc;
+}
+
+// The sampled crossing: its gradient from 6 samples around it.
+void composite(float t, int s) {
+  g_shading += 6u;
+  composite_shaded(t, s, gradient(ray_at(t)));
 }
 
 // Handles every surface crossed between samples k-1 and k, nearest first. Returns true when

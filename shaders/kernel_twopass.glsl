@@ -180,11 +180,20 @@ void search_from_nearest() {
   march(kb, fk, -1);
 }
 
+// The paper's search with the exact intersection: the walk starts a margin before the nearest
+// first hit its texels saw (lossy, as the paper's: what lies between T's rays may be missed).
+void search_exact_from_nearest() {
+  const float margin = float(1 + ISOCAST_MARGIN_SAMPLES) * r_h;
+  exact_from(crossing_t(c_nearest, aux[c_nearest].crossings[0]) - 2.0f * r_h - margin);
+}
+
 // Pass 2's search of a pixel of class cls (not culled), on the ray the backend has set.
 void search_pixel(int cls) {
   g_k_first = r_first;
   if (r_count <= 0) return;
-  if (cls == ISOCAST_CLASS_INNER)
+  if (exact_mode())
+    search_exact_from_nearest();
+  else if (cls == ISOCAST_CLASS_INNER)
     search_inner();
   else
     search_from_nearest();
@@ -215,6 +224,11 @@ int search_certified(int i, int j, int x, int y) {
     g_corrected = 1u;
   const int cls = t_class == ISOCAST_CLASS_CULLED ? ISOCAST_CLASS_OUTLINE : t_class;
   if (r_count <= 0) return cls;
+  if (exact_mode()) {  // the walk's cells before the depth are empty: the same roots
+    if (depth > r_t_in) g_certified = 1u;
+    exact_from(depth);
+    return cls;
+  }
   const int k0 = floor_pos((depth - r_t_in) / r_h) - 1;
   if (k0 >= r_count) {  // the whole ray before the certified depth: it meets nothing
     g_certified = 1u;

@@ -62,13 +62,17 @@ void main() {
   if (p.x < P.image.x && p.y < P.image.y) {
     reset_result();
     make_ray(float(p.x), float(p.y));
-    march_all();
+    trace_all();
     store_pixel(p, finalize_rgba8(), g_depth, g_layer, ISOCAST_CLASS_TRACED);
     count_add(ISOCAST_COUNTER_PASS1, g_samples);
-    count_add(ISOCAST_COUNTER_CLASS_SAMPLES + ISOCAST_CLASS_TRACED, g_samples);
+    count_add(ISOCAST_COUNTER_CLASS_SAMPLES + ISOCAST_CLASS_TRACED, g_samples + g_reads);
     count_add(ISOCAST_COUNTER_SHADING, g_shading);
     count_add(ISOCAST_COUNTER_CELLS, g_cells);
     count_add(ISOCAST_COUNTER_CELLS_PASS1, g_cells);
+    count_add(ISOCAST_COUNTER_READS, g_reads);
+    count_add(ISOCAST_COUNTER_READS_PASS1, g_reads);
+    count_add(ISOCAST_COUNTER_TESTS, g_tests);
+    count_add(ISOCAST_COUNTER_TESTS_PASS1, g_tests);
   }
   counters_end();
 }
@@ -85,16 +89,23 @@ void main() {
     const int n = P.config.z;
     reset_result();
     make_ray(float(n * t.x), float(n * t.y));
-    march_all();
+    trace_all();
     AuxTexel texel = make_texel();
     // Certified: the beam of the cell this texel starts, when it has pixels.
-    if (P.beam.z != 0.0 && n * t.x < P.image.x && n * t.y < P.image.y)
+    if (P.beam.z != 0.0 && n * t.x < P.image.x && n * t.y < P.image.y) {
+      const uint walked = g_cells;
       texel.beam = beam_depth(t.x, t.y);
+      count_add(ISOCAST_COUNTER_BEAM_CELLS, g_cells - walked);
+    }
     aux[uint(t.y) * uint(P.image.z) + uint(t.x)] = texel;
     count_add(ISOCAST_COUNTER_PASS1, g_samples);
     count_add(ISOCAST_COUNTER_SHADING, g_shading);
     count_add(ISOCAST_COUNTER_CELLS, g_cells);
     count_add(ISOCAST_COUNTER_CELLS_PASS1, g_cells);
+    count_add(ISOCAST_COUNTER_READS, g_reads);
+    count_add(ISOCAST_COUNTER_READS_PASS1, g_reads);
+    count_add(ISOCAST_COUNTER_TESTS, g_tests);
+    count_add(ISOCAST_COUNTER_TESTS_PASS1, g_tests);
   }
   counters_end();
 }
@@ -136,9 +147,11 @@ void main() {
       store_pixel(p, finalize_rgba8(), g_depth, g_layer, cls);
       store_growth_state(p, searched, g_layer >= 0);
       count_add(ISOCAST_COUNTER_PASS2, g_samples);
-      count_add(ISOCAST_COUNTER_CLASS_SAMPLES + cls, g_samples);
+      count_add(ISOCAST_COUNTER_CLASS_SAMPLES + cls, g_samples + g_reads);
       count_add(ISOCAST_COUNTER_SHADING, g_shading);
       count_add(ISOCAST_COUNTER_CELLS, g_cells);
+      count_add(ISOCAST_COUNTER_READS, g_reads);
+      count_add(ISOCAST_COUNTER_TESTS, g_tests);
     }
   }
   counters_end();

@@ -48,6 +48,8 @@ TEST(AuxAnalysis, SolidAndDiagonalShapes) {
 FrameStats stats_at(int n, int best) {
   FrameStats s;
   s.n = n;
+  s.intersect = Intersect::Sampled;  // its work in samples
+  s.method = Method::TwoPass;
   // n* = n cbrt(2 P1 / O): with O = 2 P1 n^3 / best^3.
   s.pass1.samples = 1'000'000;
   s.classes[int(PixelClass::Outline)].samples =
@@ -82,6 +84,7 @@ TEST(Controller, LowersNWhenSRisesAndRaisesItWhenSFalls) {
 TEST(Controller, CertifiedFramesFollowTheCostModelAlone) {
   ControllerParams p;
   p.n_start = 8;
+  p.choose_method = false;  // n alone here (the next test weighs the baseline)
   AdaptiveController c(p);
   FrameStats s = stats_at(8, 10);
   s.certified = true;
@@ -99,6 +102,56 @@ TEST(Controller, CertifiedFramesFollowTheCostModelAlone) {
   s.pass1.cells = 3'000'000;
   s.skip_cells_visited = s.pass1.cells + s.pass2.samples;  // pass 2: one cell step a sample
   EXPECT_EQ(c.update(with_s(0), s), 7) << "n rises one step a frame towards the new optimum";
+}
+
+// Certified: the skipping baseline is taken where the model finds it cheaper than two-pass at
+// the next n, held for baseline_frames frames, then two-pass is measured again.
+TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
+  // 900x900 pixels at n = 3: 90000 texels whose rays take 10 samples each, so the baseline
+  // costs 8.1e6; pass 2 costs 1e6, half of it the outline band.
+  auto frame = [](std::uint64_t beam_cells) {
+    FrameStats s;
+    s.intersect = Intersect::Sampled;
+    s.method = Method::TwoPass;
+    s.certified = true;
+    s.n = 3;
+    s.width = s.height = 900;
+    s.pass1.samples = 900'000;
+    s.pass1.cells = s.beam_cells = beam_cells;
+    s.pass2.samples = 1'000'000;
+    s.skip_cells_visited = s.pass1.cells;
+    s.classes[int(PixelClass::Outline)].samples = 500'000;
+    AnalysisStats a;
+    a.aux.texels = 90'000;
+    s.analysis = a;
+    return s;
+  };
+  ControllerParams p;
+  p.n_start = 3;
+  AdaptiveController c(p);
+  // Light beams: two-pass at n = 4 costs (0.9e6 + 3 * 1e6) 9 / 16 + 0.5e6 + 0.5e6 4 / 3 = 3.4e6.
+  EXPECT_LT(c.twopass_work(frame(1'000'000), 4), c.baseline_work(frame(1'000'000)));
+  c.update(AuxAnalysis{}, frame(1'000'000));
+  EXPECT_EQ(c.method(), Method::TwoPass);
+  // Heavy beams (a large surface, a small image): (0.9e6 + 3 * 6e6) 9 / 16 + ... = 11.8e6.
+  EXPECT_NEAR(c.baseline_work(frame(6'000'000)), 8.1e6, 1);
+  EXPECT_GT(c.twopass_work(frame(6'000'000), 4), c.baseline_work(frame(6'000'000)));
+  c.update(AuxAnalysis{}, frame(6'000'000));
+  EXPECT_EQ(c.method(), Method::Baseline);
+  FrameStats base;
+  base.method = Method::Baseline;
+  for (int i = 1; i < p.baseline_frames; ++i) {
+    c.update(AuxAnalysis{}, base);
+    EXPECT_EQ(c.method(), Method::Baseline) << "frame " << i;
+  }
+  c.update(AuxAnalysis{}, base);
+  EXPECT_EQ(c.method(), Method::TwoPass) << "two-pass measured again";
+  // The paper's uncertified two-pass is never replaced.
+  FrameStats paper = frame(6'000'000);
+  paper.certified = false;
+  AdaptiveController d(p);
+  d.update(AuxAnalysis{}, paper);
+  EXPECT_EQ(d.method(), Method::TwoPass);
 }
 
 TEST(Controller, StaysWithinItsBounds) {
@@ -143,6 +196,7 @@ TEST(Controller, SettlesOnTheFilamentsWhereN2IsAsExact) {
   s.surfaces = b.surfaces;
   s.method = Method::Baseline;
   s.certify = false;
+  s.intersect = Intersect::Sampled;  // calibrated on the paper's sampled method
   const Frame base = cpu->render(b.volume, cam, s);
   s.method = Method::TwoPass;
   s.n = 2;

@@ -140,8 +140,9 @@ TEST(CliBench, TinySuiteOutputsAgree) {
                                           m + " --out " + out + " --page " + page);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto rows = read_csv(out + "/results.csv");
-  // 2 models x 2 views x (baseline, skipping, n = 1, 2, 4, auto, paper).
-  ASSERT_EQ(rows.size(), 2u * 2 * 7);
+  // 2 models x 2 views x (baseline, skipping, n = 1, 2, 4, sampled baseline, auto, sampled
+  // auto, paper).
+  ASSERT_EQ(rows.size(), 2u * 2 * 9);
   auto num = [](const std::map<std::string, std::string>& row, const char* key) {
     return std::stod(row.at(key));
   };
@@ -157,22 +158,27 @@ TEST(CliBench, TinySuiteOutputsAgree) {
     const auto& b = baseline.at(row.at("model") + "/" + row.at("view"));
     const auto& sk = skipping.at(row.at("model") + "/" + row.at("view"));
     if (row.at("method") != "baseline") {
-      EXPECT_NEAR(num(row, "skip_accel_samples"), num(sk, "samples") / num(row, "samples"), 1e-6);
+      EXPECT_NEAR(num(row, "skip_accel_reads"), num(sk, "voxel_reads") / num(row, "voxel_reads"),
+                  1e-6);
     }
-    if (row.at("method") != "paper") {  // every exact configuration: not one wrong pixel
+    const bool sampled = row.at("method") == "paper" || row.at("method").rfind("sampled", 0) == 0;
+    EXPECT_EQ(row.at("intersect"), sampled ? "sampled" : "exact") << row.at("method");
+    if (!sampled) {  // every exact configuration: not one wrong pixel
       EXPECT_EQ(row.at("wrong_pixels"), "0") << row.at("model") << " " << row.at("method");
     }
     EXPECT_NEAR(num(row, "accel_time"), num(b, "min_ms") / num(row, "min_ms"),
                 1e-6 * num(row, "accel_time"));
-    EXPECT_NEAR(num(row, "accel_samples"), num(b, "samples") / num(row, "samples"), 1e-6);
+    EXPECT_NEAR(num(row, "accel_reads"), num(b, "voxel_reads") / num(row, "voxel_reads"), 1e-6);
     EXPECT_EQ(row.at("reps"), "2");
     EXPECT_LE(num(row, "min_ms"), num(row, "median_ms"));
     EXPECT_EQ(row.at("covered_pixels"), b.at("hit_pixels"));
-    EXPECT_NEAR(num(row, "limit_samples"), num(b, "hit_pixels") * 7, 1e-6);  // refine 6
-    EXPECT_NEAR(num(row, "efficiency"), num(row, "samples") / num(row, "limit_samples"), 1e-6);
+    EXPECT_NEAR(num(row, "limit_reads"), num(b, "hit_pixels") * 32, 1e-6);
+    EXPECT_NEAR(num(row, "efficiency"), num(row, "voxel_reads") / num(row, "limit_reads"), 1e-6);
+    EXPECT_EQ(num(row, "voxel_reads"),
+              sampled ? 8 * (num(row, "samples") + num(row, "samples_shading")) : num(row, "reads"));
     EXPECT_GT(num(b, "hit_pixels"), 0) << row.at("model");
     if (row.at("method") == "skipping") {
-      EXPECT_LE(num(row, "samples"), num(b, "samples"));
+      EXPECT_LE(num(row, "voxel_reads"), num(b, "voxel_reads"));
       accel_by_cell[row.at("model") + "/skipping"].push_back(num(row, "accel_time"));
     }
     if (row.at("method") == "twopass" && row.at("n") == "1") {  // n = 1 is the baseline exactly
@@ -181,11 +187,11 @@ TEST(CliBench, TinySuiteOutputsAgree) {
       EXPECT_EQ(row.at("psnr_db"), "inf");
     }
     if (row.at("method") == "twopass") {
-      EXPECT_EQ(num(row, "samples"), num(row, "samples_pass1") + num(row, "samples_pass2"));
+      EXPECT_EQ(num(row, "reads"), num(row, "reads_pass1") + num(row, "reads_pass2"));
       accel_by_cell[row.at("model") + "/" + row.at("n")].push_back(num(row, "accel_time"));
     }
     if (row.at("method") == "auto") {
-      EXPECT_GE(num(row, "n"), 1);
+      EXPECT_GE(num(row, "n"), 0);  // 0: the controller took the skipping baseline
       EXPECT_FALSE(row.at("auto_history").empty());
     }
   }

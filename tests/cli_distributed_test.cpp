@@ -40,7 +40,10 @@ struct Outputs {
 Outputs render(const std::string& args, const std::string& tag, int ranks) {
   const std::string png = test::temp_path(tag + ".png"), depth = test::temp_path(tag + ".pfm");
   const std::string json = test::temp_path(tag + ".json");
-  const std::string all = "render --backend cpu " + args + " --out " + png + " --depth " + depth;
+  // The distributed default is the sampled intersection (the exact one does not split rays at
+  // brick faces yet): the single process draws the same.
+  const std::string all = "render --backend cpu " + args + " --out " + png + " --depth " + depth +
+                          (ranks == 0 ? " --intersect sampled" : "");
   const test::CliResult r = ranks == 0 ? test::run_cli(all)
                                        : test::run_cli(all + " --distributed --stats " + json,
                                                        mpirun(ranks));

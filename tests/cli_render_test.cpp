@@ -31,13 +31,17 @@ TEST(CliRender, RendersABuiltInWithNoDataAndWritesStats) {
     EXPECT_TRUE(s.contains(key)) << key;
   EXPECT_EQ(s["width"], 64);
   EXPECT_EQ(s["height"], 48);
-  // The defaults: certified two-pass with skipping and the adaptive n.
-  EXPECT_EQ(s["method"], "twopass");
-  EXPECT_EQ(s["certify"], true);
+  // The defaults: the exact intersection, skipping and the adaptive n, which takes certified
+  // two-pass or, where its cost model finds it cheaper (a small image like this), the skipping
+  // baseline.
+  EXPECT_EQ(s["intersect"], "exact");
+  EXPECT_EQ(s["certify"], s["method"] == "twopass");
   EXPECT_EQ(s["skip"], "minmax");
   EXPECT_TRUE(s.contains("auto_history"));
   EXPECT_EQ(s["backend"], "cpu");
-  EXPECT_GT(s["samples"].get<double>(), 0);
+  EXPECT_EQ(s["samples"].get<double>(), 0);
+  EXPECT_GT(s["reads"].get<double>(), 0);
+  EXPECT_GT(s["cell_tests"].get<double>(), 0);
 }
 
 TEST(CliRender, TwoPassReportsFidelityClassesAndT) {
@@ -55,10 +59,10 @@ TEST(CliRender, TwoPassReportsFidelityClassesAndT) {
   EXPECT_TRUE(s.contains("samples_pass1") && s.contains("samples_pass2"));
   EXPECT_TRUE(s["classes"].contains("outline"));
   for (const char* key : {"hit_miss_mismatch", "layer_mismatch", "max_depth_error_steps", "psnr_db",
-                          "speedup_samples", "speedup_time"})
+                          "speedup_reads", "speedup_time"})
     EXPECT_TRUE(s["fidelity"].contains(key)) << key;
   EXPECT_EQ(s["fidelity"]["hit_miss_mismatch"], 0);
-  EXPECT_GT(s["fidelity"]["speedup_samples"].get<double>(), 1.0);
+  EXPECT_GT(s["fidelity"]["speedup_reads"].get<double>(), 1.0);
   for (const auto& p : {classes, aux, diff}) EXPECT_TRUE(std::filesystem::exists(p)) << p;
 }
 
@@ -66,7 +70,7 @@ TEST(CliRender, AutoNRecordsTheAnalysisAndTheNextN) {
   const std::string json = test::temp_path("auto.json");
   const test::CliResult r = test::run_cli(
       "render --backend cpu --volume builtin:blobs --builtin-size 48 "
-      "--size 96x96 --n auto --stats " +
+      "--size 96x96 --method twopass --n auto --stats " +
       json + " --out " + test::temp_path("auto.png"));
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json s = read_json(json);

@@ -14,7 +14,8 @@ TEST(CliSequence, RecordsEveryFrameAgainstItsBaseline) {
   const std::string csv = test::temp_path("seq.csv"), json = test::temp_path("seq.json");
   for (const char* kind : {"animated", "orbit"}) {
     const test::CliResult r = test::run_cli(
-        std::string("sequence --backend cpu --builtin-size 32 --size 48x48 --frames 3 --kind ") +
+        std::string("sequence --backend cpu --method twopass --builtin-size 32 --size 48x48 "
+                    "--frames 3 --kind ") +
         kind + " --csv " + csv + " --json " + json);
     ASSERT_EQ(r.status, 0) << kind << "\n" << r.err;
     std::ifstream c(csv);

@@ -97,6 +97,7 @@ TEST(DistributedRender, RefusesABrickWithoutItsVoxels) {
   auto renderer = make_cpu_renderer();
   const BuiltinVolume b = make_builtin("sphere", 40, 0, VoxelBox{{0, 0, 0}, {20, 40, 40}});
   RenderSettings s;
+  s.intersect = Intersect::Sampled;  // the exact walk does not take ray parts yet
   s.surfaces = b.surfaces;
   const Camera c = make_orbit_camera(b.volume, test::view(0, 0, 16));
   EXPECT_THROW(renderer->render(b.volume, c, s), InputError);
@@ -126,6 +127,8 @@ TEST(DistributedRender, BricksCompositeToTheSingleProcessFrame) {
       const Camera camera = make_orbit_camera(whole.volume, views[v]);
       for (int mode = 0; mode < 3; ++mode) {
         RenderSettings s;
+        s.intersect = Intersect::Sampled;
+  s.intersect = Intersect::Sampled;  // the exact walk does not take ray parts yet
         s.surfaces = whole.surfaces;
         s.method = mode == 0 ? Method::Baseline : Method::TwoPass;
         s.n = 3 + int(v);
@@ -156,6 +159,7 @@ TEST(DistributedRender, EyeInsideTheVolume) {
   camera.eye = Vec3{0.3, 2.0, -1.0};  // world; the cut along x sits at the centre
   camera.half_height = 1.2;
   RenderSettings s;
+  s.intersect = Intersect::Sampled;  // the exact walk does not take ray parts yet
   s.surfaces = whole.surfaces;
   const Frame ref = renderer->render(whole.volume, camera, s);
   ASSERT_GT(ref.stats.hit_pixels, 400u);  // the ribs around the eye fill much of the view

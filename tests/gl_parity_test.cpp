@@ -153,16 +153,19 @@ Frame check_parity(Renderer& gl, const Volume& v, const Camera& cam, const Rende
 }
 
 void check_methods(Renderer& gl, const Volume& v, const std::vector<Surface>& surfaces,
-                   const CameraParams& p, const std::string& name) {
+                   const CameraParams& p, const std::string& name,
+                   Intersect intersect = Intersect::Exact) {
   const Camera cam = make_orbit_camera(v, p);
   RenderSettings s;
   s.surfaces = surfaces;
+  s.intersect = intersect;
   s.method = Method::Baseline;
   // The paper's method: the class and sample counts then follow T alone. Certified starts
   // depend on the beam walk's float steps, which round differently on the GPU; its images are
   // checked against the GL baseline bit for bit (GlCertify).
   s.certify = false;
-  const std::string where = name + " " + std::to_string(p.width) + "px az " +
+  const std::string where = name + " " + intersect_name(intersect) + " " +
+                            std::to_string(p.width) + "px az " +
                             std::to_string(int(p.azimuth_deg)) + (p.orthographic ? " ortho" : "");
   const Frame base = check_parity(gl, v, cam, s, where + " baseline");
   s.method = Method::TwoPass;
@@ -224,8 +227,9 @@ TEST(GlParity, CtHeadSkinAndBoneMatchTheCpuReference) {
   const Volume v = load_volume(path);
   for (double iso : {-400.0, 400.0})
     for (const CameraParams& p : {view(0, 0, 128), view(120, 30, 128)})
-      check_methods(*gl, v, {{iso, {0.95f, 0.9f, 0.85f, 1}}}, p,
-                    "CT head iso " + std::to_string(int(iso)));
+      for (Intersect mode : {Intersect::Exact, Intersect::Sampled})
+        check_methods(*gl, v, {{iso, {0.95f, 0.9f, 0.85f, 1}}}, p,
+                      "CT head iso " + std::to_string(int(iso)), mode);
 }
 
 // Growth's rounds (ISOCAST_METHOD_GROW) against the CPU's: the same pixels found, in the same
@@ -240,6 +244,7 @@ TEST(GlParity, GrowthMatchesTheCpuReference) {
     s.surfaces = b.surfaces;
     s.method = Method::Baseline;
     s.certify = false;
+    s.intersect = Intersect::Sampled;  // growth marches the sampled lattice
     const Frame base = gl->render(b.volume, cam, s);
     s.method = Method::TwoPass;
     s.n = n;
@@ -349,8 +354,8 @@ TEST(GlStats, TheFastPathGivesTheSameImagesWithoutCounters) {
   EXPECT_EQ(fast.color.pixels, counted.color.pixels);
   EXPECT_EQ(fast.depth.pixels, counted.depth.pixels);
   EXPECT_EQ(fast.pixel_class.pixels, counted.pixel_class.pixels);
-  EXPECT_EQ(fast.stats.samples(), 0u);
-  EXPECT_GT(counted.stats.samples(), 0u);
+  EXPECT_EQ(fast.stats.voxel_reads(), 0u);
+  EXPECT_GT(counted.stats.voxel_reads(), 0u);
   for (int c = 0; c < kPixelClassCount; ++c)  // from the class image
     EXPECT_EQ(fast.stats.classes[c].pixels, counted.stats.classes[c].pixels);
   EXPECT_GE(fast.stats.time_ms, 0.0);

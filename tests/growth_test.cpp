@@ -28,6 +28,7 @@ Renders render_three(const Volume& v, const std::vector<Surface>& surfaces, cons
   s.surfaces = surfaces;
   s.method = Method::Baseline;
   s.certify = false;
+  s.intersect = Intersect::Sampled;  // growth marches the sampled lattice
   Renders out;
   out.base = r->render(v, cam, s);
   s.method = Method::TwoPass;

@@ -87,7 +87,7 @@ TEST(CtHead, TwoPassAtNFiveLosesUnderOnePixelInTwoThousand) {
     const Frame two = render(*ct, {s}, p, Method::TwoPass, 5);
     const Fidelity f = compare_frames(two, base, base.stats.step);
     EXPECT_LT(f.hit_miss_share(), 0.0005) << "iso " << s.value;
-    EXPECT_LT(two.stats.samples() * 3, base.stats.samples()) << "iso " << s.value;
+    EXPECT_LT(two.stats.voxel_reads() * 3, base.stats.voxel_reads()) << "iso " << s.value;
   }
 }
 

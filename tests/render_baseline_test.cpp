@@ -157,11 +157,24 @@ TEST(Baseline, SamplesAreCountedPerPixelClassAndPass) {
   const BuiltinVolume b = make_builtin("sphere", 32);
   CameraParams p;
   p.width = p.height = 40;
-  const Frame f = render(b, p);
+  RenderSettings sampled = baseline();
+  sampled.intersect = Intersect::Sampled;
+  const Frame f = render(b, p, sampled);
   EXPECT_GT(f.stats.samples(), 0u);
+  EXPECT_EQ(f.stats.reads(), 0u);
   EXPECT_EQ(f.stats.pass2.samples, 0u);  // the baseline's one pass is pass 1
   EXPECT_EQ(f.stats.classes[int(PixelClass::Traced)].pixels, 40u * 40u);
   EXPECT_EQ(f.stats.classes[int(PixelClass::Traced)].samples, f.stats.samples());
+  EXPECT_EQ(f.stats.voxel_reads(), 8 * (f.stats.samples() + f.stats.samples_shading));
+  // Exact: voxel reads and cell tests instead, by class and pass as well.
+  const Frame e = render(b, p);
+  EXPECT_EQ(e.stats.samples(), 0u);
+  EXPECT_GT(e.stats.cell_tests(), 0u);
+  EXPECT_EQ(e.stats.reads(), e.stats.voxel_reads());
+  EXPECT_EQ(e.stats.pass2.reads, 0u);
+  // 8 reads a cell tested and 24 more a hit (every hit pixel's first hit at least).
+  EXPECT_GE(e.stats.reads(), 8 * e.stats.cell_tests() + 24 * e.stats.hit_pixels);
+  EXPECT_EQ(e.stats.classes[int(PixelClass::Traced)].samples, e.stats.reads());
 }
 
 TEST(Baseline, BadSettingsAreInputErrors) {

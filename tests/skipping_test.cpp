@@ -294,7 +294,7 @@ TEST(Skipping, TakesFarFewerSamplesAndSaysSoInItsStats) {
   EXPECT_EQ(skipped.stats.skip, SkipMode::MinMax);
   EXPECT_GT(skipped.stats.skip_cells_visited, 0u);
   EXPECT_GT(skipped.stats.skip_bytes, 0u);
-  EXPECT_LT(skipped.stats.samples() * 4, plain.stats.samples());
+  EXPECT_LT(skipped.stats.voxel_reads() * 4, plain.stats.voxel_reads());
   EXPECT_EQ(to_json(skipped.stats).find("\"skip\": \"minmax\"") != std::string::npos, true);
 }
 

@@ -24,6 +24,7 @@ Pair render_pair(const BuiltinVolume& b, const CameraParams& p, int n,
   s.surfaces = surfaces.empty() ? b.surfaces : surfaces;
   s.method = Method::Baseline;
   s.certify = false;
+  s.intersect = Intersect::Sampled;  // its lattice predictions, as the paper's
   const Camera cam = make_orbit_camera(b.volume, p);
   auto r = make_cpu_renderer();
   Pair out;

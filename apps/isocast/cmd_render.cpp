@@ -31,6 +31,7 @@ struct RenderOptions {
   RenderSettings settings;
   std::string out = "isocast.png", depth, stats, classes, aux, diff;
   bool compare_baseline = false;
+  bool compare_exact = false;
   std::string n_text = kDefaultAdaptiveN ? "auto" : std::to_string(RenderSettings{}.n);
   int auto_frames = 8;
   RendererOptions backend_options;
@@ -61,6 +62,7 @@ void apply_view_file(RenderOptions& o) {
   if (!given("--no-growth")) o.settings.growth = v.growth;
   if (!given("--skip")) o.method_options.skip = skip_mode_name(v.skip);
   if (!given("--certify")) o.method_options.certify = v.certify ? "on" : "off";
+  if (!given("--intersect")) o.method_options.intersect = intersect_name(v.intersect);
 }
 
 // The settings the options give, before any volume is opened.
@@ -76,13 +78,17 @@ void parse_settings(RenderOptions& o) {
 
 // --distributed: this process is one rank of an MPI job (distributed/distributed_render.h).
 int run_distributed_render(RenderOptions& o) {
-  for (const char* option : {"--compare-baseline", "--diff", "--classes", "--aux"})
+  for (const char* option :
+       {"--compare-baseline", "--compare-exact", "--diff", "--classes", "--aux"})
     if (o.command->count(option) > 0)
       throw InputError(std::string(option) + " is not available with --distributed: no rank "
                        "holds the whole volume");
   if (o.backend == "gl")
     throw InputError("--distributed runs on the cpu backend (--backend cpu or auto)");
   parse_settings(o);
+  // The exact intersection does not split rays at brick faces yet (render_settings.cpp says
+  // so when it is asked for): the distributed default is the sampled lattice.
+  if (o.command->count("--intersect") == 0) o.settings.intersect = Intersect::Sampled;
   DistributedJob job;
   job.volume_spec = o.volume_spec;
   job.builtin_size = o.builtin_size;
@@ -108,7 +114,8 @@ int run(RenderOptions& o) {
                      std::to_string(kMaxBuiltinBrickedSize) + " with --distributed)");
   const bool compare = o.compare_baseline || !o.diff.empty();
   // Loading, the render (every frame --n auto settles over), writing, the baseline.
-  Progress progress("render", compare ? 4 : 3, 0, stderr_progress(Progress::Output::Off));
+  Progress progress("render", 3 + compare + o.compare_exact, 0,
+                    stderr_progress(Progress::Output::Off));
   progress.note("loading " + o.volume_spec);
   LoadOptions load = to_load_options(o.volume);
   load.progress = progress.files("loading " + o.volume_spec);
@@ -126,7 +133,10 @@ int run(RenderOptions& o) {
   Frame frame;
   if (o.n_text == "auto" && rs.method == Method::TwoPass) {
     progress.advance(0, "rendering " + image + " twopass, n auto: frame 1");
-    AdaptiveRenderer adaptive(*renderer);
+    // The controller also weighs the skipping baseline, unless --method asked for two-pass.
+    ControllerParams controller;
+    controller.choose_method = o.command->count("--method") == 0;
+    AdaptiveRenderer adaptive(*renderer, controller);
     int frames = 0;
     frame = adaptive.settle(opened.volume, camera, rs, o.auto_frames, nullptr, [&](const Frame& f) {
       ++frames;
@@ -134,7 +144,7 @@ int run(RenderOptions& o) {
                         " (n=" + std::to_string(f.stats.next_n) + ")",
                     double(frames) / o.auto_frames);
     });
-    rs.method = Method::TwoPass;
+    rs.method = frame.stats.method;
     rs.n = frame.stats.n;
   } else {
     rs.n = o.n_text == "auto" ? RenderSettings{}.n : parse_n(o.n_text);  // baseline: unused
@@ -155,11 +165,13 @@ int run(RenderOptions& o) {
   const std::string where =
       s.backend == Backend::Cpu ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
   progress.clear();
-  std::printf("%s: %dx%d %s n=%d, %llu samples (%.1f per pixel), %.1f ms on %s -> %s\n",
-              opened.volume.source.c_str(), s.width, s.height, method_name(s.method), s.n,
-              static_cast<unsigned long long>(s.samples()),
-              double(s.samples()) / (double(s.width) * s.height), s.time_ms, where.c_str(),
-              o.out.c_str());
+  const bool exact = s.intersect == Intersect::Exact;
+  const std::uint64_t work = exact ? s.reads() : s.samples();
+  std::printf("%s: %dx%d %s %s n=%d, %llu %s (%.1f per pixel), %.1f ms on %s -> %s\n",
+              opened.volume.source.c_str(), s.width, s.height, intersect_name(s.intersect),
+              method_name(s.method), s.n, static_cast<unsigned long long>(work),
+              exact ? "voxel reads" : "samples", double(work) / (double(s.width) * s.height),
+              s.time_ms, where.c_str(), o.out.c_str());
 
   if (compare) {
     Frame plain;
@@ -171,19 +183,32 @@ int run(RenderOptions& o) {
     std::printf(
         "fidelity vs baseline: %llu wrong pixels (%.4f%%; %llu hit/miss, %llu layer, %llu too deep, "
         "%llu colour over 2/255; max depth error %.3f steps, PSNR %s dB); speed-up %.2fx "
-        "samples, %.2fx time",
+        "voxel reads, %.2fx time",
         static_cast<unsigned long long>(f.wrong_pixels), 100 * f.wrong_share,
         static_cast<unsigned long long>(f.hit_miss_mismatch),
         static_cast<unsigned long long>(f.layer_mismatch),
         static_cast<unsigned long long>(f.depth_mismatch),
         static_cast<unsigned long long>(f.pixels_over_2), f.max_depth_error_steps,
-        std::isinf(f.psnr_db) ? "inf" : number_text(f.psnr_db).c_str(), c.plain.samples,
+        std::isinf(f.psnr_db) ? "inf" : number_text(f.psnr_db).c_str(), c.plain.reads,
         c.plain.time);
     if (c.skipping)
-      std::printf(" (over the skipping baseline %.2fx samples, %.2fx time)", c.skipping->samples,
+      std::printf(" (over the skipping baseline %.2fx voxel reads, %.2fx time)", c.skipping->reads,
                   c.skipping->time);
     std::printf("\n");
     if (!o.diff.empty()) write_png(o.diff, difference_image(frame, plain));
+  }
+  if (o.compare_exact) {
+    progress.advance(0, "rendering the exact surface, to compare");
+    s.vs_exact = compare_with_exact(*renderer, opened.volume, camera, rs, frame);
+    const Fidelity& f = *s.vs_exact;
+    progress.clear();
+    std::printf("fidelity vs the exact surface: %llu wrong pixels (%.4f%%; %llu hit/miss, %llu "
+                "layer, %llu too deep, %llu colour over 2/255)\n",
+                static_cast<unsigned long long>(f.wrong_pixels), 100 * f.wrong_share,
+                static_cast<unsigned long long>(f.hit_miss_mismatch),
+                static_cast<unsigned long long>(f.layer_mismatch),
+                static_cast<unsigned long long>(f.depth_mismatch),
+                static_cast<unsigned long long>(f.pixels_over_2));
   }
   if (!o.stats.empty()) write_text(o.stats, to_json(s) + "\n");
   return 0;
@@ -265,6 +290,9 @@ Action add_render_command(CLI::App& app) {
   c->add_option("--aux", o->aux, "Two-pass auxiliary image T as PNG");
   c->add_flag("--compare-baseline", o->compare_baseline,
               "Also render the baseline and report the fidelity");
+  c->add_flag("--compare-exact", o->compare_exact,
+              "Also render the exact surface (the exact full traversal) and report this frame's "
+              "wrong pixels against it (stats: fidelity.vs_exact)");
   c->add_option("--diff", o->diff, "Difference image against the baseline (Fig. 6 e-g)");
   c->add_flag("--distributed", o->distributed,
               "Run as one rank of an MPI job (mpirun -np P isocast render --distributed ...): "

@@ -20,6 +20,7 @@ struct SequenceCliOptions {
   VolumeOptions volume;
   std::string volume_spec = "builtin:metaballs", kind = "orbit", size = "512x512", view;
   std::string n_text = "auto", backend = "auto", csv, json, frames_dir;
+  std::string method = "auto";  // with --n auto: "auto" lets the controller take the baseline
   int builtin_size = 96, frames = 72;
   std::vector<std::string> iso;
   std::vector<double> sweep;  // iso from, to
@@ -79,6 +80,7 @@ int run(SequenceCliOptions& o) {
   opts.settings = o.settings;
   opts.compare_baseline = !o.no_compare;
   opts.n = parse_n(o.n_text);  // 0: the adaptive controller
+  opts.controller.choose_method = o.method == "auto";
   if (!o.frames_dir.empty()) std::filesystem::create_directories(o.frames_dir);
   opts.on_frame = [&](const SequenceFrame& r, const Frame& f) {
     const double s = r.stats.analysis ? r.stats.analysis->aux.s : 0;
@@ -125,6 +127,11 @@ Action add_sequence_command(CLI::App& app) {
       1024)
       ->capture_default_str();
   add_volume_options(*c, o->volume);
+  c->add_option("--method", o->method,
+                "With --n auto: auto (the controller also takes the skipping baseline where it "
+                "is cheaper) or twopass (two-pass on every frame)")
+      ->check(CLI::IsMember({"auto", "twopass"}))
+      ->capture_default_str();
   c->add_option("--kind", o->kind, "orbit, zoom, isosweep or animated")
       ->check(CLI::IsMember({"orbit", "zoom", "isosweep", "animated"}))
       ->capture_default_str();

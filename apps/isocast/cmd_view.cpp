@@ -32,6 +32,10 @@ Action add_view_command(CLI::App& app) {
   c->add_option("--skip", o->skip,
                 "Empty-space skipping: minmax or none (default: the view file's, else minmax)")
       ->check(CLI::IsMember({"minmax", "none"}));
+  c->add_option("--intersect", o->intersect,
+                "exact (the true surface of the trilinear field) or sampled (the lattice of "
+                "half-voxel steps); default: the view file's, else exact")
+      ->check(CLI::IsMember({"exact", "sampled"}));
   c->add_option("--certify", o->certify,
                 "Certified two-pass: on or off (default: the view file's, else on)")
       ->check(CLI::IsMember({"on", "off"}));

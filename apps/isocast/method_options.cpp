@@ -6,6 +6,12 @@
 namespace isocast::cli {
 
 void add_method_options(CLI::App& app, MethodOptions& o) {
+  app.add_option("--intersect", o.intersect,
+                 "How rays find the surface: exact (the true isosurface of the trilinear field, "
+                 "solved per voxel cell) or sampled (samples every --step mm, refined by "
+                 "--refine bisections, as the paper; may step over thin structures)")
+      ->check(CLI::IsMember({"exact", "sampled"}))
+      ->capture_default_str();
   app.add_option("--skip", o.skip,
                  "Empty-space skipping: minmax (the volume's min-max pyramid; the same image) "
                  "or none (every sample)")
@@ -28,7 +34,8 @@ void add_method_options(CLI::App& app, MethodOptions& o) {
 }
 
 void apply_method_options(const MethodOptions& o, RenderSettings& s) {
-  s.skip = *parse_skip_mode(o.skip);  // CLI11 checked the name
+  s.intersect = *parse_intersect(o.intersect);  // CLI11 checked the names
+  s.skip = *parse_skip_mode(o.skip);
   s.skip_voxels = o.skip_voxels == "on";
   s.certify = o.certify == "on";
   if (o.skip_cells.empty()) return;

@@ -10,13 +10,14 @@
 namespace isocast::cli {
 
 struct MethodOptions {
+  std::string intersect = intersect_name(RenderSettings{}.intersect);
   std::string skip = skip_mode_name(RenderSettings{}.skip);
   std::string skip_cells;  // "" : the library's default
   std::string skip_voxels = RenderSettings{}.skip_voxels ? "on" : "off";
   std::string certify = RenderSettings{}.certify ? "on" : "off";
 };
 
-// Adds --skip minmax|none, --skip-voxels, --skip-cells S0,S1,... and --certify on|off to `app`, writing into `options` (which must
+// Adds --intersect exact|sampled, --skip minmax|none, --skip-voxels, --skip-cells S0,S1,... and --certify on|off to `app`, writing into `options` (which must
 // outlive the parse).
 void add_method_options(CLI::App& app, MethodOptions& options);
 

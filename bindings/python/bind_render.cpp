@@ -168,6 +168,12 @@ SkipMode to_skip_mode(const py::object& v) {
   throw InputError("skip '" + name + "': expected 'minmax' or 'none'");
 }
 
+// 'exact' or 'sampled'.
+Intersect to_intersect(const std::string& name) {
+  if (const std::optional<Intersect> i = parse_intersect(name)) return *i;
+  throw InputError("intersect '" + name + "': expected 'exact' or 'sampled'");
+}
+
 py::dict fidelity_dict(const Fidelity& f) {
   py::dict d = py::module_::import("json").attr("loads")(to_json(f));
   d["psnr_db"] = f.psnr_db;  // inf rather than JSON's null, for Python's arithmetic
@@ -317,8 +323,9 @@ void bind_render(py::module_& m) {
       .def(py::init([](std::vector<Surface> surfaces, Method method, int n, int cull_footprint,
                        double step, int refine_iterations, Rgba background, bool growth,
                        const py::object& skip, std::vector<int> skip_cells, bool skip_voxels,
-                       bool certify) {
+                       bool certify, const std::string& intersect) {
              RenderSettings s;
+             s.intersect = to_intersect(intersect);
              s.surfaces = std::move(surfaces);
              s.method = method;
              s.n = n;
@@ -338,7 +345,8 @@ void bind_render(py::module_& m) {
            py::arg("step") = defaults.step, py::arg("refine_iterations") = defaults.refine_iterations,
            py::arg("background") = defaults.background, py::arg("growth") = defaults.growth,
            py::arg("skip") = skip_mode_name(defaults.skip), py::arg("skip_cells") = defaults.skip_cells,
-           py::arg("skip_voxels") = defaults.skip_voxels, py::arg("certify") = defaults.certify)
+           py::arg("skip_voxels") = defaults.skip_voxels, py::arg("certify") = defaults.certify,
+           py::arg("intersect") = intersect_name(defaults.intersect))
       .def_readwrite("surfaces", &RenderSettings::surfaces,
                      "List of Surface, front to back order "
                      "does not matter.")
@@ -367,6 +375,12 @@ void bind_render(py::module_& m) {
       .def_readwrite("skip_voxels", &RenderSettings::skip_voxels,
                      "Inside an active cell, also skip voxel cells whose 8 voxels cannot hold a "
                      "crossing (the same image).")
+      .def_property(
+          "intersect",
+          [](const RenderSettings& s) { return std::string(intersect_name(s.intersect)); },
+          [](RenderSettings& s, const std::string& v) { s.intersect = to_intersect(v); },
+          "'exact' (the true isosurface of the trilinear field, solved per voxel cell; the "
+          "default) or 'sampled' (samples every `step` mm refined by bisection, as the paper).")
       .def_readwrite("certify", &RenderSettings::certify,
                      "Two-pass: start each pixel where the pyramid proves its cell's rays empty "
                      "(the baseline's image, bit for bit); False trusts T as the paper does.");
@@ -476,6 +490,19 @@ renders concurrently from several threads, a GL renderer one render at a time.
 Raises InputError for settings that cannot be rendered (no surfaces, bad n or step, a size
 outside 1..16384).)")
       .def("render", &render, py::arg("volume"), py::arg("camera"), py::arg("settings"))
+      .def(
+          "compare_with_exact",
+          [](PyRenderer& r, const PyVolume& v, const CameraParams& p, const RenderSettings& s,
+             PyFrame& f) {
+            const PyFrame exact =
+                render(r, v, make_orbit_camera(v.volume, p), exact_reference_settings(s));
+            f.frame.stats.vs_exact = compare_frames(f.frame, exact.frame, f.frame.stats.step);
+            return fidelity_dict(*f.frame.stats.vs_exact);
+          },
+          py::arg("volume"), py::arg("camera"), py::arg("settings"), py::arg("frame"),
+          "Renders the exact surface of the view (the exact full traversal) and returns "
+          "`frame`'s fidelity against it as a dict (also in frame.stats['fidelity']"
+          "['vs_exact']): what a sampled frame steps over; 0 wrong pixels for an exact one.")
       .def("__repr__", [](const PyRenderer& r) {
         return std::string("<isocast.Renderer '") + backend_name(r.impl->backend()) + "'>";
       });
@@ -487,7 +514,12 @@ outside 1..16384).)")
       .def_readwrite("n_max", &ControllerParams::n_max)
       .def_readwrite("n_start", &ControllerParams::n_start)
       .def_readwrite("s_high", &ControllerParams::s_high)
-      .def_readwrite("s_low", &ControllerParams::s_low);
+      .def_readwrite("s_low", &ControllerParams::s_low)
+      .def_readwrite("choose_method", &ControllerParams::choose_method,
+                     "Certified frames: also take the skipping baseline where the cost model "
+                     "finds it cheaper (docs/design.md).")
+      .def_readwrite("baseline_frames", &ControllerParams::baseline_frames,
+                     "Baseline frames before two-pass is measured again.");
   py::class_<PyAdaptive>(m, "AdaptiveRenderer",
                          R"(Two-pass with the adaptive n, frame after frame (the CLI's --n auto).
 

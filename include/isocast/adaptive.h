@@ -23,6 +23,12 @@ struct ControllerParams {
   // on 24-frame sequences at 256² and 512² (docs/design.md); without growth a band 3-7x lower
   // keeps n nearer 3, where fewer thin features are lost.
   double s_high = 7.0e-4, s_low = 3.5e-4;
+  // Certified frames: also weigh the skipping baseline (every pixel's ray as pass 1 walks its
+  // texels' rays) and take it where the model finds it cheaper than two-pass at the next n;
+  // after `baseline_frames` baseline frames, two-pass is measured again (a baseline frame has
+  // no T to predict two-pass from).
+  bool choose_method = true;
+  int baseline_frames = 8;
 };
 
 // Picks frame i+1's n from frame i's T analysis and sample counts. Certified two-pass loses no
@@ -47,17 +53,32 @@ struct ControllerParams {
 // widen as n), I the inner work (about constant). Work is counted in samples, which are exact
 // on every backend; with measured pass times the same split holds. Rising one step a frame and
 // the gap between s_low and s_high keep a constant input from oscillating.
+//
+// The method (choose_method, certified frames only: an uncertified two-pass is the paper's
+// method, kept as it is): with W1 pass 1's per-ray walk work (its work without the beams' cell
+// steps, over T's texels), the skipping baseline costs about B = W1 * pixels, and two-pass at
+// the next n m costs cost(m) as above (with the beams). The next frame is the baseline when
+// B < cost(m). Small images and large surfaces, where pass 1's beams and T's share of the
+// rays cost more than the culling saves, are where the baseline wins.
 class AdaptiveController {
  public:
   explicit AdaptiveController(ControllerParams p = {});
   int n() const { return n_; }
-  // Feeds frame i's results; returns (and keeps) the n for frame i+1.
+  Method method() const { return method_; }
+  // Feeds frame i's results (T's analysis: two-pass frames only); returns (and keeps) the n
+  // for frame i+1, whose method is method().
   int update(const AuxAnalysis& analysis, const FrameStats& stats);
   int fastest_n(const FrameStats& stats) const;  // round(n*) within the bounds
+  // The model's work of two-pass at n = m, and of the skipping baseline, from a certified
+  // two-pass frame (in samples' worth, as fastest_n counts).
+  double twopass_work(const FrameStats& stats, int m) const;
+  double baseline_work(const FrameStats& stats) const;
 
  private:
   ControllerParams p_;
   int n_;
+  Method method_ = Method::TwoPass;
+  int baseline_run_ = 0;  // consecutive baseline frames
 };
 
 // Two-pass with the controller's n, frame after frame: each frame is rendered with the n chosen

@@ -29,6 +29,17 @@ Comparison compare_with_baselines(Renderer& renderer, const Volume& volume, cons
                                   const RenderSettings& settings, const Frame& frame,
                                   Frame* plain_out = nullptr);
 
+// The settings of the exact full traversal of a view rendered with `settings`: the exact
+// intersection, the baseline method, skipping (which draws it bit for bit).
+RenderSettings exact_reference_settings(const RenderSettings& settings);
+
+// Renders the exact full traversal of `frame`'s view and compares `frame` with it, the depth
+// in the frame's steps: what a sampled frame steps over, 0 for an exact one. The exact frame
+// goes to `exact_out` when given.
+Fidelity compare_with_exact(Renderer& renderer, const Volume& volume, const Camera& camera,
+                            const RenderSettings& settings, const Frame& frame,
+                            Frame* exact_out = nullptr);
+
 // The paper's Fig. 6 e-g: black where equal, colour differences amplified by `gain`, hit/miss
 // mismatches in magenta, layer mismatches in yellow, and pixels of the same surface more than a
 // step (the reference's) too deep or too near in cyan.

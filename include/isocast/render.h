@@ -50,6 +50,10 @@ struct RayPart {
 // exact method: certified two-pass with skipping, the plain ray caster's image bit for bit.
 struct RenderSettings {
   std::vector<Surface> surfaces;
+  // Exact: the true isosurface of the trilinear field, found per voxel cell; every method
+  // draws it bit for bit (certified two-pass, skipping on or off). Sampled: the lattice of
+  // `step` and `refine_iterations`, for reproducing the paper and renderers that sample.
+  Intersect intersect = Intersect::Exact;
   Method method = Method::TwoPass;
   int n = 4;  // two-pass reduction factor of the auxiliary image T
   // Texels per side that two-pass reads before culling a pixel: 2 is the paper's 2x2; 4 adds
@@ -71,8 +75,11 @@ struct RenderSettings {
   // Inside an active cell of the pyramid the walks look down to voxel cells, whose 8 voxels
   // show whether a crossing can be there at all.
   bool skip_voxels = true;
-  double step = 0;            // world mm between samples; 0: half the smallest voxel spacing
-  int refine_iterations = 6;  // bisection steps inside the crossing step
+  // Sampled intersection only: world mm between samples (0: half the smallest voxel spacing),
+  // and bisection steps inside the crossing step. (Exact keeps the step's lattice only to
+  // place T's crossings.)
+  double step = 0;
+  int refine_iterations = 6;
   Rgba background{0, 0, 0, 1};
   Shading shading;
   // Two-pass: count T's lone and tooth texels for the adaptive n (FrameStats::analysis). The GL

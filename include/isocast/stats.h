@@ -21,6 +21,14 @@ enum class SkipMode { None, MinMax };
 const char* skip_mode_name(SkipMode m);                       // "none", "minmax"
 std::optional<SkipMode> parse_skip_mode(const std::string& name);
 
+// How a ray finds the isosurface. Exact: the first root of the trilinear field in every voxel
+// cell it passes (algorithm.md §7), the true surface. Sampled: crossings between samples every
+// `step` mm, refined by bisection (the paper's and most renderers' way; steps over features
+// thinner than a step).
+enum class Intersect { Exact, Sampled };
+const char* intersect_name(Intersect i);                      // "exact", "sampled"
+std::optional<Intersect> parse_intersect(const std::string& name);
+
 enum class Backend { Cpu, Gl };
 const char* backend_name(Backend b);  // "cpu", "gl"
 
@@ -62,10 +70,11 @@ struct Fidelity {
 };
 
 // What a baseline of the same view cost, and how much less this frame did (baseline / frame).
+// Work is counted in voxel reads (FrameStats::voxel_reads), one unit for both intersections.
 struct Speedup {
-  std::uint64_t baseline_samples = 0;
+  std::uint64_t baseline_reads = 0;
   double baseline_time_ms = 0;
-  double samples = 0, time = 0;
+  double reads = 0, time = 0;
 };
 
 // A frame compared with the baselines of the same view: its fidelity against the plain
@@ -80,7 +89,10 @@ struct Comparison {
 // Volume samples (trilinear fetches) spent finding crossings, marching and refining, and the
 // time they took. Shading's gradient fetches are counted apart (FrameStats::samples_shading).
 struct PassStats {
-  std::uint64_t samples = 0;
+  std::uint64_t samples = 0;  // sampled intersection
+  // Exact intersection: voxel values read (8 per voxel cell tested, 24 more per shaded hit)
+  // and voxel cells tested.
+  std::uint64_t reads = 0, cell_tests = 0;
   // The walks' cell steps (skip_cells_visited is their sum over the passes and growth): pass 1's
   // include the beams of certified two-pass.
   std::uint64_t cells = 0;
@@ -88,6 +100,7 @@ struct PassStats {
 };
 
 struct ClassStats {
+  // The class's work: its samples, or with the exact intersection its voxel reads.
   std::uint64_t pixels = 0, samples = 0;
   friend bool operator==(const ClassStats&, const ClassStats&) = default;
 };
@@ -114,6 +127,7 @@ struct FrameStats {
   std::string backend_reason;
   std::string volume;    // the volume's source: a file or a built-in
   Method method = Method::Baseline;
+  Intersect intersect = Intersect::Exact;
   int width = 0, height = 0, n = 1, threads = 1;
   int bricks = 0;  // GL: the bricks the volume is split into (1 when unbricked); 0 on the CPU
   double step = 0;
@@ -141,11 +155,27 @@ struct FrameStats {
   std::array<std::uint64_t, kPixelClassCount> fallback_pixels{};
   double time_ms = 0;  // the whole frame, the pyramid's build included
   std::optional<AnalysisStats> analysis;
-  int next_n = 0;                 // the n an adaptive controller chose for the next frame
-  std::vector<int> auto_history;  // the n of each frame an adaptive settle rendered
+  // Certified two-pass: the cell steps of pass 1's beams (a part of pass1.cells; the rest are
+  // its rays' walks, what a baseline would take per ray).
+  std::uint64_t beam_cells = 0;
+  // What an adaptive controller chose for the next frame: the method, and n for two-pass.
+  int next_n = 0;
+  Method next_method = Method::TwoPass;
+  std::vector<int> auto_history;  // the n of each frame an adaptive settle rendered, 0: baseline
   std::optional<Comparison> comparison;
+  // Against the true surface: this frame against the exact full traversal of the same view
+  // (compare_with_exact, `--compare-exact`), whatever its intersection; 0 wrong pixels for
+  // every exact method.
+  std::optional<Fidelity> vs_exact;
 
   std::uint64_t samples() const { return pass1.samples + pass2.samples; }
+  std::uint64_t reads() const { return pass1.reads + pass2.reads; }
+  // Voxel values fetched, both intersections in one unit: the exact walk's reads, or 8 per
+  // trilinear sample (marching, refining and shading).
+  std::uint64_t voxel_reads() const {
+    return intersect == Intersect::Exact ? reads() : 8 * (samples() + samples_shading);
+  }
+  std::uint64_t cell_tests() const { return pass1.cell_tests + pass2.cell_tests; }
 };
 
 // The `--stats` JSON object: flat keys as `isocast render --stats` writes them (README).

@@ -23,6 +23,7 @@ struct SavedView {
   bool growth = RenderSettings{}.growth;    // two-pass growth (RenderSettings::growth)
   SkipMode skip = RenderSettings{}.skip;    // empty-space skipping (RenderSettings::skip)
   bool certify = RenderSettings{}.certify;  // certified two-pass (RenderSettings::certify)
+  Intersect intersect = RenderSettings{}.intersect;  // exact or sampled (RenderSettings::intersect)
 };
 
 // The view as JSON text (every key written). Colours keep their float values exactly.

@@ -56,10 +56,10 @@ Fidelity compare_frames(const Frame& test, const Frame& ref, double step) {
 
 Speedup speedup_over(const Frame& test, const Frame& baseline) {
   Speedup s;
-  s.baseline_samples = baseline.stats.samples();
+  s.baseline_reads = baseline.stats.voxel_reads();
   s.baseline_time_ms = baseline.stats.time_ms;
-  const std::uint64_t samples = test.stats.samples();
-  s.samples = samples ? double(s.baseline_samples) / double(samples) : 0.0;
+  const std::uint64_t reads = test.stats.voxel_reads();
+  s.reads = reads ? double(s.baseline_reads) / double(reads) : 0.0;
   s.time = test.stats.time_ms > 0 ? s.baseline_time_ms / test.stats.time_ms : 0.0;
   return s;
 }
@@ -90,6 +90,25 @@ Comparison compare_with_baselines(Renderer& renderer, const Volume& volume, cons
   }
   if (plain_out) *plain_out = std::move(plain);
   return c;
+}
+
+RenderSettings exact_reference_settings(const RenderSettings& settings) {
+  RenderSettings exact = settings;
+  exact.intersect = Intersect::Exact;
+  exact.method = Method::Baseline;
+  exact.skip = SkipMode::MinMax;
+  exact.analyze_aux = false;
+  exact.part.reset();
+  return exact;
+}
+
+Fidelity compare_with_exact(Renderer& renderer, const Volume& volume, const Camera& camera,
+                            const RenderSettings& settings, const Frame& frame,
+                            Frame* exact_out) {
+  Frame reference = renderer.render(volume, camera, exact_reference_settings(settings));
+  const Fidelity f = compare_frames(frame, reference, frame.stats.step);
+  if (exact_out) *exact_out = std::move(reference);
+  return f;
 }
 
 Image<Rgba8> difference_image(const Frame& test, const Frame& ref, float gain) {

@@ -29,7 +29,8 @@ static_assert(offsetof(FrameParams, skip_grid) == 320 + 32 * ISOCAST_MAX_SURFACE
 static_assert(offsetof(FrameParams, beam) == 336 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
 static_assert(offsetof(FrameParams, window) == 352 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
 static_assert(offsetof(FrameParams, region_hi) == 432 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
-static_assert(sizeof(FrameParams) == 448 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
+static_assert(offsetof(FrameParams, mode) == 448 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
+static_assert(sizeof(FrameParams) == 464 + 32 * ISOCAST_MAX_SURFACES + 16 * ISOCAST_MAX_LEVELS);
 static_assert(offsetof(AuxTexel, depth) == 0 && offsetof(AuxTexel, color) == 4);
 static_assert(offsetof(AuxTexel, header) == 8 && offsetof(AuxTexel, crossings) == 16);
 static_assert(offsetof(AuxTexel, beam) == 16 + 4 * ISOCAST_MAX_CROSSINGS);
@@ -158,6 +159,7 @@ FrameParams make_frame_params(const Volume& volume, const Camera& camera,
   p.bricks = {1, 1, 1, 0};
   p.brick_stride = {std::int32_t(held[0]), std::int32_t(held[1]), std::int32_t(held[2]), 0};
   set_part_params(p, volume, settings, h);
+  p.mode = {settings.intersect == Intersect::Exact ? 1 : 0, 0, 0, 0};
   return p;
 }
 

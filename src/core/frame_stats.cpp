@@ -46,6 +46,16 @@ std::optional<SkipMode> parse_skip_mode(const std::string& name) {
   return std::nullopt;
 }
 
+const char* intersect_name(Intersect i) {
+  return i == Intersect::Exact ? "exact" : "sampled";
+}
+
+std::optional<Intersect> parse_intersect(const std::string& name) {
+  for (Intersect i : {Intersect::Exact, Intersect::Sampled})
+    if (name == intersect_name(i)) return i;
+  return std::nullopt;
+}
+
 const char* backend_name(Backend b) {
   return b == Backend::Cpu ? "cpu" : "gl";
 }
@@ -82,6 +92,7 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   j["renderer"] = s.renderer;
   if (!s.backend_reason.empty()) j["backend_reason"] = s.backend_reason;
   j["method"] = method_name(s.method);
+  j["intersect"] = intersect_name(s.intersect);
   j["width"] = s.width;
   j["height"] = s.height;
   j["n"] = s.n;
@@ -93,6 +104,13 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   j["skip_cells_pass1"] = s.pass1.cells;
   j["samples_pass2"] = s.pass2.samples;
   j["samples_shading"] = s.samples_shading;
+  j["voxel_reads"] = s.voxel_reads();
+  j["reads"] = s.reads();
+  j["reads_pass1"] = s.pass1.reads;
+  j["reads_pass2"] = s.pass2.reads;
+  j["cell_tests"] = s.cell_tests();
+  j["cell_tests_pass1"] = s.pass1.cell_tests;
+  j["cell_tests_pass2"] = s.pass2.cell_tests;
   j["hit_pixels"] = s.hit_pixels;
   j["rescued_pixels"] = s.rescued_pixels;
   j["grown_pixels"] = s.growth.pixels;
@@ -113,6 +131,7 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   }
   const double pixels = double(s.width) * double(s.height);
   j["samples_per_pixel"] = pixels > 0 ? double(s.samples()) / pixels : 0.0;
+  j["reads_per_pixel"] = pixels > 0 ? double(s.reads()) / pixels : 0.0;
   nlohmann::ordered_json classes;
   for (int i = 0; i < kPixelClassCount; ++i)
     classes[pixel_class_name(PixelClass(i))] = {{"pixels", s.classes[i].pixels},
@@ -129,23 +148,28 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
     j["analysis_ms"] = s.analysis->cpu_ms;
     j["analysis_wait_ms"] = s.analysis->wait_ms;
   }
-  if (s.next_n > 0) j["next_n"] = s.next_n;
+  if (s.certified) j["beam_cells"] = s.beam_cells;
+  if (s.next_n > 0) {
+    j["next_n"] = s.next_n;
+    j["next_method"] = method_name(s.next_method);
+  }
   if (!s.volume.empty()) j["volume"] = s.volume;
   if (!s.auto_history.empty()) j["auto_history"] = s.auto_history;
   if (s.comparison) {
     const Comparison& c = *s.comparison;
     nlohmann::ordered_json f = fidelity_json(c.fidelity);
-    f["baseline_samples"] = c.plain.baseline_samples;
+    f["baseline_reads"] = c.plain.baseline_reads;
     f["baseline_time_ms"] = c.plain.baseline_time_ms;
-    f["speedup_samples"] = c.plain.samples;
+    f["speedup_reads"] = c.plain.reads;
     f["speedup_time"] = c.plain.time;
     if (c.skipping)
-      f["vs_skip"] = {{"baseline_samples", c.skipping->baseline_samples},
+      f["vs_skip"] = {{"baseline_reads", c.skipping->baseline_reads},
                       {"baseline_time_ms", c.skipping->baseline_time_ms},
-                      {"speedup_samples", c.skipping->samples},
+                      {"speedup_reads", c.skipping->reads},
                       {"speedup_time", c.skipping->time}};
     j["fidelity"] = f;
   }
+  if (s.vs_exact) j["fidelity"]["vs_exact"] = fidelity_json(*s.vs_exact);
   return j;
 }
 

@@ -116,8 +116,8 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
   o << "frame,iso,azimuth,zoom,n,next_n,S,lone,tooth,samples,samples_pass1,samples_pass2,"
        "time_ms,time_pass1_ms,time_pass2_ms,time_growth_ms,grown_hits,analysis_ms,analysis_wait_ms,"
        "wrong_pixels,hit_miss,layer_mismatch,depth_mismatch,"
-       "psnr_db,baseline_samples,baseline_time_ms,skip_baseline_samples,skip_baseline_time_ms,"
-       "skip_build_ms,skip_cells_visited\n";
+       "psnr_db,baseline_reads,baseline_time_ms,skip_baseline_reads,skip_baseline_time_ms,"
+       "skip_build_ms,skip_cells_visited,intersect,method,voxel_reads\n";
   for (const auto& f : frames) {
     const FrameStats& s = f.stats;
     const AnalysisStats a = s.analysis.value_or(AnalysisStats{});
@@ -130,10 +130,11 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
       << c.fidelity.wrong_pixels << "," << c.fidelity.hit_miss_mismatch << ","
       << c.fidelity.layer_mismatch << "," << c.fidelity.depth_mismatch << ","
       << (std::isinf(c.fidelity.psnr_db) ? 999.0 : c.fidelity.psnr_db) << ","
-      << c.plain.baseline_samples << "," << c.plain.baseline_time_ms << ","
-      << (c.skipping ? c.skipping->baseline_samples : 0) << ","
+      << c.plain.baseline_reads << "," << c.plain.baseline_time_ms << ","
+      << (c.skipping ? c.skipping->baseline_reads : 0) << ","
       << (c.skipping ? c.skipping->baseline_time_ms : 0) << "," << s.skip_build_ms << ","
-      << s.skip_cells_visited << "\n";
+      << s.skip_cells_visited << "," << intersect_name(s.intersect) << ","
+      << method_name(s.method) << "," << s.voxel_reads() << "\n";
   }
   return o.str();
 }

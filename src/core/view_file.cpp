@@ -157,6 +157,7 @@ std::string view_to_json(const SavedView& v) {
   j["growth"] = v.growth;
   j["skip"] = skip_mode_name(v.skip);
   j["certify"] = v.certify;
+  j["intersect"] = intersect_name(v.intersect);
   return j.dump(2) + "\n";
 }
 
@@ -212,6 +213,12 @@ SavedView view_from_json(const std::string& text, const std::string& origin) {
   else
     r.fail("skip", "'" + skip + "': expected minmax or none");
   r.boolean("certify", v.certify);
+  std::string intersect = intersect_name(v.intersect);
+  r.string("intersect", intersect);
+  if (const std::optional<Intersect> i = parse_intersect(intersect))
+    v.intersect = *i;
+  else
+    r.fail("intersect", "'" + intersect + "': expected exact or sampled");
   r.reject_unknown();
   return v;
 }

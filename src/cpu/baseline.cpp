@@ -1,5 +1,5 @@
-// The baseline (algorithm.md §1, the paper's reference [5]): every pixel marches its ray from
-// the box entry on the lattice t_in + k*h. What every speed-up is measured against.
+// The baseline (algorithm.md §1, the paper's reference [5]): every pixel traces its ray from
+// the box entry: the exact walk of its voxel cells, or the march on the lattice t_in + k*h. What every speed-up is measured against.
 #include <chrono>
 
 #include "cpu/methods.h"
@@ -17,14 +17,16 @@ template <class T>
     for (int x = x0; x < x1; ++x) {
       k.reset_result();
       k.make_ray(x, y);
-      k.march_all();
+      k.trace_all();
       store_result(frame, x, y, k, PixelClass::Traced);
       c.samples_pass1 += k.g_samples;
+      c.reads_pass1 += k.g_reads;
+      c.tests_pass1 += k.g_tests;
       c.shading += k.g_shading;
       c.cells += k.g_cells;
       c.cells_pass1 += k.g_cells;
       c.class_pixels[int(PixelClass::Traced)]++;
-      c.class_samples[int(PixelClass::Traced)] += k.g_samples;
+      c.class_samples[int(PixelClass::Traced)] += k.g_samples + k.g_reads;
     }
 }
 

@@ -55,6 +55,7 @@ class CpuRenderer final : public Renderer {
     s.renderer = "cpu reference";
     s.volume = volume.source;
     s.method = settings.method;
+    s.intersect = settings.intersect;
     s.width = camera.width;
     s.height = camera.height;
     s.n = twopass ? settings.n : 1;
@@ -63,8 +64,13 @@ class CpuRenderer final : public Renderer {
     for (const auto& c : counters) {
       s.pass1.samples += c.samples_pass1;
       s.pass2.samples += c.samples_pass2;
+      s.pass1.reads += c.reads_pass1;
+      s.pass2.reads += c.reads_pass2;
+      s.pass1.cell_tests += c.tests_pass1;
+      s.pass2.cell_tests += c.tests_pass2;
       s.samples_shading += c.shading;
       s.skip_cells_visited += c.cells;
+      s.beam_cells += c.beam_cells;
       s.pass1.cells += c.cells_pass1;
       s.rescued_pixels += c.rescued;
       s.certified_pixels += c.certified;

@@ -71,6 +71,9 @@ class RayKernel : public RayLattice {
  private:
   float sample_volume(vec3 p) const { return sampler_.sample(p); }
   vec2 voxel_range(ivec3 c) const { return sampler_.corner_range(c.x, c.y, c.z); }
+  float e_v[8];  // kernel_exact.glsl's voxel cell
+  void load_cell(ivec3 c) { sampler_.cell_voxels(c.x, c.y, c.z, e_v); }
+  float voxel(ivec3 v) const { return sampler_.voxel(v.x, v.y, v.z); }
   const cpu::Sampler<Voxel>& sampler_;
   const AuxTexel* aux;
   const uint* pyr;  // the min-max pyramid's words, when skipping
@@ -79,6 +82,7 @@ class RayKernel : public RayLattice {
 #include "shaders/kernel_ray.glsl"
 #include "shaders/kernel_walk.glsl"
 #include "shaders/kernel_march.glsl"
+#include "shaders/kernel_exact.glsl"
 #include "shaders/kernel_beam.glsl"
 #include "shaders/kernel_twopass.glsl"
 };

@@ -50,6 +50,26 @@ class Sampler {
     return {lo, hi};
   }
 
+  // Voxel cell (i, j, k)'s 8 voxels in the whole volume's index space (bit 0 x, bit 1 y, bit 2
+  // z), the far ones clamped as sample() clamps them: the exact intersection's reads.
+  void cell_voxels(int i, int j, int k, float* v) const {
+    const std::size_t di = i + 1 < ex_ ? 1 : 0;
+    const std::size_t dj = j + 1 < ey_ ? sy_ : 0;
+    const std::size_t dk = k + 1 < ez_ ? sz_ : 0;
+    const T* c =
+        data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+    v[0] = float(c[0]), v[1] = float(c[di]), v[2] = float(c[dj]), v[3] = float(c[dj + di]);
+    v[4] = float(c[dk]), v[5] = float(c[dk + di]), v[6] = float(c[dk + dj]);
+    v[7] = float(c[dk + dj + di]);
+  }
+
+  // One voxel, its whole-volume index clamped to the voxels held.
+  float voxel(int i, int j, int k) const {
+    const int ox = ex_ - nx_, oy = ey_ - ny_, oz = ez_ - nz_;
+    i = std::clamp(i, ox, ex_ - 1), j = std::clamp(j, oy, ey_ - 1), k = std::clamp(k, oz, ez_ - 1);
+    return float(data_[std::size_t(k - oz) * sz_ + std::size_t(j - oy) * sy_ + std::size_t(i - ox)]);
+  }
+
   // Voxel centres sit at integer coordinates; positions are clamped to [0, n-1] per axis. A
   // brick reads the voxels it holds: its ghost voxels cover every sample of its part
   // (part_voxels; validate_settings refuses a brick that lacks them), so a whole volume and a

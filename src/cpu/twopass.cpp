@@ -55,15 +55,21 @@ template <class T>
     for (int i = i0; i < i1; ++i) {
       k.reset_result();
       k.make_ray(double(n) * i, double(n) * j);
-      k.march_all();
+      k.trace_all();
       AuxTexel& t = aux.at(i, j);
       t = k.make_texel();
       if (!aux.premultiplied.empty())
         aux.premultiplied[std::size_t(j) * aux.width + i] = {k.g_acc.r, k.g_acc.g, k.g_acc.b,
                                                             k.g_acc.a};
       // The beam of the cell this texel starts, when it has pixels.
-      if (certify && n * i < width && n * j < height) t.beam = k.beam_depth(i, j);
+      if (certify && n * i < width && n * j < height) {
+        const auto walked = k.g_cells;
+        t.beam = k.beam_depth(i, j);
+        c.beam_cells += k.g_cells - walked;
+      }
       c.samples_pass1 += k.g_samples;
+      c.reads_pass1 += k.g_reads;
+      c.tests_pass1 += k.g_tests;
       c.shading += k.g_shading;
       c.cells += k.g_cells;
       c.cells_pass1 += k.g_cells;
@@ -124,9 +130,11 @@ template <class T>
           // A hit no texel of its cell saw: the grid is coarser than this surface.
           c.rescued += k.c_class == ISOCAST_CLASS_CULLED && k.g_layer >= 0;
           c.samples_pass2 += k.g_samples;
+          c.reads_pass2 += k.g_reads;
+          c.tests_pass2 += k.g_tests;
           c.shading += k.g_shading;
-      c.cells += k.g_cells;
-          c.class_samples[cls] += k.g_samples;
+          c.cells += k.g_cells;
+          c.class_samples[cls] += k.g_samples + k.g_reads;  // one is 0 (ClassStats)
         }
     }
 }
@@ -238,7 +246,8 @@ void render_twopass(const Volume& volume, const FrameSetup& setup, const RenderS
   });
   read_back_aux(aux, frame);
   // Pass-1 rays are the Traced class's samples.
-  for (auto& c : counters) c.class_samples[int(PixelClass::Traced)] += c.samples_pass1;
+  for (auto& c : counters)
+    c.class_samples[int(PixelClass::Traced)] += c.samples_pass1 + c.reads_pass1;
   if (aux_out) *aux_out = std::move(aux);
 }
 

@@ -175,6 +175,8 @@ class GlRenderer final : public Renderer {
     job.grow = runs_growth(settings);
     job.analyze = job.twopass && settings.analyze_aux;
     job.stats = options_.count_samples;
+    // The exact intersection reads voxels (texelFetch), never the texture unit's filter.
+    job.filtered = options_.hardware_filtering && settings.intersect == Intersect::Sampled;
     job.width = camera.width;
     job.height = camera.height;
     context_->make_current();
@@ -184,7 +186,7 @@ class GlRenderer final : public Renderer {
     } release{*context_};
     const gl::VolumeTexture& vt = texture_for(volume);
     job.params = make_frame_params(volume, camera, settings,
-                                   options_.hardware_filtering ? vt.value_scale() : 1.0);
+                                   job.filtered ? vt.value_scale() : 1.0);
     const std::array<int, 3>& grid = vt.brick_grid();
     const std::array<int, 3>& stride = vt.brick_stride();
     job.params.bricks = {grid[0], grid[1], grid[2], 0};
@@ -215,6 +217,7 @@ class GlRenderer final : public Renderer {
     FrameStats& s = frame.stats;
     s.backend = Backend::Gl;
     s.method = settings.method;
+    s.intersect = settings.intersect;
     s.renderer = renderer_;
     s.volume = volume.source;
     s.width = job.width;
@@ -280,7 +283,8 @@ class GlRenderer final : public Renderer {
       st.upload_ms = ms_since(t0);
     }
     set_skip_params(params, *pyramid, settings);
-    if (options_.hardware_filtering) params.skip.w |= ISOCAST_SKIP_FILTERED;
+    if (options_.hardware_filtering && settings.intersect == Intersect::Sampled)
+      params.skip.w |= ISOCAST_SKIP_FILTERED;
     glBindBufferBase(GL_SHADER_STORAGE_BUFFER, ISOCAST_BIND_PYRAMID, volume_.pyramid);
     st.bytes = pyramid->bytes();
     return st;
@@ -290,7 +294,7 @@ class GlRenderer final : public Renderer {
   struct Job {
     const RenderSettings* settings = nullptr;
     FrameParams params;
-    bool twopass = false, grow = false, analyze = false, stats = false;
+    bool twopass = false, grow = false, analyze = false, stats = false, filtered = false;
     int width = 0, height = 0, aux_width = 0, aux_height = 0;
     GLuint pass1 = 0, pass2 = 0, grow_list = 0, grow_march = 0;  // programs
   };
@@ -304,7 +308,7 @@ class GlRenderer final : public Renderer {
       const std::uint32_t zero = 0;
       glClearNamedBufferData(counters_, GL_R32UI, GL_RED_INTEGER, GL_UNSIGNED_INT, &zero);
     }
-    const bool hw = options_.hardware_filtering;
+    const bool hw = job.filtered;
     glBindBufferBase(GL_UNIFORM_BUFFER, ISOCAST_BIND_FRAME, params_);
     glBindTextureUnit(ISOCAST_UNIT_VOLUME, hw ? vt.filtered() : vt.exact());
     if (vt.brick_count() > 1)
@@ -451,6 +455,11 @@ class GlRenderer final : public Renderer {
     s.samples_shading = counter(ISOCAST_COUNTER_SHADING);
     s.skip_cells_visited = counter(ISOCAST_COUNTER_CELLS);
     s.pass1.cells = counter(ISOCAST_COUNTER_CELLS_PASS1);
+    s.pass1.reads = counter(ISOCAST_COUNTER_READS_PASS1);
+    s.beam_cells = counter(ISOCAST_COUNTER_BEAM_CELLS);
+    s.pass2.reads = counter(ISOCAST_COUNTER_READS) - s.pass1.reads;
+    s.pass1.cell_tests = counter(ISOCAST_COUNTER_TESTS_PASS1);
+    s.pass2.cell_tests = counter(ISOCAST_COUNTER_TESTS) - s.pass1.cell_tests;
     s.certified_pixels = counter(ISOCAST_COUNTER_CERTIFIED);
     s.corrected_pixels = counter(ISOCAST_COUNTER_CORRECTED);
     for (int c = 0; c < kPixelClassCount; ++c)
@@ -459,7 +468,8 @@ class GlRenderer final : public Renderer {
     for (int c = 0; c < kPixelClassCount; ++c)
       s.classes[c].samples = counter(ISOCAST_COUNTER_CLASS_SAMPLES + c);
     // Two-pass's pass-1 rays are the Traced class's samples, as on the CPU.
-    if (s.method == Method::TwoPass) s.classes[int(PixelClass::Traced)].samples += s.pass1.samples;
+    if (s.method == Method::TwoPass)
+      s.classes[int(PixelClass::Traced)].samples += s.pass1.samples + s.pass1.reads;
   }
 
   // The volume's texture, kept while the volume lives (keyed by its cache's identity) and
@@ -487,7 +497,7 @@ class GlRenderer final : public Renderer {
     if (k == Kernel::Pass1) defines.push_back("ISOCAST_RECORD_CROSSINGS 1");
     if (k == Kernel::Pass2 && job.grow) defines.push_back("ISOCAST_GROWTH 1");
     if (job.stats) defines.push_back("ISOCAST_STATS 1");
-    if (options_.hardware_filtering)
+    if (job.filtered)
       defines.push_back("ISOCAST_HW_LINEAR 1");
     else if (vt.fetch() == gl::VolumeTexture::Fetch::UInt)
       defines.push_back("ISOCAST_VOLUME_UINT 1");
@@ -501,7 +511,8 @@ class GlRenderer final : public Renderer {
       std::vector<std::string> files = {"shim.h",          "contract.h",       "gl_volume.glsl",
                                         "kernel_lattice.glsl", "kernel_pixel.glsl", "kernel_ray.glsl",
                                         "kernel_walk.glsl",
-                                        "kernel_march.glsl",   "kernel_beam.glsl"};
+                                        "kernel_march.glsl",   "kernel_exact.glsl",
+                                        "kernel_beam.glsl"};
       if (k == Kernel::Pass2) files.push_back("kernel_twopass.glsl");
       files.push_back("raycast.comp");
       it = programs_.emplace(key, gl::ShaderProgram::compute(defines, files)).first;

@@ -34,11 +34,12 @@ std::string rows_csv(const Results& r) {
   std::ostringstream o;
   o.precision(10);
   o << "model,paper,backend,renderer,view,width,height,method,n,auto_history,reps,min_ms,"
-       "median_ms,pass1_ms,pass2_ms,samples,samples_pass1,samples_pass2,samples_shading";
+       "median_ms,pass1_ms,pass2_ms,intersect,samples,samples_pass1,samples_pass2,samples_shading,"
+       "reads,reads_pass1,reads_pass2,cell_tests,voxel_reads";
   for (PixelClass c : kClasses) o << ",pixels_" << pixel_class_name(c);
   for (PixelClass c : kClasses) o << ",samples_" << pixel_class_name(c);
-  o << ",hit_pixels,covered_pixels,limit_samples,efficiency,accel_time,accel_time_median,"
-       "accel_samples,skip_accel_time,skip_accel_samples,wrong_pixels,hit_miss,hit_miss_share,layer_mismatch,max_depth_steps,mean_depth_steps,"
+  o << ",hit_pixels,covered_pixels,limit_reads,efficiency,accel_time,accel_time_median,"
+       "accel_reads,skip_accel_time,skip_accel_reads,wrong_pixels,hit_miss,hit_miss_share,layer_mismatch,max_depth_steps,mean_depth_steps,"
        "max_color_error,mean_color_error,psnr_db,share_over_2,aux_s\n";
   for (const Row& x : r.rows) {
     const FrameStats& s = x.stats;
@@ -47,13 +48,15 @@ std::string rows_csv(const Results& r) {
       << csv_text(x.renderer) << "," << csv_text(x.view) << "," << x.width << "," << x.height << ","
       << x.method << "," << x.n << "," << history_text(x.auto_history) << "," << x.time.ms.size()
       << "," << x.time.min_ms << "," << x.time.median_ms << "," << s.pass1.time_ms << ","
-      << s.pass2.time_ms << "," << s.samples() << "," << s.pass1.samples << "," << s.pass2.samples
-      << "," << s.samples_shading;
+      << s.pass2.time_ms << "," << intersect_name(s.intersect) << "," << s.samples() << ","
+      << s.pass1.samples << "," << s.pass2.samples << "," << s.samples_shading << "," << s.reads()
+      << "," << s.pass1.reads << "," << s.pass2.reads << "," << s.cell_tests() << ","
+      << s.voxel_reads();
     for (PixelClass c : kClasses) o << "," << s.classes[int(c)].pixels;
     for (PixelClass c : kClasses) o << "," << s.classes[int(c)].samples;
-    o << "," << s.hit_pixels << "," << x.covered_pixels << "," << x.limit_samples << ","
-      << x.efficiency << "," << x.accel_time << "," << x.accel_time_median << "," << x.accel_samples
-      << "," << x.skip_accel_time << "," << x.skip_accel_samples << "," << f.wrong_pixels << ","
+    o << "," << s.hit_pixels << "," << x.covered_pixels << "," << x.limit_reads << ","
+      << x.efficiency << "," << x.accel_time << "," << x.accel_time_median << "," << x.accel_reads
+      << "," << x.skip_accel_time << "," << x.skip_accel_reads << "," << f.wrong_pixels << ","
       << f.hit_miss_mismatch << "," << f.hit_miss_share() << "," << f.layer_mismatch << ","
       << f.max_depth_error_steps << "," << f.mean_depth_error_steps << "," << f.max_color_error
       << "," << f.mean_color_error << ","
@@ -67,13 +70,13 @@ std::string scaling_csv(const Results& r) {
   std::ostringstream o;
   o.precision(10);
   o << "axis,model,backend,width,height,dim_x,dim_y,dim_z,voxels,n,covered_pixels,baseline_ms,"
-       "twopass_ms,baseline_samples,twopass_samples,pass1_samples,pass2_samples,hit_miss\n";
+       "twopass_ms,baseline_reads,twopass_reads,pass1_reads,pass2_reads,hit_miss\n";
   for (const ScalingRow& x : r.scaling)
     o << x.axis << "," << csv_text(x.model) << "," << x.backend << "," << x.width << "," << x.height
       << "," << x.dims[0] << "," << x.dims[1] << "," << x.dims[2] << ","
       << x.dims[0] * x.dims[1] * x.dims[2] << "," << x.n << "," << x.covered_pixels << ","
-      << x.baseline_ms << "," << x.twopass_ms << "," << x.baseline_samples << ","
-      << x.twopass_samples << "," << x.pass1_samples << "," << x.pass2_samples << "," << x.hit_miss
+      << x.baseline_ms << "," << x.twopass_ms << "," << x.baseline_reads << ","
+      << x.twopass_reads << "," << x.pass1_reads << "," << x.pass2_reads << "," << x.hit_miss
       << "\n";
   return o.str();
 }
@@ -118,13 +121,13 @@ std::string results_json(const Results& r) {
     e["time_ms"] = {{"all", x.time.ms}, {"min", x.time.min_ms}, {"median", x.time.median_ms}};
     e["stats"] = stats_json(x.stats);
     e["covered_pixels"] = x.covered_pixels;
-    e["limit_samples"] = x.limit_samples;
+    e["limit_reads"] = x.limit_reads;
     e["efficiency"] = x.efficiency;
     e["accel_time"] = x.accel_time;
     e["accel_time_median"] = x.accel_time_median;
-    e["accel_samples"] = x.accel_samples;
+    e["accel_reads"] = x.accel_reads;
     e["skip_accel_time"] = x.skip_accel_time;
-    e["skip_accel_samples"] = x.skip_accel_samples;
+    e["skip_accel_reads"] = x.skip_accel_reads;
     e["fidelity"] = fidelity_json(x.fidelity);
     j["rows"].push_back(e);
   }
@@ -140,10 +143,10 @@ std::string results_json(const Results& r) {
                             {"covered_pixels", x.covered_pixels},
                             {"baseline_ms", x.baseline_ms},
                             {"twopass_ms", x.twopass_ms},
-                            {"baseline_samples", x.baseline_samples},
-                            {"twopass_samples", x.twopass_samples},
-                            {"pass1_samples", x.pass1_samples},
-                            {"pass2_samples", x.pass2_samples},
+                            {"baseline_reads", x.baseline_reads},
+                            {"twopass_reads", x.twopass_reads},
+                            {"pass1_reads", x.pass1_reads},
+                            {"pass2_reads", x.pass2_reads},
                             {"hit_miss", x.hit_miss}});
   j["peers"] = nlohmann::ordered_json::array();
   for (const PeerRow& x : r.peers) {
@@ -175,6 +178,9 @@ std::string results_json(const Results& r) {
                             {"mean_auto_over_skipping", t.mean_auto_over_skipping},
                             {"mean_skipping_accel", t.mean_skipping_accel},
                             {"certified_wrong_pixels", t.certified_wrong_pixels},
+                            {"exact_over_sampled_auto", t.exact_over_sampled_auto},
+                            {"exact_over_sampled_baseline", t.exact_over_sampled_baseline},
+                            {"exact_slower", t.exact_slower},
                             {"vtk", t.vtk}});
   j["sheets"] = r.sheets;
   return j.dump(2) + "\n";

@@ -1,5 +1,6 @@
 // The Markdown tables: the paper's Table 1 (acceleration against n, one row per model) with the
-// fidelity beside it, per backend and image size; samples; auto and efficiency; the targets;
+// fidelity beside it, per backend and image size; voxel reads; auto and efficiency; exact
+// against sampled; the targets;
 // scaling; peers. Per model and n a cell is the mean over the views (fidelity: the worst view).
 #include <algorithm>
 #include <cmath>
@@ -145,6 +146,64 @@ double model_mean(const Group& g, const std::string& key, F f, int* models = nul
   return k ? sum / k : 0;
 }
 
+// Exact against sampled, per model: times, voxel reads per pixel, and what sampling gets wrong
+// against the exact image (the reference of every row).
+void exact_table(std::ostringstream& o, const Group& g) {
+  const auto& first = g.cells.at(g.models.front());
+  if (!first.count("sampled baseline")) return;
+  const bool has_auto = first.count("auto") && first.count("sampled auto");
+  o << "**Exact against sampled** (backend " << g.backend << ", " << g.size << ", views "
+    << views_of(g)
+    << "; ms the fastest repetition, reads/px the voxel values fetched per pixel, a sample "
+       "counting 8; wrong px against the exact image)\n\n"
+       "| model | sampled baseline ms | reads/px | wrong px (missed / too deep) | exact baseline ms "
+       "| reads/px | exact skipping ms |";
+  if (has_auto)
+    o << " sampled auto ms | reads/px | exact auto ms | reads/px | sampled auto / exact auto | "
+         "sampled baseline / exact auto | exact skipping / exact auto |";
+  o << "\n|---|---|---|---|---|---|---|" << (has_auto ? "---|---|---|---|---|---|---|" : "")
+    << "\n";
+  auto ms = [](const std::vector<const Row*>& rows) {
+    return mean(rows, [](const Row& x) { return x.time.min_ms; });
+  };
+  auto rpp = [](const std::vector<const Row*>& rows) {
+    return fmt("%.1f", mean(rows, [](const Row& x) {
+                 return double(x.stats.voxel_reads()) / (double(x.width) * x.height);
+               }));
+  };
+  double sums[3] = {0, 0, 0};
+  for (const std::string& m : g.models) {
+    const auto& c = g.cells.at(m);
+    const auto& sb = c.at("sampled baseline");
+    const auto& eb = c.at("baseline");
+    o << "| " << m << " | " << fmt("%.1f", ms(sb)) << " | " << rpp(sb) << " | "
+      << fmt("%.0f", worst(sb, [](const Row& x) { return double(x.fidelity.wrong_pixels); }))
+      << " ("
+      << fmt("%.0f", worst(sb, [](const Row& x) { return double(x.fidelity.hit_miss_mismatch); }))
+      << " / "
+      << fmt("%.0f", worst(sb, [](const Row& x) { return double(x.fidelity.depth_mismatch); }))
+      << ") | " << fmt("%.1f", ms(eb)) << " | " << rpp(eb) << " | "
+      << fmt("%.1f", ms(c.at("skipping"))) << " |";
+    if (has_auto) {
+      const auto& sa = c.at("sampled auto");
+      const auto& ea = c.at("auto");
+      const double a = ms(ea);
+      const double r[3] = {ms(sa) / a, ms(sb) / a, ms(c.at("skipping")) / a};
+      for (int i = 0; i < 3; ++i) sums[i] += r[i];
+      o << " " << fmt("%.1f", ms(sa)) << " | " << rpp(sa) << " | " << fmt("%.1f", a) << " | "
+        << rpp(ea) << " | " << fmt("%.2f", r[0]) << " | " << fmt("%.2f", r[1]) << " | "
+        << fmt("%.2f", r[2]) << " |";
+    }
+    o << "\n";
+  }
+  if (has_auto) {
+    const double k = double(g.models.size());
+    o << "| **mean** | | | | | | | | | | | **" << fmt("%.2f", sums[0] / k) << "** | **"
+      << fmt("%.2f", sums[1] / k) << "** | **" << fmt("%.2f", sums[2] / k) << "** |\n";
+  }
+  o << "\n";
+}
+
 }  // namespace
 
 std::vector<Targets> targets(const Results& r) {
@@ -172,9 +231,26 @@ std::vector<Targets> targets(const Results& r) {
     t.mean_auto_over_skipping =
         model_mean(g, "auto", [](const Row& x) { return x.skip_accel_time; });
     t.mean_skipping_accel = model_mean(g, "skipping", [](const Row& x) { return x.accel_time; });
+    auto ratio_to_auto = [&](const std::string& key) {
+      double sum = 0;
+      int k = 0;
+      for (const std::string& m : g.models) {
+        const auto& c = g.cells.at(m);
+        if (!c.count(key) || !c.count("auto")) continue;
+        const double a = mean(c.at("auto"), [](const Row& x) { return x.time.min_ms; });
+        const double b = mean(c.at(key), [](const Row& x) { return x.time.min_ms; });
+        if (a <= 0) continue;
+        sum += b / a;
+        ++k;
+        if (key == "sampled auto" && b < a) t.exact_slower += (t.exact_slower.empty() ? "" : ", ") + m;
+      }
+      return k ? sum / k : 0;
+    };
+    t.exact_over_sampled_auto = ratio_to_auto("sampled auto");
+    t.exact_over_sampled_baseline = ratio_to_auto("sampled baseline");
     for (const auto& [model, cells] : g.cells)
       for (const auto& [key, rows] : cells)
-        if (key != "paper")
+        if (key != "paper" && key.rfind("sampled", 0) != 0)
           for (const Row* x : rows)
             t.certified_wrong_pixels = std::max(t.certified_wrong_pixels, x->fidelity.wrong_pixels);
     // VTK: our auto against VTK's ray cast isosurface at the peer's size, on every model.
@@ -231,14 +307,16 @@ std::string table1_markdown(const Results& r) {
         mean_cell(&Row::skip_accel_time),
         true, false);
     n_table(
-        o, g, "**Acceleration in samples** (plain baseline / this, volume samples; " + where + ")",
-        mean_cell(&Row::accel_samples),
+        o, g,
+        "**Acceleration in voxel reads** (plain baseline / this, voxel values fetched, a sample "
+        "counting 8; " + where + ")",
+        mean_cell(&Row::accel_reads),
         true);
     const bool has_auto = g.cells.at(g.models.front()).count("auto") > 0;
     o << "**Per model** (" << where
       << "): baseline cost, the adaptive n, fidelity, efficiency against the limit "
-         "(samples / (covered pixels x (1 + refinement steps)))\n\n"
-         "| model | baseline ms (min / median) | baseline samples/px | auto n | auto ms (min / "
+         "(voxel reads / (covered pixels x 32): a cell's 8 voxels and the gradient's 24)\n\n"
+         "| model | baseline ms (min / median) | baseline reads/px | auto n | auto ms (min / "
          "median) | auto speed-up time (median) | wrong px | hit/miss px | layer px | max depth steps | "
          "PSNR dB | efficiency baseline | efficiency auto | best fixed n (speed-up) |\n"
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -256,7 +334,8 @@ std::string table1_markdown(const Results& r) {
       const double px = double(base.front()->width) * base.front()->height;
       o << "| " << m << " | " << fmt("%.1f", mean(base, [](const Row& x) { return x.time.min_ms; }))
         << " / " << fmt("%.1f", mean(base, [](const Row& x) { return x.time.median_ms; })) << " | "
-        << fmt("%.1f", mean(base, [&](const Row& x) { return double(x.stats.samples()) / px; }))
+        << fmt("%.1f",
+               mean(base, [&](const Row& x) { return double(x.stats.voxel_reads()) / px; }))
         << " | ";
       if (has_auto) {
         const auto& a = c.at("auto");
@@ -287,6 +366,7 @@ std::string table1_markdown(const Results& r) {
     }
     o << "\n";
   }
+  for (const Group& g : groups(r)) exact_table(o, g);
   for (const Targets& t : targets(r))
     o << "**Targets** (" << t.backend << ", " << t.size << "): two-pass auto "
       << fmt("%.2f", t.mean_auto_accel) << "x faster than the baseline on average over " << t.models
@@ -298,7 +378,14 @@ std::string table1_markdown(const Results& r) {
       << "every exact configuration (all but the paper's method): at most "
       << t.certified_wrong_pixels << " (target 0: "
       << (t.certified_wrong_pixels == 0 ? "met" : "not met")
-      << "); faster than VTK's isosurface ray casting on every model: " << t.vtk << ".\n\n";
+      << "); faster than VTK's isosurface ray casting on every model: " << t.vtk
+      << ". Exact against sampled: exact auto " << fmt("%.2f", t.exact_over_sampled_auto)
+      << "x faster than sampled auto on average (target 1.3x and never slower: "
+      << (t.exact_over_sampled_auto >= 1.3 && t.exact_slower.empty() ? "met" : "not met")
+      << (t.exact_slower.empty() ? "" : "; slower on " + t.exact_slower) << "), "
+      << fmt("%.2f", t.exact_over_sampled_baseline)
+      << "x faster than the sampled plain baseline, the paper's reference (target 6x: "
+      << (t.exact_over_sampled_baseline >= 6 ? "met" : "not met") << ").\n\n";
   return o.str();
 }
 
@@ -314,24 +401,24 @@ std::string scaling_markdown(const Results& r) {
     o << "**Scaling with " << (std::string(axis) == "image" ? "image size" : "volume size")
       << "** (" << first.model << ", backend " << first.backend << ", two-pass n = " << first.n
       << "; growth is against the first row)\n\n"
-      << "| image | volume | covered px | baseline ms | baseline samples | two-pass ms | "
-         "two-pass samples (pass 1 + pass 2) | two-pass samples / covered px | growth: "
-         "covered px | voxels | baseline ms | two-pass ms | two-pass samples | hit/miss px |\n"
+      << "| image | volume | covered px | baseline ms | baseline reads | two-pass ms | "
+         "two-pass reads (pass 1 + pass 2) | two-pass reads / covered px | growth: "
+         "covered px | voxels | baseline ms | two-pass ms | two-pass reads | hit/miss px |\n"
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     const double v0 = double(first.dims[0]) * first.dims[1] * first.dims[2];
     for (const ScalingRow* x : rows) {
       const double vox = double(x->dims[0]) * x->dims[1] * x->dims[2];
       o << "| " << size_text(x->width, x->height) << " | " << x->dims[0] << "x" << x->dims[1] << "x"
         << x->dims[2] << " | " << x->covered_pixels << " | " << fmt("%.1f", x->baseline_ms) << " | "
-        << x->baseline_samples << " | " << fmt("%.1f", x->twopass_ms) << " | " << x->twopass_samples
-        << " (" << x->pass1_samples << " + " << x->pass2_samples << ") | "
-        << fmt("%.1f", x->covered_pixels ? double(x->twopass_samples) / x->covered_pixels : 0)
+        << x->baseline_reads << " | " << fmt("%.1f", x->twopass_ms) << " | " << x->twopass_reads
+        << " (" << x->pass1_reads << " + " << x->pass2_reads << ") | "
+        << fmt("%.1f", x->covered_pixels ? double(x->twopass_reads) / x->covered_pixels : 0)
         << " | "
         << fmt("%.2f", double(x->covered_pixels) / std::max<double>(1, first.covered_pixels))
         << " | " << fmt("%.2f", vox / v0) << " | "
         << fmt("%.2f", x->baseline_ms / std::max(first.baseline_ms, 1e-9)) << " | "
         << fmt("%.2f", x->twopass_ms / std::max(first.twopass_ms, 1e-9)) << " | "
-        << fmt("%.2f", double(x->twopass_samples) / std::max<double>(1, first.twopass_samples))
+        << fmt("%.2f", double(x->twopass_reads) / std::max<double>(1, first.twopass_reads))
         << " | " << x->hit_miss << " |\n";
     }
     const ScalingRow& last = *rows.back();
@@ -340,12 +427,12 @@ std::string scaling_markdown(const Results& r) {
       << growth(v0, double(last.dims[0]) * last.dims[1] * last.dims[2]) << "x the voxels, "
       << growth(double(first.width) * first.height, double(last.width) * last.height)
       << "x the pixels, " << growth(first.covered_pixels, last.covered_pixels)
-      << "x the covered pixels; the baseline's samples grew "
-      << growth(first.baseline_samples, last.baseline_samples) << "x (time "
+      << "x the covered pixels; the baseline's voxel reads grew "
+      << growth(first.baseline_reads, last.baseline_reads) << "x (time "
       << growth(first.baseline_ms, last.baseline_ms) << "x), two-pass's "
-      << growth(first.twopass_samples, last.twopass_samples) << "x (pass 1 "
-      << growth(first.pass1_samples, last.pass1_samples) << "x, pass 2 "
-      << growth(first.pass2_samples, last.pass2_samples) << "x; time "
+      << growth(first.twopass_reads, last.twopass_reads) << "x (pass 1 "
+      << growth(first.pass1_reads, last.pass1_reads) << "x, pass 2 "
+      << growth(first.pass2_reads, last.pass2_reads) << "x; time "
       << growth(first.twopass_ms, last.twopass_ms) << "x).\n\n";
   }
   return o.str();

@@ -18,14 +18,18 @@ std::string results_page(const Results& r, const PageFigures& figures) {
   o << "- Command: `" << r.command << "`\n"
     << "- Wall time: " << format_duration(r.wall_s) << "\n";
   for (const std::string& s : r.skipped) o << "- Skipped: " << s << "\n";
-  o << "\nHow it measures (../shared/docs/algorithm.md §5): samples are trilinear volume fetches "
-       "per frame, exact and repeatable; times are `FrameStats::time_ms` of the fast path, the "
-       "fastest and the median of the repetitions, after a counting warm-up render. "
-       "Acceleration is baseline / two-pass on the same backend, camera, size and step in the "
-       "same run. \"auto\" is the adaptive controller settled on the view "
-       "(`AdaptiveRenderer::settle`), then timed at its n with T's analysis included. Fidelity "
-       "is against the baseline; efficiency is samples / (covered pixels x (1 + refinement "
-       "steps)). The machine is shared: trust the samples, compare times only within this run.\n\n"
+  o << "\nHow it measures (../shared/docs/algorithm.md §5): every configuration draws the exact "
+       "isosurface (the first root of the trilinear field per voxel cell) unless it says "
+       "\"sampled\" or is the paper's method. Voxel reads are the voxel values fetched per "
+       "frame (a trilinear sample counting 8), exact and repeatable; times are "
+       "`FrameStats::time_ms` of the fast path, the fastest and the median of the repetitions, "
+       "after a counting warm-up render. The plain baseline, the reference of every figure, "
+       "is the exact ray caster that tests every voxel cell. Acceleration is baseline / this on "
+       "the same backend, camera and size in the same run. \"auto\" is the adaptive controller "
+       "settled on the view (`AdaptiveRenderer::settle`), then timed at its n with T's analysis "
+       "included. Fidelity is against the exact baseline, so a sampled row's wrong pixels are "
+       "what sampling steps over; efficiency is voxel reads / (covered pixels x 32). The "
+       "machine is shared: trust the reads, compare times only within this run.\n\n"
     << "## Table 1\n\n"
     << table1_markdown(r);
   if (!r.scaling.empty()) o << "## Scaling\n\n" << scaling_markdown(r);

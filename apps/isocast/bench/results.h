@@ -23,19 +23,23 @@ Timing make_timing(std::vector<double> ms);
 struct Row {
   std::string model, paper, backend, renderer, view;
   int width = 0, height = 0;
-  // "baseline" (the plain ray caster: every sample, the reference), "skipping" (the baseline
-  // with the min-max pyramid), "twopass" (certified, skipping), "auto" (the same, adaptive n) or
-  // "paper" (the paper's method: adaptive n, uncertified, no skipping)
+  // "baseline" (the plain ray caster: every voxel cell, exact, the reference), "skipping" (the
+  // baseline with the min-max pyramid), "twopass" (certified, skipping), "auto" (the same,
+  // adaptive n), "paper" (the paper's method: sampled, adaptive n, uncertified, no skipping),
+  // "sampled baseline" (the paper's reference: the plain ray caster sampling every half voxel)
+  // or "sampled auto" (certified auto, sampled)
   std::string method;
   int n = 0;                      // 0 for the baseline
   std::vector<int> auto_history;  // auto: the n of each settling frame
   Timing time;
   FrameStats stats;                  // the counting render: samples by pass and class
   std::uint64_t covered_pixels = 0;  // the baseline's hit pixels
-  // algorithm.md §5: the least work is about covered x (1 + refinement steps) samples.
-  double limit_samples = 0, efficiency = 0;                         // efficiency: samples / limit
-  double accel_time = 0, accel_time_median = 0, accel_samples = 0;  // baseline / this
-  double skip_accel_time = 0, skip_accel_samples = 0;               // skipping baseline / this
+  // algorithm.md §5, in voxel reads (FrameStats::voxel_reads, one unit for both intersections):
+  // the least any ray caster reads is a voxel cell's 8 voxels and the gradient's 24 more per
+  // covered pixel.
+  double limit_reads = 0, efficiency = 0;                         // efficiency: reads / limit
+  double accel_time = 0, accel_time_median = 0, accel_reads = 0;  // baseline / this
+  double skip_accel_time = 0, skip_accel_reads = 0;               // skipping baseline / this
   Fidelity fidelity;  // against the baseline (the baseline row: against itself)
 };
 
@@ -48,7 +52,8 @@ struct ScalingRow {
   int n = 0;
   std::uint64_t covered_pixels = 0;
   double baseline_ms = 0, twopass_ms = 0;
-  std::uint64_t baseline_samples = 0, twopass_samples = 0, pass1_samples = 0, pass2_samples = 0;
+  // voxel reads (FrameStats::voxel_reads)
+  std::uint64_t baseline_reads = 0, twopass_reads = 0, pass1_reads = 0, pass2_reads = 0;
   std::uint64_t hit_miss = 0;
 };
 

@@ -90,7 +90,7 @@ Measured measure(Renderer& r, RendererOptions& options, const Volume& v, const C
 }
 
 Row make_row(const ModelSpec& model, const std::string& backend, const ViewSpec& view,
-             const std::string& method, const Measured& m, const Measured& base, int refine,
+             const std::string& method, const Measured& m, const Measured& base,
              const Measured* skipping = nullptr) {
   Row row;
   row.model = model.name;
@@ -105,17 +105,17 @@ Row make_row(const ModelSpec& model, const std::string& backend, const ViewSpec&
   row.time = m.time;
   row.stats = m.frame.stats;
   row.covered_pixels = base.frame.stats.hit_pixels;
-  row.limit_samples = double(row.covered_pixels) * (1 + refine);
-  row.efficiency = row.limit_samples > 0 ? double(row.stats.samples()) / row.limit_samples : 0;
+  row.limit_reads = double(row.covered_pixels) * 32;
+  row.efficiency = row.limit_reads > 0 ? double(row.stats.voxel_reads()) / row.limit_reads : 0;
   row.accel_time = row.time.min_ms > 0 ? base.time.min_ms / row.time.min_ms : 0;
   row.accel_time_median = row.time.median_ms > 0 ? base.time.median_ms / row.time.median_ms : 0;
-  row.accel_samples = row.stats.samples() ? double(base.frame.stats.samples()) /
-                                                double(row.stats.samples())
+  row.accel_reads = row.stats.voxel_reads() ? double(base.frame.stats.voxel_reads()) /
+                                                double(row.stats.voxel_reads())
                                           : 0;
   if (skipping) {
     row.skip_accel_time = row.time.min_ms > 0 ? skipping->time.min_ms / row.time.min_ms : 0;
-    row.skip_accel_samples = row.stats.samples() ? double(skipping->frame.stats.samples()) /
-                                                       double(row.stats.samples())
+    row.skip_accel_reads = row.stats.voxel_reads() ? double(skipping->frame.stats.voxel_reads()) /
+                                                       double(row.stats.voxel_reads())
                                                  : 0;
   }
   row.fidelity = compare_frames(m.frame, base.frame, base.frame.stats.step);
@@ -156,9 +156,9 @@ std::vector<Step> steps_of(const Manifest& m, const RunOptions& o) {
         for (const ViewSpec& view : views_of(m, model)) {
           // The baselines, each n, auto and the paper's: one step for the lot, as they share
           // the baseline.
-          double w = 2 * cost(size, per, true);
+          double w = 3 * cost(size, per, true);
           for (int n : m.n) w += cost(size, per, n == 1);
-          if (m.n_auto) w += 2 * cost(size, per + m.auto_frames / 2, false);
+          if (m.n_auto) w += 3 * cost(size, per + m.auto_frames / 2, false);
           steps.push_back({Step::Config, &model, b, size, &view, 0, w});
           if (b == backends.front() && &view == &views_of(m, model).front() && peers_on(m, o) &&
               peer_size(m, size))
@@ -233,7 +233,8 @@ Plan plan_suite(const Manifest& m, const RunOptions& o) {
   for (const Step& s : steps_of(m, o)) {
     ++p.steps;
     if (s.kind == Step::Config)
-      p.renders += per * (1 + int(m.n.size())) + (m.n_auto ? m.auto_frames + m.reps : 0);
+      // The baselines (plain, skipping, sampled), each n, and auto exact, sampled and paper's.
+      p.renders += per * (3 + int(m.n.size())) + (m.n_auto ? 3 * (m.auto_frames + m.reps) : 0);
   }
   const std::vector<std::string> backends = backends_of(m, o);
   for (const ModelSpec& model : m.models) {
@@ -305,7 +306,6 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
     s.refine_iterations = m.refine_iterations;
     return s;
   };
-  const int refine = m.refine_iterations;
   std::string peer_unavailable;                 // set once the peer said it cannot run here
   std::map<std::string, std::string> peer_raw;  // model -> raw file written for the peer
 
@@ -333,20 +333,20 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
       const std::string desc = step.backend + ": " + renderer_description(base.frame.stats);
       if (std::find(res.renderers.begin(), res.renderers.end(), desc) == res.renderers.end())
         res.renderers.push_back(desc);
-      res.rows.push_back(make_row(model, step.backend, *step.view, "baseline", base, base, refine));
+      res.rows.push_back(make_row(model, step.backend, *step.view, "baseline", base, base));
       RenderSettings skipping_settings = s;
       skipping_settings.method = Method::Baseline;
       progress.note(what + " skipping baseline");
       const Measured skipping = measure(r, options, v, cam, skipping_settings, m.warmup, m.reps);
-      res.rows.push_back(make_row(model, step.backend, *step.view, "skipping", skipping, base,
-                                  refine, &skipping));
+      res.rows.push_back(
+          make_row(model, step.backend, *step.view, "skipping", skipping, base, &skipping));
       RenderSettings t = s;  // the defaults: certified two-pass with skipping
       t.method = Method::TwoPass;
       for (int n : m.n) {
         progress.note(what + " n=" + std::to_string(n));
         t.n = n;
         res.rows.push_back(make_row(model, step.backend, *step.view, "twopass",
-                                    measure(r, options, v, cam, t, m.warmup, m.reps), base, refine,
+                                    measure(r, options, v, cam, t, m.warmup, m.reps), base,
                                     &skipping));
       }
       // The adaptive n: settled, then timed at the settled n with T's analysis, as the
@@ -364,13 +364,25 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
         for (int i = 0; i < m.reps; ++i) ms.push_back(r.render(v, cam, a_settings).stats.time_ms);
         count_samples(r, options, true);
         a.time = make_timing(ms);
-        Row row = make_row(model, step.backend, *step.view, label, a, base, refine, &skipping);
+        Row row = make_row(model, step.backend, *step.view, label, a, base, &skipping);
         row.auto_history = history;
         res.rows.push_back(std::move(row));
       };
+      // The sampled intersection beside the exact one: the paper's reference (the plain ray
+      // caster sampling every half voxel), whose wrong pixels against the exact image are what
+      // sampling steps over, and certified auto sampled.
+      RenderSettings sampled_plain = plain;
+      sampled_plain.intersect = Intersect::Sampled;
+      progress.note(what + " sampled baseline");
+      res.rows.push_back(make_row(model, step.backend, *step.view, "sampled baseline",
+                                  measure(r, options, v, cam, sampled_plain, m.warmup, m.reps),
+                                  base, &skipping));
       if (m.n_auto) {
         measure_auto(t, "auto");
-        RenderSettings paper = t;
+        RenderSettings sampled = t;
+        sampled.intersect = Intersect::Sampled;
+        measure_auto(sampled, "sampled auto");
+        RenderSettings paper = sampled;
         paper.skip = SkipMode::None;
         paper.certify = false;
         measure_auto(paper, "paper");
@@ -457,10 +469,11 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
       row.covered_pixels = base.frame.stats.hit_pixels;
       row.baseline_ms = base.time.min_ms;
       row.twopass_ms = two.time.min_ms;
-      row.baseline_samples = base.frame.stats.samples();
-      row.twopass_samples = two.frame.stats.samples();
-      row.pass1_samples = two.frame.stats.pass1.samples;
-      row.pass2_samples = two.frame.stats.pass2.samples;
+      row.baseline_reads = base.frame.stats.voxel_reads();
+      row.twopass_reads = two.frame.stats.voxel_reads();
+      const bool exact = two.frame.stats.intersect == Intersect::Exact;
+      row.pass1_reads = exact ? two.frame.stats.pass1.reads : 8 * two.frame.stats.pass1.samples;
+      row.pass2_reads = exact ? two.frame.stats.pass2.reads : 8 * two.frame.stats.pass2.samples;
       row.hit_miss = compare_frames(two.frame, base.frame, base.frame.stats.step).hit_miss_mismatch;
       res.scaling.push_back(row);
     }

@@ -6,9 +6,10 @@ namespace isocast::bench {
 
 Image<Rgba8> image_sheet(Renderer& renderer, const Volume& volume, const Camera& camera,
                          const RenderSettings& settings, const std::vector<int>& ns) {
-  // The paper's method at each n against the plain baseline: what certification (the default,
-  // whose difference images would all be black) saves.
+  // The paper's method (sampled) at each n against the sampled plain baseline: what
+  // certification (the default, whose difference images would all be black) saves.
   RenderSettings s = settings;
+  s.intersect = Intersect::Sampled;
   s.method = Method::Baseline;
   s.skip = SkipMode::None;
   s.certify = false;

@@ -24,6 +24,11 @@ struct Targets {
   // skipping baseline over the plain one; the worst wrong-pixel count of any certified row.
   double mean_auto_over_skipping = 0, mean_skipping_accel = 0;
   std::uint64_t certified_wrong_pixels = 0;
+  // Exact against sampled (issue 22), each the mean over models of the time ratio: sampled
+  // certified auto / exact auto (target 1.3x, and no model under 1), the sampled plain baseline
+  // / exact auto (target 6x); `exact_slower` lists the models where exact auto is the slower.
+  double exact_over_sampled_auto = 0, exact_over_sampled_baseline = 0;
+  std::string exact_slower;
   // Faster than VTK's ray cast isosurface on every model: "met", "not met" or why unknown.
   std::string vtk;
 };

@@ -75,6 +75,9 @@ void method_section(ViewerState& state) {
   ImGui::Checkbox("growth", &v.growth);
   ImGui::EndDisabled();
   ImGui::EndDisabled();
+  bool exact = v.intersect == Intersect::Exact;
+  ImGui::Checkbox("exact intersection (the true surface, per voxel cell)", &exact);
+  v.intersect = exact ? Intersect::Exact : Intersect::Sampled;
   bool skip = v.skip == SkipMode::MinMax;
   ImGui::Checkbox("skip empty space (min-max pyramid, the same image)", &skip);
   v.skip = skip ? SkipMode::MinMax : SkipMode::None;
@@ -136,8 +139,8 @@ void frame_section(const PanelInputs& in) {
     if (s->skip == SkipMode::MinMax)
       ImGui::Text("skipping: %.3g cells visited, pyramid %.1f KiB%s", double(s->skip_cells_visited),
                   double(s->skip_bytes) / 1024.0, s->skip_build_ms > 0 ? " (built this frame)" : "");
-    ImGui::Text("%.3g samples, %.2f per pixel", double(s->samples()),
-                double(s->samples()) / (double(s->width) * s->height));
+    ImGui::Text("%s: %.3g voxel reads, %.2f per pixel", intersect_name(s->intersect),
+                double(s->voxel_reads()), double(s->voxel_reads()) / (double(s->width) * s->height));
     if (s->analysis)
       ImGui::TextWrapped("S = %.2e (lone %llu, tooth %llu), next n %d", s->analysis->aux.s,
                          static_cast<unsigned long long>(s->analysis->aux.lone),

@@ -15,6 +15,7 @@ ViewFrame ViewRenderer::render(const Volume& volume, const SavedView& view, Over
   rs.growth = view.growth;
   rs.skip = view.skip;
   rs.certify = view.certify;
+  rs.intersect = view.intersect;
   ViewFrame out;
   if (view.method == Method::TwoPass && view.n == 0) {
     out.frame = adaptive_.render(volume, camera, rs);

@@ -57,6 +57,7 @@ ViewerState initial_state(const ViewerOptions& o, const SavedView* file, const S
     st.view.camera.width = kDefaultWidth, st.view.camera.height = kDefaultHeight;
   if (!o.skip.empty()) st.view.skip = *parse_skip_mode(o.skip);  // CLI11 checked the name
   if (!o.certify.empty()) st.view.certify = o.certify == "on";
+  if (!o.intersect.empty()) st.view.intersect = *parse_intersect(o.intersect);  // CLI11 checked
   st.home = st.view.camera;
   st.volume_path = shown.spec.rfind("builtin:", 0) == 0 ? "" : shown.spec;
   return st;

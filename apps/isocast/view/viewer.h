@@ -19,7 +19,8 @@ struct ViewerOptions {
   std::string size;  // window WxH; "": the view file's, else 960x640
   std::string backend = "auto";
   std::string script;  // steps run one a frame (script.h)
-  std::string skip, certify;  // --skip minmax|none, --certify on|off; "": the view file's
+  // --skip minmax|none, --certify on|off, --intersect exact|sampled; "": the view file's
+  std::string skip, certify, intersect;
 };
 
 // Runs the viewer until its window closes (or the script quits). Throws InputError for bad

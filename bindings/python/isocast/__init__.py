@@ -110,7 +110,7 @@ def _method(method):
 def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=0.0, zoom=1.0,
            fov=30.0, orthographic=False, method=None, n=None, step=0.0, cull_footprint=4,
            refine_iterations=6, background=(0, 0, 0), threads=0, backend="auto", auto_frames=8,
-           growth=True, skip=None, certify=None):
+           growth=True, skip=None, certify=None, intersect=None, compare_exact=False):
     """Renders one view of `volume` as `isocast render` does, and returns the Frame.
 
     volume: a Volume, or a BuiltinVolume (its own surfaces are the default).
@@ -124,6 +124,10 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
     two-pass with skipping and the adaptive n, the plain ray caster's image bit for bit.
     skip: 'minmax' (skip what the volume's min-max pyramid proves empty: the same image, fewer
       samples) or 'none' (march every sample), as the CLI's --skip.
+    intersect: 'exact' (the true isosurface of the trilinear field, solved per voxel cell; the
+      default) or 'sampled' (samples every `step` mm, refined by bisection), as --intersect.
+    compare_exact: also render the exact surface and put this frame's fidelity against it in
+      frame.stats['fidelity']['vs_exact'] (as the CLI's --compare-exact).
     certify: True (each pixel starts where the pyramid proves its rays empty: exact) or False
       (the paper's method, lossy), as the CLI's --certify.
     method: 'twopass' or 'baseline' (or a Method); n, cull_footprint, growth: two-pass
@@ -163,6 +167,7 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
 
     bg = tuple(background)
     defaults = RenderSettings()
+    choose_method = method is None  # n='auto' may then take the skipping baseline (as the CLI)
     method = defaults.method if method is None else _method(method)
     if n is None:
         n = "auto" if DEFAULT_ADAPTIVE_N and method == Method.TwoPass else defaults.n
@@ -173,8 +178,15 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
         n=defaults.n if auto else n, cull_footprint=cull_footprint, step=step,
         refine_iterations=refine_iterations, background=bg if len(bg) == 4 else bg + (1.0,),
         growth=growth, skip=defaults.skip if skip is None else skip,
-        certify=defaults.certify if certify is None else certify)
+        certify=defaults.certify if certify is None else certify,
+        intersect=defaults.intersect if intersect is None else intersect)
     renderer = _renderer(backend, threads)
     if not auto:
-        return renderer.render(volume, params, settings)
-    return AdaptiveRenderer(renderer).settle(volume, params, settings, auto_frames)
+        frame = renderer.render(volume, params, settings)
+    else:
+        controller = ControllerParams()
+        controller.choose_method = choose_method
+        frame = AdaptiveRenderer(renderer, controller).settle(volume, params, settings, auto_frames)
+    if compare_exact:
+        renderer.compare_with_exact(volume, params, settings, frame)
+    return frame

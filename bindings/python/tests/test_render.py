@@ -259,7 +259,7 @@ def test_gl_backend_against_cpu(sphere):
 
 
 def test_adaptive_n_records_the_analysis_and_settles(sphere):
-    frame = isocast.render(sphere, size=(96, 96), n="auto", backend="cpu")
+    frame = isocast.render(sphere, size=(96, 96), method="twopass", n="auto", backend="cpu")
     stats = frame.stats
     assert stats["method"] == "twopass"
     assert {"lone", "tooth", "S"} <= set(stats["aux"])
@@ -278,21 +278,40 @@ def test_the_defaults_are_certified_two_pass_with_the_adaptive_n_and_exact():
     ribs = isocast.make_builtin("ribs", 64)
     frame = isocast.render(ribs, size=(96, 96))
     s = frame.stats
-    assert (s["method"], s["certify"], s["skip"]) == ("twopass", True, "minmax")
+    # n auto settles on certified two-pass or, where cheaper, the skipping baseline: both exact
+    assert (s["intersect"], s["skip"]) == ("exact", "minmax")
+    assert s["method"] in ("twopass", "baseline") and s["certify"] == (s["method"] == "twopass")
     assert isocast.DEFAULT_ADAPTIVE_N and "auto_history" in s
     plain = isocast.render(ribs, size=(96, 96), method="baseline", skip="none")
     assert isocast.compare_frames(frame, plain)["wrong_pixels"] == 0
     assert (frame.color == plain.color).all() and (frame.depth == plain.depth).all()
+    two = isocast.render(ribs, size=(96, 96), method="twopass", n=5)
+    assert (two.color == plain.color).all() and (two.depth == plain.depth).all()
     settings = isocast.RenderSettings()
     assert settings.method == isocast.Method.TwoPass and settings.certify
+    assert settings.intersect == "exact"
+
+
+def test_sampled_against_the_exact_surface():
+    filaments = isocast.make_builtin("filaments", 64)
+    frame = isocast.render(filaments, size=(96, 96), intersect="sampled", step=1.0,
+                           method="baseline", compare_exact=True)
+    vs = frame.stats["fidelity"]["vs_exact"]
+    assert frame.stats["intersect"] == "sampled" and vs["wrong_pixels"] > 0
+    exact = isocast.render(filaments, size=(96, 96), method="twopass", n=4, compare_exact=True)
+    assert exact.stats["fidelity"]["vs_exact"]["wrong_pixels"] == 0
+    with pytest.raises(isocast.InputError, match="intersect"):
+        isocast.render(filaments, intersect="closest")
 
 
 def test_growth_finds_what_the_papers_pass_two_loses():
     filaments = isocast.make_builtin("filaments", 96)
-    base = isocast.render(filaments, size=(160, 160), method="baseline", backend="cpu")
-    grown = isocast.render(filaments, size=(160, 160), n=8, certify=False, backend="cpu")
-    plain = isocast.render(filaments, size=(160, 160), n=8, certify=False, growth=False,
+    base = isocast.render(filaments, size=(160, 160), method="baseline", intersect="sampled",
+                          backend="cpu")
+    grown = isocast.render(filaments, size=(160, 160), n=8, certify=False, intersect="sampled",
                            backend="cpu")
+    plain = isocast.render(filaments, size=(160, 160), n=8, certify=False, growth=False,
+                           intersect="sampled", backend="cpu")
     assert grown.stats["grown_hits"] > 0 and plain.stats["growth_rounds"] == 0
     assert (isocast.compare_frames(grown, base)["hit_miss_mismatch"]
             < isocast.compare_frames(plain, base)["hit_miss_mismatch"])
@@ -335,7 +354,7 @@ def test_skipping_draws_the_same_frame_with_fewer_samples(sphere):
     np.testing.assert_array_equal(frames["none"].color, frames["minmax"].color)
     np.testing.assert_array_equal(frames["none"].depth, frames["minmax"].depth)
     assert frames["minmax"].stats["skip"] == "minmax" and frames["none"].stats["skip"] == "none"
-    assert frames["minmax"].stats["samples"] * 2 < frames["none"].stats["samples"]
+    assert frames["minmax"].stats["voxel_reads"] * 2 < frames["none"].stats["voxel_reads"]
     s = isocast.RenderSettings(skip="none", skip_cells=[2, 8])
     assert s.skip == "none" and s.skip_cells == [2, 8]
     assert isocast.RenderSettings().skip == "minmax"

@@ -1,0 +1,454 @@
+// The exact isosurface of the trilinear field (algorithm.md §7; docs/design.md), shared by both
+// backends: the ray walks the voxel cells it passes, and in each cell whose 8 voxels bracket an
+// isovalue the field along the ray, a cubic, gives every crossing in closed form (Marmitt,
+// Kleer, Wald, Friedrich, Slusallek 2004: the roots of its derivative split the cell into
+// monotone pieces; a piece with a sign change holds exactly one root, refined in registers).
+//
+// Why every method finds the same roots, bit for bit. A cell's interval [ta, tb] comes from the
+// ray (r_o, r_d, its box entry and exit) and the cell's planes alone, each plane's distance
+// computed by one expression (plane_t); the cubic, its split and its roots come from that
+// interval and the cell's voxels. The walk visits the cells in the order of the planes the ray
+// crosses (on a tie, every tied axis steps: a cell touched in an edge or a corner holds no
+// piece of the ray), and a coarse cell's planes are its voxel cells' planes, so the voxel cells
+// inside an active cell of the pyramid are the ones the full walk visits there. What a cell
+// passes on is the side of each isovalue the ray leaves it on: the side of the cell's range
+// where the range excludes the isovalue, the cubic's value at the exit otherwise; both are
+// functions of the cell alone, and a skipped cell of the pyramid, whose range excludes the
+// isovalue, passes on the side of every voxel cell in it. A walk that begins later (certified
+// two-pass) asks the cell before its first active one for that side.
+//
+// Needs kernel_ray.glsl and kernel_walk.glsl, and from the backend:
+//   float e_v[8];              the current voxel cell's voxels (bit 0 x, bit 1 y, bit 2 z),
+//   void load_cell(ivec3 c);   read from voxel cell c (the far ones clamped to the volume), in
+//                              the sampler's units
+//   float voxel(ivec3 v);      one voxel, its index clamped to the volume
+
+uint e_state = 0u;    // bit s: the ray is on the high side (f >= iso) of surface s
+bool e_fresh = true;  // no cell visited yet: e_state is not known
+vec3 e_inv = vec3(0);   // 1 / r_d per axis (0 where r_d is 0)
+ivec3 e_step = ivec3(0);
+float e_t0 = 0.0f;  // the ray's entry into and exit from the box of voxel centres
+float e_t1 = 0.0f;
+// The cubic of the current cell, f(s) = ((c3 s + c2) s + c1) s + c0 for s in [0, 1] over its
+// interval, and where it is taken: the cell's first corner and its entry point and direction.
+float e_c0 = 0.0f;
+float e_c1 = 0.0f;
+float e_c2 = 0.0f;
+float e_c3 = 0.0f;
+vec3 e_a = vec3(0);  // the entry, in the cell's local coordinates
+vec3 e_b = vec3(0);  // the way to the exit, in the same
+uint e_active = 0u;  // surfaces whose isovalue the cell's range holds
+uint e_side = 0u;    // the high side of the others
+
+bool exact_mode() {
+  return P.mode.x != 0;
+}
+
+// ---------------------------------------------------------------- planes and cells
+
+// Where the ray meets the plane x_a = x: the one expression every cell's interval, every walk's
+// step and clip_ray's box use.
+float plane_t(int a, float x) {
+  ISOCAST_PRECISE const float t = (x - r_o[a]) * e_inv[a];
+  return t;
+}
+
+// The voxel cell along axis a that the ray is in at distance t: the cell m whose entry plane
+// it has reached and whose exit plane it has not (half-open), clamped to the volume's cells.
+int voxel_along(int a, float t) {
+  const int last = max(P.dims[a] - 2, 0);
+  if (e_step[a] == 0) return clamp(int(r_o[a]), 0, last);
+  ISOCAST_PRECISE const float x = r_o[a] + r_d[a] * t;
+  int m = clamp(int(max(x, 0.0f)), 0, last);
+  if (e_step[a] > 0) {
+    while (m < last && plane_t(a, float(m + 1)) <= t) ++m;
+    while (m > 0 && plane_t(a, float(m)) > t) --m;
+  } else {
+    while (m > 0 && plane_t(a, float(m)) <= t) --m;
+    while (m < last && plane_t(a, float(m + 1)) > t) ++m;
+  }
+  return m;
+}
+ivec3 voxel_cell_at(float t) {
+  return ivec3(voxel_along(0, t), voxel_along(1, t), voxel_along(2, t));
+}
+
+// Cell c of walk level wl (kernel_walk.glsl level_grid; 0: voxel cells): its entry (x) and exit
+// (y) along the ray, clipped to the box; its next cell is across the axes whose exit is y.
+vec2 cell_span(int wl, ivec3 c) {
+  const float side = float(level_grid(wl).w);
+  float ta = e_t0;
+  float tb = e_t1;
+  for (int a = 0; a < 3; ++a) {
+    if (e_step[a] == 0) continue;
+    const float lo = float(c[a]) * side + float(P.window[a]);
+    const float t_lo = plane_t(a, lo);
+    const float t_hi = plane_t(a, lo + side);
+    ta = max(ta, e_step[a] > 0 ? t_lo : t_hi);
+    tb = min(tb, e_step[a] > 0 ? t_hi : t_lo);
+  }
+  return vec2(ta, tb);
+}
+
+// The cell after c (level wl) along the ray, whose entry is c's exit tb; false past the grid.
+bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
+  const ivec4 g = level_grid(wl);
+  const float side = float(g.w);
+  bool moved = false;
+  for (int a = 0; a < 3; ++a) {
+    if (e_step[a] == 0) continue;
+    const float lo = float(c[a]) * side + float(P.window[a]);
+    const float t_exit = plane_t(a, e_step[a] > 0 ? lo + side : lo);
+    if (t_exit <= tb) {
+      c[a] += e_step[a];
+      moved = true;
+    }
+  }
+  return moved && c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < g.x && c.y < g.y && c.z < g.z;
+}
+
+// ---------------------------------------------------------------- one voxel cell
+
+float cubic_at(float s) {
+  ISOCAST_PRECISE const float f = ((e_c3 * s + e_c2) * s + e_c1) * s + e_c0;
+  return f;
+}
+
+// Reads voxel cell c and sets what the cell decides: which isovalues its range holds, the side
+// of the others, and the cubic of the field over [ta, tb].
+void cell_prepare(ivec3 c, float ta, float tb) {
+  ISOCAST_COUNT(g_tests);
+  g_reads += 8u;
+  load_cell(c);
+  float lo = e_v[0];
+  float hi = e_v[0];
+  bool nan_voxel = false;
+  for (int i = 0; i < 8; ++i) {
+    nan_voxel = nan_voxel || isnan(e_v[i]);
+    lo = min(lo, e_v[i]);
+    hi = max(hi, e_v[i]);
+  }
+  const float pad = max(abs(lo), abs(hi)) * 9.5367431640625e-07f;  // as range_active's
+  e_active = 0u;
+  e_side = 0u;
+  for (int s = 0; s < P.dims.w; ++s) {
+    const float iso = P.iso[s].x;
+    if (nan_voxel || (iso >= lo - pad && iso <= hi + pad))
+      e_active |= 1u << uint(s);
+    else if (iso < lo)
+      e_side |= 1u << uint(s);
+  }
+  if (e_active == 0u) return;
+  const vec3 corner = vec3(float(c.x), float(c.y), float(c.z));
+  ISOCAST_PRECISE const vec3 pa = ray_at(ta) - corner;
+  ISOCAST_PRECISE const vec3 pb = ray_at(tb) - corner;
+  ISOCAST_PRECISE const vec3 b = pb - pa;
+  e_a = pa;
+  e_b = b;
+  // Along x: each of the 4 edges (y, z) is p + q s.
+  ISOCAST_PRECISE const float d00 = e_v[1] - e_v[0];
+  ISOCAST_PRECISE const float d10 = e_v[3] - e_v[2];
+  ISOCAST_PRECISE const float d01 = e_v[5] - e_v[4];
+  ISOCAST_PRECISE const float d11 = e_v[7] - e_v[6];
+  ISOCAST_PRECISE const float p00 = e_v[0] + d00 * pa.x;
+  ISOCAST_PRECISE const float p10 = e_v[2] + d10 * pa.x;
+  ISOCAST_PRECISE const float p01 = e_v[4] + d01 * pa.x;
+  ISOCAST_PRECISE const float p11 = e_v[6] + d11 * pa.x;
+  ISOCAST_PRECISE const float q00 = d00 * b.x;
+  ISOCAST_PRECISE const float q10 = d10 * b.x;
+  ISOCAST_PRECISE const float q01 = d01 * b.x;
+  ISOCAST_PRECISE const float q11 = d11 * b.x;
+  // Along y: each face (z) is the quadratic m0 + m1 s + m2 s^2.
+  ISOCAST_PRECISE const float dp0 = p10 - p00;
+  ISOCAST_PRECISE const float dq0 = q10 - q00;
+  ISOCAST_PRECISE const float dp1 = p11 - p01;
+  ISOCAST_PRECISE const float dq1 = q11 - q01;
+  ISOCAST_PRECISE const float m00 = p00 + dp0 * pa.y;
+  ISOCAST_PRECISE const float m01 = q00 + dp0 * b.y + dq0 * pa.y;
+  ISOCAST_PRECISE const float m02 = dq0 * b.y;
+  ISOCAST_PRECISE const float m10 = p01 + dp1 * pa.y;
+  ISOCAST_PRECISE const float m11 = q01 + dp1 * b.y + dq1 * pa.y;
+  ISOCAST_PRECISE const float m12 = dq1 * b.y;
+  // Along z: the cubic.
+  ISOCAST_PRECISE const float n0 = m10 - m00;
+  ISOCAST_PRECISE const float n1 = m11 - m01;
+  ISOCAST_PRECISE const float n2 = m12 - m02;
+  ISOCAST_PRECISE const float c0 = m00 + n0 * pa.z;
+  ISOCAST_PRECISE const float c1 = m01 + n0 * b.z + n1 * pa.z;
+  ISOCAST_PRECISE const float c2 = m02 + n1 * b.z + n2 * pa.z;
+  ISOCAST_PRECISE const float c3 = n2 * b.z;
+  e_c0 = c0;
+  e_c1 = c1;
+  e_c2 = c2;
+  e_c3 = c3;
+}
+
+// The side of every isovalue the ray leaves the prepared cell on.
+uint cell_exit_side() {
+  const float f1 = cubic_at(1.0f);
+  uint high = 0u;
+  for (int s = 0; s < P.dims.w; ++s)
+    if (f1 >= P.iso[s].x) high |= 1u << uint(s);
+  return (e_side & ~e_active) | (high & e_active);
+}
+
+// The root of f - iso in the monotone piece [s0, s1] whose ends have the values f0, f1:
+// regula falsi with the Illinois step, in registers. Where rounding left the piece without a
+// sign change (its start's side came from the cell before), the root is the piece's start.
+float piece_root(float s0, float s1, float f0, float f1, float iso) {
+  float a = s0;
+  float b = s1;
+  ISOCAST_PRECISE float ga = f0 - iso;
+  ISOCAST_PRECISE float gb = f1 - iso;
+  if ((ga >= 0.0f) == (gb >= 0.0f)) return s0;
+  int last = 0;  // the end kept last time (-1: a, 1: b), for Illinois' halving
+  for (int i = 0; i < 12 && b - a > 1.0e-7f; ++i) {
+    ISOCAST_PRECISE const float m = clamp(a + ga * (a - b) / (gb - ga), a, b);
+    ISOCAST_PRECISE const float gm = cubic_at(m) - iso;
+    if ((gm >= 0.0f) == (ga >= 0.0f)) {
+      a = m;
+      ga = gm;
+      if (last == -1) gb *= 0.5f;
+      last = -1;
+    } else {
+      b = m;
+      gb = gm;
+      if (last == 1) ga *= 0.5f;
+      last = 1;
+    }
+  }
+  ISOCAST_PRECISE const float w = gb != ga ? clamp(ga / (ga - gb), 0.0f, 1.0f) : 0.5f;
+  ISOCAST_PRECISE const float r = a + w * (b - a);
+  return r;
+}
+
+// The gradient at local position q of the prepared cell c: the trilinear interpolation of the
+// voxels' central differences at its 8 corners (what central differences one voxel apart of the
+// trilinear field give), from the cell's 8 voxels and the 24 around them.
+vec3 cell_gradient(ivec3 c, vec3 q) {
+  g_reads += 24u;
+  vec3 g[8];
+  for (int i = 0; i < 8; ++i) {
+    const int x = i & 1;
+    const int y = (i >> 1) & 1;
+    const int z = (i >> 2) & 1;
+    const ivec3 v = ivec3(c.x + x, c.y + y, c.z + z);
+    // Each difference: the corner's neighbour inside the cell (e_v) and the one outside it.
+    const float ox = voxel(ivec3(x == 0 ? v.x - 1 : v.x + 1, v.y, v.z));
+    const float oy = voxel(ivec3(v.x, y == 0 ? v.y - 1 : v.y + 1, v.z));
+    const float oz = voxel(ivec3(v.x, v.y, z == 0 ? v.z - 1 : v.z + 1));
+    ISOCAST_PRECISE const float gx = x == 0 ? e_v[i + 1] - ox : ox - e_v[i - 1];
+    ISOCAST_PRECISE const float gy = y == 0 ? e_v[i + 2] - oy : oy - e_v[i - 2];
+    ISOCAST_PRECISE const float gz = z == 0 ? e_v[i + 4] - oz : oz - e_v[i - 4];
+    g[i] = vec3(gx, gy, gz);
+  }
+  const float fx = clamp(q.x, 0.0f, 1.0f);
+  const float fy = clamp(q.y, 0.0f, 1.0f);
+  const float fz = clamp(q.z, 0.0f, 1.0f);
+  ISOCAST_PRECISE const vec3 g00 = g[0] + (g[1] - g[0]) * fx;
+  ISOCAST_PRECISE const vec3 g10 = g[2] + (g[3] - g[2]) * fx;
+  ISOCAST_PRECISE const vec3 g01 = g[4] + (g[5] - g[4]) * fx;
+  ISOCAST_PRECISE const vec3 g11 = g[6] + (g[7] - g[6]) * fx;
+  ISOCAST_PRECISE const vec3 g0 = g00 + (g10 - g00) * fy;
+  ISOCAST_PRECISE const vec3 g1 = g01 + (g11 - g01) * fy;
+  ISOCAST_PRECISE const vec3 r = g0 + (g1 - g0) * fz;
+  return r;
+}
+
+// The first lattice sample past distance t: what T keeps of a crossing (kernel_twopass.glsl
+// reads its surface and direction, and its distance to pick the nearest).
+int lattice_past(float t) {
+  ISOCAST_PRECISE const float k = ceil((t - r_t_in) / r_h);
+  return int(clamp(k, 0.0f, float(ISOCAST_CROSSING_MAX_K)));
+}
+
+// Every crossing of voxel cell c over [ta, tb], nearest first, shaded and composited; the state
+// goes on to the cell's exit. The cell must be prepared (cell_prepare) and active.
+void cell_crossings(ivec3 c, float ta, float tb) {
+  // The monotone pieces: [0, 1] split at the roots of f' = 3 c3 s^2 + 2 c2 s + c1 inside it,
+  // by the stable quadratic formula (which also serves c3 = 0).
+  ISOCAST_PRECISE const float qa = 3.0f * e_c3;
+  ISOCAST_PRECISE const float qb = 2.0f * e_c2;
+  ISOCAST_PRECISE const float disc = qb * qb - 4.0f * qa * e_c1;
+  float split[4];
+  split[0] = 0.0f;
+  int pieces = 1;
+  if (disc >= 0.0f) {
+    ISOCAST_PRECISE const float q = -0.5f * (qb + (qb >= 0.0f ? sqrt(disc) : -sqrt(disc)));
+    float r1 = qa != 0.0f ? q / qa : 2.0f;
+    float r2 = q != 0.0f ? e_c1 / q : 2.0f;
+    if (r2 < r1) {
+      const float r = r1;
+      r1 = r2;
+      r2 = r;
+    }
+    if (r1 > 0.0f && r1 < 1.0f) split[pieces++] = r1;
+    if (r2 > 0.0f && r2 < 1.0f && r2 > split[pieces - 1]) split[pieces++] = r2;
+  }
+  split[pieces] = 1.0f;
+  float value[4];
+  for (int i = 0; i <= pieces; ++i) value[i] = cubic_at(split[i]);
+  // The crossings of every surface, then nearest first.
+  float hit_s[3 * ISOCAST_MAX_SURFACES];
+  int hit_surface[3 * ISOCAST_MAX_SURFACES];
+  bool hit_rising[3 * ISOCAST_MAX_SURFACES];
+  int n = 0;
+  for (int s = 0; s < P.dims.w; ++s) {
+    const uint bit = 1u << uint(s);
+    if ((e_active & bit) == 0u) continue;
+    const float iso = P.iso[s].x;
+    bool high = (e_state & bit) != 0u;
+    for (int i = 0; i < pieces; ++i) {
+      const bool next = value[i + 1] >= iso;
+      if (next != high) {
+        hit_s[n] = piece_root(split[i], split[i + 1], value[i], value[i + 1], iso);
+        hit_surface[n] = s;
+        hit_rising[n] = next;
+        ++n;
+      }
+      high = next;
+    }
+  }
+  e_state = cell_exit_side();
+  for (int i = 1; i < n; ++i)
+    for (int j = i; j > 0 && hit_s[j] < hit_s[j - 1]; --j) {
+      const float t = hit_s[j];
+      hit_s[j] = hit_s[j - 1];
+      hit_s[j - 1] = t;
+      const int s = hit_surface[j];
+      hit_surface[j] = hit_surface[j - 1];
+      hit_surface[j - 1] = s;
+      const bool r = hit_rising[j];
+      hit_rising[j] = hit_rising[j - 1];
+      hit_rising[j - 1] = r;
+    }
+  for (int i = 0; i < n && !ray_done(); ++i) {
+    ISOCAST_PRECISE const float t = ta + hit_s[i] * (tb - ta);
+    ISOCAST_PRECISE const vec3 q = e_a + e_b * hit_s[i];
+    composite_shaded(t, hit_surface[i], cell_gradient(c, q));
+    if (ISOCAST_RECORD) {
+      if (g_crossing_count < ISOCAST_MAX_CROSSINGS) {
+        g_crossings[g_crossing_count] = uint(lattice_past(t)) |
+                                        (hit_rising[i] ? ISOCAST_CROSSING_RISING : 0u) |
+                                        (uint(hit_surface[i]) << ISOCAST_CROSSING_SURFACE_SHIFT);
+        ++g_crossing_count;
+      } else {
+        g_overflow = true;
+      }
+    }
+  }
+}
+
+// Voxel cell c (counted from the window's first voxel) over [ta, tb]: tested, and where active,
+// its crossings. The first cell of a walk that begins past the ray's entry takes its incoming
+// side from the cell before it.
+void visit_voxel_cell(ivec3 c, float ta, float tb) {
+  const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
+  if (e_fresh && ta > e_t0) {
+    ivec3 prev = c;
+    for (int a = 0; a < 3; ++a) {
+      if (e_step[a] == 0) continue;
+      const float lo = float(c[a] + w[a]);
+      if (plane_t(a, e_step[a] > 0 ? lo : lo + 1.0f) == ta) prev[a] -= e_step[a];
+    }
+    const vec2 span = cell_span(0, prev);
+    cell_prepare(prev + w, span.x, span.y);
+    e_state = cell_exit_side();
+    e_fresh = false;
+  }
+  cell_prepare(c + w, ta, tb);
+  if (e_fresh) {  // the ray's first cell: its side at the entry
+    e_fresh = false;
+    e_state = 0u;
+    for (int s = 0; s < P.dims.w; ++s)
+      if (e_c0 >= P.iso[s].x) e_state |= 1u << uint(s);
+    e_state = (e_side & ~e_active) | (e_state & e_active);
+  }
+  if (e_active == 0u) {
+    e_state = e_side;
+    return;
+  }
+  cell_crossings(c + w, ta, tb);
+}
+
+// ---------------------------------------------------------------- the walk
+
+// The ray's planes and box interval, once per ray (after clip_ray).
+void exact_begin() {
+  e_inv = vec3(r_d.x != 0.0f ? 1.0f / r_d.x : 0.0f, r_d.y != 0.0f ? 1.0f / r_d.y : 0.0f,
+               r_d.z != 0.0f ? 1.0f / r_d.z : 0.0f);
+  e_step = ivec3(r_d.x > 0.0f ? 1 : (r_d.x < 0.0f ? -1 : 0), r_d.y > 0.0f ? 1 : (r_d.y < 0.0f ? -1 : 0),
+                 r_d.z > 0.0f ? 1 : (r_d.z < 0.0f ? -1 : 0));
+  e_t0 = r_t_in;
+  e_t1 = uintBitsToFloat(0x7F7FFFFFu);
+  for (int a = 0; a < 3; ++a)
+    if (e_step[a] != 0) e_t1 = min(e_t1, plane_t(a, e_step[a] > 0 ? P.box_hi[a] : 0.0f));
+  e_fresh = true;
+  e_state = 0u;
+}
+
+// Walks the ray's cells from distance t_start to its exit, or until it is opaque: with the
+// pyramid, coarse cells first, down to the voxel cells of the active ones; without it, every
+// voxel cell. Every cell before t_start must hold no crossing (certified two-pass).
+void exact_from(float t_start) {
+  if (r_count <= 0) return;
+  exact_begin();
+  const float t_walk = max(t_start, e_t0);
+  if (!(t_walk < e_t1)) return;
+  set_shifts();
+  const int top = skipping() ? level_top() : 0;
+  const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
+  const ivec3 v0 = voxel_cell_at(t_walk) - w;
+  int l = top;
+  ivec3 c = v0 >> c_shift[l];
+  float t_cur = t_walk;
+  for (int guard = 0; guard < 1 << 26; ++guard) {
+    const vec2 span = cell_span(l, c);
+    bool descend = false;
+    if (l > 0) {
+      ISOCAST_COUNT(g_cells);
+      if (level_active(l, c)) {
+        descend = true;
+      } else {  // every isovalue is on one side of the whole cell
+        const vec2 r = cell_range(l - 1, c);
+        e_state = 0u;
+        for (int s = 0; s < P.dims.w; ++s)
+          if (P.iso[s].y < r.x) e_state |= 1u << uint(s);
+        e_fresh = false;
+      }
+    } else {
+      visit_voxel_cell(c, span.x, span.y);
+      if (ray_done()) return;
+    }
+    if (descend) {
+      l -= 1;
+      c = (voxel_cell_at(t_cur) - w) >> c_shift[l];
+      continue;
+    }
+    ivec3 was = c;
+    if (!(span.y < e_t1) || !cell_next(l, c, span.y)) return;
+    t_cur = span.y;
+    // Up again while the step left the cell of the level above.
+    while (l < top) {
+      const int up = c_shift[l + 1] - c_shift[l];
+      const ivec3 pw = was >> up;
+      const ivec3 pc = c >> up;
+      if (pw.x == pc.x && pw.y == pc.y && pw.z == pc.z) break;
+      l += 1;
+      c = pc;
+      was = pw;
+    }
+  }
+}
+
+void exact_all() {
+  exact_from(r_t_in);
+}
+
+// The whole ray of the baseline and of T's texels, as the frame intersects it.
+void trace_all() {
+  if (exact_mode())
+    exact_all();
+  else
+    march_all();
+}
