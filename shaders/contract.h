@@ -72,8 +72,9 @@ namespace isocast::shader {
 #define ISOCAST_COUNTER_READS_PASS1 (9 + 2 * ISOCAST_CLASS_COUNT)
 #define ISOCAST_COUNTER_TESTS (10 + 2 * ISOCAST_CLASS_COUNT)
 #define ISOCAST_COUNTER_TESTS_PASS1 (11 + 2 * ISOCAST_CLASS_COUNT)
-#define ISOCAST_COUNTER_BEAM_CELLS (12 + 2 * ISOCAST_CLASS_COUNT)  // pass 1's beams' steps
-#define ISOCAST_COUNTER_COUNT (13 + 2 * ISOCAST_CLASS_COUNT)
+#define ISOCAST_COUNTER_BEAM_STEPS (12 + 2 * ISOCAST_CLASS_COUNT)  // pass 1's beams' steps
+#define ISOCAST_COUNTER_BEAM_CELLS (13 + 2 * ISOCAST_CLASS_COUNT)  // ... and the cells covered
+#define ISOCAST_COUNTER_COUNT (14 + 2 * ISOCAST_CLASS_COUNT)
 
 // ---------------------------------------------------------------- T's packed texels
 // A crossing: bits 0..23 the lattice index k of the first sample past it, bit 24 rising,

@@ -46,6 +46,7 @@ bool beam_active(int wl, vec3 lo, vec3 hi) {
   const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
   const ivec3 a = min3(max3(ivec3(lo) - w, ivec3(0)) >> shift, last);
   const ivec3 b = min3(max3(ivec3(hi) - w, ivec3(0)) >> shift, last);
+  g_box += uint((b.x - a.x + 1) * (b.y - a.y + 1) * (b.z - a.z + 1));
   return box_active(wl, a, b);
 }
 

@@ -19,6 +19,7 @@ uint g_shading = 0u;                      // gradient samples of this ray
 uint g_cells = 0u;                        // the skipping walk's steps (kernel_walk.glsl)
 uint g_reads = 0u;  // exact intersection (kernel_exact.glsl): voxel values fetched
 uint g_tests = 0u;  // ... and voxel cells tested
+uint g_box = 0u;    // certified beams (kernel_beam.glsl): the cells their boxes covered
 
 // A fresh result; the ray itself is set by the backend.
 void reset_result() {
@@ -32,6 +33,7 @@ void reset_result() {
   g_cells = 0u;
   g_reads = 0u;
   g_tests = 0u;
+  g_box = 0u;
 }
 
 bool ray_done() {

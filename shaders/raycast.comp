@@ -95,7 +95,8 @@ void main() {
     if (P.beam.z != 0.0 && n * t.x < P.image.x && n * t.y < P.image.y) {
       const uint walked = g_cells;
       texel.beam = beam_depth(t.x, t.y);
-      count_add(ISOCAST_COUNTER_BEAM_CELLS, g_cells - walked);
+      count_add(ISOCAST_COUNTER_BEAM_STEPS, g_cells - walked);
+      count_add(ISOCAST_COUNTER_BEAM_CELLS, g_box);
     }
     aux[uint(t.y) * uint(P.image.z) + uint(t.x)] = texel;
     count_add(ISOCAST_COUNTER_PASS1, g_samples);

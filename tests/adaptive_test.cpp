@@ -104,22 +104,23 @@ TEST(Controller, CertifiedFramesFollowTheCostModelAlone) {
   EXPECT_EQ(c.update(with_s(0), s), 7) << "n rises one step a frame towards the new optimum";
 }
 
-// Certified: the skipping baseline is taken where the model finds it cheaper than two-pass at
-// the next n, held for baseline_frames frames, then two-pass is measured again.
+// Certified: the skipping baseline is taken where the model finds it cheaper than both this
+// frame and the best two-pass it expects, held for baseline_frames frames, then two-pass is
+// measured again.
 TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
-  // 900x900 pixels at n = 3: 90000 texels whose rays take 10 samples each, so the baseline
-  // costs 8.1e6; pass 2 costs 1e6, half of it the outline band.
-  auto frame = [](std::uint64_t beam_cells) {
+  // n = 3, 90000 texels whose rays take 10 samples each (R = 0.9e6); pass 2 1e6, half of it
+  // the outline band; the beams' boxes cover `beam_cells` cells (Bc = beam_cells / 4).
+  auto frame = [](int side, std::uint64_t beam_cells) {
     FrameStats s;
     s.intersect = Intersect::Sampled;
     s.method = Method::TwoPass;
     s.certified = true;
     s.n = 3;
-    s.width = s.height = 900;
+    s.width = s.height = side;
     s.pass1.samples = 900'000;
-    s.pass1.cells = s.beam_cells = beam_cells;
+    s.beam_cells = beam_cells;
     s.pass2.samples = 1'000'000;
-    s.skip_cells_visited = s.pass1.cells;
+    s.classes[int(PixelClass::Inner)].samples = 500'000;
     s.classes[int(PixelClass::Outline)].samples = 500'000;
     AnalysisStats a;
     a.aux.texels = 90'000;
@@ -129,14 +130,21 @@ TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
   ControllerParams p;
   p.n_start = 3;
   AdaptiveController c(p);
-  // Light beams: two-pass at n = 4 costs (0.9e6 + 3 * 1e6) 9 / 16 + 0.5e6 + 0.5e6 4 / 3 = 3.4e6.
-  EXPECT_LT(c.twopass_work(frame(1'000'000), 4), c.baseline_work(frame(1'000'000)));
-  c.update(AuxAnalysis{}, frame(1'000'000));
+  // No beams, 900x900 pixels: cost(m) = 0.9e6 (3/m)^2 + 0.5e6 + 0.5e6 (m/3), least at m = 5
+  // (1.66e6), far under the baseline's 10 samples a pixel, 8.1e6.
+  const FrameStats light = frame(900, 0);
+  EXPECT_EQ(c.fastest_n(light), 5);
+  EXPECT_NEAR(c.twopass_work(light, 5), 0.9e6 * 9 / 25 + 0.5e6 + 0.5e6 * 5 / 3, 1);
+  EXPECT_NEAR(c.baseline_work(light), 8.1e6, 1);
+  c.update(AuxAnalysis{}, light);
   EXPECT_EQ(c.method(), Method::TwoPass);
-  // Heavy beams (a large surface, a small image): (0.9e6 + 3 * 6e6) 9 / 16 + ... = 11.8e6.
-  EXPECT_NEAR(c.baseline_work(frame(6'000'000)), 8.1e6, 1);
-  EXPECT_GT(c.twopass_work(frame(6'000'000), 4), c.baseline_work(frame(6'000'000)));
-  c.update(AuxAnalysis{}, frame(6'000'000));
+  // Beams that cover 8e6 cells on a 300x300 image (a large surface, a small image): cost(m)
+  // gains 2e6 (3/m), least at m = 7 (2.69e6); this frame cost 3.9e6; the baseline 0.9e6.
+  const FrameStats heavy = frame(300, 8'000'000);
+  EXPECT_EQ(c.fastest_n(heavy), 7);
+  EXPECT_NEAR(c.twopass_work(heavy, 3), 3.9e6, 1);
+  EXPECT_NEAR(c.baseline_work(heavy), 0.9e6, 1);
+  c.update(AuxAnalysis{}, heavy);
   EXPECT_EQ(c.method(), Method::Baseline);
   FrameStats base;
   base.method = Method::Baseline;
@@ -146,12 +154,16 @@ TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
   }
   c.update(AuxAnalysis{}, base);
   EXPECT_EQ(c.method(), Method::TwoPass) << "two-pass measured again";
-  // The paper's uncertified two-pass is never replaced.
-  FrameStats paper = frame(6'000'000);
+  // The paper's uncertified two-pass is never replaced, nor is two-pass without choose_method.
+  FrameStats paper = heavy;
   paper.certified = false;
   AdaptiveController d(p);
   d.update(AuxAnalysis{}, paper);
   EXPECT_EQ(d.method(), Method::TwoPass);
+  p.choose_method = false;
+  AdaptiveController e(p);
+  e.update(AuxAnalysis{}, heavy);
+  EXPECT_EQ(e.method(), Method::TwoPass);
 }
 
 TEST(Controller, StaysWithinItsBounds) {

@@ -31,35 +31,35 @@ struct ControllerParams {
   int baseline_frames = 8;
 };
 
-// Picks frame i+1's n from frame i's T analysis and sample counts. Certified two-pass loses no
-// pixel at any n, so there the quality ceiling is off (c = n + 1), and the walks' cell steps
-// count as work beside the samples (pass 1 also walks each cell's beam; its steps count 3, pass
-// 2's 1); O takes the band's
-// share of pass 2's cell steps. Counts, not times: the same frame gives the same n on every
-// run. Otherwise:
+// Picks frame i+1's n, and the method, from frame i's T analysis and its work counts. Counts,
+// not times: the same frame gives the same choice on every run. Certified two-pass loses no
+// pixel at any n, so there the quality ceiling is off (c = n + 1). Otherwise:
 //
 //   quality ceiling  c = max(n_min, min(n - 1, floor(n * s_high / S)))   if S > s_high
 //                        n + 1                                          if S * (n + 1) / n < s_low
 //                        n                                              otherwise
-//   fastest n        n* = cbrt(2 * P1 * n^2 / (O / n)),  the minimum of
-//                    cost(m) = P1 n^2 / m^2 + I + (O / n) m
-//   next             min(c, round(n*), n + 1), within [n_min, n_max]
+//   cost at n = m    cost(m) = (R + Bs) (n/m)^2 + Bc (n/m) + I + O (m/n)
+//   fastest n        n* = the m in [n_min, n_max] of least cost(m)
+//   next             min(c, n*, n + 1), within [n_min, n_max]
 //
 // S counts features at T's grid scale; for thin features it grows about linearly with n (their
 // length in texels falls as 1/n, the texel count as 1/n^2), hence the predicted S * (n + 1) / n
 // and, when S is too high, the drop straight to the n where S would meet s_high: a view that
 // turns thin features towards the camera is answered in one frame, not one step a frame.
-// P1 is pass 1's work (it falls as 1/n^2), O the outline and layer-change work (bands that
-// widen as n), I the inner work (about constant). Work is counted in samples, which are exact
-// on every backend; with measured pass times the same split holds. Rising one step a frame and
-// the gap between s_low and s_high keep a constant input from oscillating.
+// Work is in units of a sample's worth (work_of in adaptive.cpp; a voxel read of the exact
+// intersection counts 1/8, a cell step 1): R is pass 1's rays (T's texels fall as 1/m^2), Bs
+// the certified beams' walk steps (as many beams), Bc the cells their boxes cover (a wider
+// beam covers more, so they fall as 1/m only), O pass 2's outline and layer-change work (bands
+// that widen as m), I its inner work (about constant); pass 2 also counts 4 a pixel it traces.
+// Rising one step a frame and the gap between s_low and s_high keep a constant input from
+// oscillating.
 //
 // The method (choose_method, certified frames only: an uncertified two-pass is the paper's
-// method, kept as it is): with W1 pass 1's per-ray walk work (its work without the beams' cell
-// steps, over T's texels), the skipping baseline costs about B = W1 * pixels, and two-pass at
-// the next n m costs cost(m) as above (with the beams). The next frame is the baseline when
-// B < cost(m). Small images and large surfaces, where pass 1's beams and T's share of the
-// rays cost more than the culling saves, are where the baseline wins.
+// method, kept as it is): the skipping baseline costs about R * pixels / texels (every pixel's
+// ray as pass 1 walks its texels' rays); the next frame is the baseline when that is less than
+// both this frame's cost(n) and the best two-pass the model expects, cost(n*). Small images and
+// large surfaces, where the beams and T's share of the rays cost more than the culling saves,
+// are where the baseline wins.
 class AdaptiveController {
  public:
   explicit AdaptiveController(ControllerParams p = {});
@@ -68,7 +68,7 @@ class AdaptiveController {
   // Feeds frame i's results (T's analysis: two-pass frames only); returns (and keeps) the n
   // for frame i+1, whose method is method().
   int update(const AuxAnalysis& analysis, const FrameStats& stats);
-  int fastest_n(const FrameStats& stats) const;  // round(n*) within the bounds
+  int fastest_n(const FrameStats& stats) const;  // n* within the bounds
   // The model's work of two-pass at n = m, and of the skipping baseline, from a certified
   // two-pass frame (in samples' worth, as fastest_n counts).
   double twopass_work(const FrameStats& stats, int m) const;

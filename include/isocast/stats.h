@@ -155,9 +155,9 @@ struct FrameStats {
   std::array<std::uint64_t, kPixelClassCount> fallback_pixels{};
   double time_ms = 0;  // the whole frame, the pyramid's build included
   std::optional<AnalysisStats> analysis;
-  // Certified two-pass: the cell steps of pass 1's beams (a part of pass1.cells; the rest are
-  // its rays' walks, what a baseline would take per ray).
-  std::uint64_t beam_cells = 0;
+  // Certified two-pass: pass 1's beams' walk steps (a part of pass1.cells; the rest are its
+  // rays' walks, what a baseline would take per ray), and the cells their boxes covered.
+  std::uint64_t beam_steps = 0, beam_cells = 0;
   // What an adaptive controller chose for the next frame: the method, and n for two-pass.
   int next_n = 0;
   Method next_method = Method::TwoPass;

@@ -30,52 +30,55 @@ AdaptiveController::AdaptiveController(ControllerParams p)
 
 namespace {
 
-// A frame's work split as the model needs it, in samples' worth: with the exact intersection
-// its voxel reads count 1/8 (a voxel cell's test reads 8 voxels, as a trilinear sample does).
+// A frame's work as the model splits it, in units of one sample's worth (measured: about
+// 36 ns a unit on one core here; docs/design.md). A trilinear sample and a walk's cell step
+// count 1, a voxel read of the exact intersection 1/8 (a voxel cell's test reads 8 voxels), a
+// beam's walk step 1/2 and each cell its box covers 1/4, and pass 2's per-pixel work (the
+// ray, the cell's classification, the certified start) 4 a pixel it traces.
 struct Work {
-  double pass1 = 0, pass2 = 0, band = 0, rays1 = 0;
+  double rays1 = 0;       // pass 1's rays: the work a baseline takes per ray, times the texels
+  double beam_steps = 0;  // pass 1's beams
+  double beam_cells = 0;
+  double inner = 0;       // pass 2 but the band: about constant in n
+  double band = 0;        // pass 2's outline and layer-change pixels: bands that widen as n
 };
+constexpr double kBeamStep = 0.5, kBeamCell = 0.25, kPass2Pixel = 4;
+
 Work work_of(const FrameStats& s) {
   const double unit = s.intersect == Intersect::Exact ? 1.0 / 8 : 1.0;
   Work w;
-  w.pass1 = double(s.pass1.samples + s.pass1.reads) * unit;
-  w.pass2 = double(s.pass2.samples + s.pass2.reads) * unit;
-  w.band = double(s.classes[int(PixelClass::Outline)].samples +
-                  s.classes[int(PixelClass::LayerChange)].samples) *
-           unit;
-  w.rays1 = w.pass1 + double(s.pass1.cells - std::min(s.pass1.cells, s.beam_cells));
-  if (s.certified && w.pass2 > 0) {
-    // Certified, pass 1 also walks every cell's beam through the pyramid, work that falls as
-    // 1/n^2 with T and that samples do not count. A cell step of pass 2 counts as much as a
-    // sample (a voxel cell's range reads its 8 voxels, as a trilinear sample does), one of pass
-    // 1 (its marches and the beams, whose steps check the box of cells a beam spans) as three:
-    // measured best on the quick bench (docs/design.md). The band's share of pass 2's cell
-    // steps is its share of pass 2's work.
-    const double cells2 =
-        double(s.skip_cells_visited - std::min(s.skip_cells_visited, s.pass1.cells));
-    w.band *= 1 + cells2 / w.pass2;
-    w.pass2 += cells2;
-    w.pass1 += 3 * double(s.pass1.cells);
-  }
+  const double cells1 = double(s.pass1.cells - std::min(s.pass1.cells, s.beam_steps));
+  w.rays1 = double(s.pass1.samples + s.pass1.reads) * unit + cells1;
+  w.beam_steps = kBeamStep * double(s.beam_steps);
+  w.beam_cells = kBeamCell * double(s.beam_cells);
+  // Pass 2's cell steps are shared by its classes as their work is.
+  const double work2 = double(s.pass2.samples + s.pass2.reads) * unit;
+  const double cells2 = double(s.skip_cells_visited - std::min(s.skip_cells_visited, s.pass1.cells));
+  const double scale = work2 > 0 ? 1 + cells2 / work2 : 1;
+  const ClassStats& o = s.classes[int(PixelClass::Outline)];
+  const ClassStats& l = s.classes[int(PixelClass::LayerChange)];
+  const ClassStats& i = s.classes[int(PixelClass::Inner)];
+  w.band = double(o.samples + l.samples) * unit * scale + kPass2Pixel * double(o.pixels + l.pixels);
+  w.inner = double(i.samples) * unit * scale + kPass2Pixel * double(i.pixels);
   return w;
 }
 
 }  // namespace
 
-int AdaptiveController::fastest_n(const FrameStats& s) const {
-  const double n = s.n;
+double AdaptiveController::twopass_work(const FrameStats& s, int m) const {
+  // At n = m: T's rays and the beams' steps fall as 1/m^2 (there are (n/m)^2 as many); the
+  // cells a beam's box covers grow as the beam widens, so their total falls as 1/m only; the
+  // band widens as m.
   const Work w = work_of(s);
-  const double pass1 = w.pass1 * n * n;
-  const double band = w.band / n;
-  if (band <= 0) return p_.n_max;
-  const double best = std::cbrt(2 * pass1 / band);
-  return std::clamp(int(std::lround(best)), p_.n_min, p_.n_max);
+  const double r = double(s.n) / double(m);
+  return (w.rays1 + w.beam_steps) * r * r + w.beam_cells * r + w.inner + w.band / r;
 }
 
-double AdaptiveController::twopass_work(const FrameStats& s, int m) const {
-  const double n = s.n;
-  const Work w = work_of(s);
-  return w.pass1 * n * n / (double(m) * m) + (w.pass2 - w.band) + w.band * m / n;
+int AdaptiveController::fastest_n(const FrameStats& s) const {
+  int best = p_.n_min;
+  for (int m = p_.n_min + 1; m <= p_.n_max; ++m)
+    if (twopass_work(s, m) < twopass_work(s, best)) best = m;
+  return best;
 }
 
 double AdaptiveController::baseline_work(const FrameStats& s) const {
@@ -99,7 +102,12 @@ int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
     ceiling = n + 1;
   const int target = std::min({ceiling, fastest_n(stats), n + 1});
   n_ = std::clamp(target, p_.n_min, p_.n_max);
-  if (p_.choose_method && stats.certified && baseline_work(stats) < twopass_work(stats, n_))
+  // The baseline where it is cheaper than this frame and than the best two-pass the model
+  // expects (where n is heading): a settle that starts at a small n does not leave two-pass
+  // for a baseline that the larger n would beat.
+  const double baseline = baseline_work(stats);
+  if (p_.choose_method && stats.certified && baseline < twopass_work(stats, n) &&
+      baseline < twopass_work(stats, fastest_n(stats)))
     method_ = Method::Baseline;
   return n_;
 }

@@ -148,7 +148,10 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
     j["analysis_ms"] = s.analysis->cpu_ms;
     j["analysis_wait_ms"] = s.analysis->wait_ms;
   }
-  if (s.certified) j["beam_cells"] = s.beam_cells;
+  if (s.certified) {
+    j["beam_steps"] = s.beam_steps;
+    j["beam_cells"] = s.beam_cells;
+  }
   if (s.next_n > 0) {
     j["next_n"] = s.next_n;
     j["next_method"] = method_name(s.next_method);

@@ -70,6 +70,7 @@ class CpuRenderer final : public Renderer {
       s.pass2.cell_tests += c.tests_pass2;
       s.samples_shading += c.shading;
       s.skip_cells_visited += c.cells;
+      s.beam_steps += c.beam_steps;
       s.beam_cells += c.beam_cells;
       s.pass1.cells += c.cells_pass1;
       s.rescued_pixels += c.rescued;

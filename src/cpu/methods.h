@@ -15,7 +15,7 @@ struct alignas(64) Counters {
   std::uint64_t samples_pass1 = 0, samples_pass2 = 0, shading = 0, cells = 0,
                 cells_pass1 = 0;
   std::uint64_t reads_pass1 = 0, reads_pass2 = 0, tests_pass1 = 0, tests_pass2 = 0;
-  std::uint64_t beam_cells = 0;  // pass 1's cell steps in the certified beams
+  std::uint64_t beam_steps = 0, beam_cells = 0;  // pass 1's certified beams (FrameStats)
   std::array<std::uint64_t, kPixelClassCount> class_pixels{}, class_samples{};
   std::uint64_t rescued = 0;
   // Certified two-pass: pixels started past their entry (or culled) by the certificate, those

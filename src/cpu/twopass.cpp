@@ -65,7 +65,8 @@ template <class T>
       if (certify && n * i < width && n * j < height) {
         const auto walked = k.g_cells;
         t.beam = k.beam_depth(i, j);
-        c.beam_cells += k.g_cells - walked;
+        c.beam_steps += k.g_cells - walked;
+        c.beam_cells += k.g_box;
       }
       c.samples_pass1 += k.g_samples;
       c.reads_pass1 += k.g_reads;

@@ -456,6 +456,7 @@ class GlRenderer final : public Renderer {
     s.skip_cells_visited = counter(ISOCAST_COUNTER_CELLS);
     s.pass1.cells = counter(ISOCAST_COUNTER_CELLS_PASS1);
     s.pass1.reads = counter(ISOCAST_COUNTER_READS_PASS1);
+    s.beam_steps = counter(ISOCAST_COUNTER_BEAM_STEPS);
     s.beam_cells = counter(ISOCAST_COUNTER_BEAM_CELLS);
     s.pass2.reads = counter(ISOCAST_COUNTER_READS) - s.pass1.reads;
     s.pass1.cell_tests = counter(ISOCAST_COUNTER_TESTS_PASS1);
