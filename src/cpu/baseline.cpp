@@ -10,7 +10,7 @@ namespace {
 
 // Flattened as the two-pass tiles are, so the sampler is inlined into the march.
 template <class T>
-[[gnu::flatten]] void trace_pixel_tile(const Sampler<T>& sampler, const FrameSetup& setup, int x0,
+ISOCAST_FLATTEN void trace_pixel_tile(const Sampler<T>& sampler, const FrameSetup& setup, int x0,
                                        int y0, int x1, int y1, Frame& frame, Counters& c) {
   RayKernel<T> k(setup, sampler);
   for (int y = y0; y < y1; ++y)

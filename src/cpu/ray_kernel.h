@@ -9,6 +9,21 @@
 #include "isocast/render.h"
 #include "shaders/contract.h"
 
+// The CPU's tile loops are flattened (every call inlined into them: GCC otherwise leaves the
+// sampler out of line; docs/design.md). Not under the sanitizers, where flattening the whole
+// kernel into every tile of every scalar type only multiplies the compile time (twopass.cpp
+// took over 20 minutes under ASan + UBSan) and checks nothing more.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define ISOCAST_FLATTEN
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define ISOCAST_FLATTEN
+#endif
+#endif
+#ifndef ISOCAST_FLATTEN
+#define ISOCAST_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace isocast::cpu {
 
 // The frame for the CPU kernels: what the GL kernels read, the camera the rays come from, and

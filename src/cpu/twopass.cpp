@@ -45,7 +45,7 @@ AuxImage make_aux_image(int width, int height, int n) {
 // The tile loops are flattened: GCC otherwise leaves the sampler out of line in them
 // (docs/design.md, the CPU backend).
 template <class T>
-[[gnu::flatten]] void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0,
+ISOCAST_FLATTEN void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0,
                                      int j0, int i1, int j1, AuxImage& aux, Counters& c) {
   const int n = setup.params.config.z;
   const bool certify = setup.params.beam.z != 0;
@@ -78,7 +78,7 @@ template <class T>
 }
 
 template <class T>
-[[gnu::flatten]] void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup,
+ISOCAST_FLATTEN void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup,
                                       const AuxImage& aux, int i0, int j0, int i1, int j1,
                                       Frame& frame, Counters& c, int* k_first) {
   const int width = frame.color.width, height = frame.color.height;
