@@ -90,19 +90,42 @@ vec2 cell_span(int wl, ivec3 c) {
   return vec2(ta, tb);
 }
 
-// The cell after c (level wl) along the ray, whose entry is c's exit tb; false past the grid.
+// The walk's current cell: its entry and exit plane along each axis (-/+3e38 where the ray does
+// not move), the same expressions as cell_span's, kept from cell to cell: a step's new entry
+// plane is the old exit plane, the same float.
+vec3 e_ent = vec3(0);
+vec3 e_ext = vec3(0);
+void cell_planes(int wl, ivec3 c) {
+  const float side = float(level_grid(wl).w);
+  for (int a = 0; a < 3; ++a) {
+    e_ent[a] = -3.0e38f;
+    e_ext[a] = 3.0e38f;
+    if (e_step[a] == 0) continue;
+    const float lo = float(c[a]) * side + float(P.window[a]);
+    const float t_lo = plane_t(a, lo);
+    const float t_hi = plane_t(a, lo + side);
+    e_ent[a] = e_step[a] > 0 ? t_lo : t_hi;
+    e_ext[a] = e_step[a] > 0 ? t_hi : t_lo;
+  }
+}
+vec2 planes_span() {
+  return vec2(max(e_t0, max(max(e_ent.x, e_ent.y), e_ent.z)),
+              min(e_t1, min(min(e_ext.x, e_ext.y), e_ext.z)));
+}
+
+// Steps cell c (level wl) to the next along the ray, whose entry is c's exit tb, across every
+// axis whose exit is tb; false past the grid.
 bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
   const ivec4 g = level_grid(wl);
   const float side = float(g.w);
   bool moved = false;
   for (int a = 0; a < 3; ++a) {
-    if (e_step[a] == 0) continue;
+    if (e_step[a] == 0 || e_ext[a] > tb) continue;
+    c[a] += e_step[a];
+    e_ent[a] = e_ext[a];
     const float lo = float(c[a]) * side + float(P.window[a]);
-    const float t_exit = plane_t(a, e_step[a] > 0 ? lo + side : lo);
-    if (t_exit <= tb) {
-      c[a] += e_step[a];
-      moved = true;
-    }
+    e_ext[a] = plane_t(a, e_step[a] > 0 ? lo + side : lo);
+    moved = true;
   }
   return moved && c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < g.x && c.y < g.y && c.z < g.z;
 }
@@ -389,8 +412,10 @@ void exact_begin() {
 
 // Walks the ray's cells from distance t_start to its exit, or until it is opaque: with the
 // pyramid, coarse cells first, down to the voxel cells of the active ones; without it, every
-// voxel cell. Every cell before t_start must hold no crossing (certified two-pass).
-void exact_from(float t_start) {
+// voxel cell. Every cell before t_start must hold no crossing (certified two-pass). `near`: the
+// surface is expected right there (a certified start): begin with the voxel cells, and go up
+// to coarser cells as the walk leaves them, rather than down from the top.
+void exact_walk(float t_start, bool near) {
   if (r_count <= 0) return;
   exact_begin();
   const float t_walk = max(t_start, e_t0);
@@ -399,18 +424,19 @@ void exact_from(float t_start) {
   const int top = skipping() ? level_top() : 0;
   const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
   const ivec3 v0 = voxel_cell_at(t_walk) - w;
-  int l = top;
+  int l = near ? 0 : top;
   ivec3 c = v0 >> c_shift[l];
+  cell_planes(l, c);
   float t_cur = t_walk;
   for (int guard = 0; guard < 1 << 26; ++guard) {
-    const vec2 span = cell_span(l, c);
+    const vec2 span = planes_span();
     bool descend = false;
     if (l > 0) {
       ISOCAST_COUNT(g_cells);
-      if (level_active(l, c)) {
+      const vec2 r = cell_range(l - 1, c);
+      if (range_active(r, true)) {
         descend = true;
       } else {  // every isovalue is on one side of the whole cell
-        const vec2 r = cell_range(l - 1, c);
         e_state = 0u;
         for (int s = 0; s < P.dims.w; ++s)
           if (P.iso[s].y < r.x) e_state |= 1u << uint(s);
@@ -423,12 +449,14 @@ void exact_from(float t_start) {
     if (descend) {
       l -= 1;
       c = (voxel_cell_at(t_cur) - w) >> c_shift[l];
+      cell_planes(l, c);
       continue;
     }
     ivec3 was = c;
     if (!(span.y < e_t1) || !cell_next(l, c, span.y)) return;
     t_cur = span.y;
     // Up again while the step left the cell of the level above.
+    const int level = l;
     while (l < top) {
       const int up = c_shift[l + 1] - c_shift[l];
       const ivec3 pw = was >> up;
@@ -438,11 +466,15 @@ void exact_from(float t_start) {
       c = pc;
       was = pw;
     }
+    if (l != level) cell_planes(l, c);
   }
 }
 
+void exact_from(float t_start) {
+  exact_walk(t_start, false);
+}
 void exact_all() {
-  exact_from(r_t_in);
+  exact_walk(r_t_in, false);
 }
 
 // The whole ray of the baseline and of T's texels, as the frame intersects it.

@@ -226,7 +226,7 @@ int search_certified(int i, int j, int x, int y) {
   if (r_count <= 0) return cls;
   if (exact_mode()) {  // the walk's cells before the depth are empty: the same roots
     if (depth > r_t_in) g_certified = 1u;
-    exact_from(depth);
+    exact_walk(depth, true);
     return cls;
   }
   const int k0 = floor_pos((depth - r_t_in) / r_h) - 1;
