@@ -102,20 +102,24 @@ float sample_volume(vec3 p) {
 
 // The least and largest of voxel cell c's 8 voxels, as sample_volume reads them there (the far
 // neighbours clamped; through the atlas when bricked; normalized on the filtered path).
-vec2 voxel_range(ivec3 c) {
-  const ivec3 c1 = ivec3(c.x + 1 < P.dims.x ? c.x + 1 : c.x, c.y + 1 < P.dims.y ? c.y + 1 : c.y,
-                         c.z + 1 < P.dims.z ? c.z + 1 : c.z);
+// Voxel v (bit 0 x, bit 1 y, bit 2 z) of cell c, the far ones clamped to the volume, where
+// the texture holds it (the atlas holds a cell's 8 voxels in the one brick of atlas_offset).
+ivec3 cell_voxel(ivec3 c, int v) {
+  const ivec3 q = ivec3((v & 1) != 0 && c.x + 1 < P.dims.x ? c.x + 1 : c.x,
+                        (v & 2) != 0 && c.y + 1 < P.dims.y ? c.y + 1 : c.y,
+                        (v & 4) != 0 && c.z + 1 < P.dims.z ? c.z + 1 : c.z);
 #ifdef ISOCAST_BRICKED
-  const ivec3 o = atlas_offset(c);
+  return q + atlas_offset(c);
 #else
-  const ivec3 o = ivec3(0);
+  return q;
 #endif
+}
+
+vec2 voxel_range(ivec3 c) {
   float lo = uintBitsToFloat(0x7F800000u);
   float hi = -lo;
   for (int v = 0; v < 8; ++v) {
-    const ivec3 q = ivec3((v & 1) != 0 ? c1.x : c.x, (v & 2) != 0 ? c1.y : c.y,
-                          (v & 4) != 0 ? c1.z : c.z);
-    const float f = fetch(q + o);
+    const float f = fetch(cell_voxel(c, v));
     if (isnan(f)) return vec2(-uintBitsToFloat(0x7F800000u), uintBitsToFloat(0x7F800000u));
     lo = min(lo, f);
     hi = max(hi, f);
@@ -127,16 +131,7 @@ vec2 voxel_range(ivec3 c) {
 // from the one brick that holds the cell, and single voxels, their index clamped.
 float e_v[8];
 void load_cell(ivec3 c) {
-  const ivec3 c1 = ivec3(c.x + 1 < P.dims.x ? c.x + 1 : c.x, c.y + 1 < P.dims.y ? c.y + 1 : c.y,
-                         c.z + 1 < P.dims.z ? c.z + 1 : c.z);
-#ifdef ISOCAST_BRICKED
-  const ivec3 o = atlas_offset(c);
-#else
-  const ivec3 o = ivec3(0);
-#endif
-  for (int v = 0; v < 8; ++v)
-    e_v[v] = fetch(ivec3((v & 1) != 0 ? c1.x : c.x, (v & 2) != 0 ? c1.y : c.y,
-                         (v & 4) != 0 ? c1.z : c.z) + o);
+  for (int v = 0; v < 8; ++v) e_v[v] = fetch(cell_voxel(c, v));
 }
 float voxel(ivec3 v) {
   const ivec3 q = clamp(v, ivec3(0), ivec3(P.dims.x - 1, P.dims.y - 1, P.dims.z - 1));

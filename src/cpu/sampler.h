@@ -36,14 +36,10 @@ class Sampler {
   // The least and largest of voxel cell (i, j, k)'s 8 voxels (counted from the window's
   // origin), as sample() reads them there (the far neighbours clamped to the voxels held).
   glm::vec2 corner_range(int i, int j, int k) const {
-    const std::size_t di = i + 1 < nx_ ? 1 : 0;
-    const std::size_t dj = j + 1 < ny_ ? sy_ : 0;
-    const std::size_t dk = k + 1 < nz_ ? sz_ : 0;
-    const T* c = data_ + std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i);
-    const std::size_t o[8] = {0, di, dj, dj + di, dk, dk + di, dk + dj, dk + dj + di};
-    float lo = float(c[0]), hi = lo;
-    for (std::size_t v : o) {
-      const float f = float(c[v]);
+    float v[8];
+    cell_voxels(i + ex_ - nx_, j + ey_ - ny_, k + ez_ - nz_, v);
+    float lo = v[0], hi = lo;
+    for (const float f : v) {
       if (f != f) return {-INFINITY, INFINITY};  // NaN: unordered, always active
       lo = std::min(lo, f), hi = std::max(hi, f);
     }
