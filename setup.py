@@ -6,6 +6,7 @@ folder setuptools makes the wheel from. ISOCAST_PIP_BUILD_DIR (default build-pip
 build folder; the CMake build inside it is kept, so a second install rebuilds only what
 changed. CMAKE_BUILD_PARALLEL_LEVEL sets the jobs (default 2).
 """
+import importlib.util
 import os
 import re
 import shutil
@@ -13,8 +14,31 @@ import subprocess
 import sys
 from pathlib import Path
 
-from setuptools import Extension, setup
-from setuptools.command.build_ext import build_ext
+
+def require_build_packages():
+    """Stops with the README's way when this Python lacks what the build needs: a pyenv or
+    conda Python has none of Debian's setuptools, wheel, numpy or pybind11, and pip would
+    otherwise fail later and obscurely ("invalid command 'bdist_wheel'")."""
+    needed = {"setuptools": "python3-setuptools", "wheel": "python3-wheel",
+              "numpy": "python3-numpy", "pybind11": "pybind11-dev"}
+    missing = [name for name in needed if importlib.util.find_spec(name) is None]
+    # pybind11's CMake package is what the build uses; Debian's pybind11-dev installs it
+    # without a Python module.
+    if "pybind11" in missing and any(Path(p, "pybind11Config.cmake").exists() for p in
+                                     ("/usr/lib/cmake/pybind11", "/usr/share/cmake/pybind11")):
+        missing.remove("pybind11")
+    if missing:
+        sys.exit(f"setup.py: this Python ({sys.executable}) lacks {', '.join(missing)}, which "
+                 "building isocast's module needs. Build it offline with Debian's packages, as the "
+                 "README says: apt-get install " + " ".join(needed[m] for m in missing) +
+                 ", then /usr/bin/python3 -m venv --system-site-packages v && "
+                 "v/bin/pip install --no-build-isolation .")
+
+
+require_build_packages()
+
+from setuptools import Extension, setup  # noqa: E402 (after the check above)
+from setuptools.command.build_ext import build_ext  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent
 BUILD_BASE = Path(os.environ.get("ISOCAST_PIP_BUILD_DIR") or ROOT / "build-pip").resolve()

@@ -3,7 +3,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = isocast::fuzz::write_input("input.dcm", data, size);
-  isocast::fuzz::expect_volume_or_input_error(
-      [&] { return isocast::read_dicom(path, isocast::fuzz::fuzz_options()); });
+  isocast::fuzz::fuzz_reads(path, data, size, [&](const isocast::LoadOptions& o) {
+    return isocast::read_dicom(path, o);
+  });
   return 0;
 }

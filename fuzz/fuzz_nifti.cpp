@@ -6,7 +6,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool gz = size >= 2 && data[0] == 0x1f && data[1] == 0x8b;
   const std::string path =
       isocast::fuzz::write_input(gz ? "input.nii.gz" : "input.nii", data, size);
-  isocast::fuzz::expect_volume_or_input_error(
-      [&] { return isocast::read_nifti(path, isocast::fuzz::fuzz_options()); });
+  isocast::fuzz::fuzz_reads(path, data, size, [&](const isocast::LoadOptions& o) {
+    return isocast::read_nifti(path, o);
+  });
   return 0;
 }

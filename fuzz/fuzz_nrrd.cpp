@@ -1,10 +1,12 @@
-// libFuzzer target: the NRRD reader (attached headers; detached data files are resolved
-// relative to the scratch folder, so they are mostly absent).
+// libFuzzer target: the NRRD reader, as fuzz_reads asks (whole, a box, the last time step);
+// attached headers: detached data files are resolved relative to the scratch folder, so they
+// are mostly absent.
 #include "fuzz_common.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = isocast::fuzz::write_input("input.nrrd", data, size);
-  isocast::fuzz::expect_volume_or_input_error(
-      [&] { return isocast::read_nrrd(path, isocast::fuzz::fuzz_options()); });
+  isocast::fuzz::fuzz_reads(path, data, size, [&](const isocast::LoadOptions& o) {
+    return isocast::read_nrrd(path, o);
+  });
   return 0;
 }

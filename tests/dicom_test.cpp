@@ -39,6 +39,7 @@ struct SliceSpec {
   double slope = 1, intercept = 0;
   std::vector<std::uint16_t> pixels;  // 16-bit stored values, x fastest
   gdcm::TransferSyntax::TSType syntax = gdcm::TransferSyntax::ExplicitVRLittleEndian;
+  std::string temporal_position, trigger_time;  // (0020,0100) IS and (0018,1060) DS when set
 };
 
 void add_string(gdcm::DataSet& ds, gdcm::Tag tag, gdcm::VR vr, const std::string& value) {
@@ -83,6 +84,10 @@ void write_dicom(const std::string& path, const SliceSpec& s) {
   add_string(ds, gdcm::Tag(0x0008, 0x0060), gdcm::VR::CS, s.modality);
   add_string(ds, gdcm::Tag(0x0020, 0x000e), gdcm::VR::UI, s.series_uid);
   add_string(ds, gdcm::Tag(0x0008, 0x103e), gdcm::VR::LO, "test series");
+  if (!s.temporal_position.empty())
+    add_string(ds, gdcm::Tag(0x0020, 0x0100), gdcm::VR::IS, s.temporal_position);
+  if (!s.trigger_time.empty())
+    add_string(ds, gdcm::Tag(0x0018, 0x1060), gdcm::VR::DS, s.trigger_time);
 
   if (s.syntax != gdcm::TransferSyntax::ExplicitVRLittleEndian) {
     gdcm::ImageChangeTransferSyntax change;
@@ -294,6 +299,45 @@ TEST(Dicom, RefusesMissingSliceAndDuplicates) {
   write_shuffled(dir2, dup);
   const std::string msg2 = error_of([&] { read_dicom(dir2); });
   EXPECT_NE(msg2.find("same position"), std::string::npos) << msg2;
+}
+
+// Cardiac phases: the same 3 positions at 3 temporal positions (or trigger times) are 3 steps
+// of one volume each, in temporal order whatever the file names; a step count that differs
+// between positions is refused.
+TEST(Dicom, TemporalPositionsAreTimeSteps) {
+  for (const bool trigger : {false, true}) {
+    std::vector<SliceSpec> slices;
+    for (int t = 0; t < 3; ++t)
+      for (SliceSpec s : stack(3)) {
+        (trigger ? s.trigger_time : s.temporal_position) = std::to_string(trigger ? 40 * (3 - t) : t + 1);
+        for (std::uint16_t& p : s.pixels) p = std::uint16_t(p + 1000 * t);
+        slices.push_back(s);
+      }
+    const std::string dir = fresh_dir(trigger ? "dicom_trigger" : "dicom_temporal");
+    write_shuffled(dir, slices);
+    EXPECT_EQ(read_volume_header(dir).time_steps, 3);
+    for (int t = 0; t < 3; ++t) {
+      LoadOptions o;
+      o.time_step = t;
+      const Volume v = read_dicom(dir, o);
+      ASSERT_EQ(v.dims(), (Dims{4, 3, 3}));
+      // Trigger times run backwards over the steps written: step t holds phase 2 - t.
+      const int phase = trigger ? 2 - t : t;
+      EXPECT_EQ(v.value(1, 0, 2), 1000 * phase + 200 + 1) << "step " << t;
+      EXPECT_EQ(v.metadata.at("dicom.time_steps"), "3");
+    }
+    LoadOptions past;
+    past.time_step = 3;
+    const std::string msg = error_of([&] { read_dicom(dir, past); });
+    EXPECT_NE(msg.find("has no time step 3: it holds 3 steps, 0..2"), std::string::npos) << msg;
+    slices.pop_back();
+    const std::string uneven = fresh_dir("dicom_temporal_uneven");
+    write_shuffled(uneven, slices);
+    const std::string msg2 = error_of([&] { read_dicom(uneven); });
+    // Unequal trigger-time groups are read as one volume, whose slices then repeat positions.
+    const char* expected = trigger ? "same position" : "time steps differ in size";
+    EXPECT_NE(msg2.find(expected), std::string::npos) << msg2;
+  }
 }
 
 TEST(Dicom, CompressedTransferSyntaxes) {

@@ -173,12 +173,17 @@ TEST(BadInput, NotThreeD) {
       "NRRD0004\ntype: uint8\ndimension: 2\nsizes: 4 4\nencoding: raw\n\n" + std::string(16, 'a'));
   expect_load_error(temp_path("flat.nrrd"), "not 3-D");
   write_file(temp_path("rgb.nrrd"),
-             "NRRD0004\ntype: uint8\ndimension: 4\nsizes: 1 2 2 2\nencoding: raw\n\n" +
-                 std::string(8, 'a'));
-  expect_load_error(temp_path("rgb.nrrd"), "not 3-D");
-  const std::vector<float> series(2 * 2 * 2 * 3);
-  test::write_nifti(temp_path("series.nii"), {2, 2, 2, 3}, DT_FLOAT32, series.data(), 1);
-  expect_load_error(temp_path("series.nii"), "not 3-D");
+             "NRRD0004\ntype: uint8\ndimension: 4\nsizes: 3 2 2 2\nkinds: RGB-color domain "
+             "domain domain\nencoding: raw\n\n" +
+                 std::string(24, 'a'));
+  expect_load_error(temp_path("rgb.nrrd"), "axis 0 is of kind 'rgb-color'");
+  write_file(temp_path("five.nrrd"),
+             "NRRD0004\ntype: uint8\ndimension: 5\nsizes: 2 2 2 2 2\nencoding: raw\n\n" +
+                 std::string(32, 'a'));
+  expect_load_error(temp_path("five.nrrd"), "not 3-D or 4-D");
+  const std::vector<float> series(2 * 2 * 2 * 3 * 2);
+  test::write_nifti(temp_path("series.nii"), {2, 2, 2, 3, 2}, DT_FLOAT32, series.data(), 1);
+  expect_load_error(temp_path("series.nii"), "more than 4 dimensions");
   write_file(temp_path("flat.mha"),
              "NDims = 2\nDimSize = 4 4\nElementType = MET_UCHAR\nElementDataFile = LOCAL\n" +
                  std::string(16, 'a'));

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "isocast/histogram.h"
 #include "isocast/io.h"
+#include "isocast/series.h"
 #include "stderr_progress.h"
 #include "volume_options.h"
 
@@ -23,8 +24,17 @@ constexpr int kRows = 32;  // text histogram rows, kBins / kRows bins each
 constexpr int kBarWidth = 50;
 const std::vector<double> kPercentiles = {1, 5, 25, 50, 75, 95, 99};
 
+// One time step of a series: where it comes from and its values' range.
+struct StepRange {
+  std::string source;
+  ValueRange range;
+};
+
 struct Info {
   Volume volume;
+  std::int64_t time_step = 0;
+  double time_spacing = 0;
+  std::vector<StepRange> steps;  // every step of a series; empty for a single volume
   Histogram histogram;              // its min and max are the range of the finite values
   std::vector<double> percentiles;  // of kPercentiles, exact; empty without finite values
   std::vector<double> isovalues;
@@ -96,6 +106,16 @@ void print_json(const std::string& file, const Info& info) {
       {"min", info.histogram.min}, {"max", info.histogram.max}, {"counts", info.histogram.counts}};
   j["suggested_isovalues"] = info.isovalues;
   if (!v.metadata.empty()) j["metadata"] = v.metadata;  // e.g. "dicom.series_uid"
+  if (!info.steps.empty()) {
+    j["time_steps"] = info.steps.size();
+    j["time_step"] = info.time_step;  // the step the fields above describe
+    if (info.time_spacing > 0) j["time_spacing"] = info.time_spacing;
+    j["steps"] = nlohmann::json::array();
+    for (const StepRange& st : info.steps)
+      j["steps"].push_back({{"source", st.source},
+                            {"min", value_json(st.range.min, v.type())},
+                            {"max", value_json(st.range.max, v.type())}});
+  }
   std::printf("%s\n", j.dump(2).c_str());
 }
 
@@ -172,6 +192,30 @@ void print_text(const std::string& file, const Info& info) {
   std::printf("suggested isovalues");
   for (double iso : info.isovalues) std::printf("  %g", iso);
   std::printf("%s\n", info.isovalues.empty() ? "  (none: the volume has a single value)" : "");
+  if (info.steps.empty()) return;
+  std::printf("time steps  %zu", info.steps.size());
+  if (info.time_spacing > 0) std::printf(", %g apart (the file's time unit)", info.time_spacing);
+  std::printf("; the above is step %lld\n", static_cast<long long>(info.time_step));
+  for (std::size_t t = 0; t < info.steps.size(); ++t)
+    std::printf("  step %-4zu range %s .. %s  %s\n", t,
+                format_value(info.steps[t].range.min, v.type()).c_str(),
+                format_value(info.steps[t].range.max, v.type()).c_str(),
+                info.steps[t].source.c_str());
+}
+
+// Every step's range, read a step at a time through the stream (at most two steps held).
+std::vector<StepRange> step_ranges(const VolumeSeries& series, const LoadOptions& load,
+                                   Progress& progress) {
+  std::vector<StepRange> out;
+  StreamOptions so;
+  so.memory_limit = load.memory_limit;
+  so.read_ahead = 1;
+  StepStream stream(series, so);
+  for (std::int64_t t = 0; t < series.steps(); ++t) {
+    progress.note("range of step " + std::to_string(t + 1) + "/" + std::to_string(series.steps()));
+    out.push_back({series.step_source(t), stream.get(t).volume.range()});
+  }
+  return out;
 }
 
 }  // namespace
@@ -186,7 +230,8 @@ Action add_info_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "info", "Describe a volume: geometry, value range, histogram and suggested isovalues");
   cmd->add_option("file", state->file,
-                  "volume file (.nrrd .nhdr .mha .mhd .nii .nii.gz .dcm, or raw) or a DICOM folder")
+                  "volume file (.nrrd .nhdr .mha .mhd .nii .nii.gz .dcm, or raw), a DICOM folder, "
+                  "or a series of files: a pattern ('phase_*.nrrd') or a folder of them")
       ->required();
   add_volume_options(*cmd, state->volume);
   cmd->add_flag("--json", state->json, "print JSON instead of text");
@@ -196,9 +241,14 @@ Action add_info_command(CLI::App& app) {
     progress.note("reading " + state->file);
     LoadOptions load = to_load_options(state->volume);
     load.progress = progress.files("reading " + state->file);
-    Volume volume = load_volume(state->file, load);
+    const VolumeSeries series = VolumeSeries::open(state->file, load);
+    check_time_step(series, load.time_step);
+    Volume volume = series.load(load.time_step);
     progress.advance(0, "histogram and percentiles");
     Info info = describe(std::move(volume));
+    info.time_step = load.time_step;
+    info.time_spacing = series.header().time_spacing;
+    if (series.steps() > 1) info.steps = step_ranges(series, load, progress);
     progress.clear();
     if (state->json)
       print_json(state->file, info);

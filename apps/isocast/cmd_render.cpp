@@ -119,7 +119,7 @@ int run(RenderOptions& o) {
   progress.note("loading " + o.volume_spec);
   LoadOptions load = to_load_options(o.volume);
   load.progress = progress.files("loading " + o.volume_spec);
-  OpenedVolume opened = open_volume(o.volume_spec, load, o.builtin_size);
+  OpenedVolume opened = open_volume(o.volume_spec, load, o.builtin_size, o.volume.builtin_steps);
   RenderSettings& rs = o.settings;
   parse_settings(o);
   if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces;
@@ -162,13 +162,15 @@ int run(RenderOptions& o) {
   }
 
   FrameStats& s = frame.stats;
+  // A step of a series is named with its step: "scan.nii.gz step 3".
+  if (opened.series.steps() > 1) s.volume = opened.series.step_source(o.volume.time_step);
   const std::string where =
       s.backend == Backend::Cpu ? "cpu, " + std::to_string(s.threads) + " threads" : s.renderer;
   progress.clear();
   const bool exact = s.intersect == Intersect::Exact;
   const std::uint64_t work = exact ? s.reads() : s.samples();
   std::printf("%s: %dx%d %s %s n=%d, %llu %s (%.1f per pixel), %.1f ms on %s -> %s\n",
-              opened.volume.source.c_str(), s.width, s.height, intersect_name(s.intersect),
+              s.volume.c_str(), s.width, s.height, intersect_name(s.intersect),
               method_name(s.method), s.n, static_cast<unsigned long long>(work),
               exact ? "voxel reads" : "samples", double(work) / (double(s.width) * s.height),
               s.time_ms, where.c_str(), o.out.c_str());

@@ -1,5 +1,8 @@
-// `isocast sequence`: renders a frame sequence (orbit, zoom, isovalue sweep, animated volume)
-// with a fixed n or the adaptive controller, and records every frame against its baseline.
+// `isocast sequence`: renders a frame sequence (orbit, zoom, isovalue sweep, animated volume,
+// the steps of a time series) with a fixed n or the adaptive controller, and records every frame
+// against its baseline.
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -26,13 +29,36 @@ struct SequenceCliOptions {
   std::vector<double> sweep;  // iso from, to
   double zoom_max = 3;
   bool no_compare = false;
+  bool loop = false, orbit = false;  // --kind time
+  int read_ahead = 2;
+  std::string pyramid = "reader";
   CameraParams camera;
   RenderSettings settings;
   RendererOptions backend_options;
   MethodOptions method_options;
 };
 
-int run(SequenceCliOptions& o) {
+// The time sequence's totals: how fast the steps played, and where a step's time went.
+void print_time_summary(const std::vector<SequenceFrame>& frames, double wall_ms) {
+  double read = 0, pyramid = 0, wait = 0, upload = 0, render = 0;
+  std::size_t peak = 0, limit = 0;
+  int ahead = 0;
+  for (const SequenceFrame& f : frames) {
+    read += f.read_ms, pyramid += f.pyramid_ms, wait += f.wait_ms;
+    upload += f.stats.upload_ms, render += f.stats.time_ms;
+    peak = std::max(peak, f.cache_bytes), limit = f.cache_limit;
+    ahead += f.read_ahead;
+  }
+  const double n = double(frames.size());
+  std::printf("played %zu steps in %.0f ms: %.2f steps/s; per step: render %.1f ms, read %.1f ms "
+              "and pyramid %.1f ms (on the reading thread, %d of %zu read ahead), waited %.1f ms, "
+              "upload %.1f ms; cache held at most %.1f MiB of its %.1f MiB\n",
+              frames.size(), wall_ms, 1000 * n / wall_ms, render / n, read / n, pyramid / n, ahead,
+              frames.size(), wait / n, upload / n, double(peak) / (1 << 20),
+              double(limit) / (1 << 20));
+}
+
+int run(SequenceCliOptions& o, const CLI::App& command) {
   SequenceSpec spec;
   spec.kind = *parse_sequence_kind(o.kind);
   spec.frames = o.frames;
@@ -41,10 +67,19 @@ int run(SequenceCliOptions& o) {
   apply_view(o.camera, o.view);
   spec.camera = o.camera;
 
-  OpenedVolume opened = open_volume(o.volume_spec, to_load_options(o.volume), o.builtin_size);
+  const LoadOptions load = to_load_options(o.volume);
+  OpenedVolume opened = open_volume(o.volume_spec, load, o.builtin_size, o.volume.builtin_steps);
   for (const auto& text : o.iso) spec.surfaces.push_back(parse_surface(text));
   if (spec.surfaces.empty()) spec.surfaces = opened.default_surfaces;
-  if (spec.kind == SequenceKind::Animated) {
+  if (spec.kind == SequenceKind::Time) {
+    spec.series = &opened.series;
+    spec.loop = o.loop;
+    spec.orbit = o.orbit;
+    spec.stream.memory_limit = load.memory_limit;
+    spec.stream.read_ahead = o.read_ahead;
+    spec.pyramid_ahead = o.pyramid == "reader";
+    if (command.count("--frames") == 0) spec.frames = o.frames = int(opened.series.steps());
+  } else if (spec.kind == SequenceKind::Animated) {
     const std::string prefix = "builtin:";
     if (o.volume_spec.rfind(prefix, 0) != 0)
       throw InputError("--kind animated needs an animated built-in, e.g. builtin:metaballs");
@@ -65,7 +100,7 @@ int run(SequenceCliOptions& o) {
     }
   }
   // An animated volume's values change from frame to frame; the others' are those opened.
-  if (spec.kind != SequenceKind::Animated) {
+  if (spec.kind != SequenceKind::Animated && spec.kind != SequenceKind::Time) {
     std::vector<Surface> shown = spec.surfaces;
     if (spec.kind == SequenceKind::IsoSweep) {  // surface 1 takes the sweep's values
       shown[0].value = spec.iso_from;
@@ -86,10 +121,13 @@ int run(SequenceCliOptions& o) {
     const double s = r.stats.analysis ? r.stats.analysis->aux.s : 0;
     const std::uint64_t wrong =
         r.stats.comparison ? r.stats.comparison->fidelity.wrong_pixels : 0;
-    std::fprintf(stderr, "\rframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu samples  wrong %llu ",
+    std::fprintf(stderr, "\rframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu voxel reads  wrong %llu ",
                  r.index + 1, o.frames, r.stats.n, s, r.stats.time_ms,
-                 static_cast<unsigned long long>(r.stats.samples()),
+                 static_cast<unsigned long long>(r.stats.voxel_reads()),
                  static_cast<unsigned long long>(wrong));
+    if (r.time_step >= 0)
+      std::fprintf(stderr, " step %lld  read %.1f ms  pyramid %.1f ms  waited %.1f ms ",
+                   static_cast<long long>(r.time_step), r.read_ms, r.pyramid_ms, r.wait_ms);
     if (!o.frames_dir.empty()) {
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%04d.png", r.index);
@@ -98,7 +136,10 @@ int run(SequenceCliOptions& o) {
   };
 
   auto renderer = open_renderer(o.backend, o.backend_options);
+  const auto t0 = std::chrono::steady_clock::now();
   const std::vector<SequenceFrame> frames = run_sequence(*renderer, spec, opts);
+  const double wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   std::fprintf(stderr, "\n");
   const SequenceSummary sum = summarize(frames);
   std::printf(
@@ -109,6 +150,7 @@ int run(SequenceCliOptions& o) {
       static_cast<unsigned long long>(sum.wrong_total),
       static_cast<unsigned long long>(sum.wrong_worst),
       static_cast<unsigned long long>(sum.hit_miss_total));
+  if (spec.kind == SequenceKind::Time) print_time_summary(frames, wall_ms);
   if (!o.csv.empty()) write_text(o.csv, sequence_csv(frames));
   if (!o.json.empty()) write_text(o.json, sequence_json(frames, o.kind, o.n_text) + "\n");
   return 0;
@@ -132,10 +174,25 @@ Action add_sequence_command(CLI::App& app) {
                 "is cheaper) or twopass (two-pass on every frame)")
       ->check(CLI::IsMember({"auto", "twopass"}))
       ->capture_default_str();
-  c->add_option("--kind", o->kind, "orbit, zoom, isosweep or animated")
-      ->check(CLI::IsMember({"orbit", "zoom", "isosweep", "animated"}))
+  c->add_option("--kind", o->kind,
+                "orbit, zoom, isosweep, animated, or time (plays the steps of a 4-D file, a "
+                "series of files or a moving built-in, one a frame)")
+      ->check(CLI::IsMember({"orbit", "zoom", "isosweep", "animated", "time"}))
       ->capture_default_str();
-  integer_in(c->add_option("--frames", o->frames, "Frames"), 1, 100000)->capture_default_str();
+  c->add_flag("--loop", o->loop, "--kind time: play the steps again and again over --frames");
+  c->add_flag("--orbit", o->orbit, "--kind time: turn the camera through 360 degrees as well");
+  integer_in(c->add_option("--read-ahead", o->read_ahead,
+                           "--kind time: steps read ahead on the reading thread"),
+             0, 64)
+      ->capture_default_str();
+  c->add_option("--pyramid", o->pyramid,
+                "--kind time: build each step's min-max pyramid on the reading thread (reader) "
+                "or in the frame that draws it (frame)")
+      ->check(CLI::IsMember({"reader", "frame"}))
+      ->capture_default_str();
+  integer_in(c->add_option("--frames", o->frames, "Frames (--kind time: the series' steps)"), 1,
+             100000)
+      ->capture_default_str();
   c->add_option("--iso", o->iso, "Isosurface VALUE[:RRGGBB[:OPACITY]], repeatable");
   c->add_option("--sweep", o->sweep, "Isovalue sweep: FROM TO (surface 1 goes there and back)")
       ->expected(2);
@@ -161,7 +218,7 @@ Action add_sequence_command(CLI::App& app) {
   c->add_option("--csv", o->csv, "Per-frame CSV");
   c->add_option("--json", o->json, "Per-frame JSON with a summary");
   c->add_option("--frames-dir", o->frames_dir, "Also write every frame as PNG here");
-  return [o] { return run(*o); };
+  return [o, c] { return run(*o, *c); };
 }
 
 }  // namespace isocast::cli

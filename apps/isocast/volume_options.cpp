@@ -27,6 +27,14 @@ void add_volume_options(CLI::App& app, VolumeOptions& options) {
   app.add_option("--memory-limit", options.memory_limit,
                  "refuse volumes needing more memory than this (e.g. 512M, 8G, none; default: "
                  "this machine's memory)");
+  non_negative_integer(app.add_option("--time", options.time_step,
+                                      "the time step to open, from 0, of a 4-D file, a series of "
+                                      "files ('phase_*.nrrd', a folder) or a moving built-in"))
+      ->capture_default_str();
+  integer_in(app.add_option("--builtin-steps", options.builtin_steps,
+                            "time steps a moving built-in (metaballs, balloon) is cut into"),
+             1, 100000)
+      ->capture_default_str();
   CLI::Option* dims = positive_integer(app.add_option("--raw-dims", options.raw_dims,
                                                       "read FILE as headerless raw voxels of "
                                                       "these dimensions (X,Y,Z; x fastest)"))
@@ -80,6 +88,7 @@ std::size_t parse_memory_limit(const std::string& text) {
 LoadOptions to_load_options(const VolumeOptions& options) {
   LoadOptions load;
   load.memory_limit = parse_memory_limit(options.memory_limit);
+  load.time_step = options.time_step;
   if (options.raw_dims.empty()) return load;
   if (options.raw_dims.size() != 3 || options.raw_spacing.size() != 3)
     throw InputError("--raw-dims and --raw-spacing take three comma-separated values");

@@ -19,10 +19,12 @@ struct VolumeOptions {
   std::size_t raw_skip = 0;  // header bytes before the voxels
   std::vector<double> raw_spacing{1, 1, 1};
   std::string memory_limit;  // "" : the machine's memory; "none", or bytes with K/M/G/T suffix
+  std::int64_t time_step = 0;  // --time: the step of a series to open
+  int builtin_steps = 20;      // --builtin-steps: a moving built-in's steps (kDefaultBuiltinSteps)
 };
 
 // Adds --raw-dims X,Y,Z, --raw-type T, --raw-endian little|big, --raw-skip B and
-// --raw-spacing x,y,z, and --memory-limit SIZE to `app`, writing into `options` (which must outlive
+// --raw-spacing x,y,z, --memory-limit SIZE, --time K and --builtin-steps N to `app`, writing into `options` (which must outlive
 // the parse). CLI11 rejects malformed values and --raw-* options without --raw-dims.
 void add_volume_options(CLI::App& app, VolumeOptions& options);
 

@@ -51,17 +51,24 @@ void check_step(const Volume& volume, const RenderSettings& settings) {
   }
 }
 
-OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size) {
+OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size,
+                         int builtin_steps) {
   OpenedVolume out;
   const std::string prefix = "builtin:";
   if (spec.rfind(prefix, 0) == 0) {
-    BuiltinVolume b = make_builtin(spec.substr(prefix.size()), builtin_size);
+    const std::string name = spec.substr(prefix.size());
+    out.series = builtin_series(name, builtin_size, builtin_steps);
+    check_time_step(out.series, options.time_step);
+    BuiltinVolume b =
+        make_builtin(name, builtin_size, double(options.time_step) / double(out.series.steps()));
     out.volume = std::move(b.volume);
     out.histogram = compute_histogram(out.volume);
     out.default_surfaces = std::move(b.surfaces);
     return out;
   }
-  out.volume = load_volume(spec, options);
+  out.series = VolumeSeries::open(spec, options);
+  check_time_step(out.series, options.time_step);
+  out.volume = out.series.load(options.time_step);
   out.histogram = compute_histogram(out.volume);
   const std::vector<double> iso = suggest_isovalues(out.histogram, 1);
   if (!iso.empty()) out.default_surfaces = {{iso.front(), {0.9f, 0.8f, 0.7f, 1}}};

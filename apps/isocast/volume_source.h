@@ -8,16 +8,21 @@
 #include "isocast/histogram.h"
 #include "isocast/io.h"
 #include "isocast/render.h"
+#include "isocast/series.h"
 
 namespace isocast::cli {
 
 struct OpenedVolume {
-  Volume volume;
-  Histogram histogram;                    // of the voxels, once, for whoever needs it
+  VolumeSeries series;  // every time step of what the spec names (one for a 3-D file)
+  Volume volume;        // the step LoadOptions::time_step
+  Histogram histogram;                    // of its voxels, once, for whoever needs it
   std::vector<Surface> default_surfaces;  // built-ins bring theirs; files get a suggested one
 };
 
-OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size);
+// `spec`: a file, a pattern or folder of files (VolumeSeries::open), or builtin:NAME (a moving
+// one cut into `builtin_steps` steps); opens the step options.time_step.
+OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size,
+                         int builtin_steps = kDefaultBuiltinSteps);
 
 // Warns on stderr for each surface whose isovalue no voxel value crosses (at or beyond the
 // volume's range), naming the value and the range: such a surface is empty, and an empty image

@@ -5,6 +5,7 @@
 #include "bindings.h"
 #include "isocast/error.h"
 #include "isocast/io.h"
+#include "isocast/series.h"
 
 namespace isocast::python {
 namespace {
@@ -20,9 +21,10 @@ ScalarType parse_scalar_type(const std::string& name) {
 
 PyVolume load(const std::string& path, std::optional<std::array<std::int64_t, 3>> raw_dims,
               const std::string& raw_dtype, Vec3 raw_spacing, bool raw_big_endian,
-              std::size_t raw_header_bytes, std::size_t memory_limit) {
+              std::size_t raw_header_bytes, std::size_t memory_limit, std::int64_t time) {
   LoadOptions o;
   o.memory_limit = memory_limit;
+  o.time_step = time;
   if (raw_dims) {
     RawOptions r;
     r.dims = *raw_dims;
@@ -63,12 +65,65 @@ void bind_io(py::module_& m) {
   m.def("load", &load, py::arg("path"), py::arg("raw_dims") = py::none(),
         py::arg("raw_dtype") = "uint8", py::arg("raw_spacing") = Vec3{1, 1, 1},
         py::arg("raw_big_endian") = false, py::arg("raw_header_bytes") = 0,
-        py::arg("memory_limit") = 0,
+        py::arg("memory_limit") = 0, py::arg("time") = 0,
         R"(Reads a volume with the C++ readers: NRRD (.nrrd, .nhdr), MetaImage (.mha, .mhd),
-NIfTI-1/2 (.nii, .nii.gz), or raw when raw_dims=(x, y, z) is given (with raw_dtype, raw_spacing,
-raw_big_endian and raw_header_bytes, the bytes to skip). World space is RAS: LPS formats are
-converted on load. memory_limit: refuse volumes over this many bytes (0: the machine's memory).
+NIfTI-1/2 (.nii, .nii.gz), DICOM (a file or a folder), or raw when raw_dims=(x, y, z) is given
+(with raw_dtype, raw_spacing, raw_big_endian and raw_header_bytes, the bytes to skip). World
+space is RAS: LPS formats are converted on load. memory_limit: refuse volumes over this many
+bytes (0: the machine's memory). time: the step to read of a 4-D file (a NIfTI with dim[4] > 1,
+a NRRD with a time axis, a DICOM series with temporal positions); load_series() gives them all.
 Raises InputError naming the file and the problem (missing, truncated, corrupt).)");
+  py::class_<VolumeSeries>(m, "Series",
+                           "The time steps of a 4-D file, of a series of files or of a moving "
+                           "built-in, each read when asked for: series[t] or series.load(t).")
+      .def_property_readonly("steps", &VolumeSeries::steps)
+      .def("__len__", &VolumeSeries::steps)
+      .def_property_readonly("source", &VolumeSeries::source)
+      .def_property_readonly(
+          "dims",
+          [](const VolumeSeries& s) {
+            const Dims& d = s.header().dims;
+            return py::make_tuple(d[0], d[1], d[2]);
+          },
+          "Each step's voxels per axis (x, y, z).")
+      .def("step_source", &VolumeSeries::step_source, py::arg("t"),
+           "Where step t comes from: its file, and its step in a 4-D file.")
+      .def(
+          "load",
+          [](const VolumeSeries& s, std::int64_t t) {
+            PyVolume out;
+            py::gil_scoped_release nogil;
+            out.volume = s.load(t);
+            return out;
+          },
+          py::arg("t"), "Reads step t (InputError when there is no such step).")
+      .def(
+          "__getitem__",
+          [](const VolumeSeries& s, std::int64_t t) {
+            if (t < 0) t += s.steps();  // Python's negative indices
+            if (t < 0 || t >= s.steps()) throw py::index_error(s.source() + ": no step there");
+            PyVolume out;
+            py::gil_scoped_release nogil;
+            out.volume = s.load(t);
+            return out;
+          },
+          py::arg("t"));
+  m.def(
+      "load_series",
+      [](const std::string& spec, std::size_t memory_limit) {
+        LoadOptions o;
+        o.memory_limit = memory_limit;
+        py::gil_scoped_release nogil;
+        return VolumeSeries::open(spec, o);
+      },
+      py::arg("spec"), py::arg("memory_limit") = 0,
+      R"(Opens a time series without reading its voxels: a 4-D file (or a 3-D one, one step), a
+pattern of files ('phase_*.nrrd') or a folder of volume files of one format, in natural order
+(t2 before t10). Every file must share the first's dimensions, spacing and orientation
+(InputError naming the one that differs).)");
+  m.def("builtin_series", &builtin_series, py::arg("name"), py::arg("size") = 128,
+        py::arg("steps") = kDefaultBuiltinSteps,
+        "A built-in volume cut into `steps` time steps (metaballs, balloon move; others have one).");
   m.def(
       "write_nrrd",
       [](const PyVolume& v, const std::string& path, bool gzip) {

@@ -56,6 +56,10 @@ PyVolume from_numpy(py::object object, Vec3 spacing, Vec3 origin, std::optional<
   py::module_ np = py::module_::import("numpy");
   py::array a = py::isinstance<py::array>(object) ? py::reinterpret_borrow<py::array>(object)
                                                   : py::array(np.attr("asarray")(object));
+  if (a.ndim() == 4)
+    throw InputError(name + ": a 4-D array (shape " + shape_string(a) +
+                     ") is a time series [t, z, y, x]: wrap one step, array[t], or pass the "
+                     "array to render() with time=t");
   if (a.ndim() != 3)
     throw InputError(name +
                      ": expected a 3-D array ([z, y, x] in C order or [x, y, z] in "

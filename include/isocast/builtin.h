@@ -30,12 +30,15 @@ struct BuiltinVolume {
   std::vector<Capsule> features;
 };
 
-// sphere, torus, shells, filaments, blobs, noise, ribs, metaballs
+// sphere, torus, shells, filaments, blobs, noise, ribs: the still ones.
 const std::vector<std::string>& builtin_names();
+// metaballs, balloon: the ones that change with `time` (time series, builtin_series()).
+const std::vector<std::string>& moving_builtin_names();
 inline constexpr int kMaxBuiltinSize = 1024;         // voxels per axis of a whole built-in
 inline constexpr int kMaxBuiltinBrickedSize = 2048;  // of one made brick by brick
 // `size` voxels along each axis. Throws InputError for an unknown name (listing the known ones).
-// `time` animates the volumes that move (metaballs: one period is time 0..1); the others ignore it.
+// `time` animates the volumes that move (one period, or the growth, is time 0..1); the others
+// ignore it.
 // `region`: make only that box of the voxels, a brick (Volume::window()) of the size^3 volume
 // for distributed rendering, which never exists whole.
 BuiltinVolume make_builtin(const std::string& name, int size = 128, double time = 0,

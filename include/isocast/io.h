@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -42,7 +43,24 @@ struct LoadOptions {
   // `total` files read so far, headers and then slices (a series of N files counts 2N), and
   // what it reads now, e.g. "slice 12/300". May be empty.
   std::function<void(std::size_t done, std::size_t total, const std::string& what)> progress;
+  // The time step to read of a file that holds several (a 4-D NIfTI or NRRD, a DICOM series
+  // whose images carry temporal positions), from 0. A step the file does not have (any but 0
+  // of a 3-D file) is an InputError naming the file and its steps.
+  std::int64_t time_step = 0;
 };
+
+// What a volume file's header says, without reading its voxels: one time step's grid, the type
+// the reader returns (after rescaling), the geometry and the number of steps. A DICOM series
+// has no header apart from its slices: read_volume_header reads them all (not their pixels).
+struct VolumeHeader {
+  Dims dims{0, 0, 0};
+  ScalarType type = ScalarType::UInt8;
+  Geometry geometry;
+  std::int64_t time_steps = 1;
+  double time_spacing = 0;  // the file's time between steps (its unit), 0 when it gives none
+  std::size_t step_bytes() const { return std::size_t(dims[0] * dims[1] * dims[2]) * scalar_size(type); }
+};
+VolumeHeader read_volume_header(const std::string& path, const LoadOptions& options = {});
 
 // The memory limit when LoadOptions gives none: the machine's physical memory (MemTotal in
 // /proc/meminfo, else sysconf), or SIZE_MAX when neither can be read.

@@ -1,6 +1,7 @@
 // Frame sequences for the adaptive n (algorithm.md §3): an orbit, a zoom in and out, an
-// isovalue sweep and a volume that changes every frame, each rendered with a fixed n or the
-// controller, with per-frame statistics and fidelity against the baseline of the same frame.
+// isovalue sweep, a volume that changes every frame and a time series played step by step
+// (isocast/series.h), each rendered with a fixed n or the controller, with per-frame statistics
+// and fidelity against the baseline of the same frame.
 #pragma once
 
 #include <functional>
@@ -11,10 +12,11 @@
 #include "isocast/adaptive.h"
 #include "isocast/fidelity.h"
 #include "isocast/render.h"
+#include "isocast/series.h"
 
 namespace isocast {
 
-enum class SequenceKind { Orbit, Zoom, IsoSweep, Animated };
+enum class SequenceKind { Orbit, Zoom, IsoSweep, Animated, Time };
 std::optional<SequenceKind> parse_sequence_kind(const std::string& name);
 const char* sequence_kind_name(SequenceKind k);
 
@@ -28,12 +30,27 @@ struct SequenceSpec {
   // Animated: the volume of frame i (e.g. a built-in at time i / frames). Others use `volume`.
   std::function<Volume(int frame)> animated_volume;
   const Volume* volume = nullptr;
+  // Time: frame i draws step i of the series (i mod its steps when `loop`), read ahead by a
+  // StepStream (`stream`; its loop follows `loop`); with `orbit` the camera also turns through
+  // 360 degrees over the frames.
+  const VolumeSeries* series = nullptr;
+  bool loop = false, orbit = false;
+  StreamOptions stream;
+  // Time: build each step's min-max pyramid on the reading thread (StreamOptions::prepare)
+  // rather than in the frame that first draws it.
+  bool pyramid_ahead = true;
 };
 
 struct SequenceFrame {
   int index = 0;
   double iso = 0, azimuth = 0, zoom = 1;
   FrameStats stats;  // stats.comparison: against the baseline of the same frame, when compared
+  // Time: the step drawn and what getting it cost (StreamedStep), the pyramid's build on the
+  // reading thread, and the cache's bytes after it (StreamStats::held_bytes, and its limit).
+  std::int64_t time_step = -1;
+  double read_ms = 0, pyramid_ms = 0, wait_ms = 0;
+  bool read_ahead = false;
+  std::size_t cache_bytes = 0, cache_limit = 0;
 };
 
 struct SequenceOptions {

@@ -154,6 +154,9 @@ struct FrameStats {
   std::uint64_t certified_pixels = 0, corrected_pixels = 0;
   std::array<std::uint64_t, kPixelClassCount> fallback_pixels{};
   double time_ms = 0;  // the whole frame, the pyramid's build included
+  // GL: the time this frame spent uploading a new volume's voxels into textures (not in
+  // time_ms: a still volume uploads once); 0 when the volume was there, and on the CPU.
+  double upload_ms = 0;
   std::optional<AnalysisStats> analysis;
   // Certified two-pass: pass 1's beams' walk steps (a part of pass1.cells; the rest are its
   // rays' walks, what a baseline would take per ray), and the cells their boxes covered.

@@ -9,9 +9,18 @@
 
 #include "isocast/builtin.h"
 #include "isocast/error.h"
+#include "isocast/series.h"
 
 namespace isocast {
 namespace {
+
+// Unit spacing, centred on the world origin.
+Geometry builtin_geometry(int size) {
+  Geometry g;
+  const double c = (size - 1) * 0.5;
+  g.origin = {-c, -c, -c};
+  return g;
+}
 
 // Fills a float volume centred on the origin with f(world position): the whole size^3 grid, or
 // only the voxels of `region` (a brick, which never exists whole), slices spread over threads.
@@ -21,25 +30,26 @@ Volume field_volume(const std::string& name, int size, const std::optional<Voxel
   const VoxelBox box = region.value_or(VoxelBox{{0, 0, 0}, full});
   if (region) check_voxel_box(box, full, "builtin:" + name);
   Volume v = Volume::allocate(box.size, ScalarType::Float32, "builtin:" + name);
-  Geometry g;
-  const double c = (size - 1) * 0.5;
-  g.origin = {-c, -c, -c};
-  v.set_geometry(g);
+  v.set_geometry(builtin_geometry(size));
   if (region) v.set_window(box, full);
+  const double c = (size - 1) * 0.5;  // the centre voxel sits at the world origin
   float* data = v.as<float>();
   const std::int64_t nx = box.size[0], ny = box.size[1], nz = box.size[2];
   const int threads = int(std::clamp<std::int64_t>(std::thread::hardware_concurrency(), 1, nz));
+  auto fill = [&](int t) {
+    for (std::int64_t k = t; k < nz; k += threads) {
+      float* p = data + std::size_t(k * ny * nx);
+      const double z = double(box.origin[2] + k) - c;
+      for (std::int64_t j = 0; j < ny; ++j)
+        for (std::int64_t i = 0; i < nx; ++i)
+          *p++ = f({double(box.origin[0] + i) - c, double(box.origin[1] + j) - c, z});
+    }
+  };
+  // Slices t, t + threads, ... on thread t; thread 0 is this one (the web build's
+  // single-threaded module can start no other).
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      for (std::int64_t k = t; k < nz; k += threads) {
-        float* p = data + std::size_t(k * ny * nx);
-        const double z = double(box.origin[2] + k) - c;
-        for (std::int64_t j = 0; j < ny; ++j)
-          for (std::int64_t i = 0; i < nx; ++i)
-            *p++ = f({double(box.origin[0] + i) - c, double(box.origin[1] + j) - c, z});
-      }
-    });
+  for (int t = 1; t < threads; ++t) pool.emplace_back(fill, t);
+  fill(0);
   for (auto& th : pool) th.join();
   return v;
 }
@@ -60,6 +70,23 @@ const std::vector<std::string>& builtin_names() {
   static const std::vector<std::string> names{"sphere", "torus", "shells", "filaments",
                                               "blobs",  "noise", "ribs"};
   return names;
+}
+
+const std::vector<std::string>& moving_builtin_names() {
+  static const std::vector<std::string> names{"metaballs", "balloon"};
+  return names;
+}
+
+VolumeSeries builtin_series(const std::string& name, int size, int steps) {
+  const auto& moving = moving_builtin_names();
+  if (std::find(moving.begin(), moving.end(), name) == moving.end()) steps = 1;
+  if (size < 8 || size > kMaxBuiltinSize)
+    throw InputError("builtin:" + name + ": size " + std::to_string(size) + " is outside 8.." +
+                     std::to_string(kMaxBuiltinSize));
+  const VolumeHeader h{{size, size, size}, ScalarType::Float32, builtin_geometry(size)};
+  return VolumeSeries::generated("builtin:" + name, h, steps, [=](std::int64_t t) {
+    return make_builtin(name, size, double(t) / steps).volume;
+  });
 }
 
 BuiltinVolume make_builtin(const std::string& name, int size, double time,
@@ -234,9 +261,17 @@ BuiltinVolume make_builtin(const std::string& name, int size, double time,
     });
     b.surfaces = {{0.5, rgb(0.95f, 0.55f, 0.4f)}};
     b.description = "five moving Gaussian blobs (iso 0.5); animated by time";
+  } else if (name == "balloon") {
+    // A sphere whose radius grows with time, 0.15*size at 0 to 0.4*size at 1: a time series
+    // with a known answer at every step.
+    b.sphere_radius = (0.15 + 0.25 * std::clamp(time, 0.0, 1.0)) * s;
+    b.volume = sample_field(name, size, [&](Vec3 p) { return float(b.sphere_radius - length(p)); });
+    b.surfaces = {{0.0, rgb(0.6f, 0.85f, 0.7f)}};
+    b.description = "a sphere whose radius grows from 0.15*size to 0.4*size over time 0..1";
   } else {
     std::string known;
     for (const auto& n : builtin_names()) known += (known.empty() ? "" : ", ") + n;
+    for (const auto& n : moving_builtin_names()) known += ", " + n;
     throw InputError("builtin:" + name + ": unknown built-in volume; known: " + known);
   }
   b.volume.source = "builtin:" + name;

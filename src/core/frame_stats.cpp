@@ -119,6 +119,7 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   j["skip"] = skip_mode_name(s.skip);
   j["skip_cells_visited"] = s.skip_cells_visited;
   j["skip_build_ms"] = s.skip_build_ms;
+  j["upload_ms"] = s.upload_ms;
   j["skip_bytes"] = s.skip_bytes;
   j["certify"] = s.certified;
   if (s.certified) {

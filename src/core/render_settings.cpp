@@ -44,6 +44,15 @@ void validate_settings(const Volume& volume, const Camera& camera, const RenderS
   if (int(s.surfaces.size()) > ISOCAST_MAX_SURFACES)
     throw InputError("at most " + std::to_string(ISOCAST_MAX_SURFACES) + " isosurfaces, got " +
                      std::to_string(s.surfaces.size()));
+  for (const Surface& surface : s.surfaces) {
+    // A NaN compares false with every voxel: its surface would be empty without a word.
+    if (!std::isfinite(surface.value))
+      throw InputError("isovalue " + number_text(surface.value) + " is not a finite number");
+    const Rgba& c = surface.color;
+    if (!std::isfinite(c.r + c.g + c.b + c.a) || !(c.a >= 0 && c.a <= 1))
+      throw InputError("the colour of isovalue " + number_text(surface.value) +
+                       " is not finite, or its opacity is outside 0..1");
+  }
   if (s.refine_iterations < 0 || s.refine_iterations > ISOCAST_MAX_REFINE)
     throw InputError("refinement iterations must be within 0..30, got " +
                      std::to_string(s.refine_iterations));

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/minmax_pyramid.h"
 #include "core/stats_json.h"
 #include "isocast/error.h"
 
@@ -14,6 +15,7 @@ std::optional<SequenceKind> parse_sequence_kind(const std::string& name) {
   if (name == "zoom") return SequenceKind::Zoom;
   if (name == "isosweep") return SequenceKind::IsoSweep;
   if (name == "animated") return SequenceKind::Animated;
+  if (name == "time") return SequenceKind::Time;
   return std::nullopt;
 }
 
@@ -27,6 +29,8 @@ const char* sequence_kind_name(SequenceKind k) {
       return "isosweep";
     case SequenceKind::Animated:
       return "animated";
+    case SequenceKind::Time:
+      return "time";
   }
   return "?";
 }
@@ -46,6 +50,9 @@ SequenceStep sequence_step(const SequenceSpec& spec, int i) {
     case SequenceKind::IsoSweep:
       step.surfaces[0].value = spec.iso_from + (spec.iso_to - spec.iso_from) * there_and_back;
       break;
+    case SequenceKind::Time:
+      if (spec.orbit) step.camera.azimuth_deg += 360.0 * i / spec.frames;
+      break;
     case SequenceKind::Animated:
       break;
   }
@@ -56,9 +63,26 @@ std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& 
                                         const SequenceOptions& options) {
   if (spec.frames < 1) throw InputError("a sequence needs at least one frame");
   if (spec.surfaces.empty()) throw InputError("a sequence needs an isosurface");
-  if (spec.kind == SequenceKind::Animated ? !spec.animated_volume : !spec.volume)
+  const bool has_volume = spec.kind == SequenceKind::Animated ? bool(spec.animated_volume)
+                          : spec.kind == SequenceKind::Time   ? spec.series != nullptr
+                                                              : spec.volume != nullptr;
+  if (!has_volume)
     throw InputError(std::string("the ") + sequence_kind_name(spec.kind) +
                      " sequence has no volume to render");
+  if (spec.kind == SequenceKind::Time && !spec.loop && spec.frames > spec.series->steps())
+    throw InputError(spec.series->source() + ": " + std::to_string(spec.frames) +
+                     " frames of a series of " + std::to_string(spec.series->steps()) +
+                     " steps: play it in a loop (--loop) or ask for fewer frames");
+  std::optional<StepStream> stream;
+  if (spec.kind == SequenceKind::Time) {
+    StreamOptions so = spec.stream;
+    so.loop = spec.loop;
+    if (spec.pyramid_ahead && needs_pyramid(options.settings)) {
+      const std::vector<int> cells = options.settings.skip_cells;
+      so.prepare = [cells](const Volume& v) { cached_minmax_pyramid(v, cells, 1); };
+    }
+    stream.emplace(*spec.series, std::move(so));
+  }
   AdaptiveRenderer adaptive(renderer, options.controller);
   std::vector<SequenceFrame> out;
   Volume animated;
@@ -72,6 +96,18 @@ std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& 
     if (spec.kind == SequenceKind::Animated) {
       animated = spec.animated_volume(i);
       volume = &animated;
+    } else if (stream) {
+      StreamedStep got = stream->get(i % spec.series->steps());
+      rec.time_step = got.step;
+      rec.read_ms = got.read_ms;
+      rec.pyramid_ms = got.prepare_ms;
+      rec.wait_ms = got.wait_ms;
+      rec.read_ahead = got.read_ahead;
+      animated = std::move(got.volume);
+      volume = &animated;
+      const StreamStats st = stream->stats();
+      rec.cache_bytes = st.held_bytes;
+      rec.cache_limit = st.limit_bytes;
     }
     rec.iso = s.surfaces[0].value;
     rec.azimuth = step.camera.azimuth_deg;
@@ -117,7 +153,8 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
        "time_ms,time_pass1_ms,time_pass2_ms,time_growth_ms,grown_hits,analysis_ms,analysis_wait_ms,"
        "wrong_pixels,hit_miss,layer_mismatch,depth_mismatch,"
        "psnr_db,baseline_reads,baseline_time_ms,skip_baseline_reads,skip_baseline_time_ms,"
-       "skip_build_ms,skip_cells_visited,intersect,method,voxel_reads\n";
+       "skip_build_ms,skip_cells_visited,intersect,method,voxel_reads,"
+       "time_step,read_ms,pyramid_ms,wait_ms,upload_ms,cache_bytes,cache_limit\n";
   for (const auto& f : frames) {
     const FrameStats& s = f.stats;
     const AnalysisStats a = s.analysis.value_or(AnalysisStats{});
@@ -134,7 +171,9 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
       << (c.skipping ? c.skipping->baseline_reads : 0) << ","
       << (c.skipping ? c.skipping->baseline_time_ms : 0) << "," << s.skip_build_ms << ","
       << s.skip_cells_visited << "," << intersect_name(s.intersect) << ","
-      << method_name(s.method) << "," << s.voxel_reads() << "\n";
+      << method_name(s.method) << "," << s.voxel_reads() << "," << f.time_step << ","
+      << f.read_ms << "," << f.pyramid_ms << "," << f.wait_ms << "," << s.upload_ms << ","
+      << f.cache_bytes << "," << f.cache_limit << "\n";
   }
   return o.str();
 }
@@ -161,6 +200,15 @@ std::string sequence_json(const std::vector<SequenceFrame>& frames, const std::s
     fr["iso"] = f.iso;
     fr["azimuth"] = f.azimuth;
     fr["zoom"] = f.zoom;
+    if (f.time_step >= 0) {
+      fr["time_step"] = f.time_step;
+      fr["read_ms"] = f.read_ms;
+      fr["pyramid_ms"] = f.pyramid_ms;
+      fr["wait_ms"] = f.wait_ms;
+      fr["read_ahead"] = f.read_ahead;
+      fr["cache_bytes"] = f.cache_bytes;
+      fr["cache_limit"] = f.cache_limit;
+    }
     j["frames"].push_back(fr);
   }
   return j.dump(2);

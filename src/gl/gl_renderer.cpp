@@ -184,7 +184,8 @@ class GlRenderer final : public Renderer {
       const gl::EglContext& c;
       ~Release() { c.release(); }
     } release{*context_};
-    const gl::VolumeTexture& vt = texture_for(volume);
+    double upload_ms = 0;
+    const gl::VolumeTexture& vt = texture_for(volume, upload_ms);
     job.params = make_frame_params(volume, camera, settings,
                                    job.filtered ? vt.value_scale() : 1.0);
     const std::array<int, 3>& grid = vt.brick_grid();
@@ -215,6 +216,7 @@ class GlRenderer final : public Renderer {
     const double read_ms = ms_since(read_start);
 
     FrameStats& s = frame.stats;
+    s.upload_ms = upload_ms;
     s.backend = Backend::Gl;
     s.method = settings.method;
     s.intersect = settings.intersect;
@@ -475,13 +477,17 @@ class GlRenderer final : public Renderer {
 
   // The volume's texture, kept while the volume lives (keyed by its cache's identity) and
   // uploaded again for another volume or brick size.
-  const gl::VolumeTexture& texture_for(const Volume& volume) {
+  // upload_ms: the upload's time (glFinish'ed), 0 when the texture was there.
+  const gl::VolumeTexture& texture_for(const Volume& volume, double& upload_ms) {
     const auto held = volume_.identity.lock();
     if (!volume_.texture || held.get() != &volume.cache() ||
         volume_.brick_size != options_.max_brick_size) {
       volume_.texture.reset();  // free the old one first: two large volumes may not fit together
       if (volume_.pyramid) glDeleteBuffers(1, &volume_.pyramid), volume_.pyramid = 0;
+      const auto t0 = Clock::now();
       volume_.texture = gl::VolumeTexture::upload(volume, options_.max_brick_size);
+      glFinish();
+      upload_ms = ms_since(t0);
       volume_.identity = volume.cache_identity();
       volume_.brick_size = options_.max_brick_size;
     }

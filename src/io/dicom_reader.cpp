@@ -151,6 +151,8 @@ struct SliceInfo {
   std::vector<Vec3> frame_positions;  // enhanced multi-frame: ImagePositionPatient per frame  //
                                       // multi-frame: GDCM's z spacing
   double slice_thickness = 0;
+  // TemporalPositionIdentifier (0020,0100), else TriggerTime (0018,1060): the image's time step.
+  std::optional<double> temporal_position, trigger_time;
   double slope = 1, intercept = 0;
   double projection = 0;  // position along the slice normal, set when sorting
   // Where the pixel data lies in the file (its value's offset and length), to refuse truncated
@@ -451,6 +453,10 @@ std::optional<SliceInfo> read_header(const std::string& path) {
     s.frames = unsigned(v[0]);
   }
   if (get_numbers(ds, gdcm::Tag(0x0018, 0x0050), v) && !v.empty()) s.slice_thickness = v[0];
+  if (get_numbers(ds, gdcm::Tag(0x0020, 0x0100), v) && !v.empty() && std::isfinite(v[0]))
+    s.temporal_position = v[0];
+  if (get_numbers(ds, gdcm::Tag(0x0018, 0x1060), v) && !v.empty() && std::isfinite(v[0]))
+    s.trigger_time = v[0];
 
   // Classic (one frame per file) images carry the plane at the top level; enhanced multi-frame
   // images in functional groups, which GDCM's ImageHelper knows how to find.
@@ -597,6 +603,50 @@ void check_one_series(const std::string& dir, const std::vector<SliceInfo>& slic
   throw_file_error(dir, "holds " + std::to_string(series.size()) +
                             " DICOM series (SeriesInstanceUID):" + list +
                             "\nput each series in a folder of its own and load that folder");
+}
+
+// A series whose images carry temporal positions (cardiac phases, a dynamic scan) holds one
+// volume per position: keeps the images of step `step` (positions in increasing order) and
+// returns the number of steps. TemporalPositionIdentifier decides where every image has one;
+// else TriggerTime, where it splits the images into equal groups of more than one position
+// (otherwise it is taken as a per-slice acquisition time, and the series as one volume).
+std::int64_t select_time_step(const std::string& path, std::vector<SliceInfo>& slices,
+                              std::int64_t step) {
+  const auto group_by = [&](std::optional<double> SliceInfo::*key) {
+    std::map<double, std::int64_t> groups;
+    for (const SliceInfo& s : slices) {
+      if (!(s.*key)) return std::map<double, std::int64_t>{};
+      ++groups[*(s.*key)];
+    }
+    return groups;
+  };
+  std::optional<double> SliceInfo::*key = &SliceInfo::temporal_position;
+  std::map<double, std::int64_t> groups = group_by(key);
+  if (groups.size() < 2) {
+    key = &SliceInfo::trigger_time;
+    groups = group_by(key);
+    const bool equal = !groups.empty() && std::all_of(groups.begin(), groups.end(), [&](auto& g) {
+      return g.second == groups.begin()->second;
+    });
+    if (!equal || groups.begin()->second < 2) groups.clear();
+  }
+  if (groups.size() < 2) {
+    detail::check_time_step(path, step, 1);
+    return 1;
+  }
+  for (const auto& [position, count] : groups)
+    if (count != groups.begin()->second)
+      throw_file_error(path, "its time steps differ in size: " +
+                                 std::to_string(groups.begin()->second) + " images at the first " +
+                                 (key == &SliceInfo::temporal_position
+                                      ? "TemporalPositionIdentifier (0020,0100)"
+                                      : "TriggerTime (0018,1060)") +
+                                 ", " + std::to_string(count) + " at " + number_text(position));
+  const std::int64_t steps = std::int64_t(groups.size());
+  detail::check_time_step(path, step, steps);
+  const double wanted = std::next(groups.begin(), std::ptrdiff_t(step))->first;
+  std::erase_if(slices, [&](const SliceInfo& s) { return *(s.*key) != wanted; });
+  return steps;
 }
 
 // Same image size, pixel format and orientation in every slice of the series.
@@ -822,6 +872,7 @@ Volume read_dicom(const std::string& path, const LoadOptions& options) {
   }
 
   check_one_series(path, slices);
+  const std::int64_t time_steps = select_time_step(path, slices, options.time_step);
   for (const SliceInfo& s : slices) check_slice(s);
   const SliceInfo& first = slices.front();
   if (first.frames > 1 && slices.size() > 1)
@@ -937,6 +988,7 @@ Volume read_dicom(const std::string& path, const LoadOptions& options) {
   v.metadata["dicom.modality"] = first.modality;
   v.metadata["dicom.transfer_syntax"] = transfer_syntax_name(first.transfer_syntax);
   v.metadata["dicom.files"] = std::to_string(n);
+  if (time_steps > 1) v.metadata["dicom.time_steps"] = std::to_string(time_steps);
   v.metadata["dicom.stored_type"] =
       std::string(scalar_name(stored)) + " (" + std::to_string(first.bits_stored) + " bits stored)";
   if (type != stored) {

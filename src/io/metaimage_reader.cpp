@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "io/file_util.h"
+#include "io/volume_headers.h"
 #include "io/voxel_data.h"
 #include "isocast/error.h"
 #include "isocast/io.h"
@@ -41,9 +42,13 @@ bool parse_bool(std::string_view s, bool& out) {
   return true;
 }
 
-}  // namespace
+// The header: one step's grid, type and geometry, and where the voxels are.
+struct MetaImageFile {
+  VolumeHeader header;
+  detail::DataLayout layout;
+};
 
-Volume read_metaimage(const std::string& path, const LoadOptions& options) {
+MetaImageFile parse_metaimage(const std::string& path) {
   const std::string text = detail::read_prefix(path, kMaxHeaderBytes);
   auto bad = [&](std::string_view key, std::string_view value) {
     throw_file_error(path, "invalid '" + std::string(key) + "' value " + excerpt(value));
@@ -177,8 +182,19 @@ Volume read_metaimage(const std::string& path, const LoadOptions& options) {
   } else {
     g.direction(0, 0) = g.direction(1, 1) = -1;  // identity in LPS
   }
-  Volume v = detail::load_voxels(path, {dims[0], dims[1], dims[2]}, *type, layout, options);
-  v.set_geometry(g);
+  return {{{dims[0], dims[1], dims[2]}, *type, g}, layout};
+}
+
+}  // namespace
+
+VolumeHeader detail::read_metaimage_header(const std::string& path) {
+  return parse_metaimage(path).header;
+}
+
+Volume read_metaimage(const std::string& path, const LoadOptions& options) {
+  const MetaImageFile f = parse_metaimage(path);
+  Volume v = detail::load_voxels(path, f.header.dims, f.header.type, f.layout, options);
+  v.set_geometry(f.header.geometry);
   return v;
 }
 

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "io/file_util.h"
+#include "io/volume_headers.h"
 #include "io/voxel_data.h"
 #include "isocast/error.h"
 #include "isocast/io.h"
@@ -173,64 +174,92 @@ Volume load_whole(const std::string& path, nifti_image& nim, ScalarType stored,
   return v;
 }
 
-}  // namespace
+// What the header says, checked, with niftilib's image (header only) to load from.
+struct NiftiFile {
+  NiftiPtr nim;
+  VolumeHeader header;
+  ScalarType stored = ScalarType::UInt8;
+  double slope = 1, inter = 0;
+  bool scaled = false;
+};
 
-Volume read_nifti(const std::string& path, const LoadOptions& options) {
+NiftiFile open_nifti(const std::string& path) {
   detail::require_file(path);
   nifti_set_debug_level(0);       // its notes; its errors it prints anyway (CapturedStderr)
   nifti_set_allow_upper_fext(1);  // load_volume accepts .NII.GZ as well
-  NiftiPtr nim;
+  NiftiFile f;
   {
     CapturedStderr captured;
-    nim.reset(nifti_image_read(path.c_str(), 0));
-    if (!nim)
+    f.nim.reset(nifti_image_read(path.c_str(), 0));
+    if (!f.nim)
       throw_file_error(path, "not a readable NIfTI-1 or NIfTI-2 file (bad or truncated header" +
                                  reason(captured) + ")");
   }
-
-  const std::int64_t* dim = nim->dim;
-  bool extra_axes = false;
-  for (std::int64_t a = 4; a <= std::min<std::int64_t>(dim[0], 7); ++a) extra_axes |= dim[a] > 1;
-  if (dim[0] < 3 || dim[0] > 7 || extra_axes)
-    throw_file_error(path, "is not 3-D (dim[0] = " + std::to_string(dim[0]) + ", nt = " +
-                               std::to_string(nim->nt) + "); only 3-D volumes can be loaded");
-  const std::optional<ScalarType> stored = scalar_type(nim->datatype);
+  const nifti_image& nim = *f.nim;
+  const std::int64_t* dim = nim.dim;
+  if (dim[0] < 3 || dim[0] > 7)
+    throw_file_error(path, "is not a volume (dim[0] = " + std::to_string(dim[0]) +
+                               "); only 3-D volumes and 4-D time series can be loaded");
+  for (std::int64_t a = 5; a <= dim[0]; ++a)
+    if (dim[a] > 1)
+      throw_file_error(path, "has more than 4 dimensions (dim[" + std::to_string(a) + "] = " +
+                                 std::to_string(dim[a]) +
+                                 "); only 3-D volumes and 4-D time series (dim[4]) can be loaded");
+  const std::optional<ScalarType> stored = scalar_type(nim.datatype);
   if (!stored)
     throw_file_error(path, std::string("unsupported scalar type '") +
-                               nifti_datatype_to_string(nim->datatype) + "'");
-  const Dims dims{nim->nx, nim->ny, nim->nz};
-  Volume::checked_byte_size(dims, *stored, path);
-  const VoxelBox box = detail::box_to_read(options, dims, path);
-  const std::size_t bytes = Volume::checked_byte_size(box.size, *stored, path);
+                               nifti_datatype_to_string(nim.datatype) + "'");
+  f.stored = *stored;
+  f.header.dims = {nim.nx, nim.ny, nim.nz};
+  f.header.time_steps = dim[0] >= 4 && dim[4] > 1 ? dim[4] : 1;
+  if (f.header.time_steps > 1 && std::isfinite(nim.dt) && nim.dt > 0) f.header.time_spacing = nim.dt;
+  detail::series_bytes(path, Volume::checked_byte_size(f.header.dims, f.stored, path),
+                       f.header.time_steps);
+  f.slope = nim.scl_slope;
+  f.inter = nim.scl_inter;
+  f.scaled = std::isfinite(f.slope) && std::isfinite(f.inter) && f.slope != 0 &&
+             (f.slope != 1 || f.inter != 0);
+  f.header.type = f.scaled && f.stored != ScalarType::Float64 ? ScalarType::Float32 : f.stored;
+  f.header.geometry = geometry_of(nim);
+  const Vec3& o = f.header.geometry.origin;
+  if (!std::isfinite(o.x + o.y + o.z))
+    throw_file_error(path, "the transform's offset (origin) is not finite");
+  if (!nim.iname) throw_file_error(path, "niftilib found no file holding its voxels");
+  return f;
+}
 
-  const double slope = nim->scl_slope, inter = nim->scl_inter;
-  const bool scaled =
-      std::isfinite(slope) && std::isfinite(inter) && slope != 0 && (slope != 1 || inter != 0);
-  const ScalarType type = scaled && *stored != ScalarType::Float64 ? ScalarType::Float32 : *stored;
+}  // namespace
+
+VolumeHeader detail::read_nifti_header(const std::string& path) { return open_nifti(path).header; }
+
+Volume read_nifti(const std::string& path, const LoadOptions& options) {
+  NiftiFile f = open_nifti(path);
+  const VolumeHeader& h = f.header;
+  detail::check_time_step(path, options.time_step, h.time_steps);
+  const VoxelBox box = detail::box_to_read(options, h.dims, path);
+  const std::size_t bytes = Volume::checked_byte_size(box.size, f.stored, path);
   // Scaling into a new float buffer holds both while converting.
-  const std::size_t out_bytes = Volume::checked_byte_size(box.size, type, path);
-  detail::check_memory_limit(path, type == *stored ? bytes : bytes + out_bytes, options);
+  const std::size_t out_bytes = Volume::checked_byte_size(box.size, h.type, path);
+  detail::check_memory_limit(path, h.type == f.stored ? bytes : bytes + out_bytes, options);
 
-  if (!nim->iname) throw_file_error(path, "niftilib found no file holding its voxels");
-  const detail::DataLayout layout = data_layout(*nim);
-  // A box through the shared path, which reads only its rows, or inflates only up to its end.
-  Volume v = options.region ? detail::load_voxels(path, dims, *stored, layout, options)
-                            : load_whole(path, *nim, *stored, layout);
-  if (scaled) {
-    Volume out = type == *stored ? v : Volume::allocate(v.dims(), type, path);
+  const detail::DataLayout layout = data_layout(*f.nim);
+  // A box, or a step of a series, through the shared path, which reads only its rows, or
+  // inflates only up to its end; a whole 3-D volume through niftilib.
+  Volume v = options.region || h.time_steps > 1
+                 ? detail::load_voxels(path, h.dims, f.stored, layout, options, h.time_steps)
+                 : load_whole(path, *f.nim, f.stored, layout);
+  if (f.scaled) {
+    Volume out = h.type == f.stored ? v : Volume::allocate(v.dims(), h.type, path);
     visit_scalar(v, [&](const auto* in) {
-      if (type == ScalarType::Float64)
-        rescale(in, out.as<double>(), v.voxel_count(), slope, inter);
+      if (h.type == ScalarType::Float64)
+        rescale(in, out.as<double>(), v.voxel_count(), f.slope, f.inter);
       else
-        rescale(in, out.as<float>(), v.voxel_count(), slope, inter);
+        rescale(in, out.as<float>(), v.voxel_count(), f.slope, f.inter);
     });
     out.set_window(v.window(), v.full_dims());
     v = out;
   }
-  const Geometry g = geometry_of(*nim);
-  if (!std::isfinite(g.origin.x + g.origin.y + g.origin.z))
-    throw_file_error(path, "the transform's offset (origin) is not finite");
-  v.set_geometry(g);
+  v.set_geometry(h.geometry);
   return v;
 }
 

@@ -221,8 +221,11 @@ NrrdHeader read_nrrd_header(const std::string& path) {
     } else if (key == "byteskip") {
       if (!parse_int(value, n) || n < -1) bad(field, value);
       byte_skip = n;
+    } else if (key == "kinds") {
+      h.kinds.clear();
+      for (std::string_view w : split_words(value)) h.kinds.push_back(to_lower(w));
     }
-    // Other fields (kinds, centerings, labels, units, content, ...) do not affect loading.
+    // Other fields (centerings, labels, units, content, ...) do not affect loading.
   }
 
   if (h.dimension == 0) throw_file_error(path, "missing required field 'dimension'");
@@ -233,6 +236,9 @@ NrrdHeader read_nrrd_header(const std::string& path) {
                                " values for dimension " + std::to_string(h.dimension));
   if (!h.spacings.empty() && h.spacings.size() != std::size_t(h.dimension))
     throw_file_error(path, "'spacings' has " + std::to_string(h.spacings.size()) +
+                               " values for dimension " + std::to_string(h.dimension));
+  if (!h.kinds.empty() && h.kinds.size() != std::size_t(h.dimension))
+    throw_file_error(path, "'kinds' has " + std::to_string(h.kinds.size()) +
                                " values for dimension " + std::to_string(h.dimension));
   if (!h.directions.empty() && h.directions.size() != std::size_t(h.dimension))
     throw_file_error(path, "'space directions' has " + std::to_string(h.directions.size()) +

@@ -21,6 +21,7 @@ struct NrrdHeader {
   std::vector<double> spacings;                 // empty when absent; NaN for "nan" entries
   std::vector<std::optional<Vec3>> directions;  // "space directions", RAS; nullopt for "none"
   std::optional<Vec3> origin;                   // "space origin", RAS
+  std::vector<std::string> kinds;               // "kinds", lower case; empty when absent
   DataLayout layout;                            // where and how the data is stored
 };
 

@@ -129,15 +129,35 @@ void check_memory_limit(const std::string& path, std::uint64_t bytes, const Load
                          (options.memory_limit != 0 ? std::string() : " (this machine's memory)"));
 }
 
+void check_time_step(const std::string& path, std::int64_t step, std::int64_t steps) {
+  if (step >= 0 && step < steps) return;
+  throw_file_error(path, "has no time step " + std::to_string(step) + ": it holds " +
+                             (steps == 1 ? std::string("one (a 3-D volume), step 0")
+                                         : std::to_string(steps) + " steps, 0.." +
+                                               std::to_string(steps - 1)));
+}
+
+std::uint64_t series_bytes(const std::string& path, std::uint64_t step_bytes, std::int64_t steps) {
+  if (steps < 1 || (step_bytes > 0 && std::uint64_t(steps) > UINT64_MAX / step_bytes))
+    throw_file_error(path, "absurd number of time steps (" + std::to_string(steps) + " of " +
+                               size_text(step_bytes) + " each)");
+  return std::uint64_t(steps) * step_bytes;
+}
+
 Volume load_voxels(const std::string& header_path, Dims dims, ScalarType type,
-                   const DataLayout& layout, const LoadOptions& options) {
-  Volume::checked_byte_size(dims, type, header_path);
+                   const DataLayout& layout, const LoadOptions& options, std::int64_t steps) {
+  const std::uint64_t step_bytes = Volume::checked_byte_size(dims, type, header_path);
+  const std::uint64_t all_bytes = series_bytes(header_path, step_bytes, steps);
+  check_time_step(header_path, options.time_step, steps);
   const VoxelBox box = box_to_read(options, dims, header_path);
   // The limit first: a header claiming terabytes is told the size it needs, not just that the
   // file is short.
   check_memory_limit(header_path, Volume::checked_byte_size(box.size, type, header_path), options);
   File in = open_data(header_path, layout);
-  const ByteRuns wanted = box_runs(box, dims, scalar_size(type));
+  ByteRuns wanted = box_runs(box, dims, scalar_size(type));
+  wanted.first += std::uint64_t(options.time_step) * step_bytes;
+  wanted.total = all_bytes;
+  if (steps > 1) locate_data(in, layout, ByteRuns::all(all_bytes));
   const std::uint64_t offset = locate_data(in, layout, wanted);
   Volume v = Volume::allocate(box.size, type, header_path);
   read_data(in, layout, offset, wanted, v.data(), scalar_size(type));

@@ -55,11 +55,21 @@ VoxelBox box_to_read(const LoadOptions& options, const Dims& dims, const std::st
 // Throws, naming the bytes needed and the limit, when `bytes` is over options.memory_limit.
 void check_memory_limit(const std::string& path, std::uint64_t bytes, const LoadOptions& options);
 
+// Throws, naming the file and its steps, unless 0 <= step < steps.
+void check_time_step(const std::string& path, std::int64_t step, std::int64_t steps);
+
+// The bytes of `steps` time steps of `step_bytes` each, or an InputError naming the file when
+// they overflow 64 bits (an absurd step count in a hostile header).
+std::uint64_t series_bytes(const std::string& path, std::uint64_t step_bytes, std::int64_t steps);
+
 // The whole sequence for a volume of `dims` voxels: size checks, memory limit, allocation,
 // read, of the box that box_to_read() gives (the result a brick, Volume::window(), when it is
-// not the whole). The result has default geometry; the caller sets the whole volume's.
+// not the whole). The result has default geometry; the caller sets the whole volume's. Data of
+// `steps` time steps (stored one after another, each of `dims` voxels) reads step
+// options.time_step, and checks first that the file can hold every step, so that a truncated
+// last step is refused whichever step is read, as a truncated 3-D volume is.
 Volume load_voxels(const std::string& header_path, Dims dims, ScalarType type,
-                   const DataLayout& layout, const LoadOptions& options);
+                   const DataLayout& layout, const LoadOptions& options, std::int64_t steps = 1);
 
 // A copy of the voxels `box` (in v's index space) of `v`, with its geometry, source and
 // metadata: a brick (Volume::window()) of the grid that v is, or that v is a brick of.

@@ -169,6 +169,20 @@ void frame_section(const PanelInputs& in) {
   plot("S", h.series(&E::s), "%.2e");
 }
 
+// Play, pause and scrub a time series; the steps are read ahead on the reading thread.
+void time_section(ViewerState& state, const PanelInputs& in) {
+  ImGui::Checkbox("play", &state.playing);
+  ImGui::SameLine();
+  ImGui::SliderFloat("steps/s", &state.play_fps, 1, 60, "%.0f", ImGuiSliderFlags_AlwaysClamp);
+  int step = int(state.time_step);
+  if (ImGui::SliderInt("step", &step, 0, int(in.time_steps - 1), "%d",
+                       ImGuiSliderFlags_AlwaysClamp))
+    state.time_step = step;
+  ImGui::Text("step %lld of %lld: read %.1f ms, pyramid %.1f ms (reading thread), waited %.1f ms",
+              static_cast<long long>(state.time_step), static_cast<long long>(in.time_steps),
+              in.step_read_ms, in.step_pyramid_ms, in.step_wait_ms);
+}
+
 }  // namespace
 
 void draw_panels(ViewerState& state, const PanelInputs& in) {
@@ -180,6 +194,8 @@ void draw_panels(ViewerState& state, const PanelInputs& in) {
   ImGui::Begin("isocast");
   if (!in.message.empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "%s", in.message.c_str());
   if (ImGui::CollapsingHeader("volume")) volume_section(state, in);
+  if (in.time_steps > 1 && ImGui::CollapsingHeader("time", ImGuiTreeNodeFlags_DefaultOpen))
+    time_section(state, in);
   if (ImGui::CollapsingHeader("isosurfaces", ImGuiTreeNodeFlags_DefaultOpen))
     surfaces_section(state, in);
   if (ImGui::CollapsingHeader("method", ImGuiTreeNodeFlags_DefaultOpen)) method_section(state);

@@ -21,6 +21,9 @@ struct PanelInputs {
                                      // overlay), null before the first
   std::string window_renderer, backend_note;  // the window's GL; which backend renders, and why
   std::string message;                        // the last error, shown in red
+  // A time series: its steps and what the step on screen cost to get (read ahead, or waited).
+  std::int64_t time_steps = 1;
+  double step_read_ms = 0, step_pyramid_ms = 0, step_wait_ms = 0;
 };
 
 void draw_panels(ViewerState& state, const PanelInputs& in);

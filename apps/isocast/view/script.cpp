@@ -57,6 +57,12 @@ Script::Script(const std::string& text) {
       s.a = value == "auto" ? 0 : number(value, item);
       if (s.a < 0 || s.a > kMaxN || s.a != std::floor(s.a) || (s.a == 0 && value != "auto"))
         bad("expected an integer in 1..64 or auto");
+    } else if (s.key == "time") {
+      s.a = number(value, item);
+      if (s.a < 0 || s.a != std::floor(s.a)) bad("expected a time step, from 0");
+    } else if (s.key == "play") {
+      if (value != "on" && value != "off") bad("expected on or off");
+      s.on = value == "on";
     } else if (s.key == "overlay") {
       bool known = false;
       for (Overlay o : kOverlays)
@@ -65,8 +71,8 @@ Script::Script(const std::string& text) {
     } else if (s.key == "screenshot" || s.key == "save-view" || s.key == "load-view") {
       s.text = value;
     } else if (s.key != "quit") {
-      bad("unknown step; the steps are frames, orbit, zoom, method, skip, certify, n, overlay, "
-          "screenshot, save-view, load-view, quit");
+      bad("unknown step; the steps are frames, orbit, zoom, method, skip, certify, n, time, "
+          "play, overlay, screenshot, save-view, load-view, quit");
     }
     steps_.push_back(std::move(s));
   }
@@ -97,6 +103,10 @@ bool Script::advance(ViewerState& state) {
     state.view.certify = s.on;
   } else if (s.key == "n") {
     state.view.n = int(s.a);
+  } else if (s.key == "time") {
+    state.time_step = std::int64_t(s.a);
+  } else if (s.key == "play") {
+    state.playing = s.on;
   } else if (s.key == "overlay") {
     state.overlay = s.overlay;
   } else if (s.key == "screenshot") {

@@ -23,11 +23,11 @@ class Script {
  private:
   struct Step {
     std::string key, text;  // text: a path
-    double a = 0, b = 0;    // orbit's angles, zoom's factor, frames' count, n (0: auto)
+    double a = 0, b = 0;  // orbit's angles, zoom's factor, frames' count, n (0: auto), time
     Overlay overlay = Overlay::Image;
     Method method = Method::Baseline;
     SkipMode skip = SkipMode::MinMax;
-    bool on = true;  // certify
+    bool on = true;  // certify, play
   };
   std::vector<Step> steps_;
   std::size_t next_ = 0;

@@ -2,6 +2,7 @@
 // SavedView, so saving it is exactly what `isocast render --view-file` reads back.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "isocast/view.h"
@@ -16,6 +17,10 @@ struct ViewerState {
   int render_scale = 1;  // frames at 1/render_scale of the window, shown enlarged (slow GPUs)
   bool panels = true;
   bool continuous = false;  // render every frame, not only when something changed
+  // A time series: the step on screen, whether it plays, and at how many steps a second.
+  std::int64_t time_step = 0;
+  bool playing = false;
+  float play_fps = 10;
   bool quit = false;
 
   // Requests, carried out by the viewer loop before the next frame; empty: none.

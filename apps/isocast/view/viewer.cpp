@@ -6,7 +6,9 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,9 +37,10 @@ struct Shown {
   std::string spec;  // as given, for the saved view (files as an absolute path)
 };
 
-Shown open_shown(const std::string& spec, const LoadOptions& load, int builtin_size) {
+Shown open_shown(const std::string& spec, const LoadOptions& load, int builtin_size,
+                 int builtin_steps) {
   Shown s;
-  s.opened = open_volume(spec, load, builtin_size);
+  s.opened = open_volume(spec, load, builtin_size, builtin_steps);
   s.spec = spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::absolute(spec).string();
   return s;
 }
@@ -59,22 +62,26 @@ ViewerState initial_state(const ViewerOptions& o, const SavedView* file, const S
   if (!o.certify.empty()) st.view.certify = o.certify == "on";
   if (!o.intersect.empty()) st.view.intersect = *parse_intersect(o.intersect);  // CLI11 checked
   st.home = st.view.camera;
+  st.time_step = o.volume.time_step;
   st.volume_path = shown.spec.rfind("builtin:", 0) == 0 ? "" : shown.spec;
   return st;
 }
 
 class Viewer {
  public:
-  Viewer(const std::string& backend, std::optional<Script> script, LoadOptions load, Shown shown,
-         ViewerState state)
+  Viewer(const std::string& backend, std::optional<Script> script, LoadOptions load,
+         int builtin_steps, Shown shown, ViewerState state)
       : load_(std::move(load)),
+        builtin_steps_(builtin_steps),
         shown_(std::move(shown)),
         state_(std::move(state)),
         script_(std::move(script)),
         renderer_(backend),
         window_(state_.view.camera.width, state_.view.camera.height,
                 "isocast view: " + shown_.opened.volume.source),
-        window_renderer_(window_.gl_renderer()) {}
+        window_renderer_(window_.gl_renderer()) {
+    open_stream();
+  }
 
   int run() {
     bool busy = true;
@@ -89,9 +96,11 @@ class Viewer {
       handle_view_input(state_);
       carry_out_requests(scripted);
       if (state_.quit) window_.close();
+      play(scripted);
 
       const std::string key = view_to_json(state_.view) + overlay_name(state_.overlay) +
-                              std::to_string(state_.render_scale);
+                              std::to_string(state_.render_scale) + "@" +
+                              std::to_string(shown_step_);
       const bool rendered = (force || key != shown_key_ || adaptive_unsettled()) && w > 0 && h > 0;
       if (rendered) render(key, scripted);
       texture_.draw_fullscreen();
@@ -100,12 +109,46 @@ class Viewer {
       window_.render();
       if (shot) take_screenshot(scripted);
       window_.swap();
-      busy = rendered || scripted || state_.continuous || ImGui::IsAnyItemActive();
+      busy = rendered || scripted || state_.continuous || state_.playing ||
+             ImGui::IsAnyItemActive();
     }
     return 0;
   }
 
  private:
+  // A time series streams its steps: read ahead (looping) while the current one is drawn.
+  void open_stream() {
+    stream_.reset();
+    const VolumeSeries& series = shown_.opened.series;
+    shown_step_ = std::min<std::int64_t>(state_.time_step, series.steps() - 1);
+    state_.time_step = shown_step_;
+    if (series.steps() < 2) return;
+    StreamOptions so;
+    so.memory_limit = load_.memory_limit;
+    so.loop = true;
+    stream_ = std::make_unique<StepStream>(series, so);
+  }
+
+  // Steps on while playing (scripts step one a frame), and shows the step asked for.
+  void play(bool scripted) {
+    const std::int64_t steps = shown_.opened.series.steps();
+    if (!stream_) return;
+    const double now = glfwGetTime();
+    if (state_.playing && (scripted || now - last_step_time_ >= 1.0 / state_.play_fps)) {
+      state_.time_step = (shown_step_ + 1) % steps;
+      last_step_time_ = now;
+    }
+    state_.time_step = std::clamp<std::int64_t>(state_.time_step, 0, steps - 1);
+    if (state_.time_step == shown_step_) return;
+    attempt(scripted, [&] {
+      StreamedStep got = stream_->get(state_.time_step);
+      shown_.opened.volume = std::move(got.volume);
+      shown_step_ = got.step;
+      step_ = got;
+      step_.volume = Volume();
+    });
+  }
+
   bool adaptive_unsettled() const {
     return state_.view.method == Method::TwoPass && state_.view.n == 0 && last_ &&
            last_->frame.stats.next_n != last_->frame.stats.n;
@@ -127,7 +170,11 @@ class Viewer {
     if (!state_.open_volume.empty()) {
       const std::string spec = std::exchange(state_.open_volume, "");
       attempt(scripted, [&] {
-        shown_ = open_shown(spec, load_, state_.view.builtin_size);
+        Shown opened = open_shown(spec, load_, state_.view.builtin_size, builtin_steps_);
+        stream_.reset();  // the old series' reading thread stops first
+        shown_ = std::move(opened);
+        state_.time_step = 0;
+        open_stream();
         state_.view.volume = shown_.spec;
         state_.view.surfaces = shown_.opened.default_surfaces;
         reset_camera(state_);
@@ -181,11 +228,13 @@ class Viewer {
 
   PanelInputs panel_inputs() const {
     const FrameStats* stats = last_ ? &last_->frame.stats : nullptr;
-    return {shown_.opened.volume, shown_.opened.histogram, history_, stats,
-            window_renderer_,     renderer_.note(),        message_};
+    return {shown_.opened.volume, shown_.opened.histogram, history_,      stats,
+            window_renderer_,     renderer_.note(),        message_,      shown_.opened.series.steps(),
+            step_.read_ms,        step_.prepare_ms,        step_.wait_ms};
   }
 
   LoadOptions load_;
+  int builtin_steps_ = kDefaultBuiltinSteps;
   Shown shown_;
   ViewerState state_;
   std::optional<Script> script_;
@@ -197,6 +246,10 @@ class Viewer {
   StatsHistory history_;
   std::optional<ViewFrame> last_;
   std::string shown_key_, message_;
+  std::unique_ptr<StepStream> stream_;  // a time series' steps, read ahead
+  std::int64_t shown_step_ = 0;
+  StreamedStep step_;  // what the step on screen cost (its volume is in shown_)
+  double last_step_time_ = 0;
 };
 
 }  // namespace
@@ -213,10 +266,11 @@ int run_viewer(const ViewerOptions& o) {
                                                            : "builtin:torus";
   const int builtin_size = o.builtin_size ? o.builtin_size : file ? file->builtin_size : 128;
   LoadOptions load = to_load_options(o.volume);
-  Shown shown = open_shown(spec, load, builtin_size);
+  Shown shown = open_shown(spec, load, builtin_size, o.volume.builtin_steps);
   ViewerState state = initial_state(o, file ? &*file : nullptr, shown);
   warn_empty_surfaces(shown.opened.volume, state.view.surfaces);
-  Viewer viewer(o.backend, std::move(script), std::move(load), std::move(shown), std::move(state));
+  Viewer viewer(o.backend, std::move(script), std::move(load), o.volume.builtin_steps,
+                std::move(shown), std::move(state));
   return viewer.run();
 }
 

@@ -30,6 +30,7 @@ from ._isocast import (  # noqa: F401
     Method,
     Renderer,
     RenderSettings,
+    Series,
     Shading,
     Surface,
     View,
@@ -37,10 +38,12 @@ from ._isocast import (  # noqa: F401
     Volume,
     __version__,
     builtin_names,
+    builtin_series,
     compare_frames,
     difference_image,
     gl_available,
     load,
+    load_series,
     make_backend,
     make_builtin,
     make_cpu_renderer,
@@ -60,8 +63,9 @@ from ._isocast import (  # noqa: F401
 
 __all__ = [
     "HAS_GL", "AdaptiveRenderer", "ControllerParams", "analyze_aux", "BuiltinVolume", "Camera", "CameraParams", "CopyWarning", "Frame", "InputError",
-    "Method", "Renderer", "RenderSettings", "Shading", "Surface", "View", "ViewPreset", "Volume",
-    "builtin_names", "compare_frames", "difference_image", "gl_available", "load",
+    "Method", "Renderer", "RenderSettings", "Series", "Shading", "Surface", "View", "ViewPreset",
+    "Volume", "builtin_names", "builtin_series", "compare_frames", "difference_image",
+    "gl_available", "load", "load_series",
     "make_backend", "make_builtin", "make_cpu_renderer", "make_gl_renderer", "make_orbit_camera",
     "pixel_class_names", "read_depth", "read_view", "render", "resolve_step",
     "suggest_isovalues", "view_from_json", "write_depth", "write_nrrd", "write_png", "write_view",
@@ -107,13 +111,26 @@ def _method(method):
     return names[method]
 
 
+def _time_step(volume, time):
+    """The Volume of step `time` of a Series or a 4-D numpy array [t, z, y, x]."""
+    t = 0 if time is None else int(time)
+    if isinstance(volume, Series):
+        return volume.load(t)
+    steps = volume.shape[0]
+    if not -steps <= t < steps:
+        raise InputError(f"time {t}: the 4-D array has {steps} steps, 0..{steps - 1}")
+    return Volume.from_numpy(volume[t], name=f"numpy array step {t % steps}")
+
+
 def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=0.0, zoom=1.0,
            fov=30.0, orthographic=False, method=None, n=None, step=0.0, cull_footprint=4,
            refine_iterations=6, background=(0, 0, 0), threads=0, backend="auto", auto_frames=8,
-           growth=True, skip=None, certify=None, intersect=None, compare_exact=False):
+           growth=True, skip=None, certify=None, intersect=None, compare_exact=False, time=None):
     """Renders one view of `volume` as `isocast render` does, and returns the Frame.
 
-    volume: a Volume, or a BuiltinVolume (its own surfaces are the default).
+    volume: a Volume, a BuiltinVolume (its own surfaces are the default), or a time series: a
+      Series (load_series, builtin_series) or a 4-D numpy array [t, z, y, x], of which step
+      `time` (default 0) is drawn, as the CLI's --time.
     iso: isosurfaces, each a number (data units), a Surface, or (value, (r, g, b[, a]));
       None: the built-in's surfaces, or the first suggested isovalue as the CLI picks it.
     size: (width, height) in pixels.
@@ -140,6 +157,10 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
     backend: 'cpu', 'gl', 'auto' or a Renderer; renderers are made once per name and reused.
     """
     surfaces = None
+    if isinstance(volume, Series) or getattr(volume, "ndim", None) == 4:
+        volume = _time_step(volume, time)
+    elif time is not None:
+        raise InputError("render: time= applies to a Series or a 4-D array [t, z, y, x]")
     if isinstance(volume, BuiltinVolume):
         if iso is None:
             surfaces = list(volume.surfaces)
