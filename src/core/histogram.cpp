@@ -5,7 +5,7 @@
 #include "isocast/histogram.h"
 
 #include <algorithm>
-#include <bit>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -66,6 +66,15 @@ double Histogram::percentile(double p) const {
 
 namespace {
 
+// std::bit_cast, which the web build's libc++ (13) lacks.
+template <class To, class From>
+To bits_as(From v) {
+  static_assert(sizeof(To) == sizeof(From));
+  To to;
+  std::memcpy(&to, &v, sizeof to);
+  return to;
+}
+
 // An unsigned key per value whose order is the values' order: two's-complement integers with
 // the sign bit flipped; IEEE floats with all bits flipped when negative, else the sign bit set.
 template <class T>
@@ -76,7 +85,7 @@ auto order_key(T v) {
                          std::conditional_t<sizeof(T) == 4, std::uint32_t, std::uint64_t>>>;
   constexpr Key sign = Key(Key(1) << (8 * sizeof(T) - 1));
   if constexpr (std::is_floating_point_v<T>) {
-    const Key bits = std::bit_cast<Key>(v);
+    const Key bits = bits_as<Key>(v);
     return Key(bits & sign ? ~bits : bits | sign);
   } else {
     return Key(Key(v) ^ (std::is_signed_v<T> ? sign : Key(0)));
@@ -87,7 +96,7 @@ template <class T, class Key>
 T from_order_key(Key key) {
   constexpr Key sign = Key(Key(1) << (8 * sizeof(T) - 1));
   if constexpr (std::is_floating_point_v<T>)
-    return std::bit_cast<T>(Key(key & sign ? key ^ sign : ~key));
+    return bits_as<T>(Key(key & sign ? key ^ sign : ~key));
   else
     return T(Key(key ^ (std::is_signed_v<T> ? sign : Key(0))));
 }

@@ -1,7 +1,8 @@
 // The saved-view JSON file (include/isocast/view.h). Strict on reading: an unknown key is an
 // error, so that a typo in a hand-edited file does not silently fall back to a default.
-#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -18,12 +19,15 @@ constexpr const char* kFormat = "isocast-view";
 
 // The shortest decimal that reads back as the same float: 0.9f is written as 0.9, not as the
 // double 0.8999999761581421.
+// (The fewest %g digits that read back as v: the web build's libc++ has no float to_chars.)
 double float_for_json(float v) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  double d = 0;
-  std::from_chars(buf, r.ptr, d);
-  return d;
+  for (int digits = 1; digits < 9; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, double(v));
+    if (std::strtof(buf, nullptr) == v) return std::strtod(buf, nullptr);
+  }
+  std::snprintf(buf, sizeof buf, "%.9g", double(v));
+  return std::strtod(buf, nullptr);
 }
 
 // Reads one object's keys, naming each by its path ("camera.zoom", "surfaces[1].color").

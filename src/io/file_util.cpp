@@ -8,6 +8,7 @@
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
@@ -31,8 +32,18 @@ bool parse_number(std::string_view s, T& out) {
   s = trim(s);
   if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);
   if (s.empty()) return false;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-  return ec == std::errc() && end == s.data() + s.size();
+  if constexpr (std::is_floating_point_v<T>) {
+    // strtod: the web build's libc++ (13) has no floating-point from_chars.
+    if (s[0] == '+' || std::isspace(static_cast<unsigned char>(s[0]))) return false;
+    const std::string text(s);
+    char* end = nullptr;
+    errno = 0;
+    out = T(std::strtod(text.c_str(), &end));
+    return errno != ERANGE && end == text.c_str() + text.size();
+  } else {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && end == s.data() + s.size();
+  }
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "io/file_util.h"
+#include "io/nifti_geometry.h"
 #include "io/volume_headers.h"
 #include "io/voxel_data.h"
 #include "isocast/error.h"
@@ -61,16 +62,7 @@ Geometry geometry_of(const nifti_image& nim) {
     const double d[3] = {nim.dx, nim.dy, nim.dz};
     for (int a = 0; a < 3; ++a) m.m[a][a] = std::isfinite(d[a]) && d[a] > 0 ? d[a] : 1.0;
   }
-  Geometry g;
-  Vec3 columns[3];
-  for (int a = 0; a < 3; ++a) {
-    const Vec3 c{m.m[0][a], m.m[1][a], m.m[2][a]};
-    g.spacing[a] = length(c);
-    columns[a] = g.spacing[a] > 0 ? c / g.spacing[a] : Vec3{};
-  }
-  g.direction = Mat3::from_columns(columns[0], columns[1], columns[2]);
-  g.origin = {m.m[0][3], m.m[1][3], m.m[2][3]};
-  return g;
+  return detail::nifti_geometry(m.m);
 }
 
 // niftilib prints its errors to stderr whatever its debug level ("** ERROR:
