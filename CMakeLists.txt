@@ -14,6 +14,20 @@ option(ISOCAST_BUILD_TESTS "Build the test suite" ON)
 option(ISOCAST_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" OFF)
 option(ISOCAST_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
+set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
+if(ISOCAST_WERROR)
+  list(APPEND ISOCAST_WARNINGS -Werror)
+endif()
+
+# The web build (bindings/web/, configured with emcmake): the core, the CPU backend and the
+# readers that need no native library, as WebAssembly for the page in web/. It finds none of
+# the native packages below.
+option(ISOCAST_WEB "Build the WebAssembly module of the page in web/ (emcmake only)" OFF)
+if(ISOCAST_WEB)
+  add_subdirectory(bindings/web)
+  return()
+endif()
+
 include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
@@ -26,11 +40,6 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED CONFIG)     # Debian libglm-dev: GLSL's types and functions in C++
 # Debian libopenmpi-dev: `isocast render --distributed` (apps/isocast/distributed/); optional.
 find_package(MPI COMPONENTS CXX QUIET)
-
-set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
-if(ISOCAST_WERROR)
-  list(APPEND ISOCAST_WARNINGS -Werror)
-endif()
 
 # Fuzzers: the library is instrumented for libFuzzer's coverage and with ASan + UBSan, so a
 # finding anywhere in the readers stops the run (fuzz/, scripts/fuzz.sh).

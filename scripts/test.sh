@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs deps, fetches the real data (so the real-data tests run), builds, runs the tests;
-# then the same suite under ASan + UBSan and each reader's fuzzer for a bounded time.
+# builds the web target and runs its tests (Node, headless Chromium); then the same suite under
+# ASan + UBSan and each reader's fuzzer for a bounded time.
 # ISOCAST_FUZZ_SECONDS (default 30) is the time per fuzzer; 0 skips the fuzzers.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -14,6 +15,8 @@ step install_deps scripts/install_deps.sh
 step fetch_data scripts/fetch_data.sh
 step build scripts/build.sh
 step ctest ctest --test-dir build --output-on-failure -j2
+step web_build nice -n 10 scripts/build_web.sh
+step web_tests scripts/test_web.sh
 step sanitizers scripts/test_sanitizers.sh
 fuzz_seconds=${ISOCAST_FUZZ_SECONDS:-30}
 if [[ $fuzz_seconds -gt 0 ]]; then
