@@ -2,6 +2,7 @@
 // for read_volume_header and the series of files (isocast/series.h).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "isocast/io.h"
@@ -9,6 +10,13 @@
 namespace isocast::detail {
 
 struct NrrdHeader;
+
+enum class Format { Dicom, Raw, Nrrd, MetaImage, Nifti };
+const char* format_name(Format format);  // "DICOM", "raw", "NRRD", "MetaImage", "NIfTI"
+
+// The format a file name's extension names (.nrrd .nhdr .mha .mhd .nii .nii.gz .dcm .dicom
+// .raw, any case), or none.
+std::optional<Format> format_of_name(const std::string& path);
 
 // Whether load_volume reads `path` as DICOM (a folder, .dcm, or the DICM marker).
 bool reads_as_dicom(const std::string& path, const LoadOptions& options);

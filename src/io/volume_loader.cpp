@@ -1,5 +1,7 @@
-// load_volume: picks the reader from the file's extension (or DICOM marker), or raw options.
+// load_volume and read_volume_header: pick the reader from the file's extension (or DICOM
+// marker), or raw options.
 #include <filesystem>
+#include <optional>
 #include <system_error>
 
 #include "io/file_util.h"
@@ -18,7 +20,7 @@ bool has_dicom_magic(const std::string& path) {
   return prefix.size() == 132 && prefix.compare(128, 4, "DICM") == 0;
 }
 
-enum class Format { Dicom, Raw, Nrrd, MetaImage, Nifti };
+using detail::Format;
 
 // The reader for `path`: raw options, a folder (DICOM), or the extension, else the DICOM marker.
 Format format_of(const std::string& path, const LoadOptions& options) {
@@ -26,24 +28,49 @@ Format format_of(const std::string& path, const LoadOptions& options) {
   if (!options.raw && std::filesystem::is_directory(path, ec)) return Format::Dicom;
   detail::require_file(path);
   if (options.raw) return Format::Raw;
-  const std::string name = detail::to_lower(std::filesystem::path(path).filename().string());
-  const auto has = [&](const std::string& ext) {
-    return name.size() > ext.size() && name.ends_with(ext);
-  };
-  if (has(".nrrd") || has(".nhdr")) return Format::Nrrd;
-  if (has(".mha") || has(".mhd")) return Format::MetaImage;
-  if (has(".nii") || has(".nii.gz")) return Format::Nifti;
-  if (has(".dcm") || has(".dicom") || has_dicom_magic(path)) return Format::Dicom;
-  if (has(".raw"))
+  const std::optional<Format> named = detail::format_of_name(path);
+  if (named == Format::Raw)
     throw_file_error(path,
                      "a raw file has no header: give its dimensions and type (RawOptions; "
                      "--raw-dims and --raw-type on the command line)");
+  if (named) return *named;
+  if (has_dicom_magic(path)) return Format::Dicom;
   throw_file_error(path,
                    "unknown file extension (expected .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, "
                    ".dcm or a DICOM folder, or raw options for a headerless file)");
 }
 
 }  // namespace
+
+const char* detail::format_name(Format format) {
+  switch (format) {
+    case Format::Dicom:
+      return "DICOM";
+    case Format::Raw:
+      return "raw";
+    case Format::Nrrd:
+      return "NRRD";
+    case Format::MetaImage:
+      return "MetaImage";
+    case Format::Nifti:
+      return "NIfTI";
+  }
+  return "?";
+}
+
+std::optional<Format> detail::format_of_name(const std::string& path) {
+  const std::string name = detail::to_lower(std::filesystem::path(path).filename().string());
+  const auto has = [&](const char* ext) {
+    const std::string e = ext;
+    return name.size() > e.size() && name.ends_with(e);
+  };
+  if (has(".nrrd") || has(".nhdr")) return Format::Nrrd;
+  if (has(".mha") || has(".mhd")) return Format::MetaImage;
+  if (has(".nii") || has(".nii.gz")) return Format::Nifti;
+  if (has(".dcm") || has(".dicom")) return Format::Dicom;
+  if (has(".raw")) return Format::Raw;
+  return std::nullopt;
+}
 
 bool detail::reads_as_dicom(const std::string& path, const LoadOptions& options) {
   return format_of(path, options) == Format::Dicom;

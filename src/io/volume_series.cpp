@@ -19,17 +19,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The volume formats a folder or pattern may hold one of, by extension; "" for other files.
-std::string format_family(const std::string& path) {
-  const std::string name = detail::to_lower(fs::path(path).filename().string());
-  const auto has = [&](const char* ext) {
-    const std::string e = ext;
-    return name.size() > e.size() && name.ends_with(e);
-  };
-  if (has(".nrrd") || has(".nhdr")) return "NRRD";
-  if (has(".mha") || has(".mhd")) return "MetaImage";
-  if (has(".nii") || has(".nii.gz")) return "NIfTI";
-  return "";
+// The formats a series of files may be in (a header each); none for other files (a folder's
+// notes, detached data files, DICOM slices, which are one volume's, not steps).
+std::optional<detail::Format> series_format(const std::string& path) {
+  const std::optional<detail::Format> f = detail::format_of_name(path);
+  if (f == detail::Format::Nrrd || f == detail::Format::MetaImage || f == detail::Format::Nifti)
+    return f;
+  return std::nullopt;
 }
 
 bool is_pattern(const std::string& name) { return name.find_first_of("*?[") != std::string::npos; }
@@ -117,7 +113,7 @@ VolumeSeries VolumeSeries::open(const std::string& spec, const LoadOptions& opti
     if (files.empty()) throw InputError(spec + ": no file matches the pattern");
   } else if (!options.raw && fs::is_directory(path, ec)) {
     for (const std::string& f : list_files(path, "", spec))
-      if (!format_family(f).empty()) files.push_back(f);
+      if (series_format(f)) files.push_back(f);
     // .nhdr and .mhd name their data files, which list_files found too and the family skips.
   }
   if (files.empty()) {  // one file (or a DICOM folder): its own steps
@@ -131,15 +127,16 @@ VolumeSeries VolumeSeries::open(const std::string& spec, const LoadOptions& opti
     s.count_ = s.header_.time_steps;
     return s;
   }
-  const std::string family = format_family(files.front());
-  if (family.empty())
+  const std::optional<detail::Format> format = series_format(files.front());
+  if (!format)
     throw InputError(files.front() + ": not a NRRD, MetaImage or NIfTI file; a series of files "
                                      "holds one of these formats (a DICOM series: give its folder)");
   for (const std::string& f : files) {
-    const std::string other = format_family(f);
-    if (other != family)
-      throw InputError(f + ": is " + (other.empty() ? std::string("not a volume file") : other) +
-                       " in a series of " + family + " files (" + files.front() + ")");
+    const std::optional<detail::Format> other = series_format(f);
+    if (other != format)
+      throw InputError(f + ": is " + (other ? detail::format_name(*other) : "not a volume file") +
+                       " in a series of " + detail::format_name(*format) + " files (" +
+                       files.front() + ")");
     const VolumeHeader h = read_volume_header(f, s.options_);
     if (h.time_steps != 1)
       throw InputError(f + ": holds " + std::to_string(h.time_steps) +

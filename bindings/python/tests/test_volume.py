@@ -166,7 +166,7 @@ def test_bad_dtype(dtype):
 
 @pytest.mark.parametrize("shape", [(4, 4), (4,), (2, 2, 2, 2)])
 def test_not_3d(shape):
-    with pytest.raises(isocast.InputError, match="3-D"):
+    with pytest.raises(isocast.InputError, match="3-D" if len(shape) < 4 else "time series"):
         isocast.Volume.from_numpy(np.zeros(shape, np.float32))
 
 
