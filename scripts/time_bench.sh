@@ -14,11 +14,12 @@ out=${1:-$root/out/time}
 mkdir -p "$out"
 fmri=$root/data/mri4d/example4d.nii.gz
 
-run() {  # run TAG ARGS...: one sequence, its CSV in $out/TAG.csv and summary in $out/TAG.txt
-  local tag=$1
-  shift
+run() {  # run TAG SIZE ARGS...: one sequence, its CSV in $out/TAG.csv, summary in $out/TAG.txt
+  local tag=$1 size=$2
+  shift 2
   echo "time_bench: $tag" >&2
-  "$bin" sequence --kind time --size 512x512 --csv "$out/$tag.csv" "$@" >"$out/$tag.txt"
+  "$bin" sequence --kind time --size "$size" --csv "$out/$tag.csv" "$@" 2>"$out/$tag.log" \
+    >"$out/$tag.txt"
   echo "$tag: $(grep '^played' "$out/$tag.txt")"
 }
 
@@ -26,19 +27,19 @@ balloon=(--volume builtin:balloon --builtin-size 256 --builtin-steps 20)
 if [[ -f $fmri ]]; then
   fmri_run=(--volume "$fmri" --iso 263 --loop --frames 20 --orbit --backend cpu)
   for p in reader frame; do
-    run "fmri_$p" "${fmri_run[@]}" --pyramid "$p" --no-compare
+    run "fmri_$p" 512x512 "${fmri_run[@]}" --pyramid "$p" --no-compare
   done
-  run fmri_exact "${fmri_run[@]}"
+  run fmri_exact 512x512 "${fmri_run[@]}"
 else
   echo "time_bench: $fmri missing (scripts/fetch_data.sh): the fMRI runs are left out" >&2
 fi
 for p in reader frame; do
-  run "balloon_$p" "${balloon[@]}" --backend cpu --pyramid "$p" --no-compare
+  run "balloon_$p" 512x512 "${balloon[@]}" --backend cpu --pyramid "$p" --no-compare
 done
-run balloon_limited "${balloon[@]}" --backend cpu --memory-limit 200M --no-compare
-run balloon_exact "${balloon[@]}" --backend cpu
-run gl_balloon_exact --volume builtin:balloon --builtin-size 64 --builtin-steps 6 --backend gl \
-  --size 128x128
+run balloon_limited 512x512 "${balloon[@]}" --backend cpu --memory-limit 200M --no-compare
+run balloon_exact 512x512 "${balloon[@]}" --backend cpu
+run gl_balloon_exact 128x128 --volume builtin:balloon --builtin-size 64 --builtin-steps 6 \
+  --backend gl
 
 # Means per step from the CSVs: render (time_ms), read, pyramid (reading thread), in-frame
 # pyramid (skip_build_ms), wait, upload, wrong pixels, the cache's peak against its limit.

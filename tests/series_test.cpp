@@ -289,8 +289,11 @@ TEST(Series, TimeSequenceIsEachStepExactly) {
     EXPECT_EQ(f.time_step, t);
     ASSERT_TRUE(f.stats.comparison);
     EXPECT_EQ(f.stats.comparison->fidelity.wrong_pixels, 0u) << "step " << t;
-    // Rendered alone, with the same settings and the controller's n of that frame.
+    // The series' fast steps are make_builtin's voxels; rendered alone, with the same settings
+    // and the controller's n of that frame, they give the streamed frame.
     const Volume v = series.load(t);
+    const Volume made = make_builtin("balloon", kSize, double(t) / kSteps).volume;
+    ASSERT_EQ(std::memcmp(v.data(), made.data(), v.byte_size()), 0) << "step " << t;
     RenderSettings s;
     s.surfaces = spec.surfaces;
     s.method = f.stats.method;

@@ -14,6 +14,11 @@
 namespace isocast {
 namespace {
 
+// The balloon's radius at `time`: 0.15 size at 0, growing to 0.4 size at 1.
+double balloon_radius(int size, double time) {
+  return (0.15 + 0.25 * std::clamp(time, 0.0, 1.0)) * size;
+}
+
 // Unit spacing, centred on the world origin.
 Geometry builtin_geometry(int size) {
   Geometry g;
@@ -84,6 +89,23 @@ VolumeSeries builtin_series(const std::string& name, int size, int steps) {
     throw InputError("builtin:" + name + ": size " + std::to_string(size) + " is outside 8.." +
                      std::to_string(kMaxBuiltinSize));
   const VolumeHeader h{{size, size, size}, ScalarType::Float32, builtin_geometry(size)};
+  if (name == "balloon" && steps > 1) {
+    // Each step is radius(t) - |p|: the distances once, then a subtraction a step, as cheap as
+    // reading a file's step, so that playing measures the renderer rather than sqrt.
+    // The same floats as make_builtin's.
+    const Volume distance =
+        field_volume(name, size, std::nullopt, [](Vec3 p) { return float(length(p)); });
+    return VolumeSeries::generated("builtin:" + name, h, steps, [=](std::int64_t t) {
+      Volume v = Volume::allocate(distance.dims(), ScalarType::Float32, "builtin:" + name);
+      v.set_geometry(distance.geometry());
+      v.source = "builtin:" + name;
+      const float r = float(balloon_radius(size, double(t) / steps));
+      const float* d = distance.as<float>();
+      float* out = v.as<float>();
+      for (std::size_t i = 0; i < v.voxel_count(); ++i) out[i] = r - d[i];
+      return v;
+    });
+  }
   return VolumeSeries::generated("builtin:" + name, h, steps, [=](std::int64_t t) {
     return make_builtin(name, size, double(t) / steps).volume;
   });
@@ -264,8 +286,9 @@ BuiltinVolume make_builtin(const std::string& name, int size, double time,
   } else if (name == "balloon") {
     // A sphere whose radius grows with time, 0.15*size at 0 to 0.4*size at 1: a time series
     // with a known answer at every step.
-    b.sphere_radius = (0.15 + 0.25 * std::clamp(time, 0.0, 1.0)) * s;
-    b.volume = sample_field(name, size, [&](Vec3 p) { return float(b.sphere_radius - length(p)); });
+    b.sphere_radius = balloon_radius(size, time);
+    const float r = float(b.sphere_radius);
+    b.volume = sample_field(name, size, [&](Vec3 p) { return r - float(length(p)); });
     b.surfaces = {{0.0, rgb(0.6f, 0.85f, 0.7f)}};
     b.description = "a sphere whose radius grows from 0.15*size to 0.4*size over time 0..1";
   } else {
