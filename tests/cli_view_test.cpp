@@ -203,6 +203,27 @@ TEST(CliView, ScreenshotUnderXvfbMatchesTheHeadlessRenderOfTheSavedView) {
   std::printf("5 degrees away: %.2f%% of pixels over 2/255\n", 100 * far.share_over_2);
 }
 
+// A time series in the viewer: `time=2` shows step 2 as `render --time 2` draws it; playing
+// moves on a step a frame (here 3, to step 1 of 4).
+TEST(CliView, TimeStepsShowAndPlay) {
+  if (std::system("command -v xvfb-run >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "xvfb-run is not installed (scripts/install_deps.sh installs it)";
+  const std::string view = test::temp_path("time_view.json"), at2 = test::temp_path("time2.png"),
+                    played = test::temp_path("played.png"), ref = test::temp_path("ref2.png");
+  const std::string series = " --builtin-size 24 --builtin-steps 4 --backend cpu";
+  const test::CliResult v = test::run_cli(
+      "view builtin:balloon --size 96x96" + series + " --script \"time=2;frames=2;save-view=" +
+          view + ";screenshot=" + at2 + ";play=on;frames=2;play=off;screenshot=" + played +
+          ";quit\"",
+      "xvfb-run -a -f " + test::temp_path("xvfb_auth_time"));
+  ASSERT_EQ(v.status, 0) << v.err;
+  const test::CliResult r =
+      test::run_cli("render --view-file " + view + series + " --time 2 --out " + ref);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_LE(compare_png(at2, ref).share_over_2, kScreenshotTolerance);
+  EXPECT_GT(compare_png(at2, played).share_over_2, 10 * kScreenshotTolerance);
+}
+
 #endif  // ISOCAST_HAS_VIEWER
 
 }  // namespace
