@@ -16,7 +16,8 @@ const cli = process.env.ISOCAST_CLI || join(root, "build", "bin", "isocast");
 const dir = mkdtempSync(join(tmpdir(), "isocast-web-bench-"));
 const REPS = 5;
 const SIZE = 512;
-// Built-ins at 128^3 and the CT head where fetched; certified two-pass, exact, n fixed at 4.
+// Built-ins at 128^3 and the CT head where fetched, with their default surfaces; certified
+// two-pass, exact, n fixed at 4.
 const models = [["builtin:torus", 30, 20], ["builtin:ribs", 30, 20], ["builtin:filaments", 30, 20]];
 try {
   readFileSync(join(root, "data", "ct", "cranium.nrrd"), {flag: "r"});
@@ -29,7 +30,7 @@ function viewOf(volume, azimuth, elevation) {
   return {format: "isocast-view", version: 1, volume, builtin_size: 128,
           camera: {azimuth, elevation, zoom: 1, fov: 30, orthographic: false, width: SIZE,
                    height: SIZE},
-          surfaces: [], method: "twopass", n: 4, growth: true, skip: "minmax", certify: true,
+          method: "twopass", n: 4, growth: true, skip: "minmax", certify: true,
           intersect: "exact"};
 }
 
@@ -75,7 +76,7 @@ for (const [volume, az, el] of models) {
 }
 console.log(`Frames of ${SIZE}x${SIZE}, certified two-pass, exact, n 4, the median of ${REPS}; ` +
             "native: `isocast render --view-file` (GCC -O3), web: the page's worker in headless " +
-            "Chromium (emscripten -O3 -msimd128).\n");
+            "Chromium (emscripten -O3).\n");
 console.log("| volume | native 1 thread ms | web 1 thread ms | web/native | native 2 threads ms | " +
             "web 2 threads ms | web/native |\n|---|---|---|---|---|---|---|");
 console.log(rows.join("\n"));
@@ -115,8 +116,9 @@ console.log(rows.join("\n"));
     const slice = Buffer.alloc(n * n);
     for (let k = 0; k < n; ++k) {
       slice.fill(0);
-      if (Math.abs(k - n / 2) < n / 8)
-        for (let j = n * 3 / 8; j < n * 5 / 8; ++j) slice.fill(200, j * n + n * 3 / 8, j * n + n * 5 / 8);
+      const a = Math.floor(n * 3 / 8), b = Math.floor(n * 5 / 8);
+      if (k >= a && k < b)
+        for (let j = a; j < b; ++j) slice.fill(200, j * n + a, j * n + b);
       writeSync(fd, slice);
     }
     closeSync(fd);

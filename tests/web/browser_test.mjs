@@ -119,6 +119,30 @@ for (const isolated of [true, false]) {
       assert.ok(share(before, await pixels(page)) > 0.01);
     });
 
+    test("the URL's fragment reopens the view", async () => {
+      const {page} = ctx;
+      let n = await frames(page);
+      await page.select("#builtin", "ribs");
+      await settled(page, n);
+      n = await frames(page);
+      await page.evaluate(() => {
+        const c = document.getElementById("canvas");
+        c.dispatchEvent(new WheelEvent("wheel", {deltaY: -200, cancelable: true}));
+      });
+      await settled(page, n);
+      const link = await page.evaluate(() => location.pathname + location.hash);
+      const view = await page.evaluate(() => window.isocastPage.view);
+      const again = await openPage(browser, isolated, link.slice(1));
+      try {
+        await settled(again.page);
+        assert.deepEqual(await again.page.evaluate(() => window.isocastPage.view), view);
+        assert.deepEqual(await pixels(again.page), await pixels(page));
+      } finally {
+        await again.page.close();
+        again.server.close();
+      }
+    });
+
     for (const [file, words] of [["corrupt.nii.gz", /^corrupt\.nii\.gz: corrupt gzip data/],
                                  ["notes.txt", /^notes\.txt: unknown format/]]) {
       test(`${file}: a message on the page`, async () => {

@@ -131,7 +131,10 @@ function onWorker(msg) {
     state.pan = [0, 0];
     state.lastFrame = null;
     if (linked) {
-      state.view = {...linked.view, volume: msg.view.volume, builtin_size: msg.view.builtin_size};
+      // The link's view on this volume; without surfaces, the volume's own.
+      state.view = {...linked.view, volume: msg.view.volume, builtin_size: msg.view.builtin_size,
+                    surfaces: linked.view.surfaces?.length ? linked.view.surfaces
+                                                            : msg.view.surfaces};
       state.pan = linked.pan || [0, 0];
       state.size = linked.size || "fit";
       linked = null;
