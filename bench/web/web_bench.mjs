@@ -109,7 +109,7 @@ console.log(rows.join("\n"));
 // The largest volume: uint8 NRRDs of N^3 voxels (a blob in a zero background), opened by file.
 {
   const {page, server} = await openPage(browser, true);
-  for (const n of [1024, 1216, 1290]) {
+  for (const n of [1024, 1216, 1240, 1290]) {
     const file = join(dir, `big${n}.nrrd`);
     const fd = openSync(file, "w");
     writeSync(fd, `NRRD0004\ntype: uint8\ndimension: 3\nsizes: ${n} ${n} ${n}\nencoding: raw\n\n`);

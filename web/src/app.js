@@ -77,13 +77,23 @@ async function openBytes(name, bytes) {
   }
 }
 
+const gib = (bytes) => `${(bytes / 2 ** 30).toFixed(2)} GiB`;
+
 async function openFile(file) {
   try {
-    // A typed array holds at most 2 GiB here, and the module's heap as much.
-    if (file.size >= 2 ** 31)
-      throw new Error(`${file.name}: ${(file.size / 2 ** 30).toFixed(2)} GiB, more than the ` +
-                      "page can hold: the WebAssembly heap is 2 GiB");
-    await openBytes(file.name, new Uint8Array(await file.arrayBuffer()));
+    // Its voxels take at least as many bytes as the file (compressed or not).
+    const limit = state.ready.memoryLimit;
+    if (file.size > limit)
+      throw new Error(`${file.name}: ${gib(file.size)}, more than the ${gib(limit)} the page ` +
+                      "holds for a volume (the 2 GiB WebAssembly heap less room for the frames)");
+    let bytes;
+    try {
+      bytes = new Uint8Array(await file.arrayBuffer());
+    } catch (e) {
+      throw new Error(`${file.name}: the browser could not read its ${gib(file.size)} into the ` +
+                      `page's memory (${e.message})`);
+    }
+    await openBytes(file.name, bytes);
   } catch (e) {
     showError(e.message || String(e));
   }
