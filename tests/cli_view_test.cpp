@@ -210,7 +210,14 @@ TEST(CliView, TimeStepsShowAndPlay) {
     GTEST_SKIP() << "xvfb-run is not installed (scripts/install_deps.sh installs it)";
   const std::string view = test::temp_path("time_view.json"), at2 = test::temp_path("time2.png"),
                     played = test::temp_path("played.png"), ref = test::temp_path("ref2.png");
-  const std::string series = " --builtin-size 24 --builtin-steps 4 --backend cpu";
+  // The GL backend where it can be made, as above (with the CPU backend the window's GL alone
+  // is loaded, and LeakSanitizer cannot name the driver it unloads at exit).
+#ifdef ISOCAST_HAS_GL
+  const std::string backend = gl_available() ? " --backend gl" : " --backend cpu";
+#else
+  const std::string backend = " --backend cpu";
+#endif
+  const std::string series = " --builtin-size 24 --builtin-steps 4" + backend;
   const test::CliResult v = test::run_cli(
       "view builtin:balloon --size 96x96" + series + " --script \"time=2;frames=2;save-view=" +
           view + ";screenshot=" + at2 + ";play=on;frames=2;play=off;screenshot=" + played +
