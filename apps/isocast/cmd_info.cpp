@@ -203,8 +203,10 @@ void print_text(const std::string& file, const Info& info) {
                 info.steps[t].source.c_str());
 }
 
-// Every step's range, read a step at a time through the stream (at most two steps held).
+// Every step's range, read a step at a time through the stream (at most two steps held);
+// step `shown`, already read, is not asked for (read ahead, it may be read once more).
 std::vector<StepRange> step_ranges(const VolumeSeries& series, const LoadOptions& load,
+                                   std::int64_t shown, const Volume& shown_volume,
                                    Progress& progress) {
   std::vector<StepRange> out;
   StreamOptions so;
@@ -213,7 +215,8 @@ std::vector<StepRange> step_ranges(const VolumeSeries& series, const LoadOptions
   StepStream stream(series, so);
   for (std::int64_t t = 0; t < series.steps(); ++t) {
     progress.note("range of step " + std::to_string(t + 1) + "/" + std::to_string(series.steps()));
-    out.push_back({series.step_source(t), stream.get(t).volume.range()});
+    out.push_back({series.step_source(t),
+                   t == shown ? shown_volume.range() : stream.get(t).volume.range()});
   }
   return out;
 }
@@ -248,7 +251,8 @@ Action add_info_command(CLI::App& app) {
     Info info = describe(std::move(volume));
     info.time_step = load.time_step;
     info.time_spacing = series.header().time_spacing;
-    if (series.steps() > 1) info.steps = step_ranges(series, load, progress);
+    if (series.steps() > 1)
+      info.steps = step_ranges(series, load, load.time_step, info.volume, progress);
     progress.clear();
     if (state->json)
       print_json(state->file, info);

@@ -133,8 +133,7 @@ class StepStream {
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::map<std::int64_t, Entry> entries_;
-  std::int64_t current_ = -1;
-  std::vector<std::int64_t> wanted_;  // current_ first, then the steps to read ahead
+  std::vector<std::int64_t> wanted_;  // the step asked for last, then the steps to read ahead
   std::uint64_t clock_ = 0;
   StreamStats stats_;
   bool stop_ = false;

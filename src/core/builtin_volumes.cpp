@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <memory>
+#include <mutex>
 #include <random>
 #include <thread>
 #include <vector>
@@ -92,10 +94,19 @@ VolumeSeries builtin_series(const std::string& name, int size, int steps) {
   if (name == "balloon" && steps > 1) {
     // Each step is radius(t) - |p|: the distances once, then a subtraction a step, as cheap as
     // reading a file's step, so that playing measures the renderer rather than sqrt.
-    // The same floats as make_builtin's.
-    const Volume distance =
-        field_volume(name, size, std::nullopt, [](Vec3 p) { return float(length(p)); });
+    // The same floats as make_builtin's. Made by the first step read, not when the series is
+    // opened (`render --time` of a built-in reads no step of it).
+    struct Distances {
+      std::once_flag made;
+      Volume volume;
+    };
+    const auto distances = std::make_shared<Distances>();
     return VolumeSeries::generated("builtin:" + name, h, steps, [=](std::int64_t t) {
+      std::call_once(distances->made, [&] {
+        distances->volume =
+            field_volume(name, size, std::nullopt, [](Vec3 p) { return float(length(p)); });
+      });
+      const Volume& distance = distances->volume;
       Volume v = Volume::allocate(distance.dims(), ScalarType::Float32, "builtin:" + name);
       v.set_geometry(distance.geometry());
       v.source = "builtin:" + name;

@@ -134,7 +134,6 @@ StreamedStep StepStream::get(std::int64_t t) {
   const auto it = entries_.find(t);
   const bool ahead = it != entries_.end() && it->second.ready;
   if (ahead) ++stats_.hits;
-  current_ = t;
   wanted_ = wanted_after(t);
   for (std::int64_t w : wanted_)
     if (auto e = entries_.find(w); e != entries_.end()) e->second.used = ++clock_;

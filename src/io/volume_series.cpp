@@ -10,6 +10,7 @@
 
 #include "io/file_util.h"
 #include "io/volume_headers.h"
+#include "io/voxel_data.h"
 #include "isocast/error.h"
 #include "isocast/series.h"
 
@@ -167,11 +168,7 @@ VolumeSeries VolumeSeries::generated(std::string source, VolumeHeader header, st
 }
 
 void check_time_step(const VolumeSeries& series, std::int64_t t) {
-  if (t >= 0 && t < series.steps()) return;
-  throw InputError(series.source() + ": has no time step " + std::to_string(t) + ": it holds " +
-                   (series.steps() == 1 ? std::string("one, step 0")
-                                        : std::to_string(series.steps()) + " steps, 0.." +
-                                              std::to_string(series.steps() - 1)));
+  detail::check_time_step(series.source(), t, series.steps());
 }
 
 std::string VolumeSeries::step_source(std::int64_t t) const {
