@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -241,6 +242,29 @@ TEST(Region, NiftiPlainAndGzipBothVersions) {
   const std::vector<float> floats = pattern<float>(kVoxels);
   test::write_nifti(temp_path("region_f.nii"), {13, 7, 5}, DT_FLOAT32, floats.data(), 2);
   expect_boxes_match(loader(temp_path("region_f.nii")));
+  // niftilib's whole read sets NaN and infinities to 0; a box does too (a fuzzer found them
+  // differing), and so does a step of a series.
+  std::vector<float> holes = floats;
+  holes[0] = std::numeric_limits<float>::quiet_NaN();
+  holes[kVoxels / 2] = std::numeric_limits<float>::infinity();
+  holes[kVoxels - 1] = -std::numeric_limits<float>::infinity();
+  const std::string holed = temp_path("region_nan.nii");
+  test::write_nifti(holed, {13, 7, 5}, DT_FLOAT32, holes.data(), 1);
+  expect_boxes_match(loader(holed));
+  EXPECT_EQ(load_volume(holed).as<float>()[kVoxels / 2], 0.0f);
+  holes.insert(holes.end(), floats.begin(), floats.end());
+  const std::string holed_4d = temp_path("region_nan_4d.nii");
+  test::write_nifti(holed_4d, {13, 7, 5, 2}, DT_FLOAT32, holes.data(), 1);
+  LoadOptions first;
+  first.time_step = 0;
+  expect_boxes_match(loader(holed_4d), first);
+  EXPECT_EQ(load_volume(holed_4d, first).as<float>()[0], 0.0f);
+  // scan.nii.gz beside scan.nii: its voxels are its own (niftilib's load would read scan.nii's).
+  test::write_nifti(temp_path("region_twin.nii"), {13, 7, 5}, DT_FLOAT32, holes.data(), 1);
+  test::write_nifti(temp_path("region_twin.nii.gz"), {13, 7, 5}, DT_FLOAT32, floats.data(), 1);
+  const Volume twin = load_volume(temp_path("region_twin.nii.gz"));
+  EXPECT_EQ(std::memcmp(twin.data(), floats.data(), twin.byte_size()), 0);
+  expect_boxes_match(loader(temp_path("region_twin.nii.gz")));
   const std::vector<std::uint8_t> bytes = pattern<std::uint8_t>(kVoxels);
   test::write_nifti(temp_path("region_4d.nii.gz"), {13, 7, 5, 1}, DT_UINT8, bytes.data(), 1);
   expect_boxes_match(loader(temp_path("region_4d.nii.gz")));

@@ -126,6 +126,17 @@ void rescale(const T* in, U* out, std::size_t n, double slope, double inter) {
   for (std::size_t i = 0; i < n; ++i) out[i] = U(double(in[i]) * slope + inter);
 }
 
+// NaN and infinite floats become 0, as niftilib's nifti_image_load makes them (IS_GOOD_FLOAT),
+// so that NIfTI files read as they do in the tools built on it.
+void zero_non_finite(Volume& v) {
+  const auto zero = [](auto* values, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(values[i])) values[i] = 0;
+  };
+  if (v.type() == ScalarType::Float32) zero(v.as<float>(), v.voxel_count());
+  if (v.type() == ScalarType::Float64) zero(v.as<double>(), v.voxel_count());
+}
+
 // Where niftilib says the voxels are: in `iname` from byte `iname_offset`, or that many bytes into
 // its inflated data when it is gzipped, in the file's byte order.
 detail::DataLayout data_layout(const nifti_image& nim) {
@@ -140,30 +151,6 @@ detail::DataLayout data_layout(const nifti_image& nim) {
   // byteorder is the file's, in niftilib's terms (nifti_short_order() is the host's).
   layout.big_endian = detail::host_is_big_endian() != (nim.byteorder != nifti_short_order());
   return layout;
-}
-
-// The whole volume, read (and byte-swapped) by niftilib into a buffer the result takes over.
-Volume load_whole(const std::string& path, nifti_image& nim, ScalarType stored,
-                  const detail::DataLayout& layout) {
-  const Dims dims{nim.nx, nim.ny, nim.nz};
-  const std::size_t bytes = Volume::checked_byte_size(dims, stored, path);
-  // niftilib fails on short data but cannot say by how much, and would first allocate whatever
-  // the header claims; the shared checks report missing data (or compressed data too small to
-  // hold it) before that.
-  detail::File in = detail::open_data(path, layout);
-  detail::locate_data(in, layout, detail::ByteRuns::all(bytes));
-  {
-    CapturedStderr captured;
-    if (nifti_image_load(&nim) < 0 || !nim.data)
-      throw_file_error(path, "truncated or corrupt data: could not read " + std::to_string(bytes) +
-                                 " bytes of voxel data" + reason(captured));
-  }
-  // Take over niftilib's calloc'ed buffer instead of copying it.
-  void* data = nim.data;
-  nim.data = nullptr;
-  Volume v = Volume::wrap(dims, stored, data, std::shared_ptr<void>(data, std::free));
-  v.source = path;
-  return v;
 }
 
 // What the header says, checked, with niftilib's image (header only) to load from.
@@ -234,12 +221,12 @@ Volume read_nifti(const std::string& path, const LoadOptions& options) {
   const std::size_t out_bytes = Volume::checked_byte_size(box.size, h.type, path);
   detail::check_memory_limit(path, h.type == f.stored ? bytes : bytes + out_bytes, options);
 
-  const detail::DataLayout layout = data_layout(*f.nim);
-  // A box, or a step of a series, through the shared path, which reads only its rows, or
-  // inflates only up to its end; a whole 3-D volume through niftilib.
-  Volume v = options.region || h.time_steps > 1
-                 ? detail::load_voxels(path, h.dims, f.stored, layout, options, h.time_steps)
-                 : load_whole(path, *f.nim, f.stored, layout);
+  // The shared path reads only a box's rows, or inflates only up to its end. niftilib's own
+  // load is not used: it looks for the voxels again by name, and finds scan.nii's beside a
+  // scan.nii.gz whose header it read (a fuzzer found the two reads differing).
+  Volume v = detail::load_voxels(path, h.dims, f.stored, data_layout(*f.nim), options,
+                                 h.time_steps);
+  zero_non_finite(v);
   if (f.scaled) {
     Volume out = h.type == f.stored ? v : Volume::allocate(v.dims(), h.type, path);
     visit_scalar(v, [&](const auto* in) {
