@@ -4,7 +4,10 @@ build_ext configures CMakeLists.txt for the Python running pip (sys.executable),
 isocast_python target and installs it with `cmake --install --component python` into the
 folder setuptools makes the wheel from. ISOCAST_PIP_BUILD_DIR (default build-pip) is setuptools'
 build folder; the CMake build inside it is kept, so a second install rebuilds only what
-changed. CMAKE_BUILD_PARALLEL_LEVEL sets the jobs (default 2).
+changed. CMAKE_BUILD_PARALLEL_LEVEL sets the jobs (default 2). ISOCAST_CMAKE_BUILD_DIR names an
+existing CMake build of this source (configured with the Python module, for this Python's
+version) to build and install the module from instead, so that the library is not compiled a
+second time (the venv test does this with the main build).
 """
 import importlib.util
 import os
@@ -60,24 +63,34 @@ class CMakeBuild(build_ext):
             sys.exit("setup.py: cmake is not on PATH (Debian: apt-get install cmake, or "
                      "scripts/install_deps.sh)")
         module = Path(self.get_ext_fullpath(ext.name)).resolve()
-        build_dir = Path(self.build_temp).resolve() / "cmake"  # one per Python version
         jobs = os.environ.get("CMAKE_BUILD_PARALLEL_LEVEL") or "2"
-        # The install rule of bindings/python/CMakeLists.txt puts the module and __init__.py
-        # into the package folder that setuptools makes the wheel from.
-        steps = [
-            [cmake, "-S", ROOT, "-B", build_dir, "-DCMAKE_BUILD_TYPE=Release",
-             f"-DPython3_EXECUTABLE={sys.executable}", "-DISOCAST_BUILD_PYTHON=ON",
-             "-DISOCAST_BUILD_TESTS=OFF", "-DISOCAST_BUILD_BENCHMARKS=OFF",
-             "-DISOCAST_BUILD_FUZZERS=OFF", f"-DISOCAST_PYTHON_INSTALL_DIR={module.parent.parent}"],
+        existing = os.environ.get("ISOCAST_CMAKE_BUILD_DIR")
+        if existing:
+            build_dir = Path(existing).resolve()
+            if not (build_dir / "CMakeCache.txt").exists():
+                sys.exit(f"setup.py: ISOCAST_CMAKE_BUILD_DIR={existing} is not a CMake build "
+                         "(no CMakeCache.txt there)")
+            steps = []
+        else:
+            build_dir = Path(self.build_temp).resolve() / "cmake"  # one per Python version
+            steps = [[cmake, "-S", ROOT, "-B", build_dir, "-DCMAKE_BUILD_TYPE=Release",
+                      f"-DPython3_EXECUTABLE={sys.executable}", "-DISOCAST_BUILD_PYTHON=ON",
+                      "-DISOCAST_BUILD_TESTS=OFF", "-DISOCAST_BUILD_BENCHMARKS=OFF",
+                      "-DISOCAST_BUILD_FUZZERS=OFF", "-DISOCAST_PYTHON_INSTALL_DIR="]]
+        # The python component's install rule (bindings/python/CMakeLists.txt) puts the module
+        # and __init__.py into PREFIX/isocast, the package folder setuptools makes the wheel from.
+        steps += [
             [cmake, "--build", build_dir, "--target", "isocast_python", "--parallel", jobs],
-            [cmake, "--install", build_dir, "--component", "python"],
+            [cmake, "--install", build_dir, "--component", "python", "--prefix",
+             module.parent.parent],
         ]
         for step in steps:
             print("setup.py:", " ".join(map(str, step)), flush=True)
             subprocess.run(step, check=True)
         if not module.exists():
-            sys.exit(f"setup.py: the CMake build installed no {module.name} into {module.parent} "
-                     f"(the Python it built for is not {sys.executable}?)")
+            sys.exit(f"setup.py: the CMake build in {build_dir} installed no {module.name} into "
+                     f"{module.parent} (the Python it built for is not {sys.executable}'s "
+                     "version, or it sets ISOCAST_PYTHON_INSTALL_DIR?)")
 
 
 BUILD_BASE.mkdir(parents=True, exist_ok=True)  # egg_info wants its folder to exist

@@ -9,7 +9,10 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # GCC 12 gives false -Wmaybe-uninitialized warnings inside <functional>/<regex> under ASan.
 flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 flags+=" -Wno-maybe-uninitialized"
+# -O1 -g1 (line tables): the reports keep their file:line stacks, and the suite compiles in about
+# half the time of -O2 -g (src/cpu/twopass.cpp: 72 s against 164 s here).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISOCAST_WERROR=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
   -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \

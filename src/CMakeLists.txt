@@ -20,6 +20,16 @@ target_compile_options(isocast PRIVATE ${ISOCAST_WARNINGS})
 target_link_libraries(isocast PUBLIC Threads::Threads
   PRIVATE ZLIB::ZLIB PNG::PNG NiftiLib::nifti2 gdcmMSFF $<BUILD_INTERFACE:glm::glm>
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# The fuzzers (fuzz/) read files only: core and io, without the renderers, compile in a fraction
+# of the time under their instrumentation.
+if(ISOCAST_BUILD_FUZZERS)
+  add_library(isocast_readers STATIC ${ISOCAST_CORE_SOURCES} ${ISOCAST_IO_SOURCES})
+  target_include_directories(isocast_readers PUBLIC ${PROJECT_SOURCE_DIR}/include
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+  target_compile_options(isocast_readers PRIVATE ${ISOCAST_WARNINGS})
+  target_link_libraries(isocast_readers PUBLIC Threads::Threads
+    PRIVATE ZLIB::ZLIB PNG::PNG NiftiLib::nifti2 gdcmMSFF glm::glm nlohmann_json::nlohmann_json)
+endif()
 install(TARGETS isocast EXPORT isocastTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 

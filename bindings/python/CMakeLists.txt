@@ -62,15 +62,17 @@ set_property(TARGET isocast_python APPEND PROPERTY LINK_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/isocast/__init__.py)
 
 # `cmake --install` puts the package into this folder when it is set (a site-packages folder,
-# absolute or relative to the prefix); setup.py installs the module into its wheel this way.
+# absolute or relative to the prefix). Without it, only `cmake --install --component python
+# --prefix SITE` does, into SITE/isocast: setup.py installs the module into its wheel that way.
 set(ISOCAST_PYTHON_INSTALL_DIR "" CACHE PATH
   "site-packages folder that cmake --install puts the isocast package into (empty: none)")
 if(ISOCAST_PYTHON_INSTALL_DIR)
-  install(TARGETS isocast_python LIBRARY DESTINATION ${ISOCAST_PYTHON_INSTALL_DIR}/isocast
-    COMPONENT python)
-  install(FILES isocast/__init__.py DESTINATION ${ISOCAST_PYTHON_INSTALL_DIR}/isocast
-    COMPONENT python)
+  set(_isocast_python_install DESTINATION ${ISOCAST_PYTHON_INSTALL_DIR}/isocast COMPONENT python)
+else()
+  set(_isocast_python_install DESTINATION isocast COMPONENT python EXCLUDE_FROM_ALL)
 endif()
+install(TARGETS isocast_python LIBRARY ${_isocast_python_install})
+install(FILES isocast/__init__.py ${_isocast_python_install})
 
 if(ISOCAST_BUILD_TESTS)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE _isocast_pytest
@@ -92,11 +94,11 @@ endif()
 
 if(ISOCAST_BUILD_TESTS)
   # pip install of the source tree into a fresh venv, then a render through the installed
-  # package. Its CMake build lives in the build tree and is kept, so only the first run builds
-  # from scratch; it compiles with 2 jobs, hence PROCESSORS 2 (nothing else runs beside it
-  # under ctest -j2).
+  # package. setup.py builds and installs the module from this build tree
+  # (ISOCAST_CMAKE_BUILD_DIR), so the library is compiled once, not again for pip.
   add_test(NAME python.venv_install
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/venv_install.py
-      ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/venv_install ${PROJECT_VERSION})
-  set_tests_properties(python.venv_install PROPERTIES TIMEOUT 900 PROCESSORS 2)
+      ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/venv_install ${PROJECT_VERSION}
+      ${PROJECT_BINARY_DIR})
+  set_tests_properties(python.venv_install PROPERTIES TIMEOUT 600)
 endif()

@@ -1,12 +1,14 @@
 """ctest python.venv_install (not a pytest module): the package installs as a user installs it.
 
-    venv_install.py SOURCE_DIR WORK_DIR VERSION
+    venv_install.py SOURCE_DIR WORK_DIR VERSION [CMAKE_BUILD_DIR]
 
 Makes a fresh venv (this Python, --system-site-packages for Debian's numpy) in WORK_DIR,
-pip-installs SOURCE_DIR into it offline (--no-build-isolation --no-index; setup.py's CMake build
-in WORK_DIR/pip-build is kept between runs), then, in isolated mode (-I) from WORK_DIR, imports
-isocast from the venv's site-packages, checks its version is VERSION (CMake's) and
-renders a numpy sphere on the CPU.
+pip-installs SOURCE_DIR into it offline (--no-build-isolation --no-index), then, in isolated
+mode (-I) from WORK_DIR, imports isocast from the venv's site-packages, checks its version is
+VERSION (CMake's) and renders a numpy sphere on the CPU. With CMAKE_BUILD_DIR, setup.py builds
+and installs the module from that build (ISOCAST_CMAKE_BUILD_DIR), so the library is not
+compiled again; without it, it configures and builds its own in WORK_DIR/pip-build, kept
+between runs.
 """
 import os
 import shutil
@@ -53,7 +55,7 @@ def run(what, step, log, **kwargs):
 
 
 def main():
-    if len(sys.argv) != 4:
+    if len(sys.argv) not in (4, 5):
         sys.exit(__doc__)
     source, work, version = Path(sys.argv[1]).resolve(), Path(sys.argv[2]).resolve(), sys.argv[3]
     work.mkdir(parents=True, exist_ok=True)
@@ -66,6 +68,8 @@ def main():
            if not k.startswith(("PYTHON", "PIP_")) and k != "VIRTUAL_ENV"}
     env.update(ISOCAST_PIP_BUILD_DIR=str(work / "pip-build"), PIP_NO_INDEX="1", PIP_NO_CACHE_DIR="1",
                PIP_DISABLE_PIP_VERSION_CHECK="1", PYTHONDONTWRITEBYTECODE="1")
+    if len(sys.argv) == 5:
+        env["ISOCAST_CMAKE_BUILD_DIR"] = str(Path(sys.argv[4]).resolve())
 
     if venv.exists():
         shutil.rmtree(venv)  # a fresh venv each run: a real install, not one left from before
