@@ -6,41 +6,10 @@
 
 #include "io/file_util.h"
 #include "io/nifti_geometry.h"
+#include "io/nifti_values.h"
 #include "isocast/error.h"
 
 namespace isocast::web {
-
-namespace {
-
-std::optional<ScalarType> scalar_type(int datatype) {
-  switch (datatype) {  // NIfTI's DT_* codes
-    case 2:
-      return ScalarType::UInt8;
-    case 256:
-      return ScalarType::Int8;
-    case 512:
-      return ScalarType::UInt16;
-    case 4:
-      return ScalarType::Int16;
-    case 768:
-      return ScalarType::UInt32;
-    case 8:
-      return ScalarType::Int32;
-    case 16:
-      return ScalarType::Float32;
-    case 64:
-      return ScalarType::Float64;
-    default:
-      return std::nullopt;
-  }
-}
-
-template <class T, class U>
-void rescale(const T* in, U* out, std::size_t n, double slope, double inter) {
-  for (std::size_t i = 0; i < n; ++i) out[i] = U(double(in[i]) * slope + inter);
-}
-
-}  // namespace
 
 NiftiHeader parse_nifti_header(const std::string& json) {
   const auto j = nlohmann::json::parse(json);
@@ -53,7 +22,7 @@ NiftiHeader parse_nifti_header(const std::string& json) {
                                    std::to_string(h.dims[a]) + "; a volume needs 1 or more");
   }
   const int datatype = j.at("datatype").get<int>();
-  const std::optional<ScalarType> stored = scalar_type(datatype);
+  const std::optional<ScalarType> stored = detail::nifti_scalar_type(datatype);
   if (!stored)
     throw_file_error(h.name, "unsupported scalar type (NIfTI datatype " +
                                  std::to_string(datatype) + ")");
@@ -76,20 +45,7 @@ NiftiHeader parse_nifti_header(const std::string& json) {
 Volume decode_nifti(Volume stored, const NiftiHeader& h) {
   if (detail::host_is_big_endian() == h.little_endian)
     detail::swap_bytes(stored.data(), stored.voxel_count(), scalar_size(stored.type()));
-  const bool scaled = std::isfinite(h.slope) && std::isfinite(h.inter) && h.slope != 0 &&
-                      (h.slope != 1 || h.inter != 0);
-  Volume v = stored;
-  if (scaled) {
-    const ScalarType type =
-        stored.type() == ScalarType::Float64 ? ScalarType::Float64 : ScalarType::Float32;
-    v = Volume::allocate(stored.dims(), type, h.name);
-    visit_scalar(stored, [&](const auto* in) {
-      if (type == ScalarType::Float64)
-        rescale(in, v.as<double>(), v.voxel_count(), h.slope, h.inter);
-      else
-        rescale(in, v.as<float>(), v.voxel_count(), h.slope, h.inter);
-    });
-  }
+  Volume v = detail::nifti_values(stored, {h.slope, h.inter}, h.name);
   const Geometry g = detail::nifti_geometry(h.affine);
   if (!std::isfinite(g.origin.x + g.origin.y + g.origin.z))
     throw_file_error(h.name, "the transform's offset (origin) is not finite");

@@ -1,7 +1,8 @@
 // NIfTI in the page: nifti-reader-js (npm) parses the header and inflates .nii.gz, since
 // niftilib, which the native reader uses, is not available as source here; the worker hands the
 // fields and the voxels over, and this decodes them as src/io/nifti_reader.cpp does: sform when
-// set, else qform, else pixdim; value * slope + inter into float32 (float64 stays float64).
+// set, else qform, else pixdim; the values through io/nifti_values.h (NaN and infinities as 0,
+// value * slope + inter into float32, float64 staying float64).
 #pragma once
 
 #include <string>

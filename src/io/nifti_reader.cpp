@@ -1,5 +1,6 @@
-// NIfTI-1 and NIfTI-2 reader (.nii, .nii.gz) through niftilib, which parses the header and
-// inflates the data; this file checks it, takes over its voxel buffer and decodes the geometry.
+// NIfTI-1 and NIfTI-2 reader (.nii, .nii.gz): niftilib parses the header and says where the
+// voxels are; this file checks it, decodes the geometry, and reads the voxels through the shared
+// path (io/voxel_data.h) and their values through io/nifti_values.h.
 #include <nifti2_io.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 
 #include "io/file_util.h"
 #include "io/nifti_geometry.h"
+#include "io/nifti_values.h"
 #include "io/volume_headers.h"
 #include "io/voxel_data.h"
 #include "isocast/error.h"
@@ -26,29 +28,6 @@ struct NiftiFree {
   void operator()(nifti_image* nim) const { nifti_image_free(nim); }
 };
 using NiftiPtr = std::unique_ptr<nifti_image, NiftiFree>;
-
-std::optional<ScalarType> scalar_type(int datatype) {
-  switch (datatype) {
-    case DT_UINT8:
-      return ScalarType::UInt8;
-    case DT_INT8:
-      return ScalarType::Int8;
-    case DT_UINT16:
-      return ScalarType::UInt16;
-    case DT_INT16:
-      return ScalarType::Int16;
-    case DT_UINT32:
-      return ScalarType::UInt32;
-    case DT_INT32:
-      return ScalarType::Int32;
-    case DT_FLOAT32:
-      return ScalarType::Float32;
-    case DT_FLOAT64:
-      return ScalarType::Float64;
-    default:
-      return std::nullopt;
-  }
-}
 
 // sform when set, else qform (niftilib has already turned the quaternion into qto_xyz), else
 // the pixdim scaling of NIfTI's "method 1" (Analyze compatibility).
@@ -119,24 +98,6 @@ std::string reason(CapturedStderr& captured) {
   return said.empty() ? "" : "; niftilib: " + said;
 }
 
-// value * slope + inter into float32 (float64 data stays float64): the scaled values are what
-// the file means, and float32 holds any scaled 8- or 16-bit value exactly enough to render.
-template <class T, class U>
-void rescale(const T* in, U* out, std::size_t n, double slope, double inter) {
-  for (std::size_t i = 0; i < n; ++i) out[i] = U(double(in[i]) * slope + inter);
-}
-
-// NaN and infinite floats become 0, as niftilib's nifti_image_load makes them (IS_GOOD_FLOAT),
-// so that NIfTI files read as they do in the tools built on it.
-void zero_non_finite(Volume& v) {
-  const auto zero = [](auto* values, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (!std::isfinite(values[i])) values[i] = 0;
-  };
-  if (v.type() == ScalarType::Float32) zero(v.as<float>(), v.voxel_count());
-  if (v.type() == ScalarType::Float64) zero(v.as<double>(), v.voxel_count());
-}
-
 // Where niftilib says the voxels are: in `iname` from byte `iname_offset`, or that many bytes into
 // its inflated data when it is gzipped, in the file's byte order.
 detail::DataLayout data_layout(const nifti_image& nim) {
@@ -158,8 +119,7 @@ struct NiftiFile {
   NiftiPtr nim;
   VolumeHeader header;
   ScalarType stored = ScalarType::UInt8;
-  double slope = 1, inter = 0;
-  bool scaled = false;
+  detail::NiftiScaling scaling;
 };
 
 NiftiFile open_nifti(const std::string& path) {
@@ -184,7 +144,7 @@ NiftiFile open_nifti(const std::string& path) {
       throw_file_error(path, "has more than 4 dimensions (dim[" + std::to_string(a) + "] = " +
                                  std::to_string(dim[a]) +
                                  "); only 3-D volumes and 4-D time series (dim[4]) can be loaded");
-  const std::optional<ScalarType> stored = scalar_type(nim.datatype);
+  const std::optional<ScalarType> stored = detail::nifti_scalar_type(nim.datatype);
   if (!stored)
     throw_file_error(path, std::string("unsupported scalar type '") +
                                nifti_datatype_to_string(nim.datatype) + "'");
@@ -194,11 +154,8 @@ NiftiFile open_nifti(const std::string& path) {
   if (f.header.time_steps > 1 && std::isfinite(nim.dt) && nim.dt > 0) f.header.time_spacing = nim.dt;
   detail::series_bytes(path, Volume::checked_byte_size(f.header.dims, f.stored, path),
                        f.header.time_steps);
-  f.slope = nim.scl_slope;
-  f.inter = nim.scl_inter;
-  f.scaled = std::isfinite(f.slope) && std::isfinite(f.inter) && f.slope != 0 &&
-             (f.slope != 1 || f.inter != 0);
-  f.header.type = f.scaled && f.stored != ScalarType::Float64 ? ScalarType::Float32 : f.stored;
+  f.scaling = {nim.scl_slope, nim.scl_inter};
+  f.header.type = f.scaling.value_type(f.stored);
   f.header.geometry = geometry_of(nim);
   const Vec3& o = f.header.geometry.origin;
   if (!std::isfinite(o.x + o.y + o.z))
@@ -224,20 +181,9 @@ Volume read_nifti(const std::string& path, const LoadOptions& options) {
   // The shared path reads only a box's rows, or inflates only up to its end. niftilib's own
   // load is not used: it looks for the voxels again by name, and finds scan.nii's beside a
   // scan.nii.gz whose header it read (a fuzzer found the two reads differing).
-  Volume v = detail::load_voxels(path, h.dims, f.stored, data_layout(*f.nim), options,
-                                 h.time_steps);
-  zero_non_finite(v);
-  if (f.scaled) {
-    Volume out = h.type == f.stored ? v : Volume::allocate(v.dims(), h.type, path);
-    visit_scalar(v, [&](const auto* in) {
-      if (h.type == ScalarType::Float64)
-        rescale(in, out.as<double>(), v.voxel_count(), f.slope, f.inter);
-      else
-        rescale(in, out.as<float>(), v.voxel_count(), f.slope, f.inter);
-    });
-    out.set_window(v.window(), v.full_dims());
-    v = out;
-  }
+  Volume v = detail::nifti_values(
+      detail::load_voxels(path, h.dims, f.stored, data_layout(*f.nim), options, h.time_steps),
+      f.scaling, path);
   v.set_geometry(h.geometry);
   return v;
 }
