@@ -42,12 +42,12 @@ run gl_balloon_exact 128x128 --volume builtin:balloon --builtin-size 64 --builti
   --backend gl
 
 # Means per step from the CSVs: render (time_ms), read, pyramid (reading thread), in-frame
-# pyramid (skip_build_ms), wait, upload, wrong pixels, the cache's peak against its limit.
+# pyramid (skip_build_ms), wait, upload (waited, and ahead beside the frame before), wrong pixels, the cache's peak against its limit.
 python3 - "$out" <<'EOF'
 import csv, pathlib, sys
 out = pathlib.Path(sys.argv[1])
 print("| run | steps | render ms | read ms | pyramid ms (reader) | pyramid ms (in frame) | "
-      "waited ms | upload ms | wrong pixels | cache peak / limit MiB |")
+      "waited ms | upload ms (waited / ahead) | wrong pixels | cache peak / limit MiB |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 for f in sorted(out.glob("*.csv")):
     rows = list(csv.DictReader(f.open()))
@@ -56,6 +56,7 @@ for f in sorted(out.glob("*.csv")):
     limit = int(rows[0]["cache_limit"]) / 2**20
     print(f"| {f.stem} | {len(rows)} | {mean('time_ms'):.1f} | {mean('read_ms'):.1f} | "
           f"{mean('pyramid_ms'):.1f} | {mean('skip_build_ms'):.1f} | {mean('wait_ms'):.1f} | "
-          f"{mean('upload_ms'):.1f} | {sum(int(r['wrong_pixels']) for r in rows)} | "
+          f"{mean('upload_ms'):.1f} / {mean('prefetch_ms'):.1f} | "
+          f"{sum(int(r['wrong_pixels']) for r in rows)} | "
           f"{peak:.0f} / {limit:.0f} |")
 EOF

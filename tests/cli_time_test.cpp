@@ -45,7 +45,7 @@ TEST(CliTime, SequencePlaysEachStepAsRenderDrawsIt) {
   std::ifstream c(csv);
   std::string header, line;
   std::getline(c, header);
-  EXPECT_NE(header.find("time_step,read_ms,pyramid_ms,wait_ms,upload_ms,cache_bytes"),
+  EXPECT_NE(header.find("time_step,read_ms,pyramid_ms,wait_ms,upload_ms,prefetch_ms,cache_bytes"),
             std::string::npos)
       << header;
   int rows = 0;

@@ -15,6 +15,9 @@
 #include "isocast/builtin.h"
 #include "isocast/error.h"
 #include "isocast/histogram.h"
+#ifdef ISOCAST_HAS_GL
+#include "isocast/gl.h"
+#endif
 #include "isocast/io.h"
 #include "isocast/sequence.h"
 #include "isocast/series.h"
@@ -316,6 +319,72 @@ TEST(Series, TimeSequenceIsEachStepExactly) {
   opts.compare_baseline = false;
   opts.on_frame = {};
   EXPECT_EQ(run_sequence(*renderer, spec, opts).back().time_step, 0);
+}
+
+// On GL, a step given to prefetch() is uploaded by the frame before it, after that frame's
+// passes are dispatched; the frame that draws it uploads nothing and draws what a renderer that
+// uploads it then draws, bricked or not. A prefetched volume that is not drawn next changes
+// nothing. The time sequence prefetches each next step it has read.
+TEST(Series, GlDrawsPrefetchedStepsAsUploadedOnes) {
+#ifndef ISOCAST_HAS_GL
+  GTEST_SKIP() << "built without the GL backend";
+#else
+  std::string why;
+  if (!gl_available(&why)) GTEST_SKIP() << "no OpenGL 4.5 context: " << why;
+  constexpr int kSize = 24, kSteps = 4;
+  const VolumeSeries series = builtin_series("balloon", kSize, kSteps);
+  std::vector<Volume> steps;
+  for (int t = 0; t < kSteps; ++t) steps.push_back(series.load(t));
+  RenderSettings s;
+  s.surfaces = {{0.0, {0.6f, 0.85f, 0.7f, 1}}};
+  const Camera cam = make_orbit_camera(steps[0], test::view(30, 20, 48));
+  for (const int brick : {0, 16}) {
+    GlOptions o;
+    o.max_brick_size = brick;
+    auto ahead = make_gl_renderer(o), plain = make_gl_renderer(o);
+    const auto draw = [&](int t, const std::string& what) {
+      const Frame a = ahead->render(steps[std::size_t(t)], cam, s);
+      const Frame b = plain->render(steps[std::size_t(t)], cam, s);
+      test::expect_same_frame(a, b, what);
+      EXPECT_GT(a.stats.hit_pixels, 0u) << what;
+      return a.stats;
+    };
+    for (int t = 0; t < kSteps; ++t) {
+      const std::string what = "bricks of " + std::to_string(brick) + ", step " + std::to_string(t);
+      if (t + 1 < kSteps) ahead->prefetch(steps[std::size_t(t) + 1]);
+      const FrameStats st = draw(t, what);
+      EXPECT_EQ(st.upload_ms > 0, t == 0) << what;  // later steps were uploaded ahead
+      EXPECT_EQ(st.prefetch_ms > 0, t + 1 < kSteps) << what;
+    }
+    ahead->prefetch(steps[3]);  // the volume being drawn: nothing to upload
+    EXPECT_EQ(draw(3, "the drawn step prefetched").prefetch_ms, 0);
+    ahead->prefetch(steps[0]);  // then another step is drawn: it is uploaded as usual
+    const FrameStats st = draw(3, "step 0 prefetched");
+    EXPECT_GT(st.prefetch_ms, 0) << "step 0 prefetched";
+    EXPECT_GT(draw(1, "step 1 after step 0 was prefetched").upload_ms, 0);
+  }
+  auto gl = make_gl_renderer({});
+  SequenceSpec spec;
+  spec.kind = SequenceKind::Time;
+  spec.frames = kSteps;
+  spec.series = &series;
+  spec.camera = test::view(30, 20, 48);
+  spec.surfaces = s.surfaces;
+  SequenceOptions opts;
+  opts.n = 3;
+  std::vector<Frame> streamed;
+  opts.on_frame = [&](const SequenceFrame&, const Frame& f) { streamed.push_back(f); };
+  run_sequence(*gl, spec, opts);
+  auto plain = make_gl_renderer({});
+  RenderSettings two = s;
+  two.method = Method::TwoPass;
+  two.n = 3;
+  two.analyze_aux = true;
+  for (int t = 0; t < kSteps; ++t)
+    test::expect_same_frame(streamed[std::size_t(t)],
+                            plain->render(steps[std::size_t(t)], cam, two),
+                            "sequence step " + std::to_string(t));
+#endif
 }
 
 // The real 4-D scan (nibabel's fMRI run, scripts/fetch_data.sh): both steps read, differ, and

@@ -40,21 +40,22 @@ struct SequenceCliOptions {
 
 // The time sequence's totals: how fast the steps played, and where a step's time went.
 void print_time_summary(const std::vector<SequenceFrame>& frames, double wall_ms) {
-  double read = 0, pyramid = 0, wait = 0, upload = 0, render = 0;
+  double read = 0, pyramid = 0, wait = 0, upload = 0, ahead_upload = 0, render = 0;
   std::size_t peak = 0, limit = 0;
   int ahead = 0;
   for (const SequenceFrame& f : frames) {
     read += f.read_ms, pyramid += f.pyramid_ms, wait += f.wait_ms;
-    upload += f.stats.upload_ms, render += f.stats.time_ms;
+    upload += f.stats.upload_ms, ahead_upload += f.stats.prefetch_ms, render += f.stats.time_ms;
     peak = std::max(peak, f.cache_bytes), limit = f.cache_limit;
     ahead += f.read_ahead;
   }
   const double n = double(frames.size());
   std::printf("played %zu steps in %.0f ms: %.2f steps/s; per step: render %.1f ms, read %.1f ms "
               "and pyramid %.1f ms (on the reading thread, %d of %zu read ahead), waited %.1f ms, "
-              "upload %.1f ms; cache held at most %.1f MiB of its %.1f MiB\n",
+              "upload %.1f ms waited and %.1f ms ahead (GL, beside the frame before); cache held "
+              "at most %.1f MiB of its %.1f MiB\n",
               frames.size(), wall_ms, 1000 * n / wall_ms, render / n, read / n, pyramid / n, ahead,
-              frames.size(), wait / n, upload / n, double(peak) / (1 << 20),
+              frames.size(), wait / n, upload / n, ahead_upload / n, double(peak) / (1 << 20),
               double(limit) / (1 << 20));
 }
 

@@ -103,6 +103,7 @@ struct PyAdaptive {
     explicit Forward(PyRenderer* p) : r(p) {}
     Backend backend() const override { return r->impl->backend(); }
     void set_options(const RendererOptions& o) override { r->impl->set_options(o); }
+    void prefetch(const Volume& v) override { r->impl->prefetch(v); }  // no GL call: any thread
     Frame render(const Volume& v, const Camera& c, const RenderSettings& s) override {
       return r->render(v, c, s);
     }

@@ -28,6 +28,7 @@ EMSCRIPTEN_BINDINGS(isocast) {
       .function("openBuiltin", &Session::open_builtin)
       .function("beginNifti", &Session::begin_nifti)
       .function("finishNifti", &Session::finish_nifti)
+      .function("step", &Session::step)
       .function("info", &Session::info)
       .function("render", &Session::render)
       .function("pixels", &frame_pixels)

@@ -7,6 +7,7 @@
 #include "io/file_util.h"
 #include "io/nifti_geometry.h"
 #include "io/nifti_values.h"
+#include "io/voxel_data.h"
 #include "isocast/error.h"
 
 namespace isocast::web {
@@ -27,6 +28,18 @@ NiftiHeader parse_nifti_header(const std::string& json) {
     throw_file_error(h.name, "unsupported scalar type (NIfTI datatype " +
                                  std::to_string(datatype) + ")");
   h.stored = *stored;
+  h.time_steps = j.at("time_steps").get<std::int64_t>();
+  const std::uint64_t step_bytes = Volume::checked_byte_size(h.dims, h.stored, h.name);
+  const std::uint64_t needed = detail::series_bytes(h.name, step_bytes, h.time_steps);
+  const std::uint64_t found = j.at("voxel_bytes").get<std::uint64_t>();
+  if (found < needed)
+    throw_file_error(h.name, "truncated: expected " + std::to_string(needed) +
+                                 " bytes of voxel data" +
+                                 (h.time_steps > 1 ? " (" + std::to_string(h.time_steps) +
+                                                         " time steps of " +
+                                                         std::to_string(step_bytes) + ")"
+                                                   : std::string()) +
+                                 ", found " + std::to_string(found));
   h.little_endian = j.at("little_endian").get<bool>();
   h.slope = j.at("slope").get<double>();
   h.inter = j.at("inter").get<double>();

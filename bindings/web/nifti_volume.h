@@ -5,6 +5,7 @@
 // value * slope + inter into float32, float64 staying float64).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "isocast/volume.h"
@@ -13,7 +14,8 @@ namespace isocast::web {
 
 struct NiftiHeader {
   std::string name;  // the file, for messages and Volume::source
-  Dims dims{0, 0, 0};
+  Dims dims{0, 0, 0};  // one time step's
+  std::int64_t time_steps = 1;
   ScalarType stored = ScalarType::UInt8;
   bool little_endian = true;
   double slope = 0, inter = 0;
@@ -21,9 +23,11 @@ struct NiftiHeader {
   double affine[3][4] = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
 };
 
-// The worker's JSON: {"name", "dims": [x, y, z], "datatype": NIfTI code, "little_endian",
-// "slope", "inter", "affine": 3 rows of 4, or null with "pixdim": [dx, dy, dz]}. InputError
-// naming the file for an unsupported type or bad dims.
+// The worker's JSON: {"name", "dims": [x, y, z], "time_steps", "voxel_bytes" (what the file
+// holds from vox_offset on), "datatype": NIfTI code, "little_endian", "slope", "inter",
+// "affine": 3 rows of 4, or null with "pixdim": [dx, dy, dz]}. InputError naming the file for
+// an unsupported type, bad dims, or voxels short of every step's (a truncated last step is
+// refused whichever step is read, as the native reader does).
 NiftiHeader parse_nifti_header(const std::string& json);
 
 // The stored voxels (filled by the worker) as the volume the file means.

@@ -3,9 +3,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <utility>
 
 #include "core/stats_json.h"
 #include "io/file_util.h"
+#include "io/nrrd_header.h"
+#include "io/volume_headers.h"
+#include "io/voxel_data.h"
 #include "isocast/builtin.h"
 #include "isocast/camera.h"
 #include "isocast/error.h"
@@ -44,11 +48,21 @@ void apply_pan(Camera& camera, const Volume& volume, double pan_x, double pan_y)
   camera.eye = camera.eye + camera.right * (pan_x * scale) + camera.up * (pan_y * scale);
 }
 
-// The readers the web build has, by extension (NIfTI comes through begin_nifti).
-Volume read_file(const std::string& path, const LoadOptions& options) {
+// A step of a file and the file's number of steps.
+struct FileStep {
+  Volume volume;
+  std::int64_t time_steps = 1;
+};
+
+// The readers the web build has, by extension (NIfTI comes through begin_nifti): step
+// options.time_step of the file.
+FileStep read_file(const std::string& path, const LoadOptions& options) {
   const std::string name = detail::to_lower(path);
-  if (name.ends_with(".nrrd") || name.ends_with(".nhdr")) return read_nrrd(path, options);
-  if (name.ends_with(".mha") || name.ends_with(".mhd")) return read_metaimage(path, options);
+  if (name.ends_with(".nrrd") || name.ends_with(".nhdr"))
+    return {read_nrrd(path, options),
+            detail::read_nrrd_volume_header(path, detail::read_nrrd_header(path)).time_steps};
+  if (name.ends_with(".mha") || name.ends_with(".mhd"))
+    return {read_metaimage(path, options), detail::read_metaimage_header(path).time_steps};
   throw_file_error(path, "unknown format: the page opens NIfTI (.nii, .nii.gz), NRRD (.nrrd, "
                          ".nhdr) and MetaImage (.mha, .mhd) files");
 }
@@ -59,8 +73,11 @@ Session::Session() : renderer_(make_cpu_renderer()) {}
 
 std::size_t Session::memory_limit() { return kHeapBytes - kHeadroomBytes; }
 
-void Session::take(Volume volume, std::optional<std::vector<Surface>> surfaces) {
+void Session::take(Volume volume, std::optional<std::vector<Surface>> surfaces,
+                   std::int64_t time_steps) {
   volume_ = std::move(volume);
+  time_steps_ = time_steps;
+  time_step_ = 0;
   histogram_ = compute_histogram(volume_);
   if (surfaces) {
     surfaces_ = std::move(*surfaces);
@@ -76,9 +93,13 @@ void Session::take(Volume volume, std::optional<std::vector<Surface>> surfaces) 
 std::string Session::open_file(const std::string& path) {
   return guarded([&] {
     volume_ = Volume{};  // its memory back before the next is read
+    file_.clear();
+    nifti_.reset();
     LoadOptions options;
     options.memory_limit = memory_limit();
-    take(read_file(path, options), std::nullopt);
+    FileStep f = read_file(path, options);
+    take(std::move(f.volume), std::nullopt, f.time_steps);
+    file_ = path;
     return info();
   });
 }
@@ -86,6 +107,8 @@ std::string Session::open_file(const std::string& path) {
 std::string Session::open_builtin(const std::string& name, int size) {
   return guarded([&] {
     volume_ = Volume{};
+    file_.clear();
+    nifti_.reset();
     if (size < 2 || size > kMaxBuiltinSize)
       throw InputError("built-in size " + std::to_string(size) + ": give 2.." +
                        std::to_string(kMaxBuiltinSize));
@@ -98,29 +121,60 @@ std::string Session::open_builtin(const std::string& name, int size) {
 std::string Session::begin_nifti(const std::string& header) {
   return guarded([&] {
     volume_ = Volume{};
-    pending_ = Volume{};
-    const NiftiHeader h = parse_nifti_header(header);
-    const std::size_t bytes = Volume::checked_byte_size(h.dims, h.stored, h.name);
-    if (bytes > memory_limit())
-      throw_file_error(h.name, "the volume needs " + std::to_string(bytes >> 20) +
-                                   " MiB, more than the page's " +
-                                   std::to_string(memory_limit() >> 20) +
-                                   " MiB (the 2 GiB WebAssembly heap less room for the frames)");
-    pending_ = Volume::allocate(h.dims, h.stored, h.name);
-    pending_header_ = header;
-    return Json{{"address", reinterpret_cast<std::uintptr_t>(pending_.data())},
-                {"bytes", bytes}}
-        .dump();
+    file_.clear();
+    nifti_.reset();  // stays unset if the header is refused
+    nifti_ = parse_nifti_header(header);
+    pending_step_.reset();
+    return allocate_nifti_step(0);
   });
+}
+
+std::string Session::allocate_nifti_step(std::int64_t step) {
+  const NiftiHeader& h = *nifti_;
+  const std::size_t bytes = Volume::checked_byte_size(h.dims, h.stored, h.name);
+  if (bytes > memory_limit())
+    throw_file_error(h.name, "the volume needs " + std::to_string(bytes >> 20) +
+                                 " MiB, more than the page's " +
+                                 std::to_string(memory_limit() >> 20) +
+                                 " MiB (the 2 GiB WebAssembly heap less room for the frames)");
+  pending_ = Volume{};
+  pending_ = Volume::allocate(h.dims, h.stored, h.name);
+  return Json{{"address", reinterpret_cast<std::uintptr_t>(pending_.data())},
+              {"bytes", bytes},
+              {"offset", std::uint64_t(step) * bytes}}
+      .dump();
 }
 
 std::string Session::finish_nifti() {
   return guarded([&] {
-    if (pending_.empty()) throw InputError("finish_nifti without begin_nifti");
-    const NiftiHeader h = parse_nifti_header(pending_header_);
-    Volume v = decode_nifti(std::move(pending_), h);
+    if (pending_.empty() || !nifti_) throw InputError("finish_nifti without begin_nifti");
+    Volume v = decode_nifti(std::move(pending_), *nifti_);
     pending_ = Volume{};
-    take(std::move(v), std::nullopt);
+    if (pending_step_) {
+      volume_ = std::move(v);
+      time_step_ = *std::exchange(pending_step_, std::nullopt);
+    } else {
+      take(std::move(v), std::nullopt, nifti_->time_steps);
+    }
+    return info();
+  });
+}
+
+std::string Session::step(int step) {
+  return guarded([&] {
+    if (volume_.empty()) throw InputError("no volume is open");
+    detail::check_time_step(volume_.source, step, time_steps_);
+    if (step == time_step_) return info();  // shown already (a built-in's only step)
+    volume_ = Volume{};  // one step in the heap at a time
+    if (nifti_) {
+      pending_step_ = step;
+      return allocate_nifti_step(step);
+    }
+    LoadOptions options;
+    options.memory_limit = memory_limit();
+    options.time_step = step;
+    volume_ = read_file(file_, options).volume;
+    time_step_ = step;
     return info();
   });
 }
@@ -138,6 +192,8 @@ std::string Session::info() const {
                 {"bytes", volume_.byte_size()},
                 {"spacing", {g.spacing.x, g.spacing.y, g.spacing.z}},
                 {"range", {r.min, r.max}},
+                {"time_steps", time_steps_},
+                {"time_step", time_step_},
                 {"histogram", {{"min", histogram_.min}, {"max", histogram_.max},
                                {"counts", counts}}},
                 {"suggested", suggest_isovalues(histogram_, 3)}}

@@ -14,6 +14,7 @@
 #include "isocast/histogram.h"
 #include "isocast/render.h"
 #include "isocast/volume.h"
+#include "nifti_volume.h"
 
 namespace isocast::web {
 
@@ -22,18 +23,27 @@ class Session {
   Session();
 
   // A NRRD or MetaImage file that the worker wrote into the module's file system, read by the
-  // library's readers; the volume's description (info()) or an error.
+  // library's readers: its step 0; the volume's description (info()) or an error. The worker
+  // keeps a 4-D file there while it is open, for step().
   std::string open_file(const std::string& path);
   // A built-in volume (builtin.h) of `size` voxels per axis.
   std::string open_builtin(const std::string& name, int size);
-  // A NIfTI file that nifti-reader-js parsed (nifti_volume.h): begin_nifti allocates the
-  // voxels as the header stores them and returns {"address": ...} for the worker to copy them
-  // to; finish_nifti decodes them (byte order, scaling, geometry) into the session's volume.
+  // A NIfTI file that nifti-reader-js parsed (nifti_volume.h): begin_nifti allocates step 0's
+  // voxels as the header stores them and returns {"address", "bytes", "offset"}: the worker
+  // copies `bytes` from `offset` in the file's voxels (which it keeps for step(), when 4-D) to
+  // `address`; finish_nifti decodes them (byte order, scaling, geometry) into the session's
+  // volume and returns info().
   std::string begin_nifti(const std::string& header);
   std::string finish_nifti();
+  // Step `step` of the volume open, in place of the one shown (one step in the heap at a time;
+  // the surfaces, the histogram and the adaptive n stay): of a NRRD, info(); of a NIfTI, what
+  // begin_nifti returns, for the worker to copy and finish_nifti. A step the volume does not
+  // have is the readers' message naming the file and its steps, and the step shown stays.
+  std::string step(int step);
 
-  // The volume: dims, type, spacing, value range, histogram (log-scaled by the page, as the
-  // viewer does) and suggested isovalues.
+  // The volume: dims, type, spacing, value range, time steps and the step shown, histogram
+  // (log-scaled by the page, as the viewer does; of the step first shown, as the viewer keeps
+  // it) and suggested isovalues.
   std::string info() const;
   // {"view": SavedView JSON (view.h), "width", "height", "pan": [x, y] (in half image heights
   // at the volume's centre), "threads", "compare": the exact full traversal's wrong pixels}:
@@ -51,14 +61,23 @@ class Session {
   static std::size_t memory_limit();
 
  private:
-  // Makes `volume` the session's, with these surfaces or, unset, a file's defaults.
-  void take(Volume volume, std::optional<std::vector<Surface>> surfaces);
+  // Makes `volume` the session's, step 0 of `time_steps`, with these surfaces or, unset, a
+  // file's defaults.
+  void take(Volume volume, std::optional<std::vector<Surface>> surfaces,
+            std::int64_t time_steps = 1);
+  // Allocates step `step` of the open NIfTI in pending_; begin_nifti's answer.
+  std::string allocate_nifti_step(std::int64_t step);
 
   Volume volume_;
   std::vector<Surface> surfaces_;  // the volume's default surfaces
   Histogram histogram_;
-  std::string pending_header_;  // begin_nifti's header, until finish_nifti
-  Volume pending_;
+  std::int64_t time_steps_ = 1, time_step_ = 0;
+  // Where the volume's other steps are read from: the NRRD or MetaImage file, or the NIfTI's
+  // header (the worker holds its voxels); neither for a built-in.
+  std::string file_;
+  std::optional<NiftiHeader> nifti_;
+  Volume pending_;                            // a NIfTI step, until finish_nifti
+  std::optional<std::int64_t> pending_step_;  // set: pending_ is another step of the open one
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<AdaptiveRenderer> adaptive_;
   Frame frame_;

@@ -162,6 +162,12 @@ class Renderer {
                        const RenderSettings& settings) = 0;
   // Takes this backend's part of the options for the next frames.
   virtual void set_options(const RendererOptions& options) = 0;
+  // The volume a coming frame will draw (the next step of a series). GL uploads it into a
+  // second texture during the next render(), after that frame's passes are dispatched, so the
+  // copy overlaps the GPU's drawing and the frame that draws it finds it there
+  // (FrameStats::prefetch_ms); it is skipped when the two would not fit together. The CPU
+  // reads the volume where it is: nothing to do. (Pure, so that a wrapper cannot drop it.)
+  virtual void prefetch(const Volume& next) = 0;
 };
 
 std::unique_ptr<Renderer> make_cpu_renderer(const CpuOptions& options = {});

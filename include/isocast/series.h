@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -114,6 +115,9 @@ class StepStream {
   // Step t, waiting for the reading thread if it is not there yet; then reads ahead of t. Its
   // read's InputError is thrown here. The step stays held until another is asked for.
   StreamedStep get(std::int64_t t);
+  // Step t's voxels if they have been read (without waiting, reading or counting a hit), for a
+  // renderer to upload ahead of the frame that draws it (Renderer::prefetch).
+  std::optional<Volume> ready(std::int64_t t) const;
   StreamStats stats() const;
 
  private:

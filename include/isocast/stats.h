@@ -157,6 +157,10 @@ struct FrameStats {
   // GL: the time this frame spent uploading a new volume's voxels into textures (not in
   // time_ms: a still volume uploads once); 0 when the volume was there, and on the CPU.
   double upload_ms = 0;
+  // GL: the time this frame spent uploading the volume given to Renderer::prefetch, after its
+  // passes were dispatched (overlapping them; not in time_ms). The frame that draws that volume
+  // then has upload_ms 0.
+  double prefetch_ms = 0;
   std::optional<AnalysisStats> analysis;
   // Certified two-pass: pass 1's beams' walk steps (a part of pass1.cells; the rest are its
   // rays' walks, what a baseline would take per ray), and the cells their boxes covered.

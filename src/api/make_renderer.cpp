@@ -52,6 +52,7 @@ class ChosenRenderer final : public Renderer {
     return f;
   }
   void set_options(const RendererOptions& options) override { impl_->set_options(options); }
+  void prefetch(const Volume& next) override { impl_->prefetch(next); }
 
  private:
   std::unique_ptr<Renderer> impl_;

@@ -120,6 +120,7 @@ nlohmann::ordered_json stats_json(const FrameStats& s) {
   j["skip_cells_visited"] = s.skip_cells_visited;
   j["skip_build_ms"] = s.skip_build_ms;
   j["upload_ms"] = s.upload_ms;
+  j["prefetch_ms"] = s.prefetch_ms;
   j["skip_bytes"] = s.skip_bytes;
   j["certify"] = s.certified;
   if (s.certified) {

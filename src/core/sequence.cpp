@@ -109,6 +109,9 @@ std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& 
       rec.cache_bytes = st.held_bytes;
       rec.cache_limit = st.limit_bytes;
     }
+    // The next frame's step, when it has been read, goes to the GPU while this one draws.
+    if (stream && i + 1 < spec.frames)
+      if (const auto next = stream->ready((i + 1) % spec.series->steps())) renderer.prefetch(*next);
     rec.iso = s.surfaces[0].value;
     rec.azimuth = step.camera.azimuth_deg;
     rec.zoom = step.camera.zoom;
@@ -154,7 +157,7 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
        "wrong_pixels,hit_miss,layer_mismatch,depth_mismatch,"
        "psnr_db,baseline_reads,baseline_time_ms,skip_baseline_reads,skip_baseline_time_ms,"
        "skip_build_ms,skip_cells_visited,intersect,method,voxel_reads,"
-       "time_step,read_ms,pyramid_ms,wait_ms,upload_ms,cache_bytes,cache_limit\n";
+       "time_step,read_ms,pyramid_ms,wait_ms,upload_ms,prefetch_ms,cache_bytes,cache_limit\n";
   for (const auto& f : frames) {
     const FrameStats& s = f.stats;
     const AnalysisStats a = s.analysis.value_or(AnalysisStats{});
@@ -173,7 +176,7 @@ std::string sequence_csv(const std::vector<SequenceFrame>& frames) {
       << s.skip_cells_visited << "," << intersect_name(s.intersect) << ","
       << method_name(s.method) << "," << s.voxel_reads() << "," << f.time_step << ","
       << f.read_ms << "," << f.pyramid_ms << "," << f.wait_ms << "," << s.upload_ms << ","
-      << f.cache_bytes << "," << f.cache_limit << "\n";
+      << s.prefetch_ms << "," << f.cache_bytes << "," << f.cache_limit << "\n";
   }
   return o.str();
 }

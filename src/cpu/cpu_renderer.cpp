@@ -19,6 +19,7 @@ class CpuRenderer final : public Renderer {
 
   Backend backend() const override { return Backend::Cpu; }
   void set_options(const RendererOptions& options) override { options_ = options.cpu; }
+  void prefetch(const Volume&) override {}  // the CPU reads the volume where it is
 
   Frame render(const Volume& volume, const Camera& camera,
                const RenderSettings& settings) override {

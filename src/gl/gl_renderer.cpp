@@ -143,6 +143,7 @@ class GlRenderer final : public Renderer {
     programs_.clear();
     volume_.texture.reset();
     if (volume_.pyramid) glDeleteBuffers(1, &volume_.pyramid);
+    staged_.texture.reset();
     glDeleteBuffers(1, &no_pyramid_);
     release_images();
     if (aux_) glDeleteBuffers(1, &aux_);
@@ -159,6 +160,11 @@ class GlRenderer final : public Renderer {
     check_gl_options(options.gl);
     std::lock_guard<std::mutex> lock(mutex_);
     options_ = options.gl;
+  }
+
+  void prefetch(const Volume& next) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pending_ = next;
   }
 
   Frame render(const Volume& volume, const Camera& camera,
@@ -209,6 +215,7 @@ class GlRenderer final : public Renderer {
     timer.end(pass2);  // after the analysis started: on llvmpipe this waits for pass 2
     GrowthStats growth;
     if (job.grow) growth = run_growth(job, timer);
+    const double prefetch_ms = upload_pending(volume);  // while the GPU draws
     const std::array<double, 3> pass_ms = timer.read();  // waits for the GPU
 
     const auto read_start = Clock::now();
@@ -217,6 +224,7 @@ class GlRenderer final : public Renderer {
 
     FrameStats& s = frame.stats;
     s.upload_ms = upload_ms;
+    s.prefetch_ms = prefetch_ms;
     s.backend = Backend::Gl;
     s.method = settings.method;
     s.intersect = settings.intersect;
@@ -478,19 +486,23 @@ class GlRenderer final : public Renderer {
   // The volume's texture, kept while the volume lives (keyed by its cache's identity) and
   // uploaded again for another volume or brick size.
   // upload_ms: the upload's time (glFinish'ed), 0 when the texture was there.
+  // The texture prefetched for it (upload_pending) is taken over.
   const gl::VolumeTexture& texture_for(const Volume& volume, double& upload_ms) {
-    const auto held = volume_.identity.lock();
-    if (!volume_.texture || held.get() != &volume.cache() ||
-        volume_.brick_size != options_.max_brick_size) {
-      volume_.texture.reset();  // free the old one first: two large volumes may not fit together
-      if (volume_.pyramid) glDeleteBuffers(1, &volume_.pyramid), volume_.pyramid = 0;
-      const auto t0 = Clock::now();
-      volume_.texture = gl::VolumeTexture::upload(volume, options_.max_brick_size);
-      glFinish();
-      upload_ms = ms_since(t0);
-      volume_.identity = volume.cache_identity();
-      volume_.brick_size = options_.max_brick_size;
+    if (holds(volume_, volume)) return *volume_.texture;
+    volume_.texture.reset();  // free the old one first: two large volumes may not fit together
+    if (volume_.pyramid) glDeleteBuffers(1, &volume_.pyramid), volume_.pyramid = 0;
+    if (holds(staged_, volume)) {
+      volume_ = std::move(staged_);
+      staged_ = {};
+      return *volume_.texture;
     }
+    staged_.texture.reset();
+    const auto t0 = Clock::now();
+    volume_.texture = gl::VolumeTexture::upload(volume, options_.max_brick_size);
+    glFinish();
+    upload_ms = ms_since(t0);
+    volume_.identity = volume.cache_identity();
+    volume_.brick_size = options_.max_brick_size;
     return *volume_.texture;
   }
 
@@ -580,12 +592,40 @@ class GlRenderer final : public Renderer {
     std::vector<int> pyramid_cells;
   };
 
+  bool holds(const VolumeResources& r, const Volume& volume) const {
+    return r.texture && r.identity.lock().get() == &volume.cache() &&
+           r.brick_size == options_.max_brick_size;
+  }
+
+  // Uploads the volume given to prefetch() into the second texture, unless it is the one being
+  // drawn or is there already; returns the host's time for it (not glFinish'ed: the copy runs
+  // beside the dispatched passes). Beside the current texture it may not fit: then the frame
+  // that draws it uploads it, after freeing this one, and says why if it still does not fit.
+  double upload_pending(const Volume& drawn) {
+    if (pending_.empty()) return 0;
+    const Volume next = std::move(pending_);
+    pending_ = Volume();
+    if (&next.cache() == &drawn.cache() || holds(staged_, next)) return 0;
+    staged_.texture.reset();
+    const auto t0 = Clock::now();
+    try {
+      staged_.texture = gl::VolumeTexture::upload(next, options_.max_brick_size);
+    } catch (const InputError&) {
+      return ms_since(t0);
+    }
+    staged_.identity = next.cache_identity();
+    staged_.brick_size = options_.max_brick_size;
+    return ms_since(t0);
+  }
+
   std::unique_ptr<gl::EglContext> context_;  // first member: destroyed last
   std::mutex mutex_;
   GlOptions options_;
   std::string renderer_;
   std::map<std::string, gl::ShaderProgram> programs_;
   VolumeResources volume_;
+  VolumeResources staged_;  // the texture of the volume given to prefetch(), uploaded ahead
+  Volume pending_;          // that volume, until the next render() uploads it
   // Timer queries: pass 1, pass 2, then one per growth round.
   static constexpr int kQueries = 2 + ISOCAST_GROWTH_MAX_ROUNDS;
   GLuint params_ = 0, counters_ = 0, aux_ = 0, growth_ = 0, queries_[kQueries] = {};

@@ -155,6 +155,13 @@ StreamedStep StepStream::get(std::int64_t t) {
   return out;
 }
 
+std::optional<Volume> StepStream::ready(std::int64_t t) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto e = entries_.find(t);
+  if (e == entries_.end() || !e->second.ready || e->second.error) return std::nullopt;
+  return e->second.step.volume;
+}
+
 StreamStats StepStream::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return stats_;

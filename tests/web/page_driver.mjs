@@ -52,6 +52,22 @@ export async function openFile(page, path) {
   await settled(page, n);
 }
 
+// Shows time step k, by the page's slider (`slider`) or asking the page, and waits for its frame.
+export async function showStep(page, k, slider = false) {
+  const n = await frames(page);
+  if (slider) {
+    await page.$eval("#step", (s, k) => {
+      s.value = String(k);
+      s.dispatchEvent(new Event("input"));
+    }, k);
+  } else {
+    await page.evaluate((k) => window.isocastPage.showStep(k), k);
+  }
+  await page.waitForFunction((k) => window.isocastPage.info.time_step === k &&
+                                    !window.isocastPage.stepping, {timeout: 60000}, k);
+  await settled(page, n);
+}
+
 // The native CLI's PNG of the page's current view (its SavedView JSON) of `volume`, base64.
 export function nativePng(cli, volume, view, size, dir, extra = []) {
   const file = join(dir, "view.json"), png = join(dir, "native.png");

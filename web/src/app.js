@@ -1,6 +1,7 @@
 // The page: opens a volume (file, drop, ?url=, built-in), edits the surfaces and the method,
-// orbits, pans and zooms, and shows the worker's frames (worker.js renders them with the
-// library's CPU kernels in WebAssembly). Low resolution while the view moves, full when it rests.
+// orbits, pans and zooms, steps and plays a volume's time steps, and shows the worker's frames
+// (worker.js renders them with the library's CPU kernels in WebAssembly). Low resolution while
+// the view moves, full when it rests.
 import {drawHistogram, valueAt} from "./histogram.js";
 import {readNifti} from "./nifti.js";
 import {readLink, writeLink} from "./view_link.js";
@@ -21,6 +22,10 @@ const state = {
   wanted: null,    // the next frame's {interactive}
   restTimer: 0,
   lastFrame: null, // {stats, fidelity, width, height, interactive}
+  stepping: false, // a time step request is with the worker
+  wantedStep: null,// the next step to show, once it is answered
+  playing: false,  // steps on, looping, after each step's full frame
+  stepTimes: [],   // when the last steps were drawn while playing, for the steps per second
 };
 window.isocastPage = state;  // for the browser tests and the web benchmark
 
@@ -140,6 +145,8 @@ function onWorker(msg) {
     state.view = msg.view;
     state.pan = [0, 0];
     state.lastFrame = null;
+    setPlaying(false);
+    let step = 0;
     if (linked) {
       // The link's view on this volume; without surfaces, the volume's own.
       state.view = {...linked.view, volume: msg.view.volume, builtin_size: msg.view.builtin_size,
@@ -147,13 +154,15 @@ function onWorker(msg) {
                                                             : msg.view.surfaces};
       state.pan = linked.pan || [0, 0];
       state.size = linked.size || "fit";
+      step = linked.step || 0;
       linked = null;
     }
     state.selected = 0;
     const i = state.info;
     $("volume-info").textContent = `${i.source}: ${i.dims.join(" x ")} ${i.type}, ` +
       `${i.spacing.map((s) => +s.toPrecision(3)).join(" x ")} mm, values ` +
-      `${+i.range[0].toPrecision(6)} .. ${+i.range[1].toPrecision(6)}`;
+      `${+i.range[0].toPrecision(6)} .. ${+i.range[1].toPrecision(6)}` +
+      (i.time_steps > 1 ? `, ${i.time_steps} time steps` : "");
     $("suggested").innerHTML = "Suggested: ";
     for (const v of i.suggested) {
       const b = document.createElement("button");
@@ -162,7 +171,20 @@ function onWorker(msg) {
       $("suggested").append(b);
     }
     syncControls();
-    render(false);
+    syncTime();
+    if (step) showStep(step);  // the link's step; its frame follows the step's answer
+    else render(false);
+  } else if (msg.stepped) {
+    state.stepping = false;
+    state.info = msg.stepped;
+    syncTime();
+    if (state.wantedStep !== null) {
+      const k = state.wantedStep;
+      state.wantedStep = null;
+      showStep(k);
+    } else {
+      render(false);
+    }
   } else if (msg.frame) {
     state.inFlight = false;
     drawFrame(msg);
@@ -170,6 +192,8 @@ function onWorker(msg) {
       const w = state.wanted;
       state.wanted = null;
       send(w.interactive);
+    } else if (state.playing && !state.stepping && !state.lastFrame.interactive) {
+      playedStep();
     }
   } else if (msg.preset) {
     state.view.camera.azimuth = msg.preset.azimuth;
@@ -179,8 +203,59 @@ function onWorker(msg) {
   } else if (msg.error) {
     state.inFlight = false;
     showError(msg.error);
-    $("volume-info").textContent = state.info ? state.info.source : "";
+    setPlaying(false);
+    if (msg.id === "step") {  // the step shown stays, and is drawn if nothing is yet
+      state.stepping = false;
+      state.wantedStep = null;
+      syncTime();
+      if (!state.lastFrame) render(false);
+    } else {
+      $("volume-info").textContent = state.info ? state.info.source : "";
+    }
   }
+}
+
+// --- time steps -------------------------------------------------------------------------------
+
+// Asks the worker for time step k of the volume (the view stays); one request at a time, the
+// latest wish waits its turn.
+function showStep(k) {
+  if (state.stepping) {
+    state.wantedStep = k;
+    return;
+  }
+  state.stepping = true;
+  worker.postMessage({step: k, id: "step"});
+}
+
+state.showStep = showStep;
+
+// A step's full frame is drawn while playing: the rate over the last steps, and the next step.
+function playedStep() {
+  const times = state.stepTimes;
+  times.push(performance.now());
+  if (times.length > 11) times.shift();
+  if (times.length > 1)
+    $("play-rate").textContent = `(${((times.length - 1) * 1000 / (times.at(-1) - times[0]))
+      .toFixed(1)} steps/s)`;
+  showStep((state.info.time_step + 1) % state.info.time_steps);
+}
+
+function setPlaying(on) {
+  state.playing = on;
+  state.stepTimes = [];
+  $("play").textContent = on ? "pause" : "play";
+  if (on) $("play-rate").textContent = "";
+}
+
+function syncTime() {
+  const i = state.info;
+  $("time").hidden = !(i && i.time_steps > 1);
+  if (!i) return;
+  $("step").max = String(i.time_steps - 1);
+  $("step").value = String(i.time_step);
+  $("step-text").textContent = `step ${i.time_step} of ${i.time_steps}`;
+  writeLink(state);
 }
 
 function drawFrame(msg) {
@@ -282,6 +357,15 @@ function setupControls() {
   for (const id of ["method", "n", "intersect", "certify", "skip"]) $(id).onchange = method;
   $("threads").onchange = () => render(false);
   $("compare").onchange = () => render(false);
+  $("step").oninput = () => {
+    setPlaying(false);
+    showStep(Number($("step").value));
+  };
+  $("play").onclick = () => {
+    setPlaying(!state.playing);
+    if (state.playing && !state.stepping)
+      showStep((state.info.time_step + 1) % state.info.time_steps);
+  };
   $("size").onchange = () => {
     state.size = $("size").value;
     render(false);

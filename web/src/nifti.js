@@ -27,7 +27,7 @@ function affineOf(header, buffer, version) {
   return header.qform_code > 0 ? header.affine.slice(0, 3).map((row) => row.slice()) : null;
 }
 
-// {header, voxels} for the worker, or an Error naming the file.
+// {header, voxels} for the worker (the voxels of every time step), or an Error naming the file.
 export async function readNifti(name, bytes) {
   if (bytes.length >= 2 && bytes[0] === 0x1f && bytes[1] === 0x8b) {
     try {
@@ -49,6 +49,10 @@ export async function readNifti(name, bytes) {
   if (dim[0] < 3 || dim[0] > 7)
     throw new Error(`${name}: is not a volume (dim[0] = ${dim[0]}); only 3-D volumes and ` +
                     "4-D time series can be loaded");
+  for (let a = 5; a <= dim[0]; ++a)
+    if (dim[a] > 1)
+      throw new Error(`${name}: has more than 4 dimensions (dim[${a}] = ${dim[a]}); only 3-D ` +
+                      "volumes and 4-D time series (dim[4]) can be loaded");
   const offset = Math.floor(header.vox_offset);
   if (offset >= bytes.length)
     throw new Error(`${name}: truncated: the voxel data would start at byte ${offset} of a ` +
@@ -58,6 +62,7 @@ export async function readNifti(name, bytes) {
       name,
       dims: [dim[1], dim[2], dim[3]],
       time_steps: dim[0] >= 4 ? Math.max(1, dim[4]) : 1,
+      voxel_bytes: bytes.length - offset,
       datatype: header.datatypeCode,
       little_endian: header.littleEndian,
       slope: header.scl_slope,

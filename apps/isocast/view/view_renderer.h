@@ -27,6 +27,8 @@ class ViewRenderer {
   // Throws InputError for what cannot be rendered (e.g. more surfaces than a backend takes).
   ViewFrame render(const Volume& volume, const SavedView& view, Overlay overlay);
   const std::string& note() const { return note_; }
+  // The volume a coming frame will show (Renderer::prefetch).
+  void prefetch(const Volume& next) { renderer_->prefetch(next); }
 
  private:
   std::string note_;  // first: make_renderer writes it while renderer_ is made

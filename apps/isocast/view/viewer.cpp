@@ -146,6 +146,8 @@ class Viewer {
       shown_step_ = got.step;
       step_ = got;
       step_.volume = Volume();
+      if (state_.playing)  // the step after it goes to the GPU while this one draws
+        if (const auto next = stream_->ready((shown_step_ + 1) % steps)) renderer_.prefetch(*next);
     });
   }
 

@@ -12,7 +12,7 @@ import isocast
 from conftest import read_png
 
 TIME_KEYS = {"time_ms", "time_pass1_ms", "time_pass2_ms", "time_growth_ms", "skip_build_ms",
-             "upload_ms", "analysis_ms", "analysis_wait_ms"}
+             "upload_ms", "prefetch_ms", "analysis_ms", "analysis_wait_ms"}
 
 
 def without_times(stats):
