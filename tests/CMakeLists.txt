@@ -43,4 +43,6 @@ endif()
 # away from the build, on this machine's GL; skipped (77) without the GL backend.
 add_test(NAME gpu_bundle.clean_env COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu_bundle_check.sh
   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gpu_bundle_check)
-set_tests_properties(gpu_bundle.clean_env PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# RUN_SERIAL: run.sh --smoke gives its GL tests 40 s, and a GL test beside it on llvmpipe draws
+# on the same two cores (it failed once here under ctest -j2, and passed alone and after).
+set_tests_properties(gpu_bundle.clean_env PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 RUN_SERIAL ON)
