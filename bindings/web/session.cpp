@@ -48,21 +48,22 @@ void apply_pan(Camera& camera, const Volume& volume, double pan_x, double pan_y)
   camera.eye = camera.eye + camera.right * (pan_x * scale) + camera.up * (pan_y * scale);
 }
 
-// A step of a file and the file's number of steps.
-struct FileStep {
-  Volume volume;
-  std::int64_t time_steps = 1;
-};
-
 // The readers the web build has, by extension (NIfTI comes through begin_nifti): step
-// options.time_step of the file.
-FileStep read_file(const std::string& path, const LoadOptions& options) {
+// options.time_step of the file, and, when asked, the file's number of steps (from its header,
+// read again: only on opening, not for each step).
+Volume read_file(const std::string& path, const LoadOptions& options,
+                 std::int64_t* time_steps = nullptr) {
   const std::string name = detail::to_lower(path);
-  if (name.ends_with(".nrrd") || name.ends_with(".nhdr"))
-    return {read_nrrd(path, options),
-            detail::read_nrrd_volume_header(path, detail::read_nrrd_header(path)).time_steps};
-  if (name.ends_with(".mha") || name.ends_with(".mhd"))
-    return {read_metaimage(path, options), detail::read_metaimage_header(path).time_steps};
+  if (name.ends_with(".nrrd") || name.ends_with(".nhdr")) {
+    if (time_steps)
+      *time_steps =
+          detail::read_nrrd_volume_header(path, detail::read_nrrd_header(path)).time_steps;
+    return read_nrrd(path, options);
+  }
+  if (name.ends_with(".mha") || name.ends_with(".mhd")) {
+    if (time_steps) *time_steps = detail::read_metaimage_header(path).time_steps;
+    return read_metaimage(path, options);
+  }
   throw_file_error(path, "unknown format: the page opens NIfTI (.nii, .nii.gz), NRRD (.nrrd, "
                          ".nhdr) and MetaImage (.mha, .mhd) files");
 }
@@ -97,8 +98,9 @@ std::string Session::open_file(const std::string& path) {
     nifti_.reset();
     LoadOptions options;
     options.memory_limit = memory_limit();
-    FileStep f = read_file(path, options);
-    take(std::move(f.volume), std::nullopt, f.time_steps);
+    std::int64_t time_steps = 1;
+    Volume v = read_file(path, options, &time_steps);
+    take(std::move(v), std::nullopt, time_steps);
     file_ = path;
     return info();
   });
@@ -173,7 +175,7 @@ std::string Session::step(int step) {
     LoadOptions options;
     options.memory_limit = memory_limit();
     options.time_step = step;
-    volume_ = read_file(file_, options).volume;
+    volume_ = read_file(file_, options);
     time_step_ = step;
     return info();
   });

@@ -20,6 +20,7 @@
 #include <future>
 #include <map>
 #include <mutex>
+#include <utility>
 #include <vector>
 
 #include "core/frame_params.h"
@@ -603,8 +604,7 @@ class GlRenderer final : public Renderer {
   // that draws it uploads it, after freeing this one, and says why if it still does not fit.
   double upload_pending(const Volume& drawn) {
     if (pending_.empty()) return 0;
-    const Volume next = std::move(pending_);
-    pending_ = Volume();
+    const Volume next = std::exchange(pending_, Volume());
     if (&next.cache() == &drawn.cache() || holds(staged_, next)) return 0;
     staged_.texture.reset();
     const auto t0 = Clock::now();
