@@ -1,8 +1,8 @@
 // The kernel contract: every constant, limit, binding point and shared struct of the ray kernels,
 // defined once for the C++ backend and the GLSL one. C++ includes it (after shaders/shim.h);
 // the GL host pastes it in front of the kernels (src/gl/shader_program.cpp). The host checks
-// the struct layouts with static_assert (src/gl/contract_layout.cpp) and the public mirrors of
-// these values (include/isocast/render.h) in src/core/contract_check.cpp.
+// the struct layouts and the public mirrors of these values (include/isocast/render.h) with
+// static_assert in src/core/frame_params.cpp.
 //
 // Structs hold only vec4 / ivec4 and 32-bit scalars, so std140 (the uniform block) and std430
 // (the storage buffers) lay them out as C++ does.
@@ -141,7 +141,7 @@ struct FrameParams {
   ivec4 skip;
   ivec4 skip_grid[ISOCAST_MAX_LEVELS];
   ivec4 skip_offset;
-  // Certified two-pass (kernel_certify.glsl): x, y bound the distance t of every sample of every
+  // Certified two-pass (kernel_beam.glsl): x, y bound the distance t of every sample of every
   // ray of the frame (world mm; the volume's bounding sphere); z 1 to certify, 0 not.
   vec4 beam;
   // Distributed rendering (isocast/distributed.h). window: xyz the first voxel the sampler and

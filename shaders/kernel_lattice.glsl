@@ -26,7 +26,7 @@ vec3 ray_at(float t) {
 
 // The ray through the centre of pixel (px, py) in float from the frame, per Camera::ray: origin
 // and direction in index space, and the unit world direction. The GL backend's rays; both
-// backends' beams of rays (kernel_certify.glsl).
+// backends' beams of rays (kernel_beam.glsl).
 void camera_ray(float px, float py, ISOCAST_OUT(vec3) o, ISOCAST_OUT(vec3) d,
                 ISOCAST_OUT(vec3) dir_world) {
   ISOCAST_PRECISE const float sx = (px + 0.5f) * P.screen.x + P.screen.y;
