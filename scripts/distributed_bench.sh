@@ -2,8 +2,8 @@
 # Strong scaling of `isocast render --distributed` on this machine (docs/benchmarks.md): the CT
 # head and a 1024^3 built-in at 1024x1024, P = 1..4 ranks of one CPU thread each (on a 2-core
 # machine P = 3 and 4 are oversubscribed), against one process on one thread, and the
-# compositing cost against the image size. Certified two-pass with skipping at a fixed n = 8, so
-# that every rank times one frame.
+# compositing cost against the image size. The exact intersection and certified two-pass with
+# skipping (the defaults) at a fixed n = 8, so that every rank times one frame.
 # Usage: scripts/distributed_bench.sh [OUT_DIR]  (default out/distributed); prints Markdown.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -55,19 +55,19 @@ def load(tag):
     with open(f"{out}/{tag}.json") as f:
         return json.load(f)
 names = {"ct": "CT head (256x256x108 int16), bone", "sphere1024": "builtin:sphere 1024^3 float32"}
-print("| Volume | Ranks | Render ms (slowest rank) | of which pyramid ms | Compositing ms | Total ms | Speed-up (render) | Samples | Largest brick, Mvoxels | Peak memory per rank, MB | Sent MB |")
+print("| Volume | Ranks | Render ms (slowest rank) | of which pyramid ms | Compositing ms | Total ms | Speed-up (render) | Voxel reads | Largest brick, Mvoxels | Peak memory per rank, MB | Sent MB |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for m in models:
     base = load(f"{m}_np1")["total"]["render_ms"]
     one = load(f"{m}_single")
-    print(f"| {names[m]} | one process | {one['time_ms']:.0f} | {one['skip_build_ms']:.0f} | - | - | - | {one['samples']} | - | - | - |")
+    print(f"| {names[m]} | one process | {one['time_ms']:.0f} | {one['skip_build_ms']:.0f} | - | - | - | {one['voxel_reads']} | - | - | - |")
     for p in (1, 2, 3, 4):
         s = load(f"{m}_np{p}")
         t = s["total"]
         big = max(r["voxels"] for r in s["per_rank"]) / 1e6
         rss = max(r["peak_rss_mb"] for r in s["per_rank"])
         print(f"| {names[m]} | {p} | {t['render_ms']:.0f} | {t['pyramid_ms']:.0f} | {t['composite_ms']:.1f} | "
-              f"{t['time_ms']:.0f} | {base / t['render_ms']:.2f}x | {t['samples']} | {big:.1f} | "
+              f"{t['time_ms']:.0f} | {base / t['render_ms']:.2f}x | {t['voxel_reads']} | {big:.1f} | "
               f"{rss:.0f} | {t['bytes_sent'] / 1e6:.1f} |")
 print()
 print("| Image | Ranks | Compositing ms (slowest rank) | Sent MB (all ranks) | ns per pixel |")

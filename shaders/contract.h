@@ -147,8 +147,9 @@ struct FrameParams {
   // Distributed rendering (isocast/distributed.h). window: xyz the first voxel the sampler and
   // the pyramid hold, in the whole volume's index space (0 unless a brick); w 1 when every ray
   // takes only its part: the samples p with own_lo <= p < own_hi (xyz, per axis), and the one
-  // before the first of them. window_dims: xyz the voxels held per axis. region_lo ..
-  // region_hi (xyz) hold every sample of every ray's part (the beams look no further).
+  // before the first of them; exact (mode.x): the voxel cells m with own_lo <= m < own_hi.
+  // window_dims: xyz the voxels held per axis. region_lo .. region_hi (xyz) hold every sample
+  // and cell of every ray's part (the beams look no further).
   ivec4 window;
   ivec4 window_dims;
   vec4 own_lo;

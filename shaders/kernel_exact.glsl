@@ -29,6 +29,8 @@ vec3 e_inv = vec3(0);   // 1 / r_d per axis (0 where r_d is 0)
 ivec3 e_step = ivec3(0);
 float e_t0 = 0.0f;  // the ray's entry into and exit from the box of voxel centres
 float e_t1 = 0.0f;
+float e_p0 = 0.0f;  // ... and into and from its part (distributed; else -/+ the largest float)
+float e_p1 = 0.0f;
 // The cubic of the current cell, f(s) = ((c3 s + c2) s + c1) s + c0 for s in [0, 1] over its
 // interval, and where it is taken: the cell's first corner and its entry point and direction.
 float e_c0 = 0.0f;
@@ -396,6 +398,27 @@ void visit_voxel_cell(ivec3 c, float ta, float tb) {
 
 // ---------------------------------------------------------------- the walk
 
+// The ray's part (P.window.w; isocast/distributed.h): the voxel cells m with own_lo <= m <
+// own_hi along every axis, so every cell has one owner. Its interval [e_p0, e_p1) comes from
+// the part's planes by plane_t, the same floats as the cells' planes: the cell a walk is in at
+// any t inside it is a cell of the part, and no cell of the part lies outside it.
+void part_span() {
+  e_p0 = -uintBitsToFloat(0x7F7FFFFFu);
+  e_p1 = uintBitsToFloat(0x7F7FFFFFu);
+  if (P.window.w == 0) return;
+  for (int a = 0; a < 3; ++a) {
+    if (e_step[a] == 0) {  // the ray stays in one cell along a
+      const float m = float(voxel_along(a, 0.0f));
+      if (!(m >= P.own_lo[a] && m < P.own_hi[a])) e_p1 = e_p0;
+      continue;
+    }
+    const float t_lo = plane_t(a, P.own_lo[a]);
+    const float t_hi = plane_t(a, P.own_hi[a]);
+    e_p0 = max(e_p0, e_step[a] > 0 ? t_lo : t_hi);
+    e_p1 = min(e_p1, e_step[a] > 0 ? t_hi : t_lo);
+  }
+}
+
 // The ray's planes and box interval, once per ray (after clip_ray).
 void exact_begin() {
   e_inv = vec3(r_d.x != 0.0f ? 1.0f / r_d.x : 0.0f, r_d.y != 0.0f ? 1.0f / r_d.y : 0.0f,
@@ -408,6 +431,7 @@ void exact_begin() {
     if (e_step[a] != 0) e_t1 = min(e_t1, plane_t(a, e_step[a] > 0 ? P.box_hi[a] : 0.0f));
   e_fresh = true;
   e_state = 0u;
+  part_span();
 }
 
 // Walks the ray's cells from distance t_start to its exit, or until it is opaque: with the
@@ -418,8 +442,8 @@ void exact_begin() {
 void exact_walk(float t_start, bool near) {
   if (r_count <= 0) return;
   exact_begin();
-  const float t_walk = max(t_start, e_t0);
-  if (!(t_walk < e_t1)) return;
+  const float t_walk = max(max(t_start, e_t0), e_p0);
+  if (!(t_walk < min(e_t1, e_p1))) return;
   set_shifts();
   const int top = skipping() ? level_top() : 0;
   const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
@@ -453,7 +477,7 @@ void exact_walk(float t_start, bool near) {
       continue;
     }
     ivec3 was = c;
-    if (!(span.y < e_t1) || !cell_next(l, c, span.y)) return;
+    if (!(span.y < min(e_t1, e_p1)) || !cell_next(l, c, span.y)) return;
     t_cur = span.y;
     // Up again while the step left the cell of the level above.
     const int level = l;

@@ -138,6 +138,6 @@ void clip_ray() {
   r_t_in = t0;
   ISOCAST_PRECISE const float span = (t1 - t0) / r_h;
   r_count = int(span) + 1;
-  if (P.window.w != 0) clip_part();
+  if (P.window.w != 0 && P.mode.x == 0) clip_part();  // the exact walk keeps its own part
 }
 

@@ -1,7 +1,9 @@
 // `mpirun -np P isocast render --distributed` (the MPI transport of isocast/distributed.h) on
 // this machine, P = 1..4 oversubscribed: every rank reads or makes only its brick, and rank 0's
-// image and depth are the single-process render's, bit for bit for opaque surfaces and within
-// 1/255 per channel for transparent ones. A rank that cannot read its brick stops all of them.
+// image and depth are the single-process render's of the same command, bit for bit for opaque
+// surfaces and within 1/255 per channel for transparent ones, with the same defaults (the exact
+// intersection, certified two-pass, n auto). A rank that cannot read its brick stops all of
+// them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -37,16 +39,14 @@ struct Outputs {
   Image<float> depth;
 };
 
+// `args` on one process (ranks 0) or `ranks` of them; the ranks run a thread each (two cores).
 Outputs render(const std::string& args, const std::string& tag, int ranks) {
   const std::string png = test::temp_path(tag + ".png"), depth = test::temp_path(tag + ".pfm");
   const std::string json = test::temp_path(tag + ".json");
-  // The distributed default is the sampled intersection (the exact one does not split rays at
-  // brick faces yet): the single process draws the same.
-  const std::string all = "render --backend cpu " + args + " --out " + png + " --depth " + depth +
-                          (ranks == 0 ? " --intersect sampled" : "");
-  const test::CliResult r = ranks == 0 ? test::run_cli(all)
-                                       : test::run_cli(all + " --distributed --stats " + json,
-                                                       mpirun(ranks));
+  const std::string all = "render --backend cpu " + args + " --out " + png + " --depth " + depth;
+  const test::CliResult r =
+      ranks == 0 ? test::run_cli(all)
+                 : test::run_cli(all + " --distributed --threads 1 --stats " + json, mpirun(ranks));
   EXPECT_EQ(r.status, 0) << tag << ": " << r.err << r.out;
   if (r.status != 0) return {};
   if (ranks > 0) {
@@ -57,10 +57,15 @@ Outputs render(const std::string& args, const std::string& tag, int ranks) {
     for (const auto& rank : s["per_rank"]) {
       EXPECT_GT(rank["voxels"].get<double>(), 0) << tag;
       EXPECT_TRUE(rank.contains("render_ms") && rank.contains("composite_ms") &&
-                  rank.contains("bytes_sent") && rank.contains("samples"))
+                  rank.contains("bytes_sent") && rank.contains("voxel_reads") &&
+                  rank.contains("method"))
           << tag;
     }
-    EXPECT_GT(s["total"]["samples"].get<double>(), 0) << tag;
+    EXPECT_GT(s["total"]["voxel_reads"].get<double>(), 0) << tag;
+    // No --intersect: the single process's default.
+    EXPECT_EQ(s["intersect"], args.find("--intersect sampled") == std::string::npos ? "exact"
+                                                                                   : "sampled")
+        << tag;
   }
   return {read_png(png), read_depth(depth)};
 }
@@ -82,7 +87,7 @@ void expect_same(const std::string& args, const std::string& tag, std::vector<in
 
 TEST(CliDistributed, BuiltInsMatchOneProcess) {
   // The default method (certified two-pass, skipping, each rank's own adaptive n), the
-  // baseline, and a view across the cuts.
+  // baseline, a view across the cuts, and the sampled lattice.
   expect_same("--volume builtin:ribs --builtin-size 61 --size 96x80 --azimuth 30 --elevation 20",
               "ribs", {1, 2, 3, 4}, false);
   expect_same("--volume builtin:filaments --builtin-size 53 --size 64x64 --method baseline "
@@ -90,6 +95,9 @@ TEST(CliDistributed, BuiltInsMatchOneProcess) {
               "filaments", {2, 4}, false);
   expect_same("--volume builtin:torus --builtin-size 45 --size 64x64 --ortho --elevation 60 --n 5",
               "torus", {3}, false);
+  expect_same("--volume builtin:blobs --builtin-size 45 --size 64x64 --intersect sampled "
+              "--azimuth 120",
+              "blobs_sampled", {3}, false);
 }
 
 TEST(CliDistributed, TransparentLayersWithinOneLevel) {
@@ -97,13 +105,16 @@ TEST(CliDistributed, TransparentLayersWithinOneLevel) {
               {2, 3, 4}, true);
 }
 
+// No method or intersection flags: the defaults of one process, its PNG and depth.
 TEST(CliDistributed, CtHeadMatchesOneProcess) {
   const std::string ct = test::data_dir() + "/ct/cranium.nrrd";
   if (!std::ifstream(ct)) GTEST_SKIP() << ct << " is not there (scripts/fetch_data.sh)";
-  expect_same("--volume " + ct + " --iso 400 --size 96x96 --azimuth 200", "ct_bone", {2, 4},
+  expect_same("--volume " + ct + " --iso 400 --size 128x128 --azimuth 200", "ct_bone", {3},
               false);
-  expect_same("--volume " + ct + " --iso -400:e8c4a8:0.3 --iso 400 --size 96x96", "ct_skin",
-              {3}, true);
+  expect_same("--volume " + ct + " --iso=-400 --size 128x128 --azimuth 30 --elevation 20",
+              "ct_skin", {3}, false);
+  expect_same("--volume " + ct + " --iso=-400:e8c4a8:0.3 --iso 400 --size 128x128", "ct_layers",
+              {4}, true);
 }
 
 // A rank whose brick lies past the end of a truncated file fails; every rank stops with its

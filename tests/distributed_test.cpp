@@ -1,8 +1,9 @@
 // Distributed rendering without MPI (isocast/distributed.h): the k-d split, and frames drawn
 // brick by brick, each from its own brick's voxels, composited in visibility order, against
-// the frame one process draws of the whole volume. Opaque surfaces must match bit for bit,
-// transparent ones within 1/255 per channel. The MPI transport is tested in
-// cli_distributed_test.cpp.
+// the frame one process draws of the whole volume, with either intersection (exact: each brick
+// walks the voxel cells of its part; sampled: the lattice samples of its part). Opaque surfaces
+// must match bit for bit, transparent ones within 1/255 per channel. The MPI transport is
+// tested in cli_distributed_test.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,19 +91,29 @@ TEST(PartVoxels, CoverTheSamplesGhostsAndClipToTheGrid) {
   const VoxelBox high = part_voxels(v, split.bricks[1].part, 0.5);
   EXPECT_EQ(high.origin, (Dims{20 - 1 - 3, 0, 0}));
   EXPECT_EQ(high.origin[0] + high.size[0], 40);
+  // The exact walk reads, beyond its part's cells (voxels 20..39 of the high brick, 0..20 of
+  // the low one), the cell before the first (one voxel more) and the gradient's (one more on
+  // either side): whatever the step, even the shortest.
+  for (const double step : {1.0 / 64, 0.5, 2.0}) {  // 1/64 voxel: the shortest allowed
+    EXPECT_LE(part_voxels(v, split.bricks[1].part, step).origin[0], 20 - 1) << step;
+    const VoxelBox l = part_voxels(v, split.bricks[0].part, step);
+    EXPECT_GE(l.origin[0] + l.size[0] - 1, 20 + 1) << step;
+  }
 }
 
 // A brick cannot draw without its part, nor a part its voxels do not hold.
 TEST(DistributedRender, RefusesABrickWithoutItsVoxels) {
   auto renderer = make_cpu_renderer();
   const BuiltinVolume b = make_builtin("sphere", 40, 0, VoxelBox{{0, 0, 0}, {20, 40, 40}});
-  RenderSettings s;
-  s.intersect = Intersect::Sampled;  // the exact walk does not take ray parts yet
-  s.surfaces = b.surfaces;
-  const Camera c = make_orbit_camera(b.volume, test::view(0, 0, 16));
-  EXPECT_THROW(renderer->render(b.volume, c, s), InputError);
-  s.part = split_bricks({40, 40, 40}, 2).bricks[0].part;  // needs voxels up to 24
-  EXPECT_THROW(renderer->render(b.volume, c, s), InputError);
+  for (const Intersect intersect : {Intersect::Exact, Intersect::Sampled}) {
+    RenderSettings s;
+    s.intersect = intersect;
+    s.surfaces = b.surfaces;
+    const Camera c = make_orbit_camera(b.volume, test::view(0, 0, 16));
+    EXPECT_THROW(renderer->render(b.volume, c, s), InputError);
+    s.part = split_bricks({40, 40, 40}, 2).bricks[0].part;  // needs voxels up to 24
+    EXPECT_THROW(renderer->render(b.volume, c, s), InputError);
+  }
 }
 
 struct Case {
@@ -110,9 +121,10 @@ struct Case {
   int size;
 };
 
-// Every built-in (shells is transparent), sizes that no cell side divides, 1..5 bricks, the
-// baseline and certified two-pass with and without skipping, views along and across the cuts,
-// a grazing one and an orthographic one.
+// Every built-in (shells is transparent), sizes that no cell side divides, 1..5 bricks (the
+// sampled lattice: 1, 2, 3, 5), both intersections, the skipping baseline, the plain one and
+// certified two-pass with and without skipping, views along and across the cuts, a grazing
+// one and an orthographic one.
 TEST(DistributedRender, BricksCompositeToTheSingleProcessFrame) {
   auto renderer = make_cpu_renderer();
   const std::vector<CameraParams> views = {test::view(0, 0, 48), test::view(90, 0, 48),
@@ -125,19 +137,24 @@ TEST(DistributedRender, BricksCompositeToTheSingleProcessFrame) {
     const bool transparent = k.name == "shells";
     for (std::size_t v = 0; v < views.size(); ++v) {
       const Camera camera = make_orbit_camera(whole.volume, views[v]);
-      for (int mode = 0; mode < 3; ++mode) {
+      for (int mode = 0; mode < 8; ++mode) {
         RenderSettings s;
-        s.intersect = Intersect::Sampled;
-  s.intersect = Intersect::Sampled;  // the exact walk does not take ray parts yet
+        s.intersect = mode < 4 ? Intersect::Exact : Intersect::Sampled;
         s.surfaces = whole.surfaces;
-        s.method = mode == 0 ? Method::Baseline : Method::TwoPass;
+        s.method = mode % 4 < 2 ? Method::Baseline : Method::TwoPass;
         s.n = 3 + int(v);
-        if (mode == 2) s.skip = SkipMode::None;
+        if (mode % 2 == 1) s.skip = SkipMode::None;
         const Frame ref = renderer->render(whole.volume, camera, s);
-        for (int count : {1, 2, 3, 5}) {
+        ASSERT_GT(ref.stats.hit_pixels, 0u) << k.name << " view " << v;
+        const std::vector<int> counts =
+            s.intersect == Intersect::Exact ? std::vector<int>{1, 2, 3, 4, 5}
+                                            : std::vector<int>{1, 2, 3, 5};
+        for (int count : counts) {
           const Frame f = render_bricks(k.name, k.size, camera, s, count);
-          const std::string what = k.name + " view " + std::to_string(v) + " mode " +
-                                   std::to_string(mode) + " bricks " + std::to_string(count);
+          const std::string what = k.name + " view " + std::to_string(v) + " " +
+                                   intersect_name(s.intersect) + " " + method_name(s.method) +
+                                   (s.skip == SkipMode::None ? " no skipping" : "") + " bricks " +
+                                   std::to_string(count);
           if (transparent) {
             EXPECT_LE(test::max_channel_difference(f.color, ref.color), 1) << what;
             EXPECT_EQ(f.depth.pixels, ref.depth.pixels) << what;
@@ -158,13 +175,19 @@ TEST(DistributedRender, EyeInsideTheVolume) {
   Camera camera = make_orbit_camera(whole.volume, test::view(90, 10, 40));
   camera.eye = Vec3{0.3, 2.0, -1.0};  // world; the cut along x sits at the centre
   camera.half_height = 1.2;
-  RenderSettings s;
-  s.intersect = Intersect::Sampled;  // the exact walk does not take ray parts yet
-  s.surfaces = whole.surfaces;
-  const Frame ref = renderer->render(whole.volume, camera, s);
-  ASSERT_GT(ref.stats.hit_pixels, 400u);  // the ribs around the eye fill much of the view
-  for (int count : {2, 4}) test::expect_same_image(render_bricks("ribs", 48, camera, s, count), ref,
-                                                   "bricks " + std::to_string(count));
+  for (const Intersect intersect : {Intersect::Exact, Intersect::Sampled})
+    for (const Method method : {Method::TwoPass, Method::Baseline}) {
+      RenderSettings s;
+      s.intersect = intersect;
+      s.method = method;
+      s.surfaces = whole.surfaces;
+      const Frame ref = renderer->render(whole.volume, camera, s);
+      ASSERT_GT(ref.stats.hit_pixels, 400u);  // the ribs around the eye fill much of the view
+      for (int count : {2, 3, 4, 5})
+        test::expect_same_image(render_bricks("ribs", 48, camera, s, count), ref,
+                                std::string(intersect_name(intersect)) + " " +
+                                    method_name(method) + " bricks " + std::to_string(count));
+    }
 }
 
 }  // namespace

@@ -86,9 +86,6 @@ int run_distributed_render(RenderOptions& o) {
   if (o.backend == "gl")
     throw InputError("--distributed runs on the cpu backend (--backend cpu or auto)");
   parse_settings(o);
-  // The exact intersection does not split rays at brick faces yet (render_settings.cpp says
-  // so when it is asked for): the distributed default is the sampled lattice.
-  if (o.command->count("--intersect") == 0) o.settings.intersect = Intersect::Sampled;
   DistributedJob job;
   job.volume_spec = o.volume_spec;
   job.builtin_size = o.builtin_size;
@@ -96,6 +93,7 @@ int run_distributed_render(RenderOptions& o) {
   job.settings = o.settings;
   job.camera = o.camera;
   job.n_auto = o.n_text == "auto";
+  job.choose_method = o.command->count("--method") == 0;  // as one process's controller
   job.settings.n = job.n_auto ? RenderSettings{}.n : parse_n(o.n_text);
   job.auto_frames = o.auto_frames;
   job.cpu = o.backend_options.cpu;

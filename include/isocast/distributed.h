@@ -50,8 +50,9 @@ Vec3 lattice_margin(const Volume& volume, double step);
 
 // The voxels a brick must hold to draw `part` of rays of step `step` mm: the part's box, grown
 // by a sample's move (the first sample before the part), the gradient's voxel and the
-// trilinear neighbour, clipped to the grid of volume.full_dims(). Only the volume's geometry
-// and full_dims count, so a header read (a one-voxel brick) is enough.
+// trilinear neighbour, clipped to the grid of volume.full_dims() (the exact walk's needs are
+// inside: the cell before the part's first, the gradient's voxel 1 beyond either end). Only the
+// volume's geometry and full_dims count, so a header read (a one-voxel brick) is enough.
 VoxelBox part_voxels(const Volume& volume, const RayPart& part, double step);
 
 // The bricks front to back for this camera: the order in which every ray of the frame meets

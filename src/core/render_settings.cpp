@@ -78,9 +78,6 @@ void validate_settings(const Volume& volume, const Camera& camera, const RenderS
   if (volume.is_brick() && !s.part)
     throw InputError(volume.source + ": a brick of a volume draws only a part of the rays "
                      "(RenderSettings::part)");
-  if (s.part && s.intersect == Intersect::Exact)
-    throw InputError("the exact intersection does not yet split rays into brick parts "
-                     "(distributed rendering): use --intersect sampled");
   if (s.part) {
     const VoxelBox need = part_voxels(volume, *s.part, h);
     const VoxelBox& held = volume.window();

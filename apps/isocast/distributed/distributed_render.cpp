@@ -54,9 +54,11 @@ BuiltinVolume open_box(const DistributedJob& job, const VoxelBox& box) {
 // What each rank reports, gathered to rank 0 as plain bytes.
 struct RankStats {
   double read_ms = 0, render_ms = 0, pyramid_ms = 0, composite_ms = 0, peak_rss_mb = 0;
-  std::uint64_t voxels = 0, samples = 0, cells = 0, hit_pixels = 0, bytes_sent = 0;
+  std::uint64_t voxels = 0, samples = 0, voxel_reads = 0, cell_tests = 0, cells = 0,
+                hit_pixels = 0, bytes_sent = 0;
   std::int64_t brick_origin[3] = {0, 0, 0}, brick_size[3] = {0, 0, 0};
   int n = 0, frames = 0;
+  Method method = Method::TwoPass;  // the last frame's (the controller may take the baseline)
 };
 
 nlohmann::json rank_json(int rank, const RankStats& r) {
@@ -67,9 +69,12 @@ nlohmann::json rank_json(int rank, const RankStats& r) {
           {"read_ms", r.read_ms},
           {"render_ms", r.render_ms},
           {"pyramid_ms", r.pyramid_ms},
+          {"method", method_name(r.method)},
           {"n", r.n},
           {"frames", r.frames},
           {"samples", r.samples},
+          {"voxel_reads", r.voxel_reads},
+          {"cell_tests", r.cell_tests},
           {"skip_cells_visited", r.cells},
           {"hit_pixels", r.hit_pixels},
           {"composite_ms", r.composite_ms},
@@ -77,16 +82,18 @@ nlohmann::json rank_json(int rank, const RankStats& r) {
           {"peak_rss_mb", r.peak_rss_mb}};
 }
 
-// The job's totals: samples and bytes summed, the slowest rank's render, pyramid and
-// compositing times.
+// The job's totals: work and bytes summed, the slowest rank's render, pyramid and compositing
+// times.
 struct Totals {
-  std::uint64_t samples = 0, bytes_sent = 0;
+  std::uint64_t samples = 0, voxel_reads = 0, cell_tests = 0, bytes_sent = 0;
   double render_ms = 0, pyramid_ms = 0, composite_ms = 0;
 };
 Totals totals_of(const std::vector<RankStats>& ranks) {
   Totals t;
   for (const RankStats& r : ranks) {
     t.samples += r.samples;
+    t.voxel_reads += r.voxel_reads;
+    t.cell_tests += r.cell_tests;
     t.bytes_sent += r.bytes_sent;
     t.render_ms = std::max(t.render_ms, r.render_ms);
     t.pyramid_ms = std::max(t.pyramid_ms, r.pyramid_ms);
@@ -96,10 +103,10 @@ Totals totals_of(const std::vector<RankStats>& ranks) {
 }
 
 void print_table(const std::vector<RankStats>& ranks, const Camera& camera, double total_ms,
-                 const std::string& source, const std::string& out) {
-  std::printf("%-5s %-28s %9s %10s %3s %14s %10s %10s %10s\n", "rank",
-              "brick (voxels, with ghosts)", "read ms", "render ms", "n", "samples", "comp. ms",
-              "sent MB", "peak MB");
+                 const std::string& source, const char* intersect, const std::string& out) {
+  std::printf("%-5s %-28s %9s %10s %-12s %14s %12s %10s %10s %10s\n", "rank",
+              "brick (voxels, with ghosts)", "read ms", "render ms", "method", "voxel reads",
+              "cell tests", "comp. ms", "sent MB", "peak MB");
   for (std::size_t r = 0; r < ranks.size(); ++r) {
     const RankStats& s = ranks[r];
     char brick[64];
@@ -107,16 +114,21 @@ void print_table(const std::vector<RankStats>& ranks, const Camera& camera, doub
                   (long long)s.brick_size[0], (long long)s.brick_size[1],
                   (long long)s.brick_size[2], (long long)s.brick_origin[0],
                   (long long)s.brick_origin[1], (long long)s.brick_origin[2]);
-    std::printf("%-5zu %-28s %9.1f %10.1f %3d %14llu %10.1f %10.2f %10.0f\n", r, brick,
-                s.read_ms, s.render_ms, s.n, (unsigned long long)s.samples, s.composite_ms,
-                double(s.bytes_sent) / 1e6, s.peak_rss_mb);
+    // The last frame's: the adaptive controller may have taken the baseline.
+    char method[16];
+    std::snprintf(method, sizeof method, s.method == Method::TwoPass ? "%s n=%d" : "%s",
+                  method_name(s.method), s.n);
+    std::printf("%-5zu %-28s %9.1f %10.1f %-12s %14llu %12llu %10.1f %10.2f %10.0f\n", r, brick,
+                s.read_ms, s.render_ms, method, (unsigned long long)s.voxel_reads,
+                (unsigned long long)s.cell_tests, s.composite_ms, double(s.bytes_sent) / 1e6,
+                s.peak_rss_mb);
   }
   const Totals t = totals_of(ranks);
-  std::printf("%s: %dx%d on %zu ranks, %llu samples, render %.1f ms (slowest rank), "
+  std::printf("%s: %dx%d on %zu ranks, %s, %llu voxel reads, render %.1f ms (slowest rank), "
               "compositing %.1f ms, %.2f MB sent, %.1f ms in all -> %s\n",
-              source.c_str(), camera.width, camera.height, ranks.size(),
-              (unsigned long long)t.samples, t.render_ms, t.composite_ms, double(t.bytes_sent) / 1e6,
-              total_ms, out.c_str());
+              source.c_str(), camera.width, camera.height, ranks.size(), intersect,
+              (unsigned long long)t.voxel_reads, t.render_ms, t.composite_ms,
+              double(t.bytes_sent) / 1e6, total_ms, out.c_str());
 }
 
 // One rank's whole job.
@@ -161,7 +173,9 @@ int run_rank(MpiSession& mpi, const DistributedJob& job) {
     const auto t0 = std::chrono::steady_clock::now();
     auto renderer = make_cpu_renderer(job.cpu);
     if (job.n_auto && settings.method == Method::TwoPass) {
-      AdaptiveRenderer adaptive(*renderer);
+      ControllerParams controller;
+      controller.choose_method = job.choose_method;
+      AdaptiveRenderer adaptive(*renderer, controller);
       frame = adaptive.settle(brick, camera, settings, job.auto_frames, nullptr,
                               [&](const Frame& f) {
                                 ++mine.frames;
@@ -174,7 +188,10 @@ int run_rank(MpiSession& mpi, const DistributedJob& job) {
     mine.pyramid_ms += frame.stats.skip_build_ms;
     mine.render_ms = ms_since(t0);
     mine.n = frame.stats.n;
+    mine.method = frame.stats.method;
     mine.samples = frame.stats.samples();
+    mine.voxel_reads = frame.stats.voxel_reads();
+    mine.cell_tests = frame.stats.cell_tests();
     mine.cells = frame.stats.skip_cells_visited;
     mine.hit_pixels = frame.stats.hit_pixels;
   });
@@ -199,7 +216,7 @@ int run_rank(MpiSession& mpi, const DistributedJob& job) {
     write_png(job.out, composed.frame.color);
     if (!job.depth.empty()) write_depth(job.depth, composed.frame.depth);
     const double total_ms = ms_since(start);
-    print_table(all, camera, total_ms, header.source, job.out);
+    print_table(all, camera, total_ms, header.source, intersect_name(settings.intersect), job.out);
     if (job.stats.empty()) return;
     nlohmann::json ranks_json = nlohmann::json::array();
     for (int r = 0; r < ranks; ++r) ranks_json.push_back(rank_json(r, all[r]));
@@ -211,9 +228,12 @@ int run_rank(MpiSession& mpi, const DistributedJob& job) {
         {"width", camera.width},
         {"height", camera.height},
         {"ranks", ranks},
+        {"intersect", intersect_name(settings.intersect)},
         {"compositing", "direct send"},
         {"order", order},
         {"total", {{"samples", t.samples},
+                   {"voxel_reads", t.voxel_reads},
+                   {"cell_tests", t.cell_tests},
                    {"render_ms", t.render_ms},
                    {"pyramid_ms", t.pyramid_ms},
                    {"composite_ms", t.composite_ms},

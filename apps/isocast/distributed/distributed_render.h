@@ -19,6 +19,7 @@ struct DistributedJob {
   RenderSettings settings;   // surfaces empty: the built-in's own
   CameraParams camera;
   bool n_auto = true;        // each rank's adaptive n settles on its own part
+  bool choose_method = true; // ... and may take the skipping baseline (no --method given)
   int auto_frames = 8;
   CpuOptions cpu;
   std::string out, depth, stats;
