@@ -18,6 +18,17 @@ set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
 if(ISOCAST_WERROR)
   list(APPEND ISOCAST_WARNINGS -Werror)
 endif()
+# The sanitizer suite (scripts/test_sanitizers.sh) instruments what users run, the library and
+# the CLI (ISOCAST_CODE_OPTIONS), and not the test harness: the GoogleTest, nlohmann-json and
+# regex templates of the tests took most of its build under UBSan (cli_render_test.cpp: 174 s
+# instrumented, 60 s plain). Every executable links the runtimes.
+set(ISOCAST_SANITIZE "" CACHE STRING "Sanitizers for the library and the CLI (address,undefined)")
+set(ISOCAST_CODE_OPTIONS ${ISOCAST_WARNINGS})
+if(ISOCAST_SANITIZE)
+  list(APPEND ISOCAST_CODE_OPTIONS -fsanitize=${ISOCAST_SANITIZE} -fno-omit-frame-pointer
+    -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ISOCAST_SANITIZE})
+endif()
 
 # The web build (bindings/web/, configured with emcmake): the core, the CPU backend and the
 # readers that need no native library, as WebAssembly for the page in web/. It finds none of

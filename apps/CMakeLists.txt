@@ -1,7 +1,7 @@
 # What the CLI and the benchmark programs (bench/) share: opening volumes and renderers by the
 # options' names, and the benchmark suite's manifest and its models.
 add_library(isocast_cli_support STATIC isocast/volume_source.cpp isocast/bench/manifest.cpp)
-target_compile_options(isocast_cli_support PRIVATE ${ISOCAST_WARNINGS})
+target_compile_options(isocast_cli_support PRIVATE ${ISOCAST_CODE_OPTIONS})
 target_include_directories(isocast_cli_support PUBLIC isocast isocast/bench)
 target_link_libraries(isocast_cli_support PUBLIC isocast PRIVATE nlohmann_json::nlohmann_json)
 
@@ -17,7 +17,7 @@ list(REMOVE_ITEM ISOCAST_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/isocast/volume_
   ${CMAKE_CURRENT_SOURCE_DIR}/isocast/bench/manifest.cpp)
 add_executable(isocast_cli ${ISOCAST_CLI_SOURCES})
 set_target_properties(isocast_cli PROPERTIES OUTPUT_NAME isocast RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-target_compile_options(isocast_cli PRIVATE ${ISOCAST_WARNINGS})
+target_compile_options(isocast_cli PRIVATE ${ISOCAST_CODE_OPTIONS})
 target_link_libraries(isocast_cli PRIVATE isocast_cli_support nlohmann_json::nlohmann_json
   CLI11::CLI11)
 if(MPI_CXX_FOUND)

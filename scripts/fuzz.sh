@@ -3,7 +3,8 @@
 # bounded time from its seed corpus (fuzz/corpus/<reader>/). Exits non-zero on the first crash,
 # leak, sanitizer report or timeout; the finding is left as build-fuzz/findings/<reader>/crash-*
 # (keep it as tests/data/regressions/<reader>-<what>.<ext> with a test once fixed).
-# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 60)] [READER...]
+# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 60)] [READER...]; FUZZ_JOBS readers run at
+# once (default: one per core).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 seconds=${1:-60}
@@ -23,22 +24,37 @@ export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/fuzz/lsan.supp:print_suppr
 # does not fail on a finding that chance brought up this time. By hand: random seeds, for time.
 repeat=()
 [[ ${CI:-} == true ]] && repeat=(-seed=1 -runs=$((seconds * 1500)))
-status=0
-for r in "${readers[@]}"; do
-  work=build-fuzz/findings/$r
+# One reader per core at a time (FUZZ_JOBS), each for its own bounded time.
+fuzz_one() { # reader: runs it, prints its result line; non-zero on a finding
+  local r=$1 work=build-fuzz/findings/$1 start
   mkdir -p "$work" build-fuzz/corpus/$r
   # New inputs go to build-fuzz/corpus (not the checked-in seeds); both are read.
-  echo "fuzz: $r for ${seconds}s"
   start=$(date +%s)
   if ! (cd "$work" && TMPDIR=$PWD "../../fuzz/fuzz_$r" -max_total_time="$seconds" "${repeat[@]}" -timeout=10 \
       -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
       ../../corpus/$r ../../../fuzz/corpus/$r >log.txt 2>&1); then
     tail -n 60 "$work/log.txt"
     echo "fuzz: $r FAILED after $(($(date +%s) - start))s; inputs: $(ls "$work"/crash-* "$work"/leak-* "$work"/timeout-* "$work"/oom-* 2>/dev/null | tr '\n' ' ')"
-    status=1
-    continue
+    return 1
   fi
+  local execs
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' | tail -n 1 || true)
   echo "fuzz: $r ok: ${execs:-?} runs in $(($(date +%s) - start))s, corpus $(ls build-fuzz/corpus/$r | wc -l) files"
+}
+jobs_max=${FUZZ_JOBS:-$(nproc)}
+status=0
+running=0
+for r in "${readers[@]}"; do
+  if [[ $running -ge $jobs_max ]]; then
+    wait -n || status=1
+    running=$((running - 1))
+  fi
+  echo "fuzz: $r for ${seconds}s"
+  fuzz_one "$r" &
+  running=$((running + 1))
+done
+while [[ $running -gt 0 ]]; do
+  wait -n || status=1
+  running=$((running - 1))
 done
 exit $status

@@ -1,21 +1,19 @@
 #!/usr/bin/env bash
-# Builds the whole test suite with AddressSanitizer + UndefinedBehaviorSanitizer into build-asan
-# and runs it with ctest; incremental on re-runs. Leaks inside the GL driver (Mesa) are
-# suppressed by tests/lsan.supp, nothing else. The Python module is left out: it would need
+# Builds the library and the CLI with AddressSanitizer + UndefinedBehaviorSanitizer, and the
+# test suite against them, into build-asan, and runs it with ctest; incremental on re-runs.
+# Leaks inside the GL driver (Mesa) are suppressed by tests/lsan.supp, nothing else. The Python module is left out: it would need
 # libasan preloaded into python3.
 # Usage: scripts/test_sanitizers.sh [extra ctest arguments]
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-# GCC 12 gives false -Wmaybe-uninitialized warnings inside <functional>/<regex> under ASan.
-flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
-flags+=" -Wno-maybe-uninitialized"
+# The library and the CLI are instrumented (ISOCAST_SANITIZE), the test harness is not
+# (CMakeLists.txt says why). GCC 12 gives false -Wmaybe-uninitialized warnings inside
+# <functional>/<regex> under ASan.
 # -O1 -g1 (line tables): the reports keep their file:line stacks, and the suite compiles in about
 # half the time of -O2 -g (src/cpu/twopass.cpp: 72 s against 164 s here).
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISOCAST_WERROR=ON \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" \
+  -DISOCAST_SANITIZE=address,undefined -DCMAKE_CXX_FLAGS=-Wno-maybe-uninitialized \
   -DISOCAST_BUILD_PYTHON=OFF >/dev/null
 cmake --build build-asan -j2
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}

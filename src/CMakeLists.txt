@@ -14,7 +14,7 @@ add_library(isocast::isocast ALIAS isocast)
 target_include_directories(isocast
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
-target_compile_options(isocast PRIVATE ${ISOCAST_WARNINGS})
+target_compile_options(isocast PRIVATE ${ISOCAST_CODE_OPTIONS})
 # GDCM (found at the top) reads DICOM and decodes its compressed transfer syntaxes; its config
 # defines plain target names (gdcmMSFF, ...) and isocastConfig.cmake finds it again.
 target_link_libraries(isocast PUBLIC Threads::Threads
