@@ -32,6 +32,7 @@ include(GNUInstallDirs)
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)            # Debian libjpeg62-turbo-dev: JPEG output
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(NiftiLib REQUIRED)       # Debian libnifti2-dev: NIfTI-1 and NIfTI-2
 find_package(GDCM 3 REQUIRED CONFIG)  # Debian libgdcm-dev: DICOM (targets gdcmMSFF, ...)

@@ -30,17 +30,23 @@ for v in anterior left oblique; do
 done
 render transparent_anterior --iso="$skin:0.3" --iso="$bone" --view anterior
 
-# Key numbers from each render's stats JSON: two-pass against the baseline of the same view.
+# Key numbers from each render's stats JSON: two-pass against the baseline of the same view, in
+# the unit of the intersection: voxel reads for exact (the default), samples for sampled.
 python3 - "$out"/*.json <<'PY'
 import json, os, sys
-print(f"\n{'image':34} {'backend':8} {'n':>2} {'samples':>10} {'ms':>8} {'x samples':>9} "
+stats = [(p, json.load(open(p))) for p in sys.argv[1:]]
+exact = {s["intersect"] == "exact" for _, s in stats}
+if len(exact) != 1:
+    sys.exit("demo: the renders mix the exact and sampled intersections")
+work, unit = ("reads", "voxel reads") if exact.pop() else ("samples", "samples")
+print(f"\n{'image':34} {'backend':8} {'n':>2} {unit:>11} {'ms':>8} {'x reads':>7} "
       f"{'x time':>7} {'x skip':>6} {'wrong px':>8}")
-for p in sys.argv[1:]:
-    s = json.load(open(p))
+for p, s in stats:
     f = s["fidelity"]
-    print(f"{os.path.splitext(p)[0] + '.png':34} {s['backend']:8} {s['n']:>2} {s['samples']:>10} "
-          f"{s['time_ms']:>8.1f} {f['speedup_samples']:>9.2f} {f['speedup_time']:>7.2f} "
+    print(f"{os.path.splitext(p)[0] + '.png':34} {s['backend']:8} {s['n']:>2} {s[work]:>11} "
+          f"{s['time_ms']:>8.1f} {f['speedup_reads']:>7.2f} {f['speedup_time']:>7.2f} "
           f"{f['vs_skip']['speedup_time']:>6.2f} {f['wrong_pixels']:>8}")
-print(f"backend: {s['backend_reason']}")  # why --backend auto chose it (the same for every image)
+# Why --backend auto chose the backend: the same for every image.
+print(f"backend: {stats[-1][1]['backend_reason']}")
 PY
 echo "demo: images and stats in $PWD/$out/"

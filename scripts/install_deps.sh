@@ -6,6 +6,7 @@ pkgs=(
   build-essential cmake pkg-config git ca-certificates # toolchain
   libgtest-dev libgmock-dev libbenchmark-dev           # tests, benchmarks
   libnifti2-dev zlib1g-dev libpng-dev libcli11-dev nlohmann-json3-dev
+  libjpeg62-turbo-dev                                  # JPEG output (libjpeg-turbo)
   libglm-dev                                           # GLSL's types in C++: the shared kernels
   libgdcm-dev                                          # DICOM (GDCM and its codecs)
   clang libclang-rt-dev                                # libFuzzer targets (scripts/fuzz.sh)

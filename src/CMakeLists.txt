@@ -18,7 +18,7 @@ target_compile_options(isocast PRIVATE ${ISOCAST_WARNINGS})
 # GDCM (found at the top) reads DICOM and decodes its compressed transfer syntaxes; its config
 # defines plain target names (gdcmMSFF, ...) and isocastConfig.cmake finds it again.
 target_link_libraries(isocast PUBLIC Threads::Threads
-  PRIVATE ZLIB::ZLIB PNG::PNG NiftiLib::nifti2 gdcmMSFF $<BUILD_INTERFACE:glm::glm>
+  PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG NiftiLib::nifti2 gdcmMSFF $<BUILD_INTERFACE:glm::glm>
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 # The fuzzers (fuzz/) read files only: core and io, without the renderers, compile in a fraction
 # of the time under their instrumentation.
@@ -28,7 +28,8 @@ if(ISOCAST_BUILD_FUZZERS)
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
   target_compile_options(isocast_readers PRIVATE ${ISOCAST_WARNINGS})
   target_link_libraries(isocast_readers PUBLIC Threads::Threads
-    PRIVATE ZLIB::ZLIB PNG::PNG NiftiLib::nifti2 gdcmMSFF glm::glm nlohmann_json::nlohmann_json)
+    PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG NiftiLib::nifti2 gdcmMSFF glm::glm
+      nlohmann_json::nlohmann_json)
 endif()
 install(TARGETS isocast EXPORT isocastTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

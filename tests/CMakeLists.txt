@@ -5,9 +5,10 @@ add_executable(isocast_tests ${ISOCAST_TEST_SOURCES} test_support.cpp)
 target_compile_options(isocast_tests PRIVATE ${ISOCAST_WARNINGS})
 target_include_directories(isocast_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
   ${PROJECT_SOURCE_DIR})
-# The I/O tests write their fixtures with niftilib, zlib and GDCM and read PNGs back with libpng.
+# The I/O tests write their fixtures with niftilib, zlib and GDCM and read PNGs and JPEGs back
+# with libpng and libjpeg.
 target_link_libraries(isocast_tests PRIVATE isocast GTest::gtest_main nlohmann_json::nlohmann_json
-  NiftiLib::nifti2 PNG::PNG ZLIB::ZLIB gdcmMSFF glm::glm)
+  NiftiLib::nifti2 PNG::PNG JPEG::JPEG ZLIB::ZLIB gdcmMSFF glm::glm)
 target_compile_definitions(isocast_tests PRIVATE
   ISOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ISOCAST_CLI="$<TARGET_FILE:isocast_cli>")
@@ -37,6 +38,16 @@ if(EXISTS /usr/bin/python3)
         ${PROJECT_SOURCE_DIR}/scripts/vtk_peer.py ${CMAKE_CURRENT_BINARY_DIR}/vtk_peer_${_isocast_peer_check})
   endforeach()
   set_tests_properties(peer.vtk_render PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()
+
+# The documented commands (README.md, docs/python_example.py, docs/benchmarks.md), read from the
+# documents and run on the fetched data as a user would; skipped (77) without data/. Not in a
+# sanitizer build (scripts/test_sanitizers.sh): minutes of renders there, and no Python module.
+if(EXISTS /usr/bin/python3 AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+  add_test(NAME docs.commands
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands_test.py ${PROJECT_SOURCE_DIR}
+      ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_commands)
+  set_tests_properties(docs.commands PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 endif()
 
 # The GPU bundle made from this build (scripts/gpu_bundle.sh) runs from a clean environment,

@@ -1,4 +1,4 @@
-// `isocast info FILE`: what a volume holds (geometry, memory, value statistics, a histogram) and
+// `isocast info VOLUME`: what a volume holds (geometry, memory, value statistics, a histogram) and
 // isovalues to start from, as text or JSON.
 #include <algorithm>
 #include <charconv>
@@ -12,8 +12,11 @@
 #include "isocast/histogram.h"
 #include "isocast/io.h"
 #include "isocast/series.h"
+#include "isocast/builtin.h"
+#include "option_checks.h"
 #include "stderr_progress.h"
 #include "volume_options.h"
+#include "volume_source.h"
 
 namespace isocast::cli {
 
@@ -227,6 +230,7 @@ Action add_info_command(CLI::App& app) {
   struct State {
     std::string file;
     VolumeOptions volume;
+    int builtin_size = 128;
     bool json = false;
   };
   auto state = std::make_shared<State>();
@@ -234,8 +238,13 @@ Action add_info_command(CLI::App& app) {
       "info", "Describe a volume: geometry, value range, histogram and suggested isovalues");
   cmd->add_option("file", state->file,
                   "volume file (.nrrd .nhdr .mha .mhd .nii .nii.gz .dcm, or raw), a DICOM folder, "
-                  "or a series of files: a pattern ('phase_*.nrrd') or a folder of them")
+                  "a series of files: a pattern ('phase_*.nrrd') or a folder of them, or "
+                  "builtin:NAME")
       ->required();
+  integer_in(cmd->add_option("--builtin-size", state->builtin_size,
+                             "Voxels per axis of a built-in volume"),
+             8, kMaxBuiltinSize)
+      ->capture_default_str();
   add_volume_options(*cmd, state->volume);
   cmd->add_flag("--json", state->json, "print JSON instead of text");
   return [state] {
@@ -244,7 +253,8 @@ Action add_info_command(CLI::App& app) {
     progress.note("reading " + state->file);
     LoadOptions load = to_load_options(state->volume);
     load.progress = progress.files("reading " + state->file);
-    const VolumeSeries series = VolumeSeries::open(state->file, load);
+    const VolumeSeries series =
+        open_series(state->file, load, state->builtin_size, state->volume.builtin_steps);
     check_time_step(series, load.time_step);
     Volume volume = series.load(load.time_step);
     progress.advance(0, "histogram and percentiles");

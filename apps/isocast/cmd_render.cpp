@@ -1,4 +1,4 @@
-// `isocast render`: one frame of one volume, to PNG, with statistics and optional fidelity
+// `isocast render`: one frame of one volume, to PNG or JPEG, with statistics and optional fidelity
 // against the baseline.
 #include <algorithm>
 #include <cstdio>
@@ -23,7 +23,7 @@ namespace {
 
 struct RenderOptions {
   VolumeOptions volume;
-  std::string volume_spec = "builtin:torus";
+  std::string volume_spec = "builtin:torus", volume_positional;
   int builtin_size = 128;
   std::vector<std::string> iso;
   std::string size = "512x512", view, background = "000000", method = method_name(RenderSettings{}.method), backend = "auto";
@@ -46,7 +46,7 @@ struct RenderOptions {
 void apply_view_file(RenderOptions& o) {
   const SavedView v = read_view_file(o.view_file);
   auto given = [&](const char* option) { return o.command->count(option) > 0; };
-  if (!given("--volume") && !v.volume.empty()) o.volume_spec = v.volume;
+  if (!given("--volume") && !given("volume") && !v.volume.empty()) o.volume_spec = v.volume;
   if (!given("--builtin-size")) o.builtin_size = v.builtin_size;
   CameraParams& c = o.camera;
   if (!given("--azimuth") && !given("--view")) c.azimuth_deg = v.camera.azimuth_deg;
@@ -106,6 +106,10 @@ int run_distributed_render(RenderOptions& o) {
 }
 
 int run(RenderOptions& o) {
+  take_volume_argument(*o.command, o.volume_spec, o.volume_positional);
+  // An image name of no format we write is refused before anything is read or rendered.
+  for (const std::string* image : {&o.out, &o.classes, &o.aux, &o.diff})
+    if (!image->empty()) image_format(*image);
   if (!o.view_file.empty()) apply_view_file(o);
   if (o.distributed) return run_distributed_render(o);
   if (o.builtin_size > kMaxBuiltinSize)
@@ -153,12 +157,12 @@ int run(RenderOptions& o) {
     frame = renderer->render(opened.volume, camera, rs);
   }
   progress.advance(0, "writing " + o.out);
-  write_png(o.out, frame.color);
+  write_image(o.out, frame.color);
   if (!o.depth.empty()) write_depth(o.depth, frame.depth);
-  if (!o.classes.empty()) write_png(o.classes, class_image(frame));
+  if (!o.classes.empty()) write_image(o.classes, class_image(frame));
   if (!o.aux.empty()) {
     if (frame.aux_depth.empty()) throw InputError("--aux needs --method twopass");
-    write_png(o.aux, aux_image(frame));
+    write_image(o.aux, aux_image(frame));
   }
 
   FrameStats& s = frame.stats;
@@ -197,7 +201,7 @@ int run(RenderOptions& o) {
       std::printf(" (over the skipping baseline %.2fx voxel reads, %.2fx time)", c.skipping->reads,
                   c.skipping->time);
     std::printf("\n");
-    if (!o.diff.empty()) write_png(o.diff, difference_image(frame, plain));
+    if (!o.diff.empty()) write_image(o.diff, difference_image(frame, plain));
   }
   if (o.compare_exact) {
     progress.advance(0, "rendering the exact surface, to compare");
@@ -220,10 +224,11 @@ int run(RenderOptions& o) {
 
 Action add_render_command(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
-  CLI::App* c = app.add_subcommand("render", "Render one frame of a volume's isosurfaces to PNG");
-  c->add_option("--volume", o->volume_spec,
-                "Volume file (NRRD, MetaImage, NIfTI, raw) or builtin:NAME")
-      ->capture_default_str();
+  CLI::App* c =
+      app.add_subcommand("render", "Render one frame of a volume's isosurfaces to PNG or JPEG");
+  add_volume_argument(*c, o->volume_spec, o->volume_positional,
+                      "Volume file (NRRD, MetaImage, NIfTI, DICOM, raw), a series, or "
+                      "builtin:NAME");
   integer_in(
       c->add_option("--builtin-size", o->builtin_size,
                     "Voxels per axis of a built-in volume (up to 1024; 2048 with --distributed)"),
@@ -285,11 +290,13 @@ Action add_render_command(CLI::App& app) {
   integer_in(c->add_option("--threads", o->backend_options.cpu.threads, "CPU threads (0: all)"), 0,
              1024)
       ->capture_default_str();
-  c->add_option("--out", o->out, "Output PNG")->capture_default_str();
+  c->add_option("--out", o->out, "Output image: PNG (.png) or JPEG (.jpg, .jpeg)")
+      ->capture_default_str();
   c->add_option("--depth", o->depth, "Depth image (.pfm or .nrrd, float, misses +inf)");
   c->add_option("--stats", o->stats, "Statistics JSON");
-  c->add_option("--classes", o->classes, "Two-pass pixel classes PNG (the paper's Fig. 4)");
-  c->add_option("--aux", o->aux, "Two-pass auxiliary image T as PNG");
+  c->add_option("--classes", o->classes,
+                "Two-pass pixel classes image, PNG or JPEG (the paper's Fig. 4)");
+  c->add_option("--aux", o->aux, "Two-pass auxiliary image T, PNG or JPEG");
   c->add_flag("--compare-baseline", o->compare_baseline,
               "Also render the baseline and report the fidelity");
   c->add_flag("--compare-exact", o->compare_exact,

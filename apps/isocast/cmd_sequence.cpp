@@ -13,6 +13,7 @@
 #include "isocast/sequence.h"
 #include "method_options.h"
 #include "option_checks.h"
+#include "stderr_progress.h"
 #include "volume_options.h"
 #include "volume_source.h"
 
@@ -21,7 +22,8 @@ namespace {
 
 struct SequenceCliOptions {
   VolumeOptions volume;
-  std::string volume_spec = "builtin:metaballs", kind = "orbit", size = "512x512", view;
+  std::string volume_spec = "builtin:metaballs", volume_positional;
+  std::string kind = "orbit", size = "512x512", view;
   std::string n_text = "auto", backend = "auto", csv, json, frames_dir;
   std::string method = "auto";  // with --n auto: "auto" lets the controller take the baseline
   int builtin_size = 96, frames = 72;
@@ -60,6 +62,7 @@ void print_time_summary(const std::vector<SequenceFrame>& frames, double wall_ms
 }
 
 int run(SequenceCliOptions& o, const CLI::App& command) {
+  take_volume_argument(command, o.volume_spec, o.volume_positional);
   SequenceSpec spec;
   spec.kind = *parse_sequence_kind(o.kind);
   spec.frames = o.frames;
@@ -118,21 +121,24 @@ int run(SequenceCliOptions& o, const CLI::App& command) {
   opts.n = parse_n(o.n_text);  // 0: the adaptive controller
   opts.controller.choose_method = o.method == "auto";
   if (!o.frames_dir.empty()) std::filesystem::create_directories(o.frames_dir);
+  const bool tty = stderr_is_tty();
   opts.on_frame = [&](const SequenceFrame& r, const Frame& f) {
     const double s = r.stats.analysis ? r.stats.analysis->aux.s : 0;
     const std::uint64_t wrong =
         r.stats.comparison ? r.stats.comparison->fidelity.wrong_pixels : 0;
-    std::fprintf(stderr, "\rframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu voxel reads  wrong %llu ",
-                 r.index + 1, o.frames, r.stats.n, s, r.stats.time_ms,
+    // A terminal redraws one line in place; a log gets a whole line a frame.
+    std::fprintf(stderr, "%sframe %3d/%d  n=%2d  S=%.5f  %7.1f ms  %llu voxel reads  wrong %llu",
+                 tty ? "\r" : "", r.index + 1, o.frames, r.stats.n, s, r.stats.time_ms,
                  static_cast<unsigned long long>(r.stats.voxel_reads()),
                  static_cast<unsigned long long>(wrong));
     if (r.time_step >= 0)
-      std::fprintf(stderr, " step %lld  read %.1f ms  pyramid %.1f ms  waited %.1f ms ",
+      std::fprintf(stderr, "  step %lld  read %.1f ms  pyramid %.1f ms  waited %.1f ms",
                    static_cast<long long>(r.time_step), r.read_ms, r.pyramid_ms, r.wait_ms);
+    std::fprintf(stderr, tty ? " " : "\n");
     if (!o.frames_dir.empty()) {
       char name[32];
       std::snprintf(name, sizeof name, "/frame_%04d.png", r.index);
-      write_png(o.frames_dir + name, f.color);
+      write_image(o.frames_dir + name, f.color);
     }
   };
 
@@ -141,13 +147,17 @@ int run(SequenceCliOptions& o, const CLI::App& command) {
   const std::vector<SequenceFrame> frames = run_sequence(*renderer, spec, opts);
   const double wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::fprintf(stderr, "\n");
+  if (tty) std::fprintf(stderr, "\n");
   const SequenceSummary sum = summarize(frames);
+  // The work in the intersection's own unit, as `render` prints it.
+  const bool exact = !frames.empty() && frames.front().stats.intersect == Intersect::Exact;
   std::printf(
-      "%s %s, %d frames %s, n=%s (mean %.2f): %.0f ms total, %llu samples, wrong pixels "
+      "%s %s, %d frames %s, n=%s (mean %.2f): %.0f ms total, %llu %s, wrong pixels "
       "%llu total, %llu in the worst frame (hit/miss %llu total)\n",
       opened.volume.source.c_str(), o.kind.c_str(), o.frames, o.size.c_str(), o.n_text.c_str(),
-      sum.mean_n, sum.time_ms, static_cast<unsigned long long>(sum.samples),
+      sum.mean_n, sum.time_ms,
+      static_cast<unsigned long long>(exact ? sum.voxel_reads : sum.samples),
+      exact ? "voxel reads" : "samples",
       static_cast<unsigned long long>(sum.wrong_total),
       static_cast<unsigned long long>(sum.wrong_worst),
       static_cast<unsigned long long>(sum.hit_miss_total));
@@ -164,7 +174,8 @@ Action add_sequence_command(CLI::App& app) {
   CLI::App* c = app.add_subcommand(
       "sequence",
       "Render a frame sequence with fixed or adaptive n, each frame against its baseline");
-  c->add_option("--volume", o->volume_spec, "Volume file or builtin:NAME")->capture_default_str();
+  add_volume_argument(*c, o->volume_spec, o->volume_positional,
+                      "Volume file, a series, or builtin:NAME");
   integer_in(
       c->add_option("--builtin-size", o->builtin_size, "Voxels per axis of a built-in volume"), 8,
       1024)
@@ -194,7 +205,8 @@ Action add_sequence_command(CLI::App& app) {
   integer_in(c->add_option("--frames", o->frames, "Frames (--kind time: the series' steps)"), 1,
              100000)
       ->capture_default_str();
-  c->add_option("--iso", o->iso, "Isosurface VALUE[:RRGGBB[:OPACITY]], repeatable");
+  c->add_option("--iso", o->iso, "Isosurface VALUE[:RRGGBB[:OPACITY]], repeatable")
+      ->allow_extra_args(false);
   c->add_option("--sweep", o->sweep, "Isovalue sweep: FROM TO (surface 1 goes there and back)")
       ->expected(2);
   number_in(c->add_option("--zoom-max", o->zoom_max, "Zoom sequence: largest zoom"), 1.0, 100.0)

@@ -64,6 +64,20 @@ void add_volume_options(CLI::App& app, VolumeOptions& options) {
       ->group("Raw volumes");
 }
 
+void add_volume_argument(CLI::App& app, std::string& spec, std::string& positional,
+                         const std::string& help) {
+  app.add_option("volume", positional, help + " (or give it as --volume)");
+  app.add_option("--volume", spec, help)->capture_default_str();
+}
+
+void take_volume_argument(const CLI::App& app, std::string& spec, const std::string& positional) {
+  if (app.count("volume") == 0) return;
+  if (app.count("--volume") > 0 && spec != positional)
+    throw InputError("two volumes given: '" + positional + "' and --volume '" + spec +
+                     "'; give one");
+  spec = positional;
+}
+
 // "4G", "512M", "1000000", "none": bytes, with a binary suffix.
 std::size_t parse_memory_limit(const std::string& text) {
   if (text.empty()) return 0;  // LoadOptions' default: the machine's memory

@@ -28,6 +28,14 @@ struct VolumeOptions {
 // the parse). CLI11 rejects malformed values and --raw-* options without --raw-dims.
 void add_volume_options(CLI::App& app, VolumeOptions& options);
 
+// The volume as a positional argument beside --volume (`isocast render scan.nii.gz`, as `view`
+// and `info` take it): adds both to `app`, --volume into `spec` (which holds the default), the
+// positional into `positional`; take_volume_argument() after the parse picks the one given.
+void add_volume_argument(CLI::App& app, std::string& spec, std::string& positional,
+                         const std::string& help);
+// `spec` = the positional volume when one was given; InputError when --volume names another.
+void take_volume_argument(const CLI::App& app, std::string& spec, const std::string& positional);
+
 // The LoadOptions they mean; throws InputError for values CLI11 could not check.
 LoadOptions to_load_options(const VolumeOptions& options);
 

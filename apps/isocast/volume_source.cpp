@@ -51,14 +51,22 @@ void check_step(const Volume& volume, const RenderSettings& settings) {
   }
 }
 
+VolumeSeries open_series(const std::string& spec, const LoadOptions& options, int builtin_size,
+                         int builtin_steps) {
+  const std::string prefix = "builtin:";
+  if (spec.rfind(prefix, 0) == 0)
+    return builtin_series(spec.substr(prefix.size()), builtin_size, builtin_steps);
+  return VolumeSeries::open(spec, options);
+}
+
 OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size,
                          int builtin_steps) {
   OpenedVolume out;
+  out.series = open_series(spec, options, builtin_size, builtin_steps);
+  check_time_step(out.series, options.time_step);
   const std::string prefix = "builtin:";
   if (spec.rfind(prefix, 0) == 0) {
     const std::string name = spec.substr(prefix.size());
-    out.series = builtin_series(name, builtin_size, builtin_steps);
-    check_time_step(out.series, options.time_step);
     BuiltinVolume b =
         make_builtin(name, builtin_size, double(options.time_step) / double(out.series.steps()));
     out.volume = std::move(b.volume);
@@ -66,8 +74,6 @@ OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, in
     out.default_surfaces = std::move(b.surfaces);
     return out;
   }
-  out.series = VolumeSeries::open(spec, options);
-  check_time_step(out.series, options.time_step);
   out.volume = out.series.load(options.time_step);
   out.histogram = compute_histogram(out.volume);
   const std::vector<double> iso = suggest_isovalues(out.histogram, 1);
@@ -121,10 +127,16 @@ int parse_n(const std::string& text) {
 }
 
 void parse_size(const std::string& text, int& width, int& height) {
+  // "WxH", or "N" for a square.
   const auto x = text.find('x');
-  if (x == std::string::npos) throw InputError("--size '" + text + "' is not WxH");
-  const double w = parse_number(text.substr(0, x), "--size"),
-               h = parse_number(text.substr(x + 1), "--size");
+  const std::string bad = "--size '" + text + "' is not WxH or N (a square)";
+  double w = 0, h = 0;
+  try {
+    w = parse_number(text.substr(0, x), "--size");
+    h = x == std::string::npos ? w : parse_number(text.substr(x + 1), "--size");
+  } catch (const InputError&) {
+    throw InputError(bad);
+  }
   if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide || w != int(w) || h != int(h))
     throw InputError("--size '" + text + "': width and height must be integers in 1..16384");
   width = int(w);

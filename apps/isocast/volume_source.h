@@ -20,7 +20,10 @@ struct OpenedVolume {
 };
 
 // `spec`: a file, a pattern or folder of files (VolumeSeries::open), or builtin:NAME (a moving
-// one cut into `builtin_steps` steps); opens the step options.time_step.
+// one cut into `builtin_steps` steps); reads no step.
+VolumeSeries open_series(const std::string& spec, const LoadOptions& options, int builtin_size,
+                         int builtin_steps = kDefaultBuiltinSteps);
+// open_series(), then the step options.time_step.
 OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, int builtin_size,
                          int builtin_steps = kDefaultBuiltinSteps);
 
@@ -44,7 +47,7 @@ Surface parse_surface(const std::string& text);
 void apply_view(CameraParams& camera, const std::string& preset);
 // --n: an integer in 1..64, or "auto" (returned as 0).
 int parse_n(const std::string& text);
-// "WxH".
+// "WxH", or "N" for N x N.
 void parse_size(const std::string& text, int& width, int& height);
 // Writes an output file (stats, CSV, JSON); InputError naming the path when it cannot.
 void write_text(const std::string& path, const std::string& text);

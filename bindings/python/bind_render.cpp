@@ -144,8 +144,17 @@ py::tuple gl_probe() {
 #endif
 }
 
+// The library's message for no surfaces names the CLI's --iso; from Python, name the argument.
+void check_surfaces(const RenderSettings& settings, const char* who) {
+  if (settings.surfaces.empty())
+    throw InputError(std::string(who) +
+                     ": no isosurface given (settings.surfaces is empty; isocast.render takes "
+                     "iso=VALUE)");
+}
+
 PyFrame render(PyRenderer& r, const PyVolume& v, const Camera& camera,
                const RenderSettings& settings) {
+  check_surfaces(settings, "Renderer.render");
   // Copies made under the GIL; the Volume copy shares the voxels.
   const Volume volume = v.volume;
   const RenderSettings s = settings;
@@ -537,6 +546,7 @@ draws pass 2.)")
       .def(
           "render",
           [](PyAdaptive& a, const PyVolume& v, const CameraParams& p, const RenderSettings& s) {
+            check_surfaces(s, "AdaptiveRenderer.render");
             const Volume volume = v.volume;
             const RenderSettings settings = s;
             PyFrame out;
@@ -551,6 +561,7 @@ draws pass 2.)")
           "settle",
           [](PyAdaptive& a, const PyVolume& v, const CameraParams& p, const RenderSettings& s,
              int max_frames) {
+            check_surfaces(s, "AdaptiveRenderer.settle");
             const Volume volume = v.volume;
             const RenderSettings settings = s;
             PyFrame out;

@@ -21,9 +21,9 @@ endforeach()
 set(SRC ${PROJECT_SOURCE_DIR}/src)
 file(GLOB ISOCAST_WEB_LIBRARY_SOURCES CONFIGURE_DEPENDS ${SRC}/core/*.cpp ${SRC}/cpu/*.cpp
   ${SRC}/io/*.cpp)
-# Out: the readers and writers over niftilib, GDCM and libpng, and the loader that picks
+# Out: the readers and writers over niftilib, GDCM, libpng and libjpeg, and the loader that picks
 # among all readers (Session::open_file picks among these).
-foreach(f nifti_reader dicom_reader png_reader png_writer volume_loader)
+foreach(f nifti_reader dicom_reader png_reader png_writer image_writer volume_loader)
   list(REMOVE_ITEM ISOCAST_WEB_LIBRARY_SOURCES ${SRC}/io/${f}.cpp)
 endforeach()
 list(APPEND ISOCAST_WEB_LIBRARY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/inflate_fflate.cpp)
@@ -48,7 +48,7 @@ function(isocast_web_variant variant)
   set(lib isocast_web_${variant})
   add_library(${lib} STATIC ${ISOCAST_WEB_LIBRARY_SOURCES})
   target_include_directories(${lib} PUBLIC ${PROJECT_SOURCE_DIR}/include ${SRC}
-    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/zlib)
+    ${PROJECT_SOURCE_DIR})
   target_include_directories(${lib} SYSTEM PUBLIC ${ISOCAST_WEB_SYSTEM})
   target_compile_options(${lib} PRIVATE ${ISOCAST_WARNINGS} PUBLIC ${ISOCAST_WEB_COMPILE}
     ${ARGN})

@@ -1,4 +1,4 @@
-// zlib's inflate and deflate (zlib/zlib.h) over fflate's whole-buffer functions, which the page
+// zlib's inflate and deflate (zlib_fflate.h) over fflate's whole-buffer functions, which the page
 // and the Node tests put on globalThis.fflate. A stream takes all its input first: file_util's
 // inflate_runs calls inflate() with no input left only after the end of the file, and only then
 // is the stream inflated and its output handed out, as much as each call has room for.
@@ -6,7 +6,7 @@
 
 #include <cstdio>
 
-#include "zlib.h"
+#include "zlib_fflate.h"
 
 namespace {
 

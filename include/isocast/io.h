@@ -87,6 +87,14 @@ Volume read_dicom(const std::string& path, const LoadOptions& options = {});
 void write_nrrd(const Volume& volume, const std::string& path, bool gzip = true);
 
 void write_png(const std::string& path, const Image<Rgba8>& image);
+// JPEG (libjpeg-turbo), 8-bit RGB: the alpha channel is dropped. `quality` 1..100.
+void write_jpeg(const std::string& path, const Image<Rgba8>& image, int quality = 92);
+enum class ImageFormat { Png, Jpeg };
+// The format `path`'s extension names (.png; .jpg or .jpeg, any case); InputError naming the
+// path and the formats there are for any other.
+ImageFormat image_format(const std::string& path);
+// write_png or write_jpeg, by image_format(path): every image the CLI writes goes through it.
+void write_image(const std::string& path, const Image<Rgba8>& image);
 Image<Rgba8> read_png(const std::string& path);  // any PNG, as 8-bit RGBA
 // Float depth image; the format follows the extension: .pfm or .nrrd. Misses are +inf.
 void write_depth(const std::string& path, const Image<float>& depth);

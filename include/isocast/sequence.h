@@ -76,6 +76,7 @@ std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& 
 struct SequenceSummary {
   double time_ms = 0;  // sum of frame times (two-pass, analysis included)
   std::uint64_t samples = 0;
+  std::uint64_t voxel_reads = 0;  // FrameStats::voxel_reads(): the exact walk's unit
   std::uint64_t wrong_total = 0, wrong_worst = 0;  // wrong pixels (Fidelity::wrong_pixels)
   std::uint64_t hit_miss_total = 0, hit_miss_worst = 0;
   double mean_n = 0;

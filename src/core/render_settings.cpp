@@ -1,6 +1,8 @@
 // The rules every backend renders by: which settings are valid, and the step they resolve to.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "core/frame_params.h"
 #include "core/minmax_pyramid.h"
@@ -17,9 +19,11 @@ double resolve_step(const Volume& volume, const RenderSettings& settings) {
   if (!(settings.step > 0) || !std::isfinite(settings.step))
     throw InputError("step " + number_text(settings.step) + ": give a positive number of mm");
   // A step under 1/64 voxel only burns samples; it also bounds the samples a ray can take.
-  if (settings.step < smallest / ISOCAST_MIN_STEP_VOXELS)
-    throw InputError("step " + number_text(settings.step) + ": give at least " +
-                     number_text(smallest / ISOCAST_MIN_STEP_VOXELS) +
+  // The bound is checked as the message states it (number_text's digits), so that the step it
+  // names is taken: 0.0149536 for the CT head's 0.9570312 mm, not 0.01495361... alone.
+  const std::string bound = number_text(smallest / ISOCAST_MIN_STEP_VOXELS);
+  if (settings.step < std::strtod(bound.c_str(), nullptr))
+    throw InputError("step " + number_text(settings.step) + ": give at least " + bound +
                      " mm (1/64 of the smallest voxel spacing)");
   return settings.step;
 }

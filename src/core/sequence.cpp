@@ -139,6 +139,7 @@ SequenceSummary summarize(const std::vector<SequenceFrame>& frames) {
   for (const auto& f : frames) {
     s.time_ms += f.stats.time_ms;
     s.samples += f.stats.samples();
+    s.voxel_reads += f.stats.voxel_reads();
     const Fidelity fid = f.stats.comparison ? f.stats.comparison->fidelity : Fidelity{};
     s.wrong_total += fid.wrong_pixels;
     s.wrong_worst = std::max(s.wrong_worst, fid.wrong_pixels);
@@ -191,6 +192,7 @@ std::string sequence_json(const std::vector<SequenceFrame>& frames, const std::s
   j["backend"] = frames.empty() ? "" : backend_name(frames.front().stats.backend);
   j["summary"] = {{"time_ms", sum.time_ms},
                   {"samples", sum.samples},
+                  {"voxel_reads", sum.voxel_reads},
                   {"wrong_total", sum.wrong_total},
                   {"wrong_worst", sum.wrong_worst},
                   {"hit_miss_total", sum.hit_miss_total},

@@ -1,7 +1,11 @@
 // Shared I/O helpers: files, zlib streams, byte order and header text.
 #include "io/file_util.h"
 
+#ifdef __EMSCRIPTEN__
+#include "bindings/web/zlib_fflate.h"  // the web build's zlib API, over fflate
+#else
 #include <zlib.h>
+#endif
 
 #include <algorithm>
 #include <bit>

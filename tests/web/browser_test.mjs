@@ -91,6 +91,13 @@ for (const isolated of [true, false]) {
         assert.deepEqual(info.dims, [40, 36, 30]);
         assert.equal(info.time_steps, 1);
         assert.ok(await ctx.page.$eval("#time", (t) => t.hidden), "a time slider for one step");
+        // Suggested isovalues to the data's precision: whole for int16, 6 digits for float32.
+        const shown = await ctx.page.$$eval("#suggested button",
+                                            (bs) => bs.map((b) => b.textContent));
+        assert.ok(shown.length > 0, "no suggested isovalue");
+        for (const text of shown)
+          assert.ok(info.type.startsWith("float") ? String(+Number(text).toPrecision(6)) === text
+                                                  : /^-?\d+$/.test(text), `suggested ${text}`);
         assert.ok(await ctx.page.evaluate(() => window.isocastPage.lastFrame.stats.hit_pixels) >
                   2000, "the surface covers too little of the frame to compare");
         assert.deepEqual(await againstNative(ctx.page, file), {pixels: 0, worst: 0});

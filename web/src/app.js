@@ -83,6 +83,13 @@ async function openBytes(name, bytes) {
 }
 
 const gib = (bytes) => `${(bytes / 2 ** 30).toFixed(2)} GiB`;
+// A value of the data as it holds them: whole numbers for integer data (a suggested isovalue is
+// a histogram bin's centre, 253.0000055 for 253), else 6 significant digits, as `isocast info`.
+function valueText(v) {
+  const integer = state.info && !state.info.type.startsWith("float");
+  if (integer && Math.abs(v - Math.round(v)) < 0.005) return String(Math.round(v));
+  return String(integer ? +v.toFixed(2) : +v.toPrecision(6));
+}
 
 async function openFile(file) {
   try {
@@ -166,8 +173,8 @@ function onWorker(msg) {
     $("suggested").innerHTML = "Suggested: ";
     for (const v of i.suggested) {
       const b = document.createElement("button");
-      b.textContent = +v.toPrecision(4);
-      b.onclick = () => setSurfaceValue(state.selected, v);
+      b.textContent = valueText(v);
+      b.onclick = () => setSurfaceValue(state.selected, Number(b.textContent));  // as shown
       $("suggested").append(b);
     }
     syncControls();
@@ -411,7 +418,7 @@ function syncControls() {
     const row = document.createElement("div");
     row.className = "surface";
     const value = Object.assign(document.createElement("input"), {type: "number", step: "any",
-                                                                   value: s.value});
+                                                                   value: valueText(s.value)});
     value.onchange = () => setSurfaceValue(i, Number(value.value));
     value.onfocus = () => (state.selected = i);
     const color = Object.assign(document.createElement("input"), {type: "color",
@@ -452,7 +459,7 @@ function setSurfaceValue(i, value, interactive = false) {
   if (interactive) {
     drawHistogram($("histogram"), state.info.histogram, state.view.surfaces, i);
     const field = $("surfaces").children[i]?.querySelector("input[type=number]");
-    if (field) field.value = +value.toPrecision(6);
+    if (field) field.value = valueText(value);
   } else {
     syncControls();
   }

@@ -196,7 +196,7 @@ int run_rank(MpiSession& mpi, const DistributedJob& job) {
              MPI_COMM_WORLD);
   mpi.all([&] {
     if (rank != 0) return;
-    write_png(job.out, composed.frame.color);
+    write_image(job.out, composed.frame.color);
     if (!job.depth.empty()) write_depth(job.depth, composed.frame.depth);
     const double total_ms = ms_since(start);
     print_table(all, camera, total_ms, header.source, job.out);

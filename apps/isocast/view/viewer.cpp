@@ -225,7 +225,7 @@ class Viewer {
 
   void take_screenshot(bool scripted) {
     const std::string path = std::exchange(state_.screenshot, "");
-    attempt(scripted, [&] { write_png(path, window_.read_back()); });
+    attempt(scripted, [&] { write_image(path, window_.read_back()); });
   }
 
   PanelInputs panel_inputs() const {

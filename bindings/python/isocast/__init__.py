@@ -175,6 +175,11 @@ def render(volume, iso=None, size=(512, 512), view=None, azimuth=0.0, elevation=
             if isinstance(iso, (int, float, Surface)):
                 iso = [iso]
             surfaces = [_surface(s) for s in iso]
+    if not surfaces:  # the library's message names the CLI's --iso
+        raise InputError("render: no isosurface given (pass iso=VALUE, e.g. iso=[300])"
+                         if iso is not None else
+                         "render: no isosurface given, and the volume holds a single value to "
+                         "suggest none from (pass iso=VALUE)")
 
     width, height = size
     params = CameraParams(zoom=zoom, fov_deg=fov, orthographic=orthographic, width=int(width),

@@ -187,6 +187,27 @@ def test_bad_render_input(sphere):
         isocast.render(sphere, iso=["a", "b", "c"])
 
 
+def test_no_isosurface_names_the_python_argument(sphere):
+    # The library says "use --iso VALUE" to the CLI; Python's messages name iso= instead.
+    messages = []
+    with pytest.raises(isocast.InputError, match=r"iso=VALUE") as e:
+        isocast.render(sphere.volume, iso=[], size=(16, 16))
+    messages.append(str(e.value))
+    constant = isocast.Volume.from_numpy(np.full((8, 8, 8), 7, np.uint8))
+    with pytest.raises(isocast.InputError, match=r"single value.*iso=VALUE") as e:
+        isocast.render(constant, size=(16, 16))
+    messages.append(str(e.value))
+    params = isocast.CameraParams(width=16, height=16)
+    with pytest.raises(isocast.InputError, match=r"settings\.surfaces is empty") as e:
+        isocast.make_cpu_renderer().render(sphere.volume, params, isocast.RenderSettings())
+    messages.append(str(e.value))
+    adaptive = isocast.AdaptiveRenderer(isocast.make_cpu_renderer())
+    with pytest.raises(isocast.InputError, match=r"settings\.surfaces is empty") as e:
+        adaptive.settle(sphere.volume, params, isocast.RenderSettings(), 2)
+    messages.append(str(e.value))
+    assert not [m for m in messages if "--iso" in m], messages
+
+
 def test_stats_say_why_the_backend_was_chosen(sphere):
     params = isocast.CameraParams(width=16, height=16)
     settings = isocast.RenderSettings(surfaces=sphere.surfaces)

@@ -1,6 +1,8 @@
 // The part of zlib's API that src/io uses to inflate (file_util.cpp), for the web build: Debian
 // ships zlib's headers and native libraries only, and emscripten's zlib port downloads at build
-// time. Implemented by inflate_fflate.cpp over fflate, the page's JavaScript inflater.
+// time. Implemented by inflate_fflate.cpp over fflate, the page's JavaScript inflater. Named
+// apart from zlib's own zlib.h, which the native build includes, so that neither is taken for
+// the other.
 #pragma once
 
 #ifdef __cplusplus
