@@ -139,7 +139,9 @@ TEST(CliArguments, JpegByTheExtensionAndOtherExtensionsRefused) {
     const Image<Rgba8> want = read_png(p), got = read_jpeg(j);
     ASSERT_EQ(got.width, want.width) << j;
     ASSERT_EQ(got.height, want.height) << j;
-    // Quality 92: close colours (edges ring by a few levels); the PNG's opaque pixels only.
+    // Quality 92, 4:4:4: close colours; the edges ring by a few levels, most in the pixel
+    // classes' saturated one-pixel patches (mean 4.2 levels at 64x48, against under 2 for the
+    // render).
     double sum = 0;
     std::size_t far = 0, n = 0;
     for (std::size_t i = 0; i < want.pixels.size(); ++i) {
@@ -150,7 +152,7 @@ TEST(CliArguments, JpegByTheExtensionAndOtherExtensionsRefused) {
         ++n;
       }
     }
-    EXPECT_LT(sum / double(n), 2.0) << j;
+    EXPECT_LT(sum / double(n), 5.0) << j;
     EXPECT_LT(double(far) / double(n), 0.01) << j;
   }
   // Another extension is refused before anything is rendered, naming the formats there are.

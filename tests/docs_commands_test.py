@@ -25,8 +25,7 @@ import time
 
 import numpy as np
 
-SOURCE, BUILD, WORK = (pathlib.Path(p).resolve() for p in sys.argv[1:4])
-DATA = pathlib.Path(os.environ.get("ISOCAST_DATA_DIR", SOURCE / "data"))
+SOURCE = BUILD = WORK = DATA = None  # main() sets them (the module is imported by SCALED_ISOCAST)
 
 # README.md sections whose shell blocks run; the others, with why not.
 README_SECTIONS = {
@@ -53,6 +52,10 @@ NOT_RUN = [
      "the benchmark programs are built with -DISOCAST_BUILD_BENCHMARKS=ON (scripts/bench.sh), "
      "which CI's build (scripts/build.sh) leaves off"),
     (r"^isocast_tests ", "GoogleTest cases of the build, which ctest runs"),
+    (r"^isocast bench .*--backend gl",
+     "on llvmpipe the GL suite takes minutes even at 64x64 (a GL kernel variant compiles in "
+     "seconds there); ctest's GL tests (GlParity.*, GlCertify.*) and the GPU bundle's smoke run "
+     "(gpu_bundle.clean_env) run the same GL frames"),
     (r"^scripts/summarize_twopass\.py", "retired, as the text says"),
     (r"^scripts/gpu_bench\.sh|gpu-bundle/run\.sh", "runs on a GPU machine (the device tool)"),
     (r"^scripts/gpu_bundle\.sh", "ctest's gpu_bundle.clean_env makes and runs the bundle"),
@@ -70,13 +73,24 @@ NAMES = [
      "an option named in the text, without the file it reads"),
 ]
 
-# docs/benchmarks.md's runs, scaled down to this check's time (README's run as written).
-SCALE = [
-    (r"--frames (\d+)", lambda m: f"--frames {min(int(m.group(1)), 3)}"),
-    (r"--size (\d+|W)(x(\d+|W))?\b",  # WxW: the text's placeholder for the sizes it lists
-     lambda m: m.group(0) if all(s.isdigit() and int(s) <= 256 for s in
-                                 (m.group(1), m.group(3) or m.group(1))) else "--size 256x256"),
-]
+# docs/benchmarks.md's runs, scaled down to this check's time (README's run as written): each
+# option's value, in its commands and in the scripts it runs (through ISOCAST_BIN, which
+# scripts/time_bench.sh takes, set to SCALED_ISOCAST).
+SCALE = {
+    "--frames": lambda v: str(min(int(v), 3)),
+    # WxW: the text's placeholder for the sizes it lists.
+    "--size": lambda v: v if all(s.isdigit() and int(s) <= 256 for s in v.split("x"))
+    else "256x256",
+    "--builtin-size": lambda v: str(min(int(v), 64)),
+}
+SCALED_ISOCAST = """#!/usr/bin/python3
+# The built isocast with its arguments scaled down as tests/docs_commands_test.py's SCALE says.
+import importlib.util, os, sys
+spec = importlib.util.spec_from_file_location("docs", {test!r})
+docs = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(docs)
+os.execv({bin!r}, [{bin!r}] + docs.scale_args(sys.argv[1:]))
+"""
 # A manifest of `isocast bench` (its default, bench/manifests/quick.json, when none is given) is
 # run as a copy at 64x64, n 1 and 5, one repetition, its first model alone (the one its scaling
 # study uses), and the VTK peers off (ctest's peer.vtk_render runs the peer).
@@ -187,9 +201,16 @@ def small_manifest(path):
     return str(out.relative_to(WORK))
 
 
+def scale_args(args):
+    args = list(args)
+    for i in range(len(args) - 1):
+        if args[i] in SCALE:
+            args[i + 1] = SCALE[args[i]](args[i + 1])
+    return args
+
+
 def scale(command):
-    for pattern, replace in SCALE:
-        command = re.sub(pattern, replace, command)
+    command = " ".join(scale_args(command.split(" ")))
     if re.match(r"isocast bench( |$)", command):
         if "--manifest" not in command:  # its default, said out loud, then scaled
             command += " --manifest bench/manifests/quick.json"
@@ -235,6 +256,10 @@ def lay_out():
     shutil.rmtree(WORK, ignore_errors=True)
     (WORK / "bin").mkdir(parents=True)
     (WORK / "bin" / "isocast").symlink_to(BUILD / "bin" / "isocast")
+    scaled = WORK / "bin" / "isocast-scaled"
+    scaled.write_text(SCALED_ISOCAST.format(test=str(pathlib.Path(__file__).resolve()),
+                                            bin=str(BUILD / "bin" / "isocast")))
+    scaled.chmod(0o755)
     (WORK / "build").symlink_to(BUILD)
     (WORK / "data").symlink_to(DATA)
     for d in ("scripts", "bench"):
@@ -244,13 +269,13 @@ def lay_out():
         (WORK / "docs" / f.name).symlink_to(f)
 
 
-ENV = dict(os.environ, PATH=f"{WORK / 'bin'}:{os.environ.get('PATH', '/usr/bin:/bin')}",
-           MPLBACKEND="Agg")
 results = []  # (command, status, seconds, output)
 
 
-def run(command, label=None, python_source=None):
+def run(command, label=None, python_source=None, env=None):
     start = time.monotonic()
+    ENV = dict(os.environ, PATH=f"{WORK / 'bin'}:{os.environ.get('PATH', '/usr/bin:/bin')}",
+               MPLBACKEND="Agg", **(env or {}))
     try:
         if python_source is None:
             p = subprocess.run(["bash", "-c", command], cwd=WORK, env=ENV, text=True,
@@ -274,6 +299,9 @@ def not_run(command, rules=NOT_RUN):
 
 
 def main():
+    global SOURCE, BUILD, WORK, DATA
+    SOURCE, BUILD, WORK = (pathlib.Path(p).resolve() for p in sys.argv[1:4])
+    DATA = pathlib.Path(os.environ.get("ISOCAST_DATA_DIR", SOURCE / "data"))
     if not (DATA / "ct" / "cranium.nrrd").exists():
         print(f"docs_commands_test: skipped: no sample data in {DATA} (scripts/fetch_data.sh)")
         return 77
@@ -287,7 +315,7 @@ def main():
     no_python = (None if list((BUILD / "python" / "isocast").glob("_isocast*.so")) else
                  "this build has no Python module (ISOCAST_BUILD_PYTHON=OFF)")
 
-    def attempt(command, label=None, names=False):
+    def attempt(command, label=None, names=False, env=None):
         command = re.sub(r" \.\.\.$", "", command)  # a trailing `...`: the options left out
         why = ((names and not_run(command, NAMES)) or not_run(command) or
                (no_gl if "--backend gl" in command else None) or
@@ -298,7 +326,7 @@ def main():
         for pattern, make in INPUTS:
             if re.search(pattern, command):
                 make(command)
-        run(command, label)
+        run(command, label, env=env)
 
     print("README.md, as written:")
     for c in shell:
@@ -315,7 +343,8 @@ def main():
             attempt(c, names=True)
             continue
         small = scale(c)
-        attempt(small, c if small == c else f"{c}  ->  {small}")
+        attempt(small, c if small == c else f"{c}  ->  {small}",
+                env={"ISOCAST_BIN": str(WORK / "bin" / "isocast-scaled")})
 
     print("\nnot run here:")
     for c, why in skipped:

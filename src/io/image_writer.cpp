@@ -84,6 +84,9 @@ void write_jpeg(const std::string& path, const Image<Rgba8>& image, int quality)
   c.in_color_space = JCS_RGB;
   jpeg_set_defaults(&c);
   jpeg_set_quality(&c, std::clamp(quality, 1, 100), TRUE);
+  // 4:4:4, no chroma subsampling: the pixel classes' and the difference image's one-pixel edges
+  // of saturated colour keep their colour.
+  c.comp_info[0].h_samp_factor = c.comp_info[0].v_samp_factor = 1;
   jpeg_start_compress(&c, TRUE);
   for (int y = 0; y < image.height; ++y) {
     const Rgba8* p = &image.pixels[std::size_t(y) * std::size_t(image.width)];
