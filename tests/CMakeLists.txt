@@ -43,7 +43,7 @@ endif()
 # The documented commands (README.md, docs/python_example.py, docs/benchmarks.md), read from the
 # documents and run on the fetched data as a user would; skipped (77) without data/. Not in a
 # sanitizer build (scripts/test_sanitizers.sh): minutes of renders there, and no Python module.
-if(EXISTS /usr/bin/python3 AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+if(EXISTS /usr/bin/python3 AND NOT ISOCAST_SANITIZE)
   add_test(NAME docs.commands
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_commands_test.py ${PROJECT_SOURCE_DIR}
       ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/docs_commands)
