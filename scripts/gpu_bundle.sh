@@ -57,7 +57,8 @@ if [[ -n $build_dir ]]; then
   [[ $(cache_get CMAKE_BUILD_TYPE) == Release ]] ||
     die "$build_dir is a '$(cache_get CMAKE_BUILD_TYPE)' build, not Release: the benchmark needs Release"
   [[ $(cache_get ISOCAST_WITH_GL) == ON ]] || die "$build_dir was configured with ISOCAST_WITH_GL=OFF"
-  [[ $(cache_get CMAKE_CXX_FLAGS) != *-fsanitize* ]] || die "$build_dir is a sanitizer build"
+  [[ -z $(cache_get ISOCAST_SANITIZE) && $(cache_get CMAKE_CXX_FLAGS) != *-fsanitize* ]] ||
+    die "$build_dir is a sanitizer build"
   [[ -x $build_dir/bin/isocast ]] || die "$build_dir/bin/isocast is missing: build it first"
   for opt in ISOCAST_WITH_VIEWER ISOCAST_BUILD_PYTHON; do
     [[ $(cache_get $opt) != ON ]] ||

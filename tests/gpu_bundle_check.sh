@@ -27,7 +27,8 @@ fail() { echo "gpu_bundle_check: FAILED: $*" >&2; exit 1; }
 cache_get() { sed -n "s/^$1:[A-Z]*=//p" "$build/CMakeCache.txt" | head -1; }
 [[ $(cache_get ISOCAST_WITH_GL) == ON ]] || skip "the GL backend is not built (ISOCAST_WITH_GL=OFF)"
 [[ $(cache_get CMAKE_BUILD_TYPE) == Release ]] || skip "a $(cache_get CMAKE_BUILD_TYPE) build; the bundle is made from Release"
-[[ $(cache_get CMAKE_CXX_FLAGS) != *-fsanitize* ]] || skip "a sanitizer build is not bundled"
+[[ -z $(cache_get ISOCAST_SANITIZE) && $(cache_get CMAKE_CXX_FLAGS) != *-fsanitize* ]] ||
+  skip "a sanitizer build is not bundled"
 
 rm -rf "$work"
 mkdir -p "$work"
