@@ -17,7 +17,8 @@ pkgs=(
   python3-nibabel                                      # docs/python_example.py
   python3-matplotlib                                   # scripts/plot_sequence.py
   libglfw3-dev libimgui-dev                            # the viewer (`isocast view`)
-  xvfb xauth                                           # the viewer's test (xvfb-run)
+  xvfb xauth                                           # the viewer's test, the VTK peer (xvfb-run)
+  python3-vtk9                                         # the bench's VTK peers (scripts/vtk_peer.py)
   libopenmpi-dev openmpi-bin                           # isocast render --distributed (MPI)
   emscripten chromium                                  # the web build and its browser tests
 )

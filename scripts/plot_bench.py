@@ -149,6 +149,9 @@ def scaling(rows, out):
                 label=f'two-pass n={first["n"]} ms')
         ax.plot(x, rel("twopass_reads"), marker="x", linestyle="--", color="tab:orange",
                 label="two-pass samples")
+        if axis == "volume" and float(first["pyramid_ms"]) > 0:  # built once per volume
+            ax.plot(x, rel("pyramid_ms"), marker="s", color="tab:green",
+                    label="min-max pyramid build ms")
         ax.plot(x, rel("covered_pixels"), linestyle=":", color="black", label="covered pixels")
         ax.set_xscale("log")
         ax.set_yscale("log")

@@ -13,10 +13,17 @@ Blinn-Phong weights (ambient 0.15, diffuse 0.75, specular 0.3, power 40); backgr
 
 What is timed: each frame is renderWindow.Render() followed by WaitForCompletion() (glFinish),
 after --warmup untimed frames (shader compilation, texture and mesh upload). Under Xvfb the
-frame includes the swap (a copy into the virtual screen). In contour mode frame_ms draws a mesh
-already on the GPU; extract_ms is flying edges re-run every frame on the same isovalue(s) (the
-filter is marked modified), and upload_frame_ms the frame after each extraction, which uploads
-the new mesh: a new isovalue every frame costs extract_ms + upload_frame_ms.
+frame includes the swap (a copy into the virtual screen). frame_ms is a frame at a fixed
+isovalue (contour: a mesh already on the GPU). new_iso_ms is a frame with a new isovalue, as
+interaction costs: the isovalue(s) alternate between V + --iso-step and V from one frame to the
+next. Raycast: the frame with the new value. Contour: flying edges again (extract_ms) and the
+frame that uploads and draws the new mesh (upload_frame_ms); new_iso_ms is their sum.
+
+Depth (--depth): the distance in mm from the camera to the surface along each pixel's ray
+(perspective: from the eye; parallel: from the view plane), float32, row 0 at the top as in the
+PNG, NaN where the ray misses. From the z-buffer (contour: the window's; raycast: the mapper's
+depth image in render-to-image mode, one more frame after the timed ones), unprojected through
+the camera's projection at each pixel's centre. Image-frame mm are world mm (D is orthonormal).
 
 VTK's isosurface mode with several isovalues: each sample finds the bracket of the ascending
 isovalues its value falls in; where the bracket changes from one sample to the next, one surface
@@ -105,8 +112,11 @@ def parse_args(argv):
     p.add_argument("--size", required=True, type=image_size, help="WxH")
     p.add_argument("--frames", required=True, type=count(1), help="timed frames")
     p.add_argument("--warmup", required=True, type=count(0), help="untimed frames before them")
+    p.add_argument("--iso-step", type=float,
+                   help="the new isovalue's offset (default: 0.1%% of the value range)")
     p.add_argument("--png", required=True)
     p.add_argument("--json", required=True)
+    p.add_argument("--depth", help="also write the depth along each ray here (float32)")
     args = p.parse_args(argv)
     if args.view_angle is not None and not 0 < args.view_angle < 180:
         p.error(f"--view-angle must be within (0, 180), got {args.view_angle}")
@@ -114,6 +124,8 @@ def parse_args(argv):
         p.error(f"--parallel-scale must be positive, got {args.parallel_scale}")
     if np.allclose(args.eye, args.focal):
         p.error("--eye and --focal must differ")
+    if args.iso_step is not None and not (np.isfinite(args.iso_step) and args.iso_step > 0):
+        p.error(f"--iso-step must be positive, got {args.iso_step}")
     return args
 
 
@@ -288,11 +300,31 @@ def time_frames(window, frames, warmup):
     return times
 
 
-def time_extraction(window, surfaces, frames):
-    """Flying edges re-run every frame, and the frame that uploads each new mesh."""
+def iso_values(args, step, frame):
+    """The isovalues of new-isovalue frame `frame`: V + step and V in turn, V on the last."""
+    shift = step if frame % 2 == 0 else 0.0
+    return [v + shift for v in args.isovalue]
+
+
+def time_new_raycast(window, prop, args, step, frames):
+    """A new isovalue every frame: the frame that draws it."""
+    times = []
+    for f in range(max(2, frames + frames % 2)):  # even: ends on V, the image's value
+        for i, v in enumerate(sorted(iso_values(args, step, f))):
+            prop.GetIsoSurfaceValues().SetValue(i, v)
+        t0 = time.perf_counter()
+        window.Render()
+        window.WaitForCompletion()
+        times.append(1e3 * (time.perf_counter() - t0))
+    return times
+
+
+def time_new_contour(window, surfaces, args, step, frames):
+    """A new isovalue every frame: flying edges on it, then the frame that uploads its mesh."""
     extract, upload = [], []
-    for _ in range(frames):
-        surfaces.Modified()
+    for f in range(max(2, frames + frames % 2)):
+        for i, v in enumerate(iso_values(args, step, f)):
+            surfaces.SetValue(i, v)
         t0 = time.perf_counter()
         surfaces.Update()
         t1 = time.perf_counter()
@@ -302,6 +334,50 @@ def time_extraction(window, surfaces, frames):
         extract.append(1e3 * (t1 - t0))
         upload.append(1e3 * (t2 - t1))
     return extract, upload
+
+
+def ray_distance(renderer, args, zbuffer):
+    """Window depth (rows bottom-up, 1 where nothing was drawn) to mm along each pixel's ray,
+    rows top-down, NaN where nothing was drawn."""
+    w, h = args.size
+    camera = renderer.GetActiveCamera()
+    m = camera.GetCompositeProjectionTransformMatrix(w / h, -1, 1)  # world -> NDC, z in [-1, 1]
+    to_world = np.linalg.inv(np.array([[m.GetElement(i, j) for j in range(4)] for i in range(4)]))
+    z = np.asarray(zbuffer, dtype=np.float64).reshape(h, w)[::-1]
+    y, x = np.mgrid[0:h, 0:w]
+    ndc = np.stack([2 * (x + 0.5) / w - 1, 1 - 2 * (y + 0.5) / h, 2 * z - 1, np.ones_like(z)])
+    p = np.tensordot(to_world, ndc.reshape(4, -1), axes=1)
+    p = (p[:3] / p[3]).T
+    eye = np.array(camera.GetPosition())
+    if args.parallel_scale is not None:
+        forward = np.array(camera.GetDirectionOfProjection())
+        d = (p - eye) @ forward
+    else:
+        d = np.linalg.norm(p - eye, axis=1)
+    d = d.reshape(h, w).astype(np.float32)
+    d[z >= 1.0] = np.nan
+    return d
+
+
+def window_depth(vtk, window, renderer, args):
+    from vtkmodules.util import numpy_support
+
+    w, h = args.size
+    z = vtk.vtkFloatArray()
+    window.GetZbufferData(0, 0, w - 1, h - 1, z)
+    return ray_distance(renderer, args, numpy_support.vtk_to_numpy(z))
+
+
+def raycast_depth(vtk, window, renderer, mapper, args):
+    """One more frame into the mapper's own buffers, whose depth image holds the surface's."""
+    from vtkmodules.util import numpy_support
+
+    mapper.RenderToImageOn()
+    window.Render()
+    image = vtk.vtkImageData()
+    mapper.GetDepthImage(image)
+    mapper.RenderToImageOff()
+    return ray_distance(renderer, args, numpy_support.vtk_to_numpy(image.GetPointData().GetScalars()))
 
 
 def save_image(vtk, window, path):
@@ -348,6 +424,9 @@ def run(args):
     image = make_image_data(vtk, args, load_raw(args))
     result = {"available": True, "mode": args.mode, "vtk_version": vtkVersion.GetVTKVersion(),
               "smp_backend": vtkSMPTools.GetBackend()}
+    low, high = image.GetScalarRange()
+    step = args.iso_step if args.iso_step is not None else 1e-3 * max(high - low, 1e-30)
+    result["iso_step"] = step
     if args.mode == "raycast":
         mapper, volume = add_raycast_volume(vtk, renderer, image, args)
         set_camera(renderer, args)
@@ -368,12 +447,23 @@ def run(args):
     result.update(frame_ms=frame_ms, min_ms=min(frame_ms), median_ms=statistics.median(frame_ms),
                   timing="Render() + WaitForCompletion() (glFinish), after warm-up")
     if args.mode == "contour":
-        extract_ms, upload_ms = time_extraction(window, surfaces, args.frames)
+        extract_ms, upload_ms = time_new_contour(window, surfaces, args, step, args.frames)
+        new_ms = [a + b for a, b in zip(extract_ms, upload_ms)]
         result.update(extract_ms=statistics.median(extract_ms), extract_min_ms=min(extract_ms),
-                      extract_ms_all=extract_ms,
-                      extract_timing="flying edges re-run every frame on the same isovalue(s)",
-                      upload_frame_ms=statistics.median(upload_ms))
+                      extract_ms_all=extract_ms, upload_frame_ms=statistics.median(upload_ms))
+    else:
+        new_ms = time_new_raycast(window, volume.GetProperty(), args, step, args.frames)
+    result.update(new_iso_ms_all=new_ms, new_iso_ms=statistics.median(new_ms),
+                  new_iso_min_ms=min(new_ms),
+                  new_iso_timing=f"isovalue(s) alternating V + {step:g} and V every frame")
+    if args.depth and args.mode == "contour":  # before the grab, which may draw again
+        depth = window_depth(vtk, window, renderer, args)
     hit_pixels = save_image(vtk, window, args.png)
+    if args.depth:
+        if args.mode == "raycast":
+            depth = raycast_depth(vtk, window, renderer, mapper, args)
+        depth.tofile(args.depth)
+        result.update(depth_file=args.depth, depth_hit_pixels=int(np.count_nonzero(~np.isnan(depth))))
     result.update(hit_pixels=hit_pixels, blank=hit_pixels == 0, color=[SURFACE_GREY] * 3,
                   shading=SHADING)
     write_json(args.json, result)

@@ -193,6 +193,9 @@ TEST(CliBench, TinySuiteOutputsAgree) {
     if (row.at("method") == "auto") {
       EXPECT_GE(num(row, "n"), 0);  // 0: the controller took the skipping baseline
       EXPECT_FALSE(row.at("auto_history").empty());
+      EXPECT_TRUE(row.at("chosen_method") == "baseline" || row.at("chosen_method") == "twopass");
+    } else if (row.at("method") != "paper" && row.at("method") != "sampled auto") {
+      EXPECT_EQ(row.at("chosen_method"), "") << row.at("method");
     }
   }
   // JSON: the same rows and numbers.
@@ -228,6 +231,58 @@ TEST(CliBench, TinySuiteOutputsAgree) {
   EXPECT_TRUE(fs::exists(fs::path(page).parent_path() / "images/results/tiny_sheet_torus.png"));
 }
 
+// The auto row measures what the controller settled on. Where it took the skipping baseline
+// (the sphere filling a 24x24 image: the beams and T's rays cost more than the culling saves)
+// the row says so and its counts are the skipping baseline row's; at 128x128 it takes two-pass,
+// and the row's n is the last of its history.
+TEST(CliBench, AutoRowMeasuresWhatTheControllerChose) {
+  const std::string m = write_file("auto_choice.json", R"({
+  "name": "auto choice",
+  "sizes": ["24x24", "128x128"],
+  "n": [3],
+  "reps": 1,
+  "views": [{"view": "anterior"}],
+  "models": [{"name": "sphere", "file": "builtin:sphere", "builtin_size": 48,
+              "surfaces": [{"value": 0}], "zoom": 2.5}],
+  "sheet": {"n": []}
+})");
+  const std::string out = test::temp_path("auto_choice_out");
+  const test::CliResult r =
+      test::run_cli("bench --backend cpu --no-plots --no-peers --manifest " + m + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = read_csv(out + "/results.csv");
+  std::map<std::string, std::map<std::string, std::string>> skipping;  // by size
+  for (const auto& row : rows)
+    if (row.at("method") == "skipping") skipping[row.at("width") + "x" + row.at("height")] = row;
+  int baseline_rows = 0, twopass_rows = 0;
+  for (const auto& row : rows) {
+    if (row.at("method") != "auto") continue;
+    const std::string size = row.at("width") + "x" + row.at("height");
+    const std::string last = row.at("auto_history").substr(row.at("auto_history").rfind(' ') + 1);
+    if (row.at("chosen_method") == "baseline") {
+      ++baseline_rows;
+      EXPECT_EQ(row.at("n"), "0") << size;
+      EXPECT_EQ(last, "0") << size << ": history " << row.at("auto_history");
+      for (const char* key : {"voxel_reads", "samples", "cell_tests", "reads_pass2"})
+        EXPECT_EQ(row.at(key), skipping.at(size).at(key)) << size << " " << key;
+    } else {
+      ++twopass_rows;
+      EXPECT_EQ(row.at("chosen_method"), "twopass") << size;
+      EXPECT_EQ(row.at("n"), last) << size << ": history " << row.at("auto_history");
+      EXPECT_NE(row.at("voxel_reads"), skipping.at(size).at("voxel_reads")) << size;
+    }
+  }
+  EXPECT_EQ(baseline_rows, 1) << "the controller took the baseline at 24x24 only";
+  EXPECT_EQ(twopass_rows, 1);
+  const nlohmann::json j = nlohmann::json::parse(slurp(out + "/results.json"));
+  for (const auto& row : j["rows"])
+    if (row["method"] == "auto") {
+      EXPECT_TRUE(row.contains("chosen_method"));
+    }
+  // The per-model table says "baseline" for the adaptive n where it took the baseline.
+  EXPECT_NE(slurp(out + "/table1.md").find(" | baseline | "), std::string::npos);
+}
+
 TEST(CliBench, PeersAreSkippedOrCompared) {
   const std::string m = write_file("peers.json", tiny_manifest(R"(,
   "peers": {"enabled": true, "modes": ["raycast"], "frames": 1, "warmup": 0})"));
@@ -256,45 +311,118 @@ exit 3
   peers = read_csv(out + "/peers.csv");
   ASSERT_EQ(peers.size(), 2u);
   EXPECT_EQ(peers[1].at("reason"), "no VTK in this test");
+  EXPECT_EQ(peers[1].at("ours_ms"), "0");  // nothing to set ours beside
 
-  // A peer that answers with an empty (black) image: every pixel we hit is a mismatch.
-  Image<Rgba8> black(48, 48, Rgba8{0, 0, 0, 255});
-  const std::string black_png = test::temp_path("black.png");
-  write_png(black_png, black);
+  // A peer that answers with an image of its own; `depth`, when given, is copied as its depth
+  // (float32, NaN where it misses), which then decides its hits over the colour.
   const std::string args = test::temp_path("peer_args.txt");
-  const std::string fake = write_file("fake_peer.sh", R"(
+  auto fake_peer = [&](const std::string& name, const Image<Rgba8>& image,
+                       const std::vector<float>& depth) {
+    const std::string png = test::temp_path(name + ".png"), raw = test::temp_path(name + ".depth");
+    write_png(png, image);
+    std::ofstream(raw, std::ios::binary)
+        .write(reinterpret_cast<const char*>(depth.data()),
+               std::streamsize(depth.size() * sizeof(float)));
+    return write_file(name + ".sh", R"(
 echo "$@" >> )" + args + R"(
 for a in "$@"; do
-  case "$a" in --json=*) json=${a#--json=} ;; --png=*) png=${a#--png=} ;; esac
+  case "$a" in
+    --json=*) json=${a#--json=} ;; --png=*) png=${a#--png=} ;; --depth=*) depth=${a#--depth=} ;;
+  esac
 done
-cp )" + black_png + R"( "$png"
+cp )" + png + R"( "$png"
+)" + (depth.empty() ? "" : "cp " + raw + " \"$depth\"\n") +
+                                        R"(
 echo '{"available": true, "vtk_version": "fake", "renderer": "none", "frame_ms": [5],
-  "min_ms": 5, "median_ms": 5}' > "$json"
+  "min_ms": 5, "median_ms": 5, "new_iso_min_ms": 7}' > "$json"
 )");
+  };
+  auto baseline_of = [](const std::vector<std::map<std::string, std::string>>& rows,
+                        const std::string& model) {
+    for (const auto& row : rows)
+      if (row.at("model") == model && row.at("view") == "anterior" &&
+          row.at("method") == "baseline")
+        return row;
+    ADD_FAILURE() << "no baseline row of " << model;
+    return std::map<std::string, std::string>{};
+  };
+
+  // An empty (black) image, no depth: every pixel we hit is a mismatch.
   fs::remove(args);
-  r = test::run_cli(common + " --python /bin/sh --vtk-peer " + fake);
+  r = test::run_cli(common + " --python /bin/sh --vtk-peer " +
+                    fake_peer("black_peer", Image<Rgba8>(48, 48, Rgba8{0, 0, 0, 255}), {}));
   ASSERT_EQ(r.status, 0) << r.err;
   peers = read_csv(out + "/peers.csv");
-  const auto rows = read_csv(out + "/results.csv");
+  auto rows = read_csv(out + "/results.csv");
   ASSERT_EQ(peers.size(), 2u);
   for (const auto& p : peers) {
+    const auto b = baseline_of(rows, p.at("model"));
     EXPECT_EQ(p.at("available"), "1");
     EXPECT_EQ(p.at("min_ms"), "5");
-    for (const auto& row : rows)
-      if (row.at("model") == p.at("model") && row.at("view") == "anterior" &&
-          row.at("method") == "baseline") {
-        EXPECT_NEAR(std::stod(p.at("mismatch_share")), std::stod(row.at("hit_pixels")) / (48 * 48),
-                    1e-9);
-        EXPECT_EQ(p.at("ours_baseline_ms"), row.at("min_ms"));
-      }
+    EXPECT_EQ(p.at("new_iso_ms"), "7");
+    EXPECT_NEAR(std::stod(p.at("mismatch_share")), std::stod(b.at("hit_pixels")) / (48 * 48), 1e-9);
+    EXPECT_EQ(p.at("hit_miss"), b.at("hit_pixels"));
+    EXPECT_EQ(p.at("both_hit"), "0");
+    EXPECT_EQ(p.at("depth_median_vox"), "-1");
+    // Ours: the default (auto) on GL where there is GL, at what it settled on, timed.
+    EXPECT_TRUE(p.at("ours_backend") == "gl" || p.at("ours_backend") == "cpu");
+    EXPECT_TRUE(p.at("ours_method") == "baseline" ||
+                p.at("ours_method").rfind("twopass n=", 0) == 0)
+        << p.at("ours_method");
+    EXPECT_GT(std::stod(p.at("ours_ms")), 0);
+    EXPECT_GT(std::stod(p.at("ours_new_iso_ms")), 0);
+  }
+
+  // A white image whose depth says every ray hits at 0 mm: the depth decides (every pixel we
+  // miss is a mismatch), and where both hit the error is our depth (the torus and shells sit
+  // tens of voxels from the eye, at unit spacing).
+  const std::vector<float> zero(48 * 48, 0.0f);
+  r = test::run_cli(common + " --python /bin/sh --vtk-peer " +
+                    fake_peer("white_peer", Image<Rgba8>(48, 48, Rgba8{255, 255, 255, 255}), zero));
+  ASSERT_EQ(r.status, 0) << r.err;
+  peers = read_csv(out + "/peers.csv");
+  rows = read_csv(out + "/results.csv");
+  ASSERT_EQ(peers.size(), 2u);
+  for (const auto& p : peers) {
+    const auto b = baseline_of(rows, p.at("model"));
+    EXPECT_EQ(std::stoul(p.at("hit_miss")), 48 * 48 - std::stoul(b.at("hit_pixels")));
+    EXPECT_EQ(p.at("both_hit"), b.at("hit_pixels"));
+    EXPECT_GT(std::stod(p.at("depth_median_vox")), 10);
+    EXPECT_GE(std::stod(p.at("depth_p95_vox")), std::stod(p.at("depth_median_vox")));
   }
   // The peer got the volume and the camera in VTK's frame: 40^3 float32, unit spacing, the
   // 30 degree view angle, both isovalues of the shells.
   const std::string a = slurp(args);
-  for (const char* s :
-       {"--mode=raycast", "--dims=40,40,40", "--type=float32", "--spacing=1,1,1", "--view-angle=30",
-        "--size=48x48", "--isovalue=14 --isovalue=7", "--focal=19.5,19.5,19.5", "--up=0,0,1"})
+  for (const char* s : {"--mode=raycast", "--dims=40,40,40", "--type=float32", "--spacing=1,1,1",
+                        "--view-angle=30", "--size=48x48", "--isovalue=14 --isovalue=7",
+                        "--focal=19.5,19.5,19.5", "--up=0,0,1", "--iso-step=", "--depth="})
     EXPECT_NE(a.find(s), std::string::npos) << s << " in " << a;
+}
+
+// The real peer (Debian's python3-vtk9, scripts/install_deps.sh) where it runs: VTK's images
+// of the torus agree with our exact one but for a rim of pixels, and its depth within a voxel.
+TEST(CliBench, VtkPeerAgreesWithOurImage) {
+  if (std::system("/usr/bin/python3 -c 'import vtkmodules.vtkRenderingVolumeOpenGL2' 2>/dev/null"))
+    GTEST_SKIP() << "VTK cannot be imported by /usr/bin/python3";
+  const std::string m = write_file("vtk.json", tiny_manifest(R"(,
+  "peers": {"enabled": true, "modes": ["raycast", "contour"], "frames": 1, "warmup": 0})"));
+  const std::string out = test::temp_path("vtk_out");
+  const test::CliResult r =
+      test::run_cli("bench --backend cpu --no-plots --no-scaling --only torus --manifest " + m +
+                    " --out " + out + " --vtk-peer " + ISOCAST_SOURCE_DIR + "/scripts/vtk_peer.py");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto peers = read_csv(out + "/peers.csv");
+  ASSERT_EQ(peers.size(), 2u);
+  for (const auto& p : peers) {
+    if (p.at("available") != "1" && p.at("reason").find("display") != std::string::npos)
+      GTEST_SKIP() << p.at("reason");
+    ASSERT_EQ(p.at("available"), "1") << p.at("mode") << ": " << p.at("reason");
+    EXPECT_GT(std::stod(p.at("min_ms")), 0);
+    EXPECT_GT(std::stod(p.at("new_iso_ms")), 0);
+    EXPECT_LT(std::stod(p.at("mismatch_share")), 0.03) << p.at("mode");
+    EXPECT_GT(std::stoul(p.at("both_hit")), 80u) << p.at("mode");  // the torus: ~116 px
+    EXPECT_LT(std::stod(p.at("depth_median_vox")), 1.0) << p.at("mode");
+  }
 }
 
 }  // namespace

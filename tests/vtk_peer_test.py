@@ -2,8 +2,10 @@
 """ctest driver for scripts/vtk_peer.py, the VTK peer of the benchmark suite.
 
   vtk_peer_test.py bad-args SCRIPT WORKDIR   exit 2 on bad arguments and raw files (no VTK needed)
-  vtk_peer_test.py render SCRIPT WORKDIR     both modes on a synthetic sphere; exit 77 (skipped)
-                                             when VTK, or a display for it, is not available
+  vtk_peer_test.py render SCRIPT WORKDIR     both modes on a synthetic sphere: image, timings and
+                                             depth; exit 77 (skipped) when VTK, or a display for
+                                             it, is not available (scripts/install_deps.sh
+                                             installs both)
 """
 import importlib
 import json
@@ -47,7 +49,8 @@ def peer_args(raw, workdir, mode, size=f"{SIZE}x{SIZE}"):
             "--focal", fmt(CENTRE), "--up", "0,1,0", "--view-angle", str(VIEW_ANGLE),
             "--size", size, "--frames", "3", "--warmup", "1",
             "--png", os.path.join(workdir, f"{mode}.png"),
-            "--json", os.path.join(workdir, f"{mode}.json")]
+            "--json", os.path.join(workdir, f"{mode}.json"),
+            "--depth", os.path.join(workdir, f"{mode}.depth")]
 
 
 def run_peer(script, args):
@@ -77,6 +80,7 @@ def bad_args(script, workdir):
     expect_bad(script, good + ["--parallel-scale", "10"], "not allowed with argument")
     expect_bad(script, good[:1] + ["mesh"] + good[2:], "invalid choice: 'mesh'")
     expect_bad(script, [a.replace("40,32,16", "40,0,16") for a in good], "positive values")
+    expect_bad(script, good + ["--iso-step=-1"], "--iso-step must be positive")
     return 0
 
 
@@ -125,8 +129,23 @@ def render(script, workdir):
               f"{mode}: blank {result['blank']}, {result['hit_pixels']} hit pixels, PNG {hits}")
         check(abs(hits - disc_pixels) < 0.05 * disc_pixels,
               f"{mode}: {hits} hit pixels, the sphere's disc is {disc_pixels:.0f}")
-        print(f"{mode}: {hits} hit pixels (disc {disc_pixels:.0f}), median "
-              f"{result['median_ms']:.1f} ms on {result['renderer']}")
+        check(len(result["new_iso_ms_all"]) == 4 and result["new_iso_ms"] > 0,
+              f"{mode}: new_iso_ms {result['new_iso_ms_all']}")
+        # Depth along the ray: hit where the PNG is, and at the centre pixel the sphere's front,
+        # EYE_DISTANCE - RADIUS away. The mesh interpolates the crossing; the ray cast stops
+        # at a sample 0.5 mm apart without refining it, and its depth image lies about 1 mm
+        # behind (VTK 9.1 on llvmpipe).
+        depth = np.fromfile(os.path.join(workdir, f"{mode}.depth"), dtype=np.float32)
+        check(depth.size == SIZE * SIZE, f"{mode}: depth has {depth.size} values")
+        check(result["depth_hit_pixels"] == hits == np.count_nonzero(~np.isnan(depth)),
+              f"{mode}: depth hits {result['depth_hit_pixels']}, PNG {hits}")
+        centre = float(depth.reshape(SIZE, SIZE)[SIZE // 2, SIZE // 2])
+        tolerance = 1.5 if mode == "raycast" else 0.25
+        check(abs(centre - (EYE_DISTANCE - RADIUS)) < tolerance,
+              f"{mode}: centre depth {centre:.3f} mm, the sphere is {EYE_DISTANCE - RADIUS} away")
+        print(f"{mode}: {hits} hit pixels (disc {disc_pixels:.0f}), centre depth {centre:.2f} mm, "
+              f"median {result['median_ms']:.1f} ms, new isovalue {result['new_iso_ms']:.1f} ms "
+              f"on {result['renderer']}")
     return 0
 
 

@@ -33,7 +33,8 @@ constexpr PixelClass kClasses[] = {PixelClass::Traced, PixelClass::Culled, Pixel
 std::string rows_csv(const Results& r) {
   std::ostringstream o;
   o.precision(10);
-  o << "model,paper,backend,renderer,view,width,height,method,n,auto_history,reps,min_ms,"
+  o << "model,paper,backend,renderer,view,width,height,method,chosen_method,n,auto_history,reps,"
+       "min_ms,"
        "median_ms,pass1_ms,pass2_ms,intersect,samples,samples_pass1,samples_pass2,samples_shading,"
        "reads,reads_pass1,reads_pass2,cell_tests,voxel_reads";
   for (PixelClass c : kClasses) o << ",pixels_" << pixel_class_name(c);
@@ -46,12 +47,12 @@ std::string rows_csv(const Results& r) {
     const Fidelity& f = x.fidelity;
     o << csv_text(x.model) << "," << csv_text(x.paper) << "," << x.backend << ","
       << csv_text(x.renderer) << "," << csv_text(x.view) << "," << x.width << "," << x.height << ","
-      << x.method << "," << x.n << "," << history_text(x.auto_history) << "," << x.time.ms.size()
-      << "," << x.time.min_ms << "," << x.time.median_ms << "," << s.pass1.time_ms << ","
-      << s.pass2.time_ms << "," << intersect_name(s.intersect) << "," << s.samples() << ","
-      << s.pass1.samples << "," << s.pass2.samples << "," << s.samples_shading << "," << s.reads()
-      << "," << s.pass1.reads << "," << s.pass2.reads << "," << s.cell_tests() << ","
-      << s.voxel_reads();
+      << x.method << "," << x.chosen << "," << x.n << "," << history_text(x.auto_history) << ","
+      << x.time.ms.size() << "," << x.time.min_ms << "," << x.time.median_ms << ","
+      << s.pass1.time_ms << "," << s.pass2.time_ms << "," << intersect_name(s.intersect) << ","
+      << s.samples() << "," << s.pass1.samples << "," << s.pass2.samples << "," << s.samples_shading
+      << "," << s.reads() << "," << s.pass1.reads << "," << s.pass2.reads << "," << s.cell_tests()
+      << "," << s.voxel_reads();
     for (PixelClass c : kClasses) o << "," << s.classes[int(c)].pixels;
     for (PixelClass c : kClasses) o << "," << s.classes[int(c)].samples;
     o << "," << s.hit_pixels << "," << x.covered_pixels << "," << x.limit_reads << ","
@@ -70,13 +71,13 @@ std::string scaling_csv(const Results& r) {
   std::ostringstream o;
   o.precision(10);
   o << "axis,model,backend,width,height,dim_x,dim_y,dim_z,voxels,n,covered_pixels,baseline_ms,"
-       "twopass_ms,baseline_reads,twopass_reads,pass1_reads,pass2_reads,hit_miss\n";
+       "twopass_ms,pyramid_ms,baseline_reads,twopass_reads,pass1_reads,pass2_reads,hit_miss\n";
   for (const ScalingRow& x : r.scaling)
     o << x.axis << "," << csv_text(x.model) << "," << x.backend << "," << x.width << "," << x.height
       << "," << x.dims[0] << "," << x.dims[1] << "," << x.dims[2] << ","
       << x.dims[0] * x.dims[1] * x.dims[2] << "," << x.n << "," << x.covered_pixels << ","
-      << x.baseline_ms << "," << x.twopass_ms << "," << x.baseline_reads << ","
-      << x.twopass_reads << "," << x.pass1_reads << "," << x.pass2_reads << "," << x.hit_miss
+      << x.baseline_ms << "," << x.twopass_ms << "," << x.pyramid_ms << "," << x.baseline_reads
+      << "," << x.twopass_reads << "," << x.pass1_reads << "," << x.pass2_reads << "," << x.hit_miss
       << "\n";
   return o.str();
 }
@@ -85,13 +86,16 @@ std::string peers_csv(const Results& r) {
   std::ostringstream o;
   o.precision(10);
   o << "model,view,mode,width,height,available,reason,vtk_version,renderer,min_ms,median_ms,"
-       "extract_ms,triangles,mismatch_share,ours_auto_ms,ours_baseline_ms\n";
+       "new_iso_ms,extract_ms,triangles,mismatch_share,hit_miss,both_hit,depth_median_vox,"
+       "depth_p95_vox,ours_backend,ours_method,ours_ms,ours_new_iso_ms\n";
   for (const PeerRow& x : r.peers)
     o << csv_text(x.model) << "," << csv_text(x.view) << "," << x.mode << "," << x.width << ","
       << x.height << "," << (x.available ? 1 : 0) << "," << csv_text(x.reason) << ","
       << csv_text(x.vtk_version) << "," << csv_text(x.renderer) << "," << x.min_ms << ","
-      << x.median_ms << "," << x.extract_ms << "," << x.triangles << "," << x.mismatch_share << ","
-      << x.ours_auto_ms << "," << x.ours_baseline_ms << "\n";
+      << x.median_ms << "," << x.new_iso_ms << "," << x.extract_ms << "," << x.triangles << ","
+      << x.mismatch_share << "," << x.hit_miss << "," << x.both_hit << "," << x.depth_median_vox
+      << "," << x.depth_p95_vox << "," << x.ours_backend << "," << csv_text(x.ours_method) << ","
+      << x.ours_ms << "," << x.ours_new_iso_ms << "\n";
   return o.str();
 }
 
@@ -116,6 +120,7 @@ std::string results_json(const Results& r) {
     e["width"] = x.width;
     e["height"] = x.height;
     e["method"] = x.method;
+    if (!x.chosen.empty()) e["chosen_method"] = x.chosen;
     e["n"] = x.n;
     if (!x.auto_history.empty()) e["auto_history"] = x.auto_history;
     e["time_ms"] = {{"all", x.time.ms}, {"min", x.time.min_ms}, {"median", x.time.median_ms}};
@@ -143,6 +148,7 @@ std::string results_json(const Results& r) {
                             {"covered_pixels", x.covered_pixels},
                             {"baseline_ms", x.baseline_ms},
                             {"twopass_ms", x.twopass_ms},
+                            {"pyramid_ms", x.pyramid_ms},
                             {"baseline_reads", x.baseline_reads},
                             {"twopass_reads", x.twopass_reads},
                             {"pass1_reads", x.pass1_reads},
@@ -157,15 +163,26 @@ std::string results_json(const Results& r) {
       e["renderer"] = x.renderer;
       e["min_ms"] = x.min_ms;
       e["median_ms"] = x.median_ms;
+      e["new_iso_ms"] = x.new_iso_ms;
       e["extract_ms"] = x.extract_ms;
       e["triangles"] = x.triangles;
-      e["mismatch_share"] = x.mismatch_share < 0 ? nlohmann::ordered_json(nullptr)
-                                                 : nlohmann::ordered_json(x.mismatch_share);
+      auto or_null = [](double v) {
+        return v < 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(v);
+      };
+      e["mismatch_share"] = or_null(x.mismatch_share);
+      if (x.mismatch_share >= 0) {
+        e["hit_miss"] = x.hit_miss;
+        e["both_hit"] = x.both_hit;
+      }
+      e["depth_median_vox"] = or_null(x.depth_median_vox);
+      e["depth_p95_vox"] = or_null(x.depth_p95_vox);
     } else {
       e["reason"] = x.reason;
     }
-    e["ours_auto_ms"] = x.ours_auto_ms;
-    e["ours_baseline_ms"] = x.ours_baseline_ms;
+    e["ours_backend"] = x.ours_backend;
+    e["ours_method"] = x.ours_method;
+    e["ours_ms"] = x.ours_ms;
+    e["ours_new_iso_ms"] = x.ours_new_iso_ms;
     j["peers"].push_back(e);
   }
   j["targets"] = nlohmann::ordered_json::array();

@@ -257,13 +257,13 @@ std::vector<Targets> targets(const Results& r) {
     int compared = 0, faster = 0;
     std::string why, sizes;
     for (const PeerRow& p : r.peers) {
-      if (p.mode != "raycast" || p.ours_auto_ms <= 0) continue;
+      if (p.mode != "raycast" || p.ours_ms <= 0) continue;
       if (!p.available) {
         why = p.reason;
         continue;
       }
       ++compared;
-      faster += p.ours_auto_ms < p.min_ms;
+      faster += p.ours_ms < p.min_ms;
       const std::string s = size_text(p.width, p.height);
       if (sizes.find(s) == std::string::npos) sizes += (sizes.empty() ? "" : ", ") + s;
     }
@@ -271,7 +271,8 @@ std::vector<Targets> targets(const Results& r) {
       t.vtk = r.peers.empty() ? "not run (peers off)" : "unverified (" + why + ")";
     else
       t.vtk = std::string(faster == compared ? "met" : "not met") + " (" + std::to_string(faster) +
-              " of " + std::to_string(compared) + " models faster, at " + sizes + ")";
+              " of " + std::to_string(compared) + " models faster, at " + sizes + ", our " +
+              r.peers.front().ours_backend + " auto)";
     out.push_back(t);
   }
   return out;
@@ -316,9 +317,10 @@ std::string table1_markdown(const Results& r) {
     o << "**Per model** (" << where
       << "): baseline cost, the adaptive n, fidelity, efficiency against the limit "
          "(voxel reads / (covered pixels x 32): a cell's 8 voxels and the gradient's 24)\n\n"
-         "| model | baseline ms (min / median) | baseline reads/px | auto n | auto ms (min / "
-         "median) | auto speed-up time (median) | wrong px | hit/miss px | layer px | max depth steps | "
-         "PSNR dB | efficiency baseline | efficiency auto | best fixed n (speed-up) |\n"
+         "| model | baseline ms (min / median) | baseline reads/px | auto n (or skipping "
+         "baseline) | auto ms (min / median) | auto speed-up time (median) | wrong px | hit/miss "
+         "px | layer px | max depth steps | PSNR dB | efficiency baseline | efficiency auto | best "
+         "fixed n (speed-up) |\n"
          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const std::string& m : g.models) {
       const auto& c = g.cells.at(m);
@@ -342,7 +344,7 @@ std::string table1_markdown(const Results& r) {
         std::string ns;
         for (const Row* x : a) {
           if (!ns.empty()) ns += ", ";
-          ns += std::to_string(x->n);
+          ns += x->chosen == "baseline" ? "baseline" : std::to_string(x->n);
         }
         o << ns << " | " << fmt("%.1f", mean(a, [](const Row& x) { return x.time.min_ms; }))
           << " / " << fmt("%.1f", mean(a, [](const Row& x) { return x.time.median_ms; })) << " | "
@@ -400,26 +402,29 @@ std::string scaling_markdown(const Results& r) {
     const ScalingRow& first = *rows.front();
     o << "**Scaling with " << (std::string(axis) == "image" ? "image size" : "volume size")
       << "** (" << first.model << ", backend " << first.backend << ", two-pass n = " << first.n
-      << "; growth is against the first row)\n\n"
+      << "; frame times without the min-max pyramid's build, which two-pass's first frame on a "
+         "volume does once and which is its own column; growth is against the first row)\n\n"
       << "| image | volume | covered px | baseline ms | baseline reads | two-pass ms | "
-         "two-pass reads (pass 1 + pass 2) | two-pass reads / covered px | growth: "
-         "covered px | voxels | baseline ms | two-pass ms | two-pass reads | hit/miss px |\n"
-         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "min-max pyramid build ms | two-pass reads (pass 1 + pass 2) | two-pass reads / "
+         "covered px | growth: covered px | voxels | baseline ms | two-pass ms | two-pass reads | "
+         "hit/miss px |\n"
+         "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     const double v0 = double(first.dims[0]) * first.dims[1] * first.dims[2];
     for (const ScalingRow* x : rows) {
       const double vox = double(x->dims[0]) * x->dims[1] * x->dims[2];
       o << "| " << size_text(x->width, x->height) << " | " << x->dims[0] << "x" << x->dims[1] << "x"
         << x->dims[2] << " | " << x->covered_pixels << " | " << fmt("%.1f", x->baseline_ms) << " | "
-        << x->baseline_reads << " | " << fmt("%.1f", x->twopass_ms) << " | " << x->twopass_reads
-        << " (" << x->pass1_reads << " + " << x->pass2_reads << ") | "
+        << x->baseline_reads << " | " << fmt("%.1f", x->twopass_ms) << " | "
+        << (x->pyramid_ms > 0 ? fmt("%.1f", x->pyramid_ms) : std::string("built before")) << " | "
+        << x->twopass_reads << " (" << x->pass1_reads << " + " << x->pass2_reads << ") | "
         << fmt("%.1f", x->covered_pixels ? double(x->twopass_reads) / x->covered_pixels : 0)
         << " | "
         << fmt("%.2f", double(x->covered_pixels) / std::max<double>(1, first.covered_pixels))
         << " | " << fmt("%.2f", vox / v0) << " | "
         << fmt("%.2f", x->baseline_ms / std::max(first.baseline_ms, 1e-9)) << " | "
         << fmt("%.2f", x->twopass_ms / std::max(first.twopass_ms, 1e-9)) << " | "
-        << fmt("%.2f", double(x->twopass_reads) / std::max<double>(1, first.twopass_reads))
-        << " | " << x->hit_miss << " |\n";
+        << fmt("%.2f", double(x->twopass_reads) / std::max<double>(1, first.twopass_reads)) << " | "
+        << x->hit_miss << " |\n";
     }
     const ScalingRow& last = *rows.back();
     auto growth = [](double a, double b) { return fmt("%.2f", b / std::max(a, 1e-9)); };
@@ -433,7 +438,10 @@ std::string scaling_markdown(const Results& r) {
       << growth(first.twopass_reads, last.twopass_reads) << "x (pass 1 "
       << growth(first.pass1_reads, last.pass1_reads) << "x, pass 2 "
       << growth(first.pass2_reads, last.pass2_reads) << "x; time "
-      << growth(first.twopass_ms, last.twopass_ms) << "x).\n\n";
+      << growth(first.twopass_ms, last.twopass_ms) << "x)";
+    if (first.pyramid_ms > 0 && last.pyramid_ms > 0)
+      o << "; the pyramid's build grew " << growth(first.pyramid_ms, last.pyramid_ms) << "x";
+    o << ".\n\n";
   }
   return o.str();
 }
@@ -441,22 +449,43 @@ std::string scaling_markdown(const Results& r) {
 std::string peers_markdown(const Results& r) {
   if (r.peers.empty()) return "";
   std::ostringstream o;
-  o << "**Peers** (VTK through scripts/vtk_peer.py; hit/miss against our baseline)\n\n"
-       "| model | view | size | VTK mode | VTK ms (min / median) | extract ms | triangles | "
-       "hit/miss % | our auto ms | our baseline ms | note |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|\n";
+  o << "**Peers** (VTK through scripts/vtk_peer.py: its GPU ray cast in isosurface mode against "
+       "our GL backend on the same GL driver, flying edges plus the mesh's draw against our CPU; "
+       "ours is the default, auto, at what it settled on. ms the fastest frame; a new isovalue "
+       "every frame is what interaction costs: VTK's ray cast draws it, flying edges extracts "
+       "and uploads the mesh again. Against our exact image: hit/miss pixels, and where both hit "
+       "the depth error along the ray in voxels (the smallest spacing), median and 95th "
+       "percentile)\n\n"
+       "| model | view | size | VTK mode | VTK ms (min / median) | VTK new isovalue ms "
+       "(extract) | triangles | ours | our ms | our new isovalue ms | VTK / ours | "
+       "VTK / ours, new isovalue | hit/miss px (%) | depth error voxels (median / p95) | note |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto ratio = [](double a, double b) { return b > 0 ? fmt("%.2f", a / b) : std::string(); };
   for (const PeerRow& p : r.peers) {
     o << "| " << p.model << " | " << p.view << " | " << size_text(p.width, p.height) << " | "
       << p.mode << " | ";
-    if (p.available)
+    const std::string ours = p.ours_backend + " " + p.ours_method + " | " + fmt("%.1f", p.ours_ms) +
+                             " | " + fmt("%.1f", p.ours_new_iso_ms);
+    if (p.available) {
       o << fmt("%.1f", p.min_ms) << " / " << fmt("%.1f", p.median_ms) << " | "
-        << (p.mode == "contour" ? fmt("%.1f", p.extract_ms) : "") << " | "
-        << (p.mode == "contour" ? std::to_string(p.triangles) : "") << " | "
-        << (p.mismatch_share < 0 ? "size differs" : fmt("%.3f", 100 * p.mismatch_share)) << " | ";
-    else
-      o << " | | | | ";
-    o << fmt("%.1f", p.ours_auto_ms) << " | " << fmt("%.1f", p.ours_baseline_ms) << " | "
-      << (p.available ? p.vtk_version + ", " + p.renderer : "skipped: " + p.reason) << " |\n";
+        << fmt("%.1f", p.new_iso_ms)
+        << (p.mode == "contour" ? " (" + fmt("%.1f", p.extract_ms) + ")" : "") << " | "
+        << (p.mode == "contour" ? std::to_string(p.triangles) : "") << " | " << ours << " | "
+        << ratio(p.min_ms, p.ours_ms) << " | " << ratio(p.new_iso_ms, p.ours_new_iso_ms) << " | ";
+      if (p.mismatch_share < 0)
+        o << "size differs | | ";
+      else
+        o << p.hit_miss << " (" << fmt("%.3f", 100 * p.mismatch_share) << ") | "
+          << (p.depth_median_vox < 0
+                  ? std::string("no depth")
+                  : fmt("%.2f", p.depth_median_vox) + " / " + fmt("%.2f", p.depth_p95_vox))
+          << " | ";
+      o << p.vtk_version << ", " << p.renderer << " |\n";
+    } else if (p.unavailable) {
+      o << " | | | | | | | | | | skipped: " << p.reason << " |\n";
+    } else {
+      o << " | | | " << ours << " | | | | | failed: " << p.reason << " |\n";
+    }
   }
   o << "\n";
   return o.str();

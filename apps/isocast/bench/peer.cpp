@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -80,17 +81,40 @@ std::string write_peer_raw(const Volume& volume, const std::string& path) {
   return native ? scalar_name(t) : "float32";
 }
 
-double hit_miss_share(const Image<Rgba8>& peer, const Frame& ours, bool mirrored) {
+double new_iso_step(const Volume& volume) {
+  const ValueRange r = volume.range();
+  return 1e-3 * std::max(r.max - r.min, 1e-30);
+}
+
+Agreement agreement(const Image<Rgba8>& peer, const Image<float>& peer_depth, const Frame& ours,
+                    bool mirrored, double voxel) {
   const int w = ours.color.width, h = ours.color.height;
-  if (peer.width != w || peer.height != h) return -1;
-  std::uint64_t differ = 0;
+  const bool depth = peer_depth.width == w && peer_depth.height == h;
+  Agreement a;
+  std::vector<double> errors;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const Rgba8 p = peer.at(mirrored ? w - 1 - x : x, y);
-      const bool peer_hit = p.r != 0 || p.g != 0 || p.b != 0;
-      differ += peer_hit != (ours.layer.at(x, y) != kMissLayer);
+      const int px = mirrored ? w - 1 - x : x;
+      const Rgba8 p = peer.at(px, y);
+      const bool peer_hit = depth ? !std::isnan(peer_depth.at(px, y)) : p.r || p.g || p.b;
+      const bool our_hit = ours.layer.at(x, y) != kMissLayer;
+      a.hit_miss += peer_hit != our_hit;
+      if (!peer_hit || !our_hit) continue;
+      ++a.both_hit;
+      if (depth) errors.push_back(std::abs(peer_depth.at(px, y) - ours.depth.at(x, y)) / voxel);
     }
-  return double(differ) / (double(w) * h);
+  a.share = double(a.hit_miss) / (double(w) * h);
+  if (!errors.empty()) {
+    // Nearest rank: the smallest error that at least q of the pixels do not exceed.
+    auto quantile = [&](double q) {
+      const std::size_t k = std::size_t(std::ceil(q * double(errors.size()))) - 1;
+      std::nth_element(errors.begin(), errors.begin() + std::ptrdiff_t(k), errors.end());
+      return errors[k];
+    };
+    a.depth_median = quantile(0.5);
+    a.depth_p95 = quantile(0.95);
+  }
+  return a;
 }
 
 PeerRow run_peer(const PeerJob& job, const Volume& volume, const Camera& camera,
@@ -108,7 +132,7 @@ PeerRow run_peer(const PeerJob& job, const Volume& volume, const Camera& camera,
   const Dims d = volume.dims();
   const Vec3 s = volume.geometry().spacing;
   const std::string png = job.work_prefix + ".png", json = job.work_prefix + ".json",
-                    log = job.work_prefix + ".log";
+                    log = job.work_prefix + ".log", depth = job.work_prefix + ".depth";
   // Every value as --option=VALUE: argparse takes "-12.5,3,4" after a space for an option.
   std::ostringstream cmd;
   cmd << quote(job.python) << " " << quote(job.script) << " --mode=" << job.mode
@@ -122,9 +146,10 @@ PeerRow run_peer(const PeerJob& job, const Volume& volume, const Camera& camera,
   else
     cmd << " --view-angle=" << vc.view_angle_deg;
   cmd << " --size=" << camera.width << "x" << camera.height << " --frames=" << job.frames
-      << " --warmup=" << job.warmup << " --png=" << quote(png) << " --json=" << quote(json) << " > "
-      << quote(log) << " 2>&1";
+      << " --warmup=" << job.warmup << " --iso-step=" << job.iso_step << " --png=" << quote(png)
+      << " --json=" << quote(json) << " --depth=" << quote(depth) << " > " << quote(log) << " 2>&1";
   std::filesystem::remove(json);
+  std::filesystem::remove(depth);
   const int status = std::system(cmd.str().c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   nlohmann::json j;
@@ -148,6 +173,7 @@ PeerRow run_peer(const PeerJob& job, const Volume& volume, const Camera& camera,
     row.renderer = j.value("renderer", "");
     row.min_ms = j.value("min_ms", 0.0);
     row.median_ms = j.value("median_ms", 0.0);
+    row.new_iso_ms = j.value("new_iso_min_ms", 0.0);
     row.extract_ms = j.value("extract_ms", 0.0);
     row.triangles = j.value("triangles", std::uint64_t(0));
   } catch (const nlohmann::json::exception& e) {
@@ -155,8 +181,23 @@ PeerRow run_peer(const PeerJob& job, const Volume& volume, const Camera& camera,
     return row;
   }
   row.available = true;
-  if (std::filesystem::exists(png))
-    row.mismatch_share = hit_miss_share(read_png(png), ours, vc.mirrored);
+  if (!std::filesystem::exists(png)) return row;
+  const Image<Rgba8> image = read_png(png);
+  if (image.width != camera.width || image.height != camera.height) return row;
+  Image<float> peer_depth;
+  if (std::ifstream f(depth, std::ios::binary); f) {
+    Image<float> read(camera.width, camera.height, 0.0f);
+    const auto bytes = std::streamsize(read.pixels.size() * sizeof(float));
+    if (f.read(reinterpret_cast<char*>(read.pixels.data()), bytes) && f.gcount() == bytes)
+      peer_depth = std::move(read);
+  }
+  const Vec3 sp = volume.geometry().spacing;
+  const Agreement a = agreement(image, peer_depth, ours, vc.mirrored, std::min({sp.x, sp.y, sp.z}));
+  row.mismatch_share = a.share;
+  row.hit_miss = a.hit_miss;
+  row.both_hit = a.both_hit;
+  row.depth_median_vox = a.depth_median;
+  row.depth_p95_vox = a.depth_p95;
   return row;
 }
 

@@ -31,18 +31,31 @@ std::string write_peer_raw(const Volume& volume, const std::string& path);
 
 struct PeerJob {
   std::string python = "/usr/bin/python3", script, mode;  // mode: raycast or contour
-  std::string raw_path, raw_type, work_prefix;            // work_prefix: for its PNG and JSON
+  std::string raw_path, raw_type, work_prefix;  // work_prefix: for its PNG, JSON and depth
   int frames = 3, warmup = 1;
+  double iso_step = 0;  // the new isovalue's offset (> 0), as ours is timed with
 };
 
-// Runs the peer and compares its image with `ours` (hit where not black background, as ours
-// renders on black). Fills the peer's part of the row; `available` false with `reason` set
-// when it could not run, and `unavailable` too when it never can here (no script; exit status
-// 3: no VTK or display). Other exit statuses are failures of this one run.
+// The new isovalue's offset of the peer comparison: 0.1% of the volume's value range.
+double new_iso_step(const Volume& volume);
+
+// Runs the peer and compares its image with our exact one, `ours`: hit where the peer's depth
+// is a number (where it gave none: where its PNG is not the black background, as ours renders
+// on black), depth along the ray. Fills the peer's part of the row; `available` false with
+// `reason` set when it could not run, and `unavailable` too when it never can here (no script;
+// exit status 3: no VTK or display). Other exit statuses are failures of this one run.
 PeerRow run_peer(const PeerJob& job, const Volume& volume, const Camera& camera,
                  const std::vector<Surface>& surfaces, const Frame& ours);
 
-// Share of pixels where exactly one of the two images is background (0,0,0).
-double hit_miss_share(const Image<Rgba8>& peer, const Frame& ours, bool mirrored);
+// The peer's image against ours, pixel by pixel (the peer's mirrored left to right where
+// `mirrored`): hit/miss pixels and their share, and where both hit the depth error in
+// `voxel` units. `peer_depth` (mm along the ray, NaN where it misses; empty: none) decides the
+// peer's hits where given, else its colour. The images must be of the same size.
+struct Agreement {
+  std::uint64_t hit_miss = 0, both_hit = 0;
+  double share = 0, depth_median = -1, depth_p95 = -1;  // < 0: no depth
+};
+Agreement agreement(const Image<Rgba8>& peer, const Image<float>& peer_depth, const Frame& ours,
+                    bool mirrored, double voxel);
 
 }  // namespace isocast::bench

@@ -30,7 +30,10 @@ struct Row {
   // or "sampled auto" (certified auto, sampled)
   std::string method;
   int n = 0;                      // 0 for the baseline
-  std::vector<int> auto_history;  // auto: the n of each settling frame
+  // The adaptive rows: the method the controller settled on and that was measured, "baseline"
+  // (the skipping baseline, n 0) or "twopass"; empty for the fixed configurations.
+  std::string chosen;
+  std::vector<int> auto_history;  // auto: the n of each settling frame (0: a baseline frame)
   Timing time;
   FrameStats stats;                  // the counting render: samples by pass and class
   std::uint64_t covered_pixels = 0;  // the baseline's hit pixels
@@ -51,23 +54,36 @@ struct ScalingRow {
   std::int64_t dims[3] = {0, 0, 0};
   int n = 0;
   std::uint64_t covered_pixels = 0;
-  double baseline_ms = 0, twopass_ms = 0;
+  // Frame times without the min-max pyramid's build; pyramid_ms is the build itself, on the
+  // first frame that needed it (0 when the volume had it already: the image axis).
+  double baseline_ms = 0, twopass_ms = 0, pyramid_ms = 0;
   // voxel reads (FrameStats::voxel_reads)
   std::uint64_t baseline_reads = 0, twopass_reads = 0, pass1_reads = 0, pass2_reads = 0;
   std::uint64_t hit_miss = 0;
 };
 
-// One peer run (scripts/vtk_peer.py) beside our own render of the same model, view and size.
+// One peer run (scripts/vtk_peer.py) beside our own render of the same model, view and size:
+// VTK's ray cast against our GL backend (the same GL driver), flying edges against our CPU.
 struct PeerRow {
   std::string model, view, mode;
   int width = 0, height = 0;
   bool available = false;
   bool unavailable = false;  // no script, VTK or display here: later peer runs are skipped
   std::string reason, vtk_version, renderer;
-  double min_ms = 0, median_ms = 0, extract_ms = 0;
+  // VTK: a frame at a fixed isovalue, and at a new isovalue every frame (raycast: the frame
+  // with the new value; contour: flying edges again, then the frame that uploads the mesh).
+  double min_ms = 0, median_ms = 0, new_iso_ms = 0, extract_ms = 0;
   std::uint64_t triangles = 0;
-  double mismatch_share = -1;  // hit/miss against our baseline; < 0: not compared
-  double ours_auto_ms = 0, ours_baseline_ms = 0;
+  // Against our exact image (the plain baseline): pixels where one hits and the other misses,
+  // and where both hit the depth error in voxels (the smallest spacing) along the ray.
+  double mismatch_share = -1;  // < 0: not compared (the sizes differ)
+  std::uint64_t hit_miss = 0, both_hit = 0;
+  double depth_median_vox = -1, depth_p95_vox = -1;  // < 0: no depth from the peer
+  // Ours: the backend and the default (auto) on it, what it settled on ("twopass n=5",
+  // "baseline"), its frame at a fixed isovalue and at a new isovalue every frame; not measured
+  // (empty, 0) where the peer is unavailable.
+  std::string ours_backend, ours_method;
+  double ours_ms = 0, ours_new_iso_ms = 0;
 };
 
 struct Results {

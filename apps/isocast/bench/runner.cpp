@@ -53,7 +53,8 @@ double cost(const ImageSize& s, int renders, bool full_march) {
 
 struct Measured {
   Frame frame;  // the counting render
-  Timing time;
+  Timing time;  // the frames alone: a pyramid built on the way is in build_ms
+  double build_ms = 0;
 };
 
 // Switches the GL backend's sample counters (GlOptions::count_samples) on or off.
@@ -68,25 +69,49 @@ void count_samples(Renderer& r, RendererOptions& options, bool on) {
 // both variants first.
 Measured measure(Renderer& r, RendererOptions& options, const Volume& v, const Camera& c,
                  const RenderSettings& s, int warmup, int reps) {
+  Measured m;
   if (r.backend() == Backend::Gl) {
     Camera tiny = c;
     tiny.width = tiny.height = 16;
     for (bool stats : {false, true}) {
       count_samples(r, options, stats);
-      r.render(v, tiny, s);
+      m.build_ms += r.render(v, tiny, s).stats.skip_build_ms;
     }
   }
-  Measured m;
   count_samples(r, options, true);
   m.frame = r.render(v, c, s);
+  m.build_ms += m.frame.stats.skip_build_ms;
+  // A frame's time without the pyramid's build: the build is once per volume, not per frame.
+  auto frame_ms = [](const FrameStats& st) { return st.time_ms - st.skip_build_ms; };
   std::vector<double> ms;
-  if (warmup == 0) ms.push_back(m.frame.stats.time_ms);
+  if (warmup == 0) ms.push_back(frame_ms(m.frame.stats));
   count_samples(r, options, false);
   for (int i = 1; i < warmup; ++i) r.render(v, c, s);
-  while (int(ms.size()) < reps) ms.push_back(r.render(v, c, s).stats.time_ms);
+  while (int(ms.size()) < reps) ms.push_back(frame_ms(r.render(v, c, s).stats));
   m.time = make_timing(ms);
   count_samples(r, options, true);
   return m;
+}
+
+// The adaptive controller settled on the view (AdaptiveRenderer::settle), then measured as
+// the configurations are at what it settled on: the method and n of its last frame (the image
+// `--n auto` gives), the skipping baseline or two-pass at n with T's analysis.
+struct Settled {
+  Measured m;
+  RenderSettings settings;
+  std::vector<int> history;  // the n of each settling frame, 0 for a baseline frame
+};
+Settled measure_auto(Renderer& r, RendererOptions& options, const Volume& v, const Camera& c,
+                     RenderSettings s, int frames, int warmup, int reps) {
+  AdaptiveRenderer adaptive(r);
+  Settled a;
+  const Frame last = adaptive.settle(v, c, s, frames, &a.history);
+  s.method = last.stats.method;
+  s.n = last.stats.n;
+  s.analyze_aux = s.method == Method::TwoPass;
+  a.settings = s;
+  a.m = measure(r, options, v, c, s, warmup, reps);
+  return a;
 }
 
 Row make_row(const ModelSpec& model, const std::string& backend, const ViewSpec& view,
@@ -163,7 +188,8 @@ std::vector<Step> steps_of(const Manifest& m, const RunOptions& o) {
           if (b == backends.front() && &view == &views_of(m, model).front() && peers_on(m, o) &&
               peer_size(m, size))
             steps.push_back({Step::Peer, &model, b, size, &view, 0,
-                             cost(size, int(m.peers.modes.size()) * m.peers.frames, true)});
+                             cost(size, int(m.peers.modes.size()) * m.peers.frames, true) +
+                                 2 * cost(size, m.auto_frames + 2 * m.peers.frames, false)});
         }
     if (!m.sheet_n.empty())
       steps.push_back(
@@ -189,6 +215,47 @@ std::vector<Step> steps_of(const Manifest& m, const RunOptions& o) {
                        cost(sc.volume_image_size, per_s, true) * n / 256.0});
   }
   return steps;
+}
+
+// Our side of a peer: VTK's ray cast on the GL backend, on the same GL driver, where this
+// build and machine have GL; flying edges against the CPU, our default.
+std::string peer_backend(const std::string& mode) {
+#ifdef ISOCAST_HAS_GL
+  if (mode == "raycast" && gl_available()) return "gl";
+#else
+  (void)mode;
+#endif
+  return "cpu";
+}
+
+// Our default (auto, certified) beside a peer: settled on the view, then its frame at the
+// fixed isovalue(s) and with a new isovalue every frame (V + iso_step and V in turn, as the
+// peer is timed), at the method and n it settled on; as many frames as the peer's.
+struct OursAtPeer {
+  std::string method;  // "baseline" or "twopass n=K"
+  double ms = 0, new_iso_ms = 0;
+};
+OursAtPeer ours_at_peer(Renderer& r, RendererOptions& options, const Volume& v, const Camera& c,
+                        RenderSettings s, const Manifest& m, double iso_step) {
+  s.method = Method::TwoPass;
+  const Settled a =
+      measure_auto(r, options, v, c, s, m.auto_frames, m.peers.warmup, m.peers.frames);
+  OursAtPeer o;
+  o.method = a.settings.method == Method::Baseline ? std::string("baseline")
+                                                   : "twopass n=" + std::to_string(a.settings.n);
+  o.ms = a.m.time.min_ms;
+  RenderSettings moved = a.settings;
+  count_samples(r, options, false);
+  std::vector<double> ms;
+  for (int f = 0; f < std::max(m.peers.frames, 2); ++f) {
+    for (std::size_t i = 0; i < moved.surfaces.size(); ++i)
+      moved.surfaces[i].value = a.settings.surfaces[i].value + (f % 2 == 0 ? iso_step : 0);
+    const FrameStats st = r.render(v, c, moved).stats;
+    ms.push_back(st.time_ms - st.skip_build_ms);
+  }
+  count_samples(r, options, true);
+  o.new_iso_ms = make_timing(ms).min_ms;
+  return o;
 }
 
 void check_files(const Manifest& m, const RunOptions& o, std::vector<std::string>& skipped,
@@ -349,23 +416,13 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
                                     measure(r, options, v, cam, t, m.warmup, m.reps), base,
                                     &skipping));
       }
-      // The adaptive n: settled, then timed at the settled n with T's analysis, as the
-      // controller runs it frame by frame.
-      auto measure_auto = [&](RenderSettings a_settings, const std::string& label) {
+      auto auto_row = [&](const RenderSettings& a_settings, const std::string& label) {
         progress.note(what + " " + label);
-        AdaptiveRenderer adaptive(r);
-        std::vector<int> history;
-        Measured a;
-        a.frame = adaptive.settle(v, cam, a_settings, m.auto_frames, &history);
-        a_settings.n = a.frame.stats.n;
-        a_settings.analyze_aux = true;
-        count_samples(r, options, false);
-        std::vector<double> ms;
-        for (int i = 0; i < m.reps; ++i) ms.push_back(r.render(v, cam, a_settings).stats.time_ms);
-        count_samples(r, options, true);
-        a.time = make_timing(ms);
-        Row row = make_row(model, step.backend, *step.view, label, a, base, &skipping);
-        row.auto_history = history;
+        const Settled a =
+            measure_auto(r, options, v, cam, a_settings, m.auto_frames, m.warmup, m.reps);
+        Row row = make_row(model, step.backend, *step.view, label, a.m, base, &skipping);
+        row.auto_history = a.history;
+        row.chosen = method_name(a.settings.method);
         res.rows.push_back(std::move(row));
       };
       // The sampled intersection beside the exact one: the paper's reference (the plain ray
@@ -378,29 +435,23 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
                                   measure(r, options, v, cam, sampled_plain, m.warmup, m.reps),
                                   base, &skipping));
       if (m.n_auto) {
-        measure_auto(t, "auto");
+        auto_row(t, "auto");
         RenderSettings sampled = t;
         sampled.intersect = Intersect::Sampled;
-        measure_auto(sampled, "sampled auto");
+        auto_row(sampled, "sampled auto");
         RenderSettings paper = sampled;
         paper.skip = SkipMode::None;
         paper.certify = false;
-        measure_auto(paper, "paper");
+        auto_row(paper, "paper");
       }
     } else if (step.kind == Step::Peer) {
       const Camera cam = camera_for(v, *step.view, model, step.size);
       RenderSettings plain = s;
       plain.method = Method::Baseline;
       plain.skip = SkipMode::None;
-      const Frame ours = r.render(v, cam, plain);
-      double auto_ms = 0, base_ms = 0;  // ours, from this step's configuration
-      for (const Row& row : res.rows) {
-        if (row.model != model.name || row.backend != step.backend || row.view != step.view->name ||
-            row.width != step.size.width || row.height != step.size.height)
-          continue;
-        if (row.method == "auto") auto_ms = row.time.min_ms;
-        if (row.method == "baseline") base_ms = row.time.min_ms;
-      }
+      const Frame exact = r.render(v, cam, plain);  // the image both peers are held against
+      const double iso_step = new_iso_step(v);
+      std::map<std::string, OursAtPeer> ours;  // backend -> our default there
       for (const std::string& mode : m.peers.modes) {
         PeerRow pr;
         if (peer_unavailable.empty()) {
@@ -411,13 +462,14 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
           job.mode = mode;
           job.frames = m.peers.frames;
           job.warmup = m.peers.warmup;
+          job.iso_step = iso_step;
           job.raw_path = o.out_dir + "/peers/" + slug(model.name) + ".raw";
           if (!peer_raw.count(model.name)) peer_raw[model.name] = write_peer_raw(v, job.raw_path);
           job.raw_type = peer_raw[model.name];
           job.work_prefix =
               o.out_dir + "/peers/" + slug(model.name) + "_" + step.size.text() + "_" + mode;
           progress.note(what + " VTK " + mode);
-          pr = run_peer(job, v, cam, model.surfaces, ours);
+          pr = run_peer(job, v, cam, model.surfaces, exact);
           if (pr.unavailable) {
             peer_unavailable = pr.reason;
             std::fprintf(stderr, "\nbench: VTK peers skipped: %s\n", pr.reason.c_str());
@@ -434,8 +486,18 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
         }
         pr.model = model.name;
         pr.view = step.view->name;
-        pr.ours_auto_ms = auto_ms;
-        pr.ours_baseline_ms = base_ms;
+        pr.ours_backend = peer_backend(mode);
+        if (!pr.unavailable) {  // ours only beside a peer that ran, or may run another time
+          if (!ours.count(pr.ours_backend)) {
+            progress.note(what + " ours on " + pr.ours_backend + " for the peers");
+            ours[pr.ours_backend] =
+                ours_at_peer(renderer(pr.ours_backend), options, v, cam, s, m, iso_step);
+          }
+          const OursAtPeer& us = ours.at(pr.ours_backend);
+          pr.ours_method = us.method;
+          pr.ours_ms = us.ms;
+          pr.ours_new_iso_ms = us.new_iso_ms;
+        }
         res.peers.push_back(pr);
       }
     } else if (step.kind == Step::Sheet) {
@@ -469,6 +531,7 @@ Results run_suite(const Manifest& m, const RunOptions& o) {
       row.covered_pixels = base.frame.stats.hit_pixels;
       row.baseline_ms = base.time.min_ms;
       row.twopass_ms = two.time.min_ms;
+      row.pyramid_ms = two.build_ms;
       row.baseline_reads = base.frame.stats.voxel_reads();
       row.twopass_reads = two.frame.stats.voxel_reads();
       const bool exact = two.frame.stats.intersect == Intersect::Exact;
