@@ -33,8 +33,8 @@ opaque, so the nearest surface crossed is what is seen, as in isocast with opaqu
 
 Exit status: 0 rendered (an image of background only is still 0, with "blank": true in the JSON
 and a line on stderr); 2 bad arguments or raw file; 3 VTK or a GL context is not available (the
-JSON then says why). Without DISPLAY it runs itself again under xvfb-run. VTK comes from Debian:
-apt-get install python3-vtk9 xvfb.
+JSON then says why). Without DISPLAY it runs itself again under xvfb-run. VTK comes from Debian
+(python3-vtk9 and xvfb, which scripts/install_deps.sh installs).
 """
 import argparse
 import ctypes
