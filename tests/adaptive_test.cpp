@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 
 #include "isocast/builtin.h"
 #include "isocast/fidelity.h"
@@ -79,29 +81,34 @@ TEST(Controller, LowersNWhenSRisesAndRaisesItWhenSFalls) {
   EXPECT_EQ(c.update(with_s(0.9 * p.s_low), stats_at(5, 10)), 5);
 }
 
+FrameStats certified_at(int n, int best) {
+  FrameStats s = stats_at(n, best);
+  s.certified = true;
+  s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
+  return s;
+}
+
 // Certified two-pass loses no pixel at any n: S does not hold n down, the cost model alone
-// decides, from the pass times when there are any.
-TEST(Controller, CertifiedFramesFollowTheCostModelAlone) {
+// decides, and n goes to its optimum in one frame (beyond 10 where the model asks for it).
+TEST(Controller, CertifiedFramesGoStraightToTheFastestN) {
   ControllerParams p;
   p.n_start = 8;
   p.choose_method = false;  // n alone here (the next test weighs the baseline)
   AdaptiveController c(p);
-  FrameStats s = stats_at(8, 10);
-  s.certified = true;
-  s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
-  EXPECT_EQ(c.update(with_s(2 * p.s_high), s), 9) << "S far above s_high, yet n rises";
-  s = stats_at(9, 6);
-  s.certified = true;
-  s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
-  EXPECT_EQ(c.update(with_s(0), s), 6) << "straight to the fastest n";
-  s = stats_at(6, 6);
-  s.certified = true;
-  s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
+  EXPECT_EQ(c.update(with_s(2 * p.s_high), certified_at(8, 16)), 16)
+      << "S far above s_high, yet n rises, straight to the fastest n";
+  EXPECT_EQ(c.update(with_s(0), certified_at(16, 40)), 40) << "up to n_max = 64";
+  EXPECT_EQ(c.update(with_s(0), certified_at(40, 6)), 6) << "and straight down";
+  // The model expects n = 7 only 2.4% cheaper than 6: within hold_tolerance, n holds.
+  EXPECT_EQ(c.update(with_s(0), certified_at(6, 7)), 6);
+  FrameStats s = certified_at(6, 6);
   // Cell steps count as work: pass 1's beams (3x its samples) pull n up, pass 2's push it down.
-  // P1 = (1e6 + 3 * 3e6) * 6^2, O = 2e6 * (1 + 1) / 6: n* = cbrt(2 * 360e6 / 0.67e6) = 10.3.
+  // R = 1e6 + 3e6 cell steps, O = 2e6 * (1 + 1): n* = 6 cbrt(2 R / O) = 7.6, and cost(8) is
+  // 5.2% under cost(6) (7.58e6 against 8e6).
   s.pass1.cells = 3'000'000;
   s.skip_cells_visited = s.pass1.cells + s.pass2.samples;  // pass 2: one cell step a sample
-  EXPECT_EQ(c.update(with_s(0), s), 7) << "n rises one step a frame towards the new optimum";
+  EXPECT_EQ(c.fastest_n(s), 8);
+  EXPECT_EQ(c.update(with_s(0), s), 8);
 }
 
 // Certified: the skipping baseline is taken where the model finds it cheaper than both this
@@ -148,12 +155,15 @@ TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
   EXPECT_EQ(c.method(), Method::Baseline);
   FrameStats base;
   base.method = Method::Baseline;
+  base.width = base.height = 300;
   for (int i = 1; i < p.baseline_frames; ++i) {
     c.update(AuxAnalysis{}, base);
     EXPECT_EQ(c.method(), Method::Baseline) << "frame " << i;
   }
+  EXPECT_FALSE(c.wants_probe(300, 300));
   c.update(AuxAnalysis{}, base);
-  EXPECT_EQ(c.method(), Method::TwoPass) << "two-pass measured again";
+  EXPECT_EQ(c.method(), Method::TwoPass) << "two-pass predicted again";
+  EXPECT_TRUE(c.wants_probe(300, 300));
   // The paper's uncertified two-pass is never replaced, nor is two-pass without choose_method.
   FrameStats paper = heavy;
   paper.certified = false;
@@ -176,6 +186,11 @@ TEST(Controller, StaysWithinItsBounds) {
   EXPECT_EQ(c.n(), 2);
   for (int i = 0; i < 20; ++i) c.update(with_s(0), stats_at(c.n(), 20));
   EXPECT_EQ(c.n(), 7);
+  for (int i = 0; i < 3; ++i) c.update(with_s(0), certified_at(c.n(), 100));
+  EXPECT_EQ(c.n(), 7) << "certified too";
+  AdaptiveController d{ControllerParams{}};
+  d.update(with_s(0), certified_at(d.n(), 100));
+  EXPECT_EQ(d.n(), kMaxN) << "by default up to the contract's largest n";
 }
 
 TEST(Controller, DoesNotOscillateOnAConstantInput) {
@@ -194,6 +209,99 @@ TEST(Controller, DoesNotOscillateOnAConstantInput) {
   AdaptiveController fast(p);
   for (int i = 0; i < 30; ++i) fast.update(with_s(0), stats_at(fast.n(), 6));
   EXPECT_EQ(fast.n(), 6);
+}
+
+// Certified, a model that errs either way: read at n = 8 it expects n = 12 16% cheaper, read
+// at 12 it expects 8 13% cheaper. Both beyond hold_tolerance, so the model alone would hop
+// between them for ever; the work measured at each n settles it on the cheaper, 8.
+TEST(Controller, CertifiedDoesNotOscillateWhereTheModelErrs) {
+  ControllerParams p;
+  p.n_start = 8;
+  p.choose_method = false;
+  AdaptiveController c(p);
+  std::vector<int> ns;
+  for (int i = 0; i < 12; ++i) {
+    const int n = c.n();
+    ns.push_back(c.update(with_s(0), certified_at(n, n == 8 ? 12 : 8)));
+  }
+  EXPECT_EQ(ns[0], 12) << "the model's first word is taken";
+  for (int i = 1; i < 12; ++i) EXPECT_EQ(ns[i], 8) << "frame " << i;
+}
+
+// The prediction reads a probe, two-pass at n = 3 on an image 6x smaller per side, as the full
+// image at n = 18: pass 1 as it is, pass 2's work times the pixel ratio (36).
+TEST(Controller, PredictsFromAProbe) {
+  FrameStats probe;
+  probe.n = 3;
+  probe.width = probe.height = 100;
+  probe.intersect = Intersect::Sampled;
+  probe.method = Method::TwoPass;
+  probe.certified = true;
+  // Full image: cost(m) = P (18/m)^2 + 36 O (m/18), least where m^3 = 18^3 * 2P / (36 O) = 12^3.
+  probe.pass1.samples = 1'000'000;
+  probe.classes[int(PixelClass::Outline)].samples = 187'500;
+  AnalysisStats a;
+  a.aux.texels = 34 * 34;
+  probe.analysis = a;
+  ControllerParams p;
+  p.choose_method = false;
+  AdaptiveController c(p);
+  EXPECT_TRUE(c.wants_probe(600, 600));
+  EXPECT_EQ(c.predict(probe, 600, 600), 12);
+  EXPECT_FALSE(c.wants_probe(600, 600)) << "the same size: the frames take it from here";
+  EXPECT_TRUE(c.wants_probe(300, 600)) << "another size is predicted again";
+  // The paper's method: also no larger than where S, linear in n, reaches s_low (here 5).
+  probe.certified = false;
+  probe.analysis->aux.s = 18 * p.s_low / 5.5;
+  EXPECT_EQ(c.predict(probe, 600, 600), 5);
+  // The baseline, where it costs less than the best two-pass: every pixel's ray as T's.
+  probe.certified = true;
+  p.choose_method = true;
+  AdaptiveController m(p);
+  m.predict(probe, 600, 600);
+  EXPECT_EQ(m.method(), Method::TwoPass);  // 311e6 (1e6 / 1156 * 360000) vs 6.75e6 at n = 12
+  probe.pass1.samples = 1'000;  // rays that skip almost everything: the baseline is cheaper
+  probe.classes[int(PixelClass::Outline)].samples = 5'000'000;
+  m.predict(probe, 600, 600);
+  EXPECT_EQ(m.method(), Method::Baseline);
+}
+
+// On real renders: the predicted n's measured work (the frame's counts in the model's units)
+// is within 15% of the least over n = 3..24, and a certified settle renders one frame.
+TEST(Controller, ThePredictionIsNearTheCheapestMeasuredN) {
+  auto cpu = make_cpu_renderer();
+  for (const auto& [name, size, side] :
+       {std::tuple{"ribs", 96, 320}, std::tuple{"torus", 96, 480}}) {
+    const BuiltinVolume b = make_builtin(name, size);
+    CameraParams cp;
+    cp.azimuth_deg = 30;
+    cp.elevation_deg = 15;
+    cp.width = cp.height = side;
+    const Camera cam = make_orbit_camera(b.volume, cp);
+    RenderSettings s;
+    s.surfaces = b.surfaces;
+    ControllerParams p;
+    p.choose_method = false;
+    const AdaptiveController model(p);
+    double least = 0;
+    int cheapest = 0;
+    std::vector<double> work(25, 0);
+    for (int n = 3; n <= 24; ++n) {
+      s.n = n;
+      work[n] = model.twopass_work(cpu->render(b.volume, cam, s).stats, n);
+      if (cheapest == 0 || work[n] < least) least = work[n], cheapest = n;
+    }
+    AdaptiveRenderer adaptive(*cpu, p);
+    std::vector<int> history;
+    const Frame f = adaptive.settle(b.volume, cam, s, 8, &history);
+    ASSERT_EQ(history.size(), 1u) << name;
+    ASSERT_GE(f.stats.n, 3);
+    ASSERT_LE(f.stats.n, 24) << name;
+    EXPECT_LE(work[f.stats.n], 1.15 * least)
+        << name << ": predicted n = " << f.stats.n << ", cheapest " << cheapest;
+    std::printf("%s %dx%d: predicted n = %d (work %.3g), cheapest n = %d (%.3g)\n", name, side,
+                side, f.stats.n, work[f.stats.n], cheapest, least);
+  }
 }
 
 TEST(Controller, SettlesOnTheFilamentsWhereN2IsAsExact) {

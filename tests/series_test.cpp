@@ -251,6 +251,32 @@ TEST(Series, StreamStaysUnderItsLimit) {
   EXPECT_NE(msg.find("over the memory limit of 119 bytes"), std::string::npos) << msg;
 }
 
+// Played in order, the steps behind go and their buffers take the next steps' voxels; each
+// step is still its own read. Looping over a series that fits, nothing is dropped: the second
+// pass reads nothing.
+TEST(Series, StreamReusesTheBuffersOfStepsPlayed) {
+  const std::string dir = temp_path("series_reuse");
+  write_file_series(dir, 12);
+  const VolumeSeries s = VolumeSeries::open(dir);
+  {
+    StepStream stream(s, StreamOptions{});
+    for (std::int64_t t = 0; t < 12; ++t) {
+      const StreamedStep got = stream.get(t);
+      const Volume alone = s.load(t);
+      ASSERT_EQ(std::memcmp(got.volume.data(), alone.data(), kStep * 2), 0) << "step " << t;
+    }
+    const StreamStats st = stream.stats();
+    EXPECT_GE(st.reused, 6u) << "of " << st.reads << " reads";
+    EXPECT_LE(st.peak_steps, 4);
+  }
+  StreamOptions looped;
+  looped.loop = true;
+  StepStream stream(s, looped);
+  for (std::int64_t t = 0; t < 24; ++t) stream.get(t % 12);
+  EXPECT_EQ(stream.stats().reads, 12u);
+  EXPECT_EQ(stream.stats().reused, 0u);
+}
+
 TEST(Series, AStepThatFailsToReadIsReportedWhenAskedFor) {
   const std::string dir = temp_path("series_broken");
   const std::vector<std::string> files = write_file_series(dir, 5);

@@ -122,7 +122,7 @@ int run(RenderOptions& o) {
   OpenedVolume opened = open_volume(o.volume_spec, load, o.builtin_size, o.volume.builtin_steps);
   RenderSettings& rs = o.settings;
   parse_settings(o);
-  if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces;
+  if (rs.surfaces.empty()) rs.surfaces = opened.default_surfaces();
   check_step(opened.volume, rs);
   progress.clear();
   warn_empty_surfaces(opened.volume, rs.surfaces);

@@ -71,7 +71,7 @@ int run(SequenceCliOptions& o, const CLI::App& command) {
   const LoadOptions load = to_load_options(o.volume);
   OpenedVolume opened = open_volume(o.volume_spec, load, o.builtin_size, o.volume.builtin_steps);
   for (const auto& text : o.iso) spec.surfaces.push_back(parse_surface(text));
-  if (spec.surfaces.empty()) spec.surfaces = opened.default_surfaces;
+  if (spec.surfaces.empty()) spec.surfaces = opened.default_surfaces();
   if (spec.kind == SequenceKind::Time) {
     spec.series = &opened.series;
     spec.loop = o.loop;

@@ -62,17 +62,25 @@ OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, in
     BuiltinVolume b =
         make_builtin(name, builtin_size, double(options.time_step) / double(out.series.steps()));
     out.volume = std::move(b.volume);
-    out.histogram = compute_histogram(out.volume);
-    out.default_surfaces = std::move(b.surfaces);
+    out.builtin_surfaces = std::move(b.surfaces);
     return out;
   }
   out.series = VolumeSeries::open(spec, options);
   check_time_step(out.series, options.time_step);
   out.volume = out.series.load(options.time_step);
-  out.histogram = compute_histogram(out.volume);
-  const std::vector<double> iso = suggest_isovalues(out.histogram, 1);
-  if (!iso.empty()) out.default_surfaces = {{iso.front(), {0.9f, 0.8f, 0.7f, 1}}};
   return out;
+}
+
+const Histogram& OpenedVolume::histogram() const {
+  if (!histogram_) histogram_ = compute_histogram(volume);
+  return *histogram_;
+}
+
+std::vector<Surface> OpenedVolume::default_surfaces() const {
+  if (!builtin_surfaces.empty()) return builtin_surfaces;
+  const std::vector<double> iso = suggest_isovalues(histogram(), 1);
+  if (iso.empty()) return {};
+  return {{iso.front(), {0.9f, 0.8f, 0.7f, 1}}};
 }
 
 void write_text(const std::string& path, const std::string& text) {

@@ -1,6 +1,7 @@
 // Opens what `--volume` names: a file through the readers, or `builtin:NAME`.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,8 +16,14 @@ namespace isocast::cli {
 struct OpenedVolume {
   VolumeSeries series;  // every time step of what the spec names (one for a 3-D file)
   Volume volume;        // the step LoadOptions::time_step
-  Histogram histogram;                    // of its voxels, once, for whoever needs it
-  std::vector<Surface> default_surfaces;  // built-ins bring theirs; files get a suggested one
+  std::vector<Surface> builtin_surfaces;  // a built-in's own
+  // Of its voxels, made on first use: a render whose isovalue is given needs none.
+  const Histogram& histogram() const;
+  // The built-in's surfaces; for a file, one suggested from the histogram.
+  std::vector<Surface> default_surfaces() const;
+
+ private:
+  mutable std::optional<Histogram> histogram_;
 };
 
 // `spec`: a file, a pattern or folder of files (VolumeSeries::open), or builtin:NAME (a moving

@@ -16,24 +16,40 @@ AuxAnalysis analyze_aux(const Image<std::int8_t>& aux_layer);
 struct ControllerParams {
   // n_min is a quality floor: below 3 two-pass still loses what T cannot see, and costs 1.5-2x
   // more (docs/benchmarks.md), so the controller never buys exactness that way by default.
-  int n_min = 3, n_max = 10;
-  int n_start = 3;
+  // n_max is the contract's: certified, no n loses a pixel, and a large image of a large
+  // surface is fastest past 10 (the CT head at 1024²: n = 14-16).
+  int n_min = 3, n_max = kMaxN;
+  int n_start = 3;  // where there is no prediction (predict off, or an image too small)
   // Quality band on S (see AdaptiveController): above s_high n drops; n rises only when the S
   // predicted at n + 1 stays below s_low. Calibrated with growth on (RenderSettings::growth),
   // on 24-frame sequences at 256² and 512² (docs/design.md); without growth a band 3-7x lower
   // keeps n nearer 3, where fewer thin features are lost.
   double s_high = 7.0e-4, s_low = 3.5e-4;
   // Certified frames: also weigh the skipping baseline (every pixel's ray as pass 1 walks its
-  // texels' rays) and take it where the model finds it cheaper than two-pass at the next n;
-  // after `baseline_frames` baseline frames, two-pass is measured again (a baseline frame has
-  // no T to predict two-pass from).
+  // texels' rays) and take it where the model finds it cheaper than two-pass; after
+  // `baseline_frames` baseline frames, two-pass is predicted again (a baseline frame has no T
+  // to predict two-pass from).
   bool choose_method = true;
   int baseline_frames = 8;
+  // The first frame, a new image size, and the frame after a run of baseline frames start from
+  // a prediction: a probe, two-pass at n = probe_n on the image shrunk probe_scale times per
+  // side, whose T is that of the full image at n = probe_n * probe_scale and whose pass-2
+  // counts, scaled by the pixel ratio, are that frame's (AdaptiveController::predict). It costs
+  // a few percent of a frame; off, the controller starts at n_start and learns from the frames.
+  bool predict = true;
+  int probe_scale = 6, probe_n = 3;
+  // Certified two-pass moves to the fastest n only when the model expects it at least this much
+  // cheaper than the n it has: the model's estimate from another n is not exact, and a constant
+  // input must not make n hop between two near-equal costs.
+  double hold_tolerance = 0.05;
 };
 
 // Picks frame i+1's n, and the method, from frame i's T analysis and its work counts. Counts,
 // not times: the same frame gives the same choice on every run. Certified two-pass loses no
-// pixel at any n, so there the quality ceiling is off (c = n + 1). Otherwise:
+// pixel at any n, so there the quality ceiling is off and n goes straight to n*, when that is
+// hold_tolerance cheaper than n: cheaper by the model, or by the work measured when an earlier
+// frame of the same view (its work at n within 10%) had n* (a constant input settles, whatever
+// the model's error). Otherwise (the paper's method):
 //
 //   quality ceiling  c = max(n_min, min(n - 1, floor(n * s_high / S)))   if S > s_high
 //                        n + 1                                          if S * (n + 1) / n < s_low
@@ -60,11 +76,22 @@ struct ControllerParams {
 // both this frame's cost(n) and the best two-pass the model expects, cost(n*). Small images and
 // large surfaces, where the beams and T's share of the rays cost more than the culling saves,
 // are where the baseline wins.
+//
+// The prediction (predict): the same model fed by a probe frame instead of the frame before;
+// certified, n = n* and the baseline where it is cheaper than cost(n*); uncertified, also at
+// most the largest n whose S, grown linearly from the probe's, stays under s_low.
 class AdaptiveController {
  public:
   explicit AdaptiveController(ControllerParams p = {});
   int n() const { return n_; }
   Method method() const { return method_; }
+  const ControllerParams& params() const { return p_; }
+  // Whether the next frame of a width x height image should start from a probe (predict on,
+  // and this is the first frame, a new image size, or the end of a run of baseline frames).
+  bool wants_probe(int width, int height) const;
+  // Sets n and the method for the next width x height frame from a probe of it (two-pass at
+  // probe.n on an image of probe.width x probe.height, T analysed); returns n.
+  int predict(const FrameStats& probe, int width, int height);
   // Feeds frame i's results (T's analysis: two-pass frames only); returns (and keeps) the n
   // for frame i+1, whose method is method().
   int update(const AuxAnalysis& analysis, const FrameStats& stats);
@@ -78,18 +105,30 @@ class AdaptiveController {
   ControllerParams p_;
   int n_;
   Method method_ = Method::TwoPass;
-  int baseline_run_ = 0;  // consecutive baseline frames
+  int baseline_run_ = 0;    // consecutive baseline frames
+  int width_ = 0, height_ = 0;  // the image size the prediction or the last frame was for
+  bool reprobe_ = false;    // a run of baseline frames ended: predict two-pass again
+  // Certified: the work measured at each n the frames of this view have had.
+  struct Measured {
+    int n;
+    double work;
+  };
+  static constexpr double kViewChange = 0.1;
+  std::vector<Measured> measured_;
 };
 
 // Two-pass with the controller's n, frame after frame: each frame is rendered with the n chosen
-// from the frame before, and its stats record T's analysis and the n chosen for the next one.
+// from the frame before (or predicted by a probe, whose time the frame's time_ms includes), and
+// its stats record T's analysis and the n chosen for the next one.
 class AdaptiveRenderer {
  public:
   AdaptiveRenderer(Renderer& renderer, ControllerParams p = {}) : renderer_(renderer), c_(p) {}
   Frame render(const Volume& volume, const Camera& camera, RenderSettings settings);
   // Renders the same view until the controller keeps its n (or max_frames); returns the last
   // frame, and the n of each frame in `history` when given. `--n auto` for a still image.
-  // `on_frame`, when given, sees each frame as it is made (for a progress display).
+  // Certified, every n gives the same image, so the first frame, at the predicted n, is the
+  // one returned; more frames would change only the time. `on_frame`, when given, sees each
+  // frame as it is made (for a progress display).
   Frame settle(const Volume& volume, const Camera& camera, const RenderSettings& settings,
                int max_frames, std::vector<int>* history = nullptr,
                const std::function<void(const Frame&)>& on_frame = {});

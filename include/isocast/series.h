@@ -21,6 +21,8 @@
 
 namespace isocast {
 
+class VoxelPool;  // core/voxel_pool.h
+
 // Steps a moving built-in (metaballs, balloon) is cut into when no count is given.
 inline constexpr int kDefaultBuiltinSteps = 20;
 
@@ -98,11 +100,17 @@ struct StreamedStep {
 // What the cache did, counted: it never holds more than limit_bytes.
 struct StreamStats {
   std::size_t limit_bytes = 0, step_bytes = 0;
-  std::size_t held_bytes = 0, peak_bytes = 0;  // voxels held (and being read), now and at most
+  // Voxels held (and being read), with the buffers kept for reuse, now and at most.
+  std::size_t held_bytes = 0, peak_bytes = 0;
   int peak_steps = 0;
   std::uint64_t reads = 0, hits = 0, evictions = 0;
+  std::uint64_t reused = 0;  // reads into the buffer of a step dropped before (no page faults)
 };
 
+// Played in order, a step behind the one asked for is not wanted again: unless the whole series
+// fits in the limit and plays in a loop (then a second pass reads nothing), such steps are
+// dropped when another is asked for, and their buffers (VoxelPool, up to 2 that the limit has
+// room for beside the steps read ahead) take the next steps' voxels without page faults.
 class StepStream {
  public:
   // Keeps a copy of `series` (its steps, not voxels). Throws InputError before any read when
@@ -129,8 +137,13 @@ class StepStream {
   };
   void run();
   std::vector<std::int64_t> wanted_after(std::int64_t t) const;
-  // Evicts ready steps wanted after `next`, or not at all, until it fits; false if it cannot.
+  // Frees kept buffers, then evicts ready steps wanted after `next`, or not at all, until it
+  // fits; false if it cannot.
   bool make_room(std::int64_t next);
+  std::size_t kept_bytes() const;
+  // Lets the pool keep only the buffers the limit has room for beside the held steps and
+  // `extra` bytes.
+  void fit_pool(std::size_t extra = 0);
 
   const VolumeSeries series_;  // a copy, so that the caller may let its own go
   StreamOptions options_;
@@ -140,6 +153,8 @@ class StepStream {
   std::vector<std::int64_t> wanted_;  // the step asked for last, then the steps to read ahead
   std::uint64_t clock_ = 0;
   StreamStats stats_;
+  bool keep_all_ = false;  // the whole series fits and loops: nothing is dropped
+  std::shared_ptr<VoxelPool> pool_;  // the buffers of dropped steps, for the reading thread
   bool stop_ = false;
   std::thread reader_;
 };

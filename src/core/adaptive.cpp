@@ -63,62 +63,161 @@ Work work_of(const FrameStats& s) {
   return w;
 }
 
-}  // namespace
+// The model of one image's two-pass: its work at n (not necessarily an integer: a probe's T is
+// the full image's at n = probe_n times the probe's scale), T's texels and the image's pixels.
+struct Model {
+  Work w;
+  double n = 1, texels = 1, pixels = 0;
+};
 
-double AdaptiveController::twopass_work(const FrameStats& s, int m) const {
-  // At n = m: T's rays and the beams' steps fall as 1/m^2 (there are (n/m)^2 as many); the
-  // cells a beam's box covers grow as the beam widens, so their total falls as 1/m only; the
-  // band widens as m.
-  const Work w = work_of(s);
-  const double r = double(s.n) / double(m);
-  return (w.rays1 + w.beam_steps) * r * r + w.beam_cells * r + w.inner + w.band / r;
+Model model_of(const FrameStats& s) {
+  return {work_of(s), double(s.n),
+          std::max(1.0, double(s.analysis ? s.analysis->aux.texels : 0)),
+          double(s.width) * double(s.height)};
 }
 
-int AdaptiveController::fastest_n(const FrameStats& s) const {
-  int best = p_.n_min;
-  for (int m = p_.n_min + 1; m <= p_.n_max; ++m)
-    if (twopass_work(s, m) < twopass_work(s, best)) best = m;
+// A probe of a width x height image: pass 1 is the full image's at n = probe.n * scale (the same
+// T, the same beams); pass 2's pixels, band and inner, are the full image's shrunk by the pixel
+// ratio (a band pixels wide at the probe's scale is `scale` times wider at full size).
+Model model_of_probe(const FrameStats& probe, int width, int height) {
+  Model m = model_of(probe);
+  const double ratio = double(width) * double(height) / std::max(1.0, m.pixels);
+  m.w.inner *= ratio;
+  m.w.band *= ratio;
+  m.n *= std::sqrt(ratio);
+  m.pixels = double(width) * double(height);
+  return m;
+}
+
+double twopass_cost(const Model& m, int n) {
+  // At n: T's rays and the beams' steps fall as 1/n^2 (there are (m.n/n)^2 as many); the cells
+  // a beam's box covers grow as the beam widens, so their total falls as 1/n only; the band
+  // widens as n.
+  const double r = m.n / double(n);
+  return (m.w.rays1 + m.w.beam_steps) * r * r + m.w.beam_cells * r + m.w.inner + m.w.band / r;
+}
+
+int fastest(const Model& m, const ControllerParams& p) {
+  int best = p.n_min;
+  for (int n = p.n_min + 1; n <= p.n_max; ++n)
+    if (twopass_cost(m, n) < twopass_cost(m, best)) best = n;
   return best;
 }
 
+double baseline_cost(const Model& m) { return m.w.rays1 / m.texels * m.pixels; }
+
+}  // namespace
+
+double AdaptiveController::twopass_work(const FrameStats& s, int m) const {
+  return twopass_cost(model_of(s), m);
+}
+
+int AdaptiveController::fastest_n(const FrameStats& s) const { return fastest(model_of(s), p_); }
+
 double AdaptiveController::baseline_work(const FrameStats& s) const {
-  const double texels = std::max(1.0, double(s.analysis ? s.analysis->aux.texels : 0));
-  return work_of(s).rays1 / texels * double(s.width) * double(s.height);
+  return baseline_cost(model_of(s));
+}
+
+bool AdaptiveController::wants_probe(int width, int height) const {
+  return p_.predict && (reprobe_ || width != width_ || height != height_);
+}
+
+int AdaptiveController::predict(const FrameStats& probe, int width, int height) {
+  width_ = width;
+  height_ = height;
+  reprobe_ = false;
+  baseline_run_ = 0;
+  measured_.clear();  // another image, or a view a run of baseline frames away
+  const Model m = model_of_probe(probe, width, height);
+  int n = fastest(m, p_);
+  const AuxAnalysis a = probe.analysis ? probe.analysis->aux : AuxAnalysis{};
+  if (!probe.certified && a.s > 0)  // the largest n whose S, linear in n, stays under s_low
+    n = std::min(n, int(std::floor(m.n * p_.s_low / a.s)));
+  n_ = std::clamp(n, p_.n_min, p_.n_max);
+  method_ = p_.choose_method && probe.certified && baseline_cost(m) < twopass_cost(m, n_)
+                ? Method::Baseline
+                : Method::TwoPass;
+  return n_;
 }
 
 int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
-  if (stats.method == Method::Baseline) {  // hold it a while, then measure two-pass again
-    if (++baseline_run_ >= p_.baseline_frames) method_ = Method::TwoPass;
+  width_ = stats.width;
+  height_ = stats.height;
+  if (stats.method == Method::Baseline) {  // hold it a while, then predict (or measure) two-pass
+    if (++baseline_run_ >= p_.baseline_frames) {
+      method_ = Method::TwoPass;
+      reprobe_ = true;
+    }
     return n_;
   }
   baseline_run_ = 0;
   const int n = n_;
-  int ceiling = n;
-  if (stats.certified)  // no n loses a pixel: speed alone decides
-    ceiling = n + 1;
-  else if (a.s > p_.s_high)
-    ceiling = std::min(n - 1, int(std::floor(n * p_.s_high / a.s)));
-  else if (a.s * (n + 1) / n < p_.s_low)
-    ceiling = n + 1;
-  const int target = std::min({ceiling, fastest_n(stats), n + 1});
-  n_ = std::clamp(target, p_.n_min, p_.n_max);
+  const Model m = model_of(stats);
+  const int best = fastest(m, p_);
+  if (stats.certified) {  // no n loses a pixel: speed alone decides, in one step
+    // The frame's own work is measured, not modelled; one measured in the last frames at
+    // another n outranks the model's estimate of it, so that a model that errs either side
+    // of two n cannot make n hop between them.
+    // The memory holds while the view does: once this n's work has moved by more than
+    // kViewChange since it was first measured, every n is measured afresh.
+    const double here = twopass_cost(m, stats.n);
+    const auto same = std::find_if(measured_.begin(), measured_.end(),
+                                   [&](const Measured& e) { return e.n == stats.n; });
+    if (same == measured_.end())
+      measured_.push_back({stats.n, here});
+    else if (std::abs(here - same->work) > kViewChange * same->work)
+      measured_ = {{stats.n, here}};
+    const auto known = std::find_if(measured_.begin(), measured_.end(),
+                                    [&](const Measured& e) { return e.n == best; });
+    const double there = known != measured_.end() ? known->work : twopass_cost(m, best);
+    if (best != stats.n && there < (1 - p_.hold_tolerance) * here) n_ = best;
+  } else {
+    int ceiling = n;
+    if (a.s > p_.s_high)
+      ceiling = std::min(n - 1, int(std::floor(n * p_.s_high / a.s)));
+    else if (a.s * (n + 1) / n < p_.s_low)
+      ceiling = n + 1;
+    n_ = std::clamp(std::min({ceiling, best, n + 1}), p_.n_min, p_.n_max);
+  }
   // The baseline where it is cheaper than this frame and than the best two-pass the model
-  // expects (where n is heading): a settle that starts at a small n does not leave two-pass
-  // for a baseline that the larger n would beat.
-  const double baseline = baseline_work(stats);
-  if (p_.choose_method && stats.certified && baseline < twopass_work(stats, n) &&
-      baseline < twopass_work(stats, fastest_n(stats)))
+  // expects.
+  const double baseline = baseline_cost(m);
+  if (p_.choose_method && stats.certified && baseline < twopass_cost(m, stats.n) &&
+      baseline < twopass_cost(m, best))
     method_ = Method::Baseline;
   return n_;
 }
 
 Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
                                RenderSettings settings) {
+  double probe_ms = 0;
+  const ControllerParams& p = c_.params();
+  // The probe: the same view on an image probe_scale times smaller, two-pass at probe_n; too
+  // small an image (T under 2x2) is not probed, the controller keeps its n.
+  Camera small = camera;
+  small.width = (camera.width + p.probe_scale - 1) / p.probe_scale;
+  small.height = (camera.height + p.probe_scale - 1) / p.probe_scale;
+  if (c_.wants_probe(camera.width, camera.height) && p.probe_scale > 1 &&
+      std::min(small.width, small.height) >= 2 * p.probe_n) {
+    RenderSettings ps = settings;
+    ps.method = Method::TwoPass;
+    ps.n = p.probe_n;
+    ps.analyze_aux = true;
+    Frame probe = renderer_.render(volume, small, ps);
+    if (!probe.stats.analysis) {
+      AnalysisStats a;
+      a.aux = analyze_aux(probe.aux_layer);
+      probe.stats.analysis = a;
+    }
+    c_.predict(probe.stats, camera.width, camera.height);
+    probe_ms = probe.stats.time_ms;
+  }
   // The controller's method, on certified settings (the paper's uncertified two-pass stays).
   settings.method = settings.certify ? c_.method() : Method::TwoPass;
   settings.n = c_.n();
   settings.analyze_aux = settings.method == Method::TwoPass;
   Frame f = renderer_.render(volume, camera, settings);
+  f.stats.time_ms += probe_ms;
   if (settings.method == Method::TwoPass && !f.stats.analysis) {  // the analysis is ours to do
     AnalysisStats a;
     a.aux = analyze_aux(f.aux_layer);
@@ -140,9 +239,9 @@ Frame AdaptiveRenderer::settle(const Volume& volume, const Camera& camera,
     const bool baseline = f.stats.method == Method::Baseline;
     ns.push_back(baseline ? 0 : f.stats.n);
     if (on_frame) on_frame(f);
-    if (baseline ? f.stats.next_method == Method::Baseline
-                 : f.stats.next_method == Method::TwoPass && f.stats.next_n == f.stats.n)
-      break;
+    // Certified (or the baseline), every n gives the same image: another frame is time only.
+    if (baseline || f.stats.certified) break;
+    if (f.stats.next_method == Method::TwoPass && f.stats.next_n == f.stats.n) break;
   }
   f.stats.auto_history = ns;
   if (history) *history = ns;

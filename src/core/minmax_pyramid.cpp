@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <thread>
 #include <type_traits>
 
 #include "core/parallel_tiles.h"
@@ -76,27 +77,52 @@ void build_levels(const Volume& volume, const T* data, MinMaxPyramid& p, int thr
   using V = RangeValue<T>;
   const int wpc = p.words_per_cell;
   const std::int64_t nx = volume.dims()[0], ny = volume.dims()[1], nz = volume.dims()[2];
-  // Level 0: the range of each cell's (S+1)^3 voxels, one cell row (cy, cz) per task; each
-  // voxel row is folded into the row's cells along x, the rows overlapping by one voxel.
+  const int workers =
+      threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  // Level 0: the range of each cell's (S+1)^3 voxels, one cell row (cy, cz) per task. The
+  // row's (S+1)^2 voxel rows are first folded into one, voxel by voxel along x (a loop the
+  // compiler vectorises: the minimum and maximum ignore NaN, which is flagged beside them),
+  // then that row into the cells, overlapping by one voxel.
   {
     const int s = p.cells[0];
     const int gx = p.grid[0][0], gy = p.grid[0][1], gz = p.grid[0][2];
     std::uint32_t* out = p.words.data() + p.offsets[0];
-    parallel_tiles(gy, gz, 1, threads, [&](int cy, int cz, int, int, int) {
-      std::vector<Range<V>> row(static_cast<std::size_t>(gx));
+    struct Scratch {
+      std::vector<V> lo, hi;
+      std::vector<unsigned char> nan;
+    };
+    std::vector<Scratch> scratch(static_cast<std::size_t>(workers));
+    parallel_tiles(gy, gz, 1, workers, [&](int cy, int cz, int, int, int thread) {
+      Scratch& w = scratch[std::size_t(thread)];
+      w.lo.assign(std::size_t(nx), std::numeric_limits<V>::max());
+      w.hi.assign(std::size_t(nx), std::numeric_limits<V>::lowest());
+      w.nan.assign(std::size_t(nx), 0);
+      V* lo = w.lo.data();
+      V* hi = w.hi.data();
+      unsigned char* nan = w.nan.data();
       const std::int64_t y0 = std::int64_t(cy) * s, z0 = std::int64_t(cz) * s;
       for (std::int64_t z = z0; z <= std::min(z0 + s, nz - 1); ++z)
         for (std::int64_t y = y0; y <= std::min(y0 + s, ny - 1); ++y) {
           const T* r = data + (z * ny + y) * nx;
-          for (int cx = 0; cx < gx; ++cx) {
-            const std::int64_t x0 = std::int64_t(cx) * s, x1 = std::min(x0 + s, nx - 1);
-            Range<V>& c = row[std::size_t(cx)];
-            for (std::int64_t x = x0; x <= x1; ++x) c.add(V(r[x]));
+          for (std::int64_t x = 0; x < nx; ++x) {
+            const V v = V(r[x]);
+            lo[x] = v < lo[x] ? v : lo[x];
+            hi[x] = hi[x] < v ? v : hi[x];
+            if constexpr (std::is_floating_point_v<V>) nan[x] |= v != v;
           }
         }
-      for (int cx = 0; cx < gx; ++cx)
-        store(row[std::size_t(cx)],
-              out + ((std::size_t(cz) * gy + cy) * gx + std::size_t(cx)) * wpc);
+      for (int cx = 0; cx < gx; ++cx) {
+        const std::int64_t x0 = std::int64_t(cx) * s, x1 = std::min(x0 + s, nx - 1);
+        Range<V> c;
+        bool any_nan = false;
+        for (std::int64_t x = x0; x <= x1; ++x) {
+          c.add(Range<V>{lo[x], hi[x]});
+          any_nan = any_nan || nan[x];
+        }
+        if constexpr (std::is_floating_point_v<V>)
+          if (any_nan) c.add(std::numeric_limits<V>::quiet_NaN());  // always active
+        store(c, out + ((std::size_t(cz) * gy + cy) * gx + std::size_t(cx)) * wpc);
+      }
     });
   }
   // Coarser levels: the ranges of their children.
@@ -106,7 +132,7 @@ void build_levels(const Volume& volume, const T* data, MinMaxPyramid& p, int thr
     const int gx = p.grid[l][0], gy = p.grid[l][1], gz = p.grid[l][2];
     const std::uint32_t* fine = p.words.data() + p.offsets[l - 1];
     std::uint32_t* out = p.words.data() + p.offsets[l];
-    parallel_tiles(gy, gz, 1, threads, [&](int cy, int cz, int, int, int) {
+    parallel_tiles(gy, gz, 1, workers, [&](int cy, int cz, int, int, int) {
       for (int cx = 0; cx < gx; ++cx) {
         Range<V> c;
         for (int z = cz * f; z < std::min((cz + 1) * f, fz); ++z)

@@ -79,7 +79,8 @@ std::vector<SequenceFrame> run_sequence(Renderer& renderer, const SequenceSpec& 
     so.loop = spec.loop;
     if (spec.pyramid_ahead && needs_pyramid(options.settings)) {
       const std::vector<int> cells = options.settings.skip_cells;
-      so.prepare = [cells](const Volume& v) { cached_minmax_pyramid(v, cells, 1); };
+      // Two threads: a step's pyramid (512^3 floats: about 50 ms) stays well under a frame.
+      so.prepare = [cells](const Volume& v) { cached_minmax_pyramid(v, cells, 2); };
     }
     stream.emplace(*spec.series, std::move(so));
   }

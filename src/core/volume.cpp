@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 
+#include "core/voxel_pool.h"
 #include "isocast/error.h"
 
 namespace isocast {
@@ -66,12 +69,72 @@ std::size_t Volume::checked_byte_size(Dims dims, ScalarType type, const std::str
   return std::size_t(count) * scalar_size(type);
 }
 
+namespace {
+thread_local VoxelPool* current_pool = nullptr;  // VoxelPool::Use
+}  // namespace
+
+VoxelPool::~VoxelPool() { set_keep(0); }
+
+std::size_t VoxelPool::kept() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return kept_.size();
+}
+
+void VoxelPool::set_keep(std::size_t keep) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  keep_ = keep;
+  while (kept_.size() > keep) {
+    std::free(kept_.back());
+    kept_.pop_back();
+  }
+}
+
+std::uint64_t VoxelPool::reused() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return reused_;
+}
+
+void* VoxelPool::take() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (kept_.empty()) return nullptr;
+  void* p = kept_.back();
+  kept_.pop_back();
+  ++reused_;
+  return p;
+}
+
+void VoxelPool::give(void* p) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (kept_.size() < keep_) {
+      kept_.push_back(p);
+      return;
+    }
+  }
+  std::free(p);
+}
+
+VoxelPool::Use::Use(std::shared_ptr<VoxelPool> pool) : pool_(std::move(pool)) {
+  current_pool = pool_.get();
+}
+
+// The pool lives on in the Volumes it handed out; this thread stops drawing on it.
+VoxelPool::Use::~Use() { current_pool = nullptr; }
+
 Volume Volume::allocate(Dims dims, ScalarType type, const std::string& what) {
   const std::size_t bytes = checked_byte_size(dims, type, what);
-  void* p = std::calloc(bytes, 1);
+  VoxelPool* pool = current_pool && current_pool->bytes() == bytes ? current_pool : nullptr;
+  void* p = pool ? pool->take() : nullptr;
+  if (p)
+    std::memset(p, 0, bytes);  // into pages already mapped
+  else
+    p = std::calloc(bytes, 1);
   if (!p)
     throw InputError(what + ": cannot allocate " + std::to_string(bytes) + " bytes for the voxels");
-  Volume v = wrap(dims, type, p, std::shared_ptr<void>(p, std::free));
+  std::shared_ptr<void> owner =
+      pool ? std::shared_ptr<void>(p, [keep = pool->shared_from_this()](void* q) { keep->give(q); })
+           : std::shared_ptr<void>(p, std::free);
+  Volume v = wrap(dims, type, p, std::move(owner));
   v.source = what;
   return v;
 }
@@ -130,8 +193,18 @@ ValueRange Volume::range() const {
     return visit_scalar(*this, [&](const auto* p) {
       const std::size_t n = voxel_count();
       if (n == 0) return ValueRange{};
-      auto [lo, hi] = std::minmax_element(p, p + n);
-      return ValueRange{double(*lo), double(*hi)};
+      using T = std::remove_cv_t<std::remove_pointer_t<decltype(p)>>;
+      if constexpr (std::is_floating_point_v<T>) {  // NaN as minmax_element orders it
+        auto [lo, hi] = std::minmax_element(p, p + n);
+        return ValueRange{double(*lo), double(*hi)};
+      } else {  // a loop the compiler vectorises: minmax_element's iterators keep it scalar
+        T lo = p[0], hi = p[0];
+        for (std::size_t i = 1; i < n; ++i) {
+          lo = std::min(lo, p[i]);
+          hi = std::max(hi, p[i]);
+        }
+        return ValueRange{double(lo), double(hi)};
+      }
     });
   });
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "core/voxel_pool.h"
 #include "io/file_util.h"
 #include "isocast/error.h"
 #include "isocast/series.h"
@@ -46,6 +47,10 @@ StepStream::StepStream(const VolumeSeries& series, StreamOptions options)
                      detail::size_text(stats_.limit_bytes) +
                      (options_.memory_limit != 0 ? " (--memory-limit)" : " (this machine's memory)"));
   options_.read_ahead = std::max(0, options_.read_ahead);
+  keep_all_ = options_.loop &&
+              std::size_t(series_.steps()) <= stats_.limit_bytes / stats_.step_bytes;
+  pool_ = std::make_shared<VoxelPool>(stats_.step_bytes, 0);
+  fit_pool();
   reader_ = std::thread([this] { run(); });
 }
 
@@ -71,10 +76,20 @@ std::vector<std::int64_t> StepStream::wanted_after(std::int64_t t) const {
   return w;
 }
 
+std::size_t StepStream::kept_bytes() const { return pool_->kept() * stats_.step_bytes; }
+
+void StepStream::fit_pool(std::size_t extra) {
+  const std::size_t used = stats_.held_bytes + extra;
+  const std::size_t room =
+      stats_.limit_bytes > used ? (stats_.limit_bytes - used) / stats_.step_bytes : 0;
+  pool_->set_keep(std::min<std::size_t>(room, 2));
+}
+
 bool StepStream::make_room(std::int64_t next) {
   const auto rank = [&](std::int64_t t) {  // place in the wanted order; not wanted: last
     return std::size_t(std::find(wanted_.begin(), wanted_.end(), t) - wanted_.begin());
   };
+  fit_pool(stats_.step_bytes);  // a kept buffer goes before a step does
   while (stats_.held_bytes + stats_.step_bytes > stats_.limit_bytes) {
     // A ready step wanted after `next` or not at all: the one wanted last, or if none is
     // wanted, the least recently used (a read in flight is never evicted).
@@ -94,6 +109,7 @@ bool StepStream::make_room(std::int64_t next) {
 }
 
 void StepStream::run() {
+  const VoxelPool::Use use(pool_);  // this thread's reads take the dropped steps' buffers
   std::unique_lock<std::mutex> lock(mutex_);
   while (true) {
     // The first wanted step not in the cache, if there is room for it.
@@ -111,7 +127,8 @@ void StepStream::run() {
     if (stop_) return;
     entries_[next].used = ++clock_;  // reserved: its bytes count from now
     stats_.held_bytes += stats_.step_bytes;
-    stats_.peak_bytes = std::max(stats_.peak_bytes, stats_.held_bytes);
+    fit_pool();
+    stats_.peak_bytes = std::max(stats_.peak_bytes, stats_.held_bytes + kept_bytes());
     stats_.peak_steps = std::max(stats_.peak_steps, int(entries_.size()));
     ++stats_.reads;
     lock.unlock();
@@ -137,6 +154,18 @@ StreamedStep StepStream::get(std::int64_t t) {
   wanted_ = wanted_after(t);
   for (std::int64_t w : wanted_)
     if (auto e = entries_.find(w); e != entries_.end()) e->second.used = ++clock_;
+  if (!keep_all_) {  // steps no longer wanted go, their buffers to the pool once drawn
+    for (auto e = entries_.begin(); e != entries_.end();) {
+      if (e->second.ready && std::find(wanted_.begin(), wanted_.end(), e->first) == wanted_.end()) {
+        e = entries_.erase(e);
+        stats_.held_bytes -= stats_.step_bytes;
+        ++stats_.evictions;
+      } else {
+        ++e;
+      }
+    }
+    fit_pool();
+  }
   changed_.notify_all();
   changed_.wait(lock, [&] {
     const auto e = entries_.find(t);
@@ -164,7 +193,10 @@ std::optional<Volume> StepStream::ready(std::int64_t t) const {
 
 StreamStats StepStream::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
-  return stats_;
+  StreamStats s = stats_;
+  s.held_bytes += kept_bytes();
+  s.reused = pool_->reused();
+  return s;
 }
 
 }  // namespace isocast

@@ -7,6 +7,8 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
+#include <iterator>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -30,6 +32,18 @@ namespace {
 
 constexpr int kDefaultWidth = 960, kDefaultHeight = 640;
 constexpr double kIdleWait_s = 0.25;  // how long an idle viewer sleeps waiting for events
+// While the view moves, frames are rendered at the resolution the last frames' times say will
+// hold kMotionFps, down to 1/kMaxMotionDivisor of the full image per side; the full image
+// follows as soon as the view rests.
+constexpr double kMotionFps = 30, kMaxMotionDivisor = 8;
+
+// What moves the view: the camera and the surfaces (not the overlay or the method).
+std::string motion_key(const SavedView& view) {
+  SavedView m;
+  m.camera = view.camera;
+  m.surfaces = view.surfaces;
+  return view_to_json(m);
+}
 
 // The volume on screen and what the panels show of it.
 struct Shown {
@@ -53,7 +67,7 @@ ViewerState initial_state(const ViewerOptions& o, const SavedView* file, const S
   st.view.builtin_size = o.builtin_size ? o.builtin_size : file ? file->builtin_size : 128;
   if (!o.iso.empty()) st.view.surfaces.clear();
   for (const std::string& text : o.iso) st.view.surfaces.push_back(parse_surface(text));
-  if (st.view.surfaces.empty()) st.view.surfaces = shown.opened.default_surfaces;
+  if (st.view.surfaces.empty()) st.view.surfaces = shown.opened.default_surfaces();
   if (!o.size.empty())
     parse_size(o.size, st.view.camera.width, st.view.camera.height);
   else if (!file)
@@ -101,10 +115,18 @@ class Viewer {
       const std::string key = view_to_json(state_.view) + overlay_name(state_.overlay) +
                               std::to_string(state_.render_scale) + "@" +
                               std::to_string(shown_step_);
-      const bool rendered = (force || key != shown_key_ || adaptive_unsettled()) && w > 0 && h > 0;
-      if (rendered) render(key, scripted);
-      texture_.draw_fullscreen();
       const bool shot = !state_.screenshot.empty();
+      // Moving: the camera or a surface changed since the frame on screen, or a mouse button
+      // is held (a drag that pauses is still a drag). A screenshot is always the full image.
+      const std::string motion = motion_key(state_.view);
+      const bool moving = !shot && (motion != shown_motion_ || mouse_held());
+      const bool reduced = last_divisor_ > 1;
+      const bool rendered =
+          (force || key != shown_key_ || adaptive_unsettled() || (reduced && !moving)) && w > 0 &&
+          h > 0;
+      if (rendered) render(key, scripted, moving ? motion_divisor() : 1.0);
+      shown_motion_ = motion;
+      texture_.draw_fullscreen();
       if (state_.panels && !shot) draw_panels(state_, panel_inputs());
       window_.render();
       if (shot) take_screenshot(scripted);
@@ -178,7 +200,7 @@ class Viewer {
         state_.time_step = 0;
         open_stream();
         state_.view.volume = shown_.spec;
-        state_.view.surfaces = shown_.opened.default_surfaces;
+        state_.view.surfaces = shown_.opened.default_surfaces();
         reset_camera(state_);
         message_.clear();
       });
@@ -202,14 +224,40 @@ class Viewer {
     }
   }
 
-  void render(const std::string& key, bool scripted) {
+  static bool mouse_held() {
+    const ImGuiIO& io = ImGui::GetIO();
+    return std::any_of(std::begin(io.MouseDown), std::end(io.MouseDown), [](bool b) { return b; });
+  }
+
+  // The divisor of the image's sides that the time a pixel took in the last frames says will
+  // render at kMotionFps: 1, or a quarter step from 1.25 up (few sizes, so that the adaptive n
+  // predicts again only when the time a pixel takes really moves).
+  double motion_divisor() const {
+    if (ms_per_pixel_ <= 0) return 1;
+    const int k = state_.render_scale;
+    const double full = double((state_.view.camera.width + k - 1) / k) *
+                        double((state_.view.camera.height + k - 1) / k);
+    const double d = std::sqrt(full * ms_per_pixel_ * kMotionFps / 1000);
+    if (d <= 1.1) return 1;
+    return std::min(kMaxMotionDivisor, std::ceil(d * 4) / 4);
+  }
+
+  void render(const std::string& key, bool scripted, double divisor) {
     window_.release();
     try {
       SavedView view = state_.view;  // the saved view keeps the window's size
       const int k = state_.render_scale;
       view.camera.width = (view.camera.width + k - 1) / k;
       view.camera.height = (view.camera.height + k - 1) / k;
+      view.camera.width = std::max(1, int(std::ceil(view.camera.width / divisor)));
+      view.camera.height = std::max(1, int(std::ceil(view.camera.height / divisor)));
+      const double t0 = glfwGetTime();
       ViewFrame f = renderer_.render(shown_.opened.volume, view, state_.overlay);
+      // The time a pixel takes, over the last few frames (the whole render: probe and overlay).
+      const double per_pixel = (glfwGetTime() - t0) * 1000 /
+                               (double(view.camera.width) * double(view.camera.height));
+      ms_per_pixel_ = ms_per_pixel_ > 0 ? 0.5 * (ms_per_pixel_ + per_pixel) : per_pixel;
+      last_divisor_ = divisor;
       window_.make_current();
       texture_.upload(f.picture);
       history_.add(glfwGetTime(), f.frame.stats);
@@ -230,7 +278,7 @@ class Viewer {
 
   PanelInputs panel_inputs() const {
     const FrameStats* stats = last_ ? &last_->frame.stats : nullptr;
-    return {shown_.opened.volume, shown_.opened.histogram, history_,      stats,
+    return {shown_.opened.volume, shown_.opened.histogram(), history_,      stats,
             window_renderer_,     renderer_.note(),        message_,      shown_.opened.series.steps(),
             step_.read_ms,        step_.prepare_ms,        step_.wait_ms};
   }
@@ -247,7 +295,9 @@ class Viewer {
   FrameTexture texture_;
   StatsHistory history_;
   std::optional<ViewFrame> last_;
-  std::string shown_key_, message_;
+  std::string shown_key_, shown_motion_, message_;
+  double ms_per_pixel_ = 0;   // measured over the last frames
+  double last_divisor_ = 1;   // of the frame on screen: above 1 while the view moved
   std::unique_ptr<StepStream> stream_;  // a time series' steps, read ahead
   std::int64_t shown_step_ = 0;
   StreamedStep step_;  // what the step on screen cost (its volume is in shown_)
