@@ -379,8 +379,11 @@ TEST(GlAdaptive, TheAsynchronousAnalysisOfTMatchesTheCpuAnalysis) {
   EXPECT_EQ(gl_side.tooth, cpu_side.tooth);
   EXPECT_EQ(gl_side.hits, cpu_side.hits);
   EXPECT_GT(gl_side.lone + gl_side.tooth, 0u) << "small blobs make lone and tooth texels";
-  // And the controller runs on the GL backend as on the CPU.
-  AdaptiveRenderer adaptive(*gl);
+  // And the controller runs on the GL backend as on the CPU (two-pass: its probe may otherwise
+  // pick the baseline for this small image).
+  ControllerParams twopass;
+  twopass.choose_method = false;
+  AdaptiveRenderer adaptive(*gl, twopass);
   const Frame a = adaptive.render(b.volume, cam, s);
   EXPECT_TRUE(a.stats.analysis);
   EXPECT_GE(a.stats.next_n, 1);

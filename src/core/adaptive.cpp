@@ -190,7 +190,7 @@ int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
 
 Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
                                RenderSettings settings) {
-  double probe_ms = 0;
+  double probe_ms = 0, probe_build_ms = 0;  // the frame's, as the probe built the pyramid
   const ControllerParams& p = c_.params();
   // The probe: the same view on an image probe_scale times smaller, two-pass at probe_n; too
   // small an image (T under 2x2) is not probed, the controller keeps its n.
@@ -211,6 +211,7 @@ Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
     }
     c_.predict(probe.stats, camera.width, camera.height);
     probe_ms = probe.stats.time_ms;
+    probe_build_ms = probe.stats.skip_build_ms;
   }
   // The controller's method, on certified settings (the paper's uncertified two-pass stays).
   settings.method = settings.certify ? c_.method() : Method::TwoPass;
@@ -218,6 +219,7 @@ Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
   settings.analyze_aux = settings.method == Method::TwoPass;
   Frame f = renderer_.render(volume, camera, settings);
   f.stats.time_ms += probe_ms;
+  f.stats.skip_build_ms += probe_build_ms;
   if (settings.method == Method::TwoPass && !f.stats.analysis) {  // the analysis is ours to do
     AnalysisStats a;
     a.aux = analyze_aux(f.aux_layer);
