@@ -29,17 +29,11 @@ endforeach()
 list(APPEND ISOCAST_WEB_LIBRARY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/inflate_fflate.cpp)
 
 # Off by default, as measured (docs/benchmarks.md, "In the browser"): SIMD (the kernels trace one
-# ray at a time, which clang does not vectorise: the same CPU time per frame within 3%), and
-# flattening the CPU's tile loops (ray_kernel.h: the same time, and twopass.cpp's compile 65 s
-# instead of 22 s per variant).
+# ray at a time, which clang does not vectorise: the same CPU time per frame within 3%).
 option(ISOCAST_WEB_SIMD "Compile the web module with WebAssembly SIMD (-msimd128)" OFF)
-option(ISOCAST_WEB_FLATTEN "Flatten the web module's CPU tile loops, as the native build does" OFF)
 set(ISOCAST_WEB_COMPILE -O3 -fwasm-exceptions)
 if(ISOCAST_WEB_SIMD)
   list(APPEND ISOCAST_WEB_COMPILE -msimd128)
-endif()
-if(NOT ISOCAST_WEB_FLATTEN)
-  list(APPEND ISOCAST_WEB_COMPILE -DISOCAST_FLATTEN=)
 endif()
 set(ISOCAST_WEB_LINK -O3 -fwasm-exceptions -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2GB
   -sINITIAL_MEMORY=64MB)

@@ -1,17 +1,17 @@
 // The baseline (algorithm.md §1, the paper's reference [5]): every pixel traces its ray from
-// the box entry: the exact walk of its voxel cells, or the march on the lattice t_in + k*h. What every speed-up is measured against.
+// the box entry: the exact walk of its voxel cells, or the march on the lattice t_in + k*h. What
+// every speed-up is measured against.
 #include <chrono>
 
-#include "cpu/methods.h"
 #include "core/parallel_tiles.h"
+#include "cpu/methods.h"
 
 namespace isocast::cpu {
 namespace {
 
-// Flattened as the two-pass tiles are, so the sampler is inlined into the march.
 template <class T>
-ISOCAST_FLATTEN void trace_pixel_tile(const Sampler<T>& sampler, const FrameSetup& setup, int x0,
-                                       int y0, int x1, int y1, Frame& frame, Counters& c) {
+void trace_pixel_tile(const Sampler<T>& sampler, const FrameSetup& setup, int x0, int y0, int x1,
+                      int y1, Frame& frame, Counters& c) {
   RayKernel<T> k(setup, sampler);
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {

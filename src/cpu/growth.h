@@ -91,9 +91,8 @@ class Growth {
       }
   }
 
-  // Marches pixel q's ray from the box entry up to the sample pass 2 began at. Flattened, as
-  // the passes' tile loops are, so the sampler is inlined into the march.
-  ISOCAST_FLATTEN void march_front(RayKernel<T>& k, int q, Counters& c) const {
+  // Marches pixel q's ray from the box entry up to the sample pass 2 began at.
+  void march_front(RayKernel<T>& k, int q, Counters& c) const {
     const int w = frame_.color.width;
     k.reset_result();
     k.make_ray(q % w, q / w);

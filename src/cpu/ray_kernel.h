@@ -9,21 +9,6 @@
 #include "isocast/render.h"
 #include "shaders/contract.h"
 
-// The CPU's tile loops are flattened (every call inlined into them: GCC otherwise leaves the
-// sampler out of line; docs/design.md). Not under the sanitizers, where flattening the whole
-// kernel into every tile of every scalar type only multiplies the compile time (twopass.cpp
-// took over 20 minutes under ASan + UBSan) and checks nothing more.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define ISOCAST_FLATTEN
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define ISOCAST_FLATTEN
-#endif
-#endif
-#ifndef ISOCAST_FLATTEN
-#define ISOCAST_FLATTEN [[gnu::flatten]]
-#endif
-
 namespace isocast::cpu {
 
 // The frame for the CPU kernels: what the GL kernels read, the camera the rays come from, and
@@ -84,11 +69,15 @@ class RayKernel : public RayLattice {
       : RayLattice(setup), sampler_(sampler), aux(t), pyr(setup.pyramid) {}
 
  private:
-  float sample_volume(vec3 p) const { return sampler_.sample(p); }
-  vec2 voxel_range(ivec3 c) const { return sampler_.corner_range(c.x, c.y, c.z); }
+  // The sampler's reads are always inlined (cpu/sampler.h): GCC otherwise leaves them out of
+  // line in the kernels' loops.
+  [[gnu::always_inline]] float sample_volume(vec3 p) const { return sampler_.sample(p); }
+  [[gnu::always_inline]] vec2 voxel_range(ivec3 c) const {
+    return sampler_.corner_range(c.x, c.y, c.z);
+  }
   float e_v[8];  // kernel_exact.glsl's voxel cell
-  void load_cell(ivec3 c) { sampler_.cell_voxels(c.x, c.y, c.z, e_v); }
-  float voxel(ivec3 v) const { return sampler_.voxel(v.x, v.y, v.z); }
+  [[gnu::always_inline]] void load_cell(ivec3 c) { sampler_.cell_voxels(c.x, c.y, c.z, e_v); }
+  [[gnu::always_inline]] float voxel(ivec3 v) const { return sampler_.voxel(v.x, v.y, v.z); }
   const cpu::Sampler<Voxel>& sampler_;
   const AuxTexel* aux;
   const uint* pyr;  // the min-max pyramid's words, when skipping

@@ -3,8 +3,8 @@
 #pragma once
 
 #include <algorithm>
-#include <cstddef>
 #include <cmath>
+#include <cstddef>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
@@ -35,7 +35,7 @@ class Sampler {
 
   // The least and largest of voxel cell (i, j, k)'s 8 voxels (counted from the window's
   // origin), as sample() reads them there (the far neighbours clamped to the voxels held).
-  glm::vec2 corner_range(int i, int j, int k) const {
+  [[gnu::always_inline]] glm::vec2 corner_range(int i, int j, int k) const {
     float v[8];
     cell_voxels(i + ex_ - nx_, j + ey_ - ny_, k + ez_ - nz_, v);
     float lo = v[0], hi = lo;
@@ -48,29 +48,29 @@ class Sampler {
 
   // Voxel cell (i, j, k)'s 8 voxels in the whole volume's index space (bit 0 x, bit 1 y, bit 2
   // z), the far ones clamped as sample() clamps them: the exact intersection's reads.
-  void cell_voxels(int i, int j, int k, float* v) const {
+  [[gnu::always_inline]] void cell_voxels(int i, int j, int k, float* v) const {
     const std::size_t di = i + 1 < ex_ ? 1 : 0;
     const std::size_t dj = j + 1 < ey_ ? sy_ : 0;
     const std::size_t dk = k + 1 < ez_ ? sz_ : 0;
-    const T* c =
-        data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+    const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
     v[0] = float(c[0]), v[1] = float(c[di]), v[2] = float(c[dj]), v[3] = float(c[dj + di]);
     v[4] = float(c[dk]), v[5] = float(c[dk + di]), v[6] = float(c[dk + dj]);
     v[7] = float(c[dk + dj + di]);
   }
 
   // One voxel, its whole-volume index clamped to the voxels held.
-  float voxel(int i, int j, int k) const {
+  [[gnu::always_inline]] float voxel(int i, int j, int k) const {
     const int ox = ex_ - nx_, oy = ey_ - ny_, oz = ez_ - nz_;
     i = std::clamp(i, ox, ex_ - 1), j = std::clamp(j, oy, ey_ - 1), k = std::clamp(k, oz, ez_ - 1);
-    return float(data_[std::size_t(k - oz) * sz_ + std::size_t(j - oy) * sy_ + std::size_t(i - ox)]);
+    return float(
+        data_[std::size_t(k - oz) * sz_ + std::size_t(j - oy) * sy_ + std::size_t(i - ox)]);
   }
 
   // Voxel centres sit at integer coordinates; positions are clamped to [0, n-1] per axis. A
   // brick reads the voxels it holds: its ghost voxels cover every sample of its part
   // (part_voxels; validate_settings refuses a brick that lacks them), so a whole volume and a
   // brick take the same instructions, the brick's index moved by its window's first voxel.
-  float sample(glm::vec3 p) const {
+  [[gnu::always_inline]] float sample(glm::vec3 p) const {
     const float x = std::clamp(p.x, 0.0f, hx_);
     const float y = std::clamp(p.y, 0.0f, hy_);
     const float z = std::clamp(p.z, 0.0f, hz_);
@@ -80,8 +80,7 @@ class Sampler {
     const std::size_t dj = j + 1 < ey_ ? sy_ : 0;
     const std::size_t dk = k + 1 < ez_ ? sz_ : 0;
     // Unsigned arithmetic wraps, so subtracting the window's first voxel last is exact.
-    const T* c =
-        data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+    const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
     const float c00 = lerp(float(c[0]), float(c[di]), fx);
     const float c10 = lerp(float(c[dj]), float(c[dj + di]), fx);
     const float c01 = lerp(float(c[dk]), float(c[dk + di]), fx);
@@ -90,10 +89,10 @@ class Sampler {
   }
 
  private:
-  static float lerp(float a, float b, float t) { return a + (b - a) * t; }
+  [[gnu::always_inline]] static float lerp(float a, float b, float t) { return a + (b - a) * t; }
   const T* data_;
-  int nx_, ny_, nz_;  // the voxels held
-  int ex_, ey_, ez_;  // one past the last of them, in the whole volume
+  int nx_, ny_, nz_;    // the voxels held
+  int ex_, ey_, ez_;    // one past the last of them, in the whole volume
   float hx_, hy_, hz_;  // the whole volume's box of voxel centres
   std::size_t sy_, sz_;
   std::size_t first_;  // the index the first voxel held would have in the window's rows

@@ -9,9 +9,9 @@
 // whose crossings are the ones its neighbours saw gets exactly the baseline's result.
 #include <chrono>
 
+#include "core/parallel_tiles.h"
 #include "cpu/growth.h"
 #include "cpu/methods.h"
-#include "core/parallel_tiles.h"
 
 namespace isocast::cpu {
 namespace {
@@ -42,11 +42,9 @@ AuxImage make_aux_image(int width, int height, int n) {
   return aux;
 }
 
-// The tile loops are flattened: GCC otherwise leaves the sampler out of line in them
-// (docs/design.md, the CPU backend).
 template <class T>
-ISOCAST_FLATTEN void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0,
-                                     int j0, int i1, int j1, AuxImage& aux, Counters& c) {
+void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0, int j0, int i1,
+                    int j1, AuxImage& aux, Counters& c) {
   const int n = setup.params.config.z;
   const bool certify = setup.params.beam.z != 0;
   const int width = setup.params.image.x, height = setup.params.image.y;
@@ -60,7 +58,7 @@ ISOCAST_FLATTEN void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup&
       t = k.make_texel();
       if (!aux.premultiplied.empty())
         aux.premultiplied[std::size_t(j) * aux.width + i] = {k.g_acc.r, k.g_acc.g, k.g_acc.b,
-                                                            k.g_acc.a};
+                                                             k.g_acc.a};
       // The beam of the cell this texel starts, when it has pixels.
       if (certify && n * i < width && n * j < height) {
         const auto walked = k.g_cells;
@@ -78,9 +76,8 @@ ISOCAST_FLATTEN void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup&
 }
 
 template <class T>
-ISOCAST_FLATTEN void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup,
-                                      const AuxImage& aux, int i0, int j0, int i1, int j1,
-                                      Frame& frame, Counters& c, int* k_first) {
+void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup, const AuxImage& aux,
+                     int i0, int j0, int i1, int j1, Frame& frame, Counters& c, int* k_first) {
   const int width = frame.color.width, height = frame.color.height;
   const int n = setup.params.config.z;
   const bool certify = setup.params.beam.z != 0;
@@ -141,11 +138,11 @@ ISOCAST_FLATTEN void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup
 }
 
 // Every scalar type's tile calls, for callers outside this file (the micro-benchmarks).
-#define ISOCAST_TWOPASS_TILES(T)                                                             \
-  template void trace_aux_tile(const Sampler<T>&, const FrameSetup&, int, int, int, int,     \
-                               AuxImage&, Counters&);                                        \
-  template void shade_cell_tile(const Sampler<T>&, const FrameSetup&, const AuxImage&, int, \
-                                int, int, int, Frame&, Counters&, int*);
+#define ISOCAST_TWOPASS_TILES(T)                                                                 \
+  template void trace_aux_tile(const Sampler<T>&, const FrameSetup&, int, int, int, int,         \
+                               AuxImage&, Counters&);                                            \
+  template void shade_cell_tile(const Sampler<T>&, const FrameSetup&, const AuxImage&, int, int, \
+                                int, int, Frame&, Counters&, int*);
 ISOCAST_TWOPASS_TILES(std::uint8_t)
 ISOCAST_TWOPASS_TILES(std::int8_t)
 ISOCAST_TWOPASS_TILES(std::uint16_t)
