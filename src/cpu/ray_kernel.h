@@ -52,7 +52,9 @@ class RayLattice {
   const cpu::FrameSetup& setup_;
 
  protected:
-  const FrameParams& P;
+  // A copy, not a reference: the kernel's stores to its own members then cannot alias the
+  // frame's parameters, which GCC would otherwise load again after each of them.
+  const FrameParams P;
 
  public:
 #include "shaders/kernel_lattice.glsl"

@@ -84,11 +84,13 @@ void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup, const A
   RayKernel<T> k(setup, sampler, aux.texels.data());
   for (int j = j0; j < j1; ++j)
     for (int i = i0; i < i1; ++i) {
-      k.classify_cell(i, j);
       const int x_end = std::min(n * i + n, width), y_end = std::min(n * j + n, height);
-      // Culled: by the certificate (an empty beam), or, uncertified, by T alone.
-      const bool culled = certify ? std::isinf(aux.at(i, j).beam)
-                                  : k.c_class == ISOCAST_CLASS_CULLED && k.c_sides == 0;
+      // Culled: by the certificate (an empty beam), or, uncertified, by T alone. A certified
+      // empty cell, the common case, needs no classification of its texels.
+      const bool empty_beam = certify && std::isinf(aux.at(i, j).beam);
+      if (!empty_beam) k.classify_cell(i, j);
+      const bool culled =
+          certify ? empty_beam : k.c_class == ISOCAST_CLASS_CULLED && k.c_sides == 0;
       if (culled) {
         if (certify) c.certified += (x_end - n * i) * (y_end - n * j) - 1;
         // The texel's own pixel missed too: it only changes class.
