@@ -206,6 +206,32 @@ void cell_prepare(ivec3 c, float ta, float tb) {
   e_c3 = c3;
 }
 
+// Whether the prepared cell holds no crossing of any active isovalue, known before the
+// cubic's split and roots: on [0, 1] the cubic lies between the least and largest of its
+// Bernstein coefficients, and where all of them are on the side the ray comes in on by more
+// than the float error of evaluating the cubic (2^-16 of its coefficients' and the isovalue's
+// size; the error is under 2^-20 of it), every value cell_crossings would compute is on that
+// side too, and it would find nothing: its result is the cell's exit side alone.
+bool cell_no_crossing() {
+  ISOCAST_PRECISE float b1 = e_c0 + e_c1 * 0.333333343f;
+  ISOCAST_PRECISE float b2 = b1 + (e_c1 + e_c2) * 0.333333343f;
+  ISOCAST_PRECISE float b3 = ((e_c0 + e_c1) + e_c2) + e_c3;
+  float lo = min(min(e_c0, b1), min(b2, b3));
+  float hi = max(max(e_c0, b1), max(b2, b3));
+  ISOCAST_PRECISE float size = abs(e_c0) + abs(e_c1) + abs(e_c2) + abs(e_c3);
+  bool none = true;
+  for (int s = 0; s < P.dims.w; ++s) {
+    if ((e_active & (1u << uint(s))) == 0u) continue;
+    float iso = P.iso[s].x;
+    ISOCAST_PRECISE float margin = (size + abs(iso)) * 1.52587890625e-05f;
+    if ((e_state & (1u << uint(s))) != 0u)
+      none = none && lo >= iso + margin;
+    else
+      none = none && hi <= iso - margin;
+  }
+  return none;
+}
+
 // The side of every isovalue the ray leaves the prepared cell on.
 uint cell_exit_side() {
   const float f1 = cubic_at(1.0f);
@@ -389,6 +415,10 @@ void visit_voxel_cell(ivec3 c, float ta, float tb) {
   }
   if (e_active == 0u) {
     e_state = e_side;
+    return;
+  }
+  if (cell_no_crossing()) {
+    e_state = cell_exit_side();
     return;
   }
   cell_crossings(c + w, ta, tb);
