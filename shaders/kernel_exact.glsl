@@ -241,34 +241,34 @@ uint cell_exit_side() {
   return (e_side & ~e_active) | (high & e_active);
 }
 
-// The root of f - iso in the monotone piece [s0, s1] whose ends have the values f0, f1:
-// regula falsi with the Illinois step, in registers. Where rounding left the piece without a
-// sign change (its start's side came from the cell before), the root is the piece's start.
+// The root of f - iso in the monotone piece [s0, s1] whose ends have the values f0, f1: Newton's
+// method from the secant's point, kept inside the bracket (a step that would leave it bisects
+// it instead), until a step is under 2^-20: the root is simple inside a piece, so that takes 2
+// or 3 steps, and the last step's error is far below it. Where rounding left the piece without
+// a sign change (its start's side came from the cell before), the root is the piece's start.
 float piece_root(float s0, float s1, float f0, float f1, float iso) {
   float a = s0;
   float b = s1;
   ISOCAST_PRECISE float ga = f0 - iso;
   ISOCAST_PRECISE float gb = f1 - iso;
   if ((ga >= 0.0f) == (gb >= 0.0f)) return s0;
-  int last = 0;  // the end kept last time (-1: a, 1: b), for Illinois' halving
-  for (int i = 0; i < 12 && b - a > 1.0e-7f; ++i) {
-    ISOCAST_PRECISE const float m = clamp(a + ga * (a - b) / (gb - ga), a, b);
-    ISOCAST_PRECISE const float gm = cubic_at(m) - iso;
-    if ((gm >= 0.0f) == (ga >= 0.0f)) {
-      a = m;
-      ga = gm;
-      if (last == -1) gb *= 0.5f;
-      last = -1;
-    } else {
-      b = m;
-      gb = gm;
-      if (last == 1) ga *= 0.5f;
-      last = 1;
-    }
+  bool a_high = ga >= 0.0f;
+  ISOCAST_PRECISE float s = clamp(a + ga * (a - b) / (gb - ga), a, b);
+  for (int i = 0; i < 16; ++i) {
+    ISOCAST_PRECISE float g = cubic_at(s) - iso;
+    if ((g >= 0.0f) == a_high)
+      a = s;
+    else
+      b = s;
+    ISOCAST_PRECISE float slope = (3.0f * e_c3 * s + 2.0f * e_c2) * s + e_c1;
+    ISOCAST_PRECISE float next = s - g / slope;
+    bool newton = next >= a && next <= b;  // false out of the bracket, or without a slope
+    if (!newton) next = 0.5f * (a + b);
+    ISOCAST_PRECISE float step = abs(next - s);
+    s = next;
+    if (newton && step <= 9.5367431640625e-07f) break;
   }
-  ISOCAST_PRECISE const float w = gb != ga ? clamp(ga / (ga - gb), 0.0f, 1.0f) : 0.5f;
-  ISOCAST_PRECISE const float r = a + w * (b - a);
-  return r;
+  return s;
 }
 
 // The gradient at local position q of the prepared cell c: the trilinear interpolation of the
