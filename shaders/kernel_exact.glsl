@@ -48,7 +48,7 @@ bool exact_mode() {
 
 // Where the ray meets the plane x_a = x: the one expression every cell's interval, every walk's
 // step and clip_ray's box use.
-float plane_t(int a, float x) {
+ISOCAST_INLINE float plane_t(int a, float x) {
   ISOCAST_PRECISE const float t = (x - r_o[a]) * e_inv[a];
   return t;
 }
@@ -95,7 +95,7 @@ vec2 cell_span(int wl, ivec3 c) {
 // plane is the old exit plane, the same float.
 vec3 e_ent = vec3(0);
 vec3 e_ext = vec3(0);
-void cell_planes(int wl, ivec3 c) {
+ISOCAST_INLINE void cell_planes(int wl, ivec3 c) {
   const float side = float(level_grid(wl).w);
   for (int a = 0; a < 3; ++a) {
     e_ent[a] = -3.0e38f;
@@ -108,14 +108,14 @@ void cell_planes(int wl, ivec3 c) {
     e_ext[a] = e_step[a] > 0 ? t_hi : t_lo;
   }
 }
-vec2 planes_span() {
+ISOCAST_INLINE vec2 planes_span() {
   return vec2(max(e_t0, max(max(e_ent.x, e_ent.y), e_ent.z)),
               min(e_t1, min(min(e_ext.x, e_ext.y), e_ext.z)));
 }
 
 // Steps cell c (level wl) to the next along the ray, whose entry is c's exit tb, across every
 // axis whose exit is tb; false past the grid.
-bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
+ISOCAST_INLINE bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
   const ivec4 g = level_grid(wl);
   const float side = float(g.w);
   bool moved = false;
@@ -132,14 +132,14 @@ bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
 
 // ---------------------------------------------------------------- one voxel cell
 
-float cubic_at(float s) {
+ISOCAST_INLINE float cubic_at(float s) {
   ISOCAST_PRECISE const float f = ((e_c3 * s + e_c2) * s + e_c1) * s + e_c0;
   return f;
 }
 
 // Reads voxel cell c and sets what the cell decides: which isovalues its range holds, the side
 // of the others, and the cubic of the field over [ta, tb].
-void cell_prepare(ivec3 c, float ta, float tb) {
+ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
   ISOCAST_COUNT(g_tests);
   g_reads += 8u;
   load_cell(c);
@@ -212,7 +212,7 @@ void cell_prepare(ivec3 c, float ta, float tb) {
 // than the float error of evaluating the cubic (2^-16 of its coefficients' and the isovalue's
 // size; the error is under 2^-20 of it), every value cell_crossings would compute is on that
 // side too, and it would find nothing: its result is the cell's exit side alone.
-bool cell_no_crossing() {
+ISOCAST_INLINE bool cell_no_crossing() {
   ISOCAST_PRECISE float b1 = e_c0 + e_c1 * 0.333333343f;
   ISOCAST_PRECISE float b2 = b1 + (e_c1 + e_c2) * 0.333333343f;
   ISOCAST_PRECISE float b3 = ((e_c0 + e_c1) + e_c2) + e_c3;
@@ -233,7 +233,7 @@ bool cell_no_crossing() {
 }
 
 // The side of every isovalue the ray leaves the prepared cell on.
-uint cell_exit_side() {
+ISOCAST_INLINE uint cell_exit_side() {
   const float f1 = cubic_at(1.0f);
   uint high = 0u;
   for (int s = 0; s < P.dims.w; ++s)
@@ -391,7 +391,7 @@ void cell_crossings(ivec3 c, float ta, float tb) {
 // Voxel cell c (counted from the window's first voxel) over [ta, tb]: tested, and where active,
 // its crossings. The first cell of a walk that begins past the ray's entry takes its incoming
 // side from the cell before it.
-void visit_voxel_cell(ivec3 c, float ta, float tb) {
+ISOCAST_INLINE void visit_voxel_cell(ivec3 c, float ta, float tb) {
   const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
   if (e_fresh && ta > e_t0) {
     ivec3 prev = c;

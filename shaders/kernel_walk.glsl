@@ -47,7 +47,7 @@ ivec3 max3(ivec3 a, ivec3 b) {
 }
 
 // The range of values of cell c of pyramid level l, in data units.
-vec2 cell_range(int l, ivec3 c) {
+ISOCAST_INLINE vec2 cell_range(int l, ivec3 c) {
   const ivec4 g = P.skip_grid[l];
   const uint cell = (uint(c.z) * uint(g.y) + uint(c.y)) * uint(g.x) + uint(c.x);
   const uint w = uint(P.skip_offset[l]) + cell * uint(P.skip.z);
@@ -59,7 +59,7 @@ vec2 cell_range(int l, ivec3 c) {
 
 // Whether an isovalue lies in the range r; `data` says r is in data units (the pyramid's), else
 // in the sampler's (a voxel cell's corners as the sampler reads them).
-bool range_active(vec2 r, bool data) {
+ISOCAST_INLINE bool range_active(vec2 r, bool data) {
   const float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // 2^-20: 8 ulps
   const float lo = r.x - pad;
   const float hi = r.y + pad;
@@ -88,13 +88,13 @@ ivec4 level_grid(int wl) {
   return ivec4(max(P.window_dims.x - 1, 1), max(P.window_dims.y - 1, 1),
                max(P.window_dims.z - 1, 1), 1);
 }
-bool level_active(int wl, ivec3 c) {
+ISOCAST_INLINE bool level_active(int wl, ivec3 c) {
   return wl > 0 ? range_active(cell_range(wl - 1, c), true) : range_active(voxel_range(c), false);
 }
 
 // Whether any cell of level wl in the box [a, b] of cells is active. Like range_active, without a
 // return inside a loop (see beam_depth).
-bool box_active(int wl, ivec3 a, ivec3 b) {
+ISOCAST_INLINE bool box_active(int wl, ivec3 a, ivec3 b) {
   if (a.x == b.x && a.y == b.y && a.z == b.z) return level_active(wl, a);  // the common case
   bool any = false;
   for (int z = a.z; z <= b.z && !any; ++z)

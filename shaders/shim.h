@@ -19,6 +19,9 @@ using namespace glm;  // the GLSL names, inside this namespace only
 
 #define ISOCAST_OUT(type) type&
 #define ISOCAST_INOUT(type) type&
+// The functions of the walks' inner loops, inlined into them on the CPU (GCC's heuristics
+// otherwise keep them out of line, and the ray's state in memory across each call).
+#define ISOCAST_INLINE [[gnu::always_inline]]
 // C++ does not contract a*b+c into an fma here (ISO mode, and x86-64 without FMA); GLSL must
 // be told so with `precise`.
 #define ISOCAST_PRECISE
@@ -28,6 +31,7 @@ using namespace glm;  // the GLSL names, inside this namespace only
 #else
 #define ISOCAST_OUT(type) out type
 #define ISOCAST_INOUT(type) inout type
+#define ISOCAST_INLINE
 #define ISOCAST_PRECISE precise
 #ifdef ISOCAST_STATS
 #define ISOCAST_COUNT(var) ++var
