@@ -7,7 +7,8 @@
 # of a shared machine falls on both alike. Prints per configuration the least time_ms of each
 # build, their ratio (REV / this tree: above 1 is faster here), pass 1 and 2, the voxel reads and
 # cell tests of both (deterministic: equal where the two do the same work) and whether the two
-# images are the same; then the mean of the ratios.
+# images are the same (where not: how many pixels' depths moved, and how far); then the mean of
+# the ratios.
 # Usage: scripts/bench_compare.sh REV [MANIFEST]   (default bench/manifests/full.json)
 # Environment: SIZE (1024x1024), THREADS (1), REPS (3), EXTRA (more render options, e.g.
 # "--n 4"), ONLY (model names, comma separated), OUT (out/compare).
@@ -81,7 +82,8 @@ render() {  # render BIN TAG ARGS...: one frame, its stats in $out/TAG.json, its
   shift 2
   # shellcheck disable=SC2086  # EXTRA is a list of options
   if ! "$bin" render "$@" --size "$size" --threads "$threads" --backend cpu ${EXTRA:-} \
-    --out "$out/$tag.png" --stats "$out/$tag.json" >"$out/$tag.log" 2>&1; then
+    --out "$out/$tag.png" --depth "$out/$tag.pfm" --stats "$out/$tag.json" >"$out/$tag.log" \
+    2>&1; then
     echo "bench_compare: render failed, see $out/$tag.log" >&2
     exit 1
   fi
@@ -99,20 +101,36 @@ for i in "${!configs[@]}"; do
     render "$new" "c${i}_new_$r" "${args[@]}"
   done
   line=$(python3 - "$out" "$i" "$reps" "$name" <<'EOF'
-import filecmp, json, sys
+import array, filecmp, json, math, sys
 out, i, reps, name = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+def depth(side):  # the PFM depth image: a header of three lines, then floats
+    data = open("%s/c%d_%s_0.pfm" % (out, i, side), "rb").read()
+    start = 0
+    for _ in range(3):
+        start = data.index(b"\n", start) + 1
+    scale = float(data.split(b"\n")[2])
+    d = array.array("f", data[start:])
+    if (scale < 0) != (sys.byteorder == "little"):
+        d.byteswap()
+    return d
 def best(side):
     runs = [json.load(open("%s/c%d_%s_%d.json" % (out, i, side, r))) for r in range(reps)]
     return min(runs, key=lambda s: s["time_ms"])
 a, b = best("old"), best("new")
-same = filecmp.cmp("%s/c%d_old_0.png" % (out, i), "%s/c%d_new_0.png" % (out, i), shallow=False)
+if filecmp.cmp("%s/c%d_old_0.png" % (out, i), "%s/c%d_new_0.png" % (out, i), shallow=False):
+    image = "same"
+else:  # how far: the pixels whose depth moved, and by how much (mm)
+    da, db = depth("old"), depth("new")
+    moved = [abs(x - y) for x, y in zip(da, db) if x != y]
+    finite = [m for m in moved if not math.isinf(m) and not math.isnan(m)]
+    image = "differs: %d depths moved, by %.2g mm at most, %d hit/miss" % (
+        len(moved), max(finite) if finite else 0.0, len(moved) - len(finite))
 ratio = a["time_ms"] / b["time_ms"]
 def pair(key):
     return "%d / %d" % (a[key], b[key])
 print("%.4f\t| %s | %.1f | %.1f | %.2f | %.1f / %.1f | %.1f / %.1f | %s | %s | %s |" % (
     ratio, name, a["time_ms"], b["time_ms"], ratio, a["time_pass1_ms"], b["time_pass1_ms"],
-    a["time_pass2_ms"], b["time_pass2_ms"], pair("voxel_reads"), pair("cell_tests"),
-    "same" if same else "DIFFERS"))
+    a["time_pass2_ms"], b["time_pass2_ms"], pair("voxel_reads"), pair("cell_tests"), image))
 EOF
 )
   ratios+=("${line%%$'\t'*}")
