@@ -14,6 +14,11 @@ option(ISOCAST_BUILD_TESTS "Build the test suite" ON)
 option(ISOCAST_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" OFF)
 option(ISOCAST_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
+# Every a*b+c as written, never an fma: GCC contracts in C++ even with -std=c++20 where the
+# target has fma (-march=x86-64-v3, aarch64), and the kernels' results, bit for bit the same
+# between methods and against GL (where `precise` forbids it), must not rest on the target.
+add_compile_options(-ffp-contract=off)
+
 set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
 if(ISOCAST_WERROR)
   list(APPEND ISOCAST_WARNINGS -Werror)

@@ -22,8 +22,8 @@ using namespace glm;  // the GLSL names, inside this namespace only
 // The functions of the walks' inner loops, inlined into them on the CPU (GCC's heuristics
 // otherwise keep them out of line, and the ray's state in memory across each call).
 #define ISOCAST_INLINE [[gnu::always_inline]]
-// C++ does not contract a*b+c into an fma here (ISO mode, and x86-64 without FMA); GLSL must
-// be told so with `precise`.
+// C++ does not contract a*b+c into an fma: the build says -ffp-contract=off (CMakeLists.txt);
+// GLSL must be told so with `precise`.
 #define ISOCAST_PRECISE
 // The CPU always counts samples and records every ray's crossings; it costs nothing measurable.
 #define ISOCAST_COUNT(var) ++var
