@@ -50,7 +50,7 @@ bool exact_mode() {
 
 // Where the ray meets the plane x_a = x: the one expression every cell's interval, every walk's
 // step and clip_ray's box use.
-float plane_t(int a, float x) {
+ISOCAST_INLINE float plane_t(int a, float x) {
   ISOCAST_PRECISE const float t = (x - r_o[a]) * e_inv[a];
   return t;
 }
@@ -97,7 +97,7 @@ vec2 cell_span(int wl, ivec3 c) {
 // plane is the old exit plane, the same float.
 vec3 e_ent = vec3(0);
 vec3 e_ext = vec3(0);
-void cell_planes(int wl, ivec3 c) {
+ISOCAST_INLINE void cell_planes(int wl, ivec3 c) {
   const float side = float(level_grid(wl).w);
   for (int a = 0; a < 3; ++a) {
     e_ent[a] = -3.0e38f;
@@ -110,14 +110,14 @@ void cell_planes(int wl, ivec3 c) {
     e_ext[a] = e_step[a] > 0 ? t_hi : t_lo;
   }
 }
-vec2 planes_span() {
+ISOCAST_INLINE vec2 planes_span() {
   return vec2(max(e_t0, max(max(e_ent.x, e_ent.y), e_ent.z)),
               min(e_t1, min(min(e_ext.x, e_ext.y), e_ext.z)));
 }
 
 // Steps cell c (level wl) to the next along the ray, whose entry is c's exit tb, across every
 // axis whose exit is tb; false past the grid.
-bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
+ISOCAST_INLINE bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
   const ivec4 g = level_grid(wl);
   const float side = float(g.w);
   bool moved = false;
@@ -134,14 +134,14 @@ bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
 
 // ---------------------------------------------------------------- one voxel cell
 
-float cubic_at(float s) {
+ISOCAST_INLINE float cubic_at(float s) {
   ISOCAST_PRECISE const float f = ((e_c3 * s + e_c2) * s + e_c1) * s + e_c0;
   return f;
 }
 
 // Reads voxel cell c and sets what the cell decides: which isovalues its range holds, the side
 // of the others, and the cubic of the field over [ta, tb].
-void cell_prepare(ivec3 c, float ta, float tb) {
+ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
   ISOCAST_COUNT(g_tests);
   g_reads += 8u;
   load_cell(c);
@@ -208,8 +208,34 @@ void cell_prepare(ivec3 c, float ta, float tb) {
   e_c3 = c3;
 }
 
+// Whether the prepared cell holds no crossing of any active isovalue, known before the
+// cubic's split and roots: on [0, 1] the cubic lies between the least and largest of its
+// Bernstein coefficients, and where all of them are on the side the ray comes in on by more
+// than the float error of evaluating the cubic (2^-16 of its coefficients' and the isovalue's
+// size; the error is under 2^-20 of it), every value cell_crossings would compute is on that
+// side too, and it would find nothing: its result is the cell's exit side alone.
+ISOCAST_INLINE bool cell_no_crossing() {
+  ISOCAST_PRECISE float b1 = e_c0 + e_c1 * 0.333333343f;
+  ISOCAST_PRECISE float b2 = b1 + (e_c1 + e_c2) * 0.333333343f;
+  ISOCAST_PRECISE float b3 = ((e_c0 + e_c1) + e_c2) + e_c3;
+  float lo = min(min(e_c0, b1), min(b2, b3));
+  float hi = max(max(e_c0, b1), max(b2, b3));
+  ISOCAST_PRECISE float size = abs(e_c0) + abs(e_c1) + abs(e_c2) + abs(e_c3);
+  bool none = true;
+  for (int s = 0; s < P.dims.w; ++s) {
+    if ((e_active & (1u << uint(s))) == 0u) continue;
+    float iso = P.iso[s].x;
+    ISOCAST_PRECISE float margin = (size + abs(iso)) * 1.52587890625e-05f;
+    if ((e_state & (1u << uint(s))) != 0u)
+      none = none && lo >= iso + margin;
+    else
+      none = none && hi <= iso - margin;
+  }
+  return none;
+}
+
 // The side of every isovalue the ray leaves the prepared cell on.
-uint cell_exit_side() {
+ISOCAST_INLINE uint cell_exit_side() {
   const float f1 = cubic_at(1.0f);
   uint high = 0u;
   for (int s = 0; s < P.dims.w; ++s)
@@ -217,34 +243,34 @@ uint cell_exit_side() {
   return (e_side & ~e_active) | (high & e_active);
 }
 
-// The root of f - iso in the monotone piece [s0, s1] whose ends have the values f0, f1:
-// regula falsi with the Illinois step, in registers. Where rounding left the piece without a
-// sign change (its start's side came from the cell before), the root is the piece's start.
+// The root of f - iso in the monotone piece [s0, s1] whose ends have the values f0, f1: Newton's
+// method from the secant's point, kept inside the bracket (a step that would leave it bisects
+// it instead), until a step is under 2^-20: the root is simple inside a piece, so that takes 2
+// or 3 steps, and the last step's error is far below it. Where rounding left the piece without
+// a sign change (its start's side came from the cell before), the root is the piece's start.
 float piece_root(float s0, float s1, float f0, float f1, float iso) {
   float a = s0;
   float b = s1;
   ISOCAST_PRECISE float ga = f0 - iso;
   ISOCAST_PRECISE float gb = f1 - iso;
   if ((ga >= 0.0f) == (gb >= 0.0f)) return s0;
-  int last = 0;  // the end kept last time (-1: a, 1: b), for Illinois' halving
-  for (int i = 0; i < 12 && b - a > 1.0e-7f; ++i) {
-    ISOCAST_PRECISE const float m = clamp(a + ga * (a - b) / (gb - ga), a, b);
-    ISOCAST_PRECISE const float gm = cubic_at(m) - iso;
-    if ((gm >= 0.0f) == (ga >= 0.0f)) {
-      a = m;
-      ga = gm;
-      if (last == -1) gb *= 0.5f;
-      last = -1;
-    } else {
-      b = m;
-      gb = gm;
-      if (last == 1) ga *= 0.5f;
-      last = 1;
-    }
+  bool a_high = ga >= 0.0f;
+  ISOCAST_PRECISE float s = clamp(a + ga * (a - b) / (gb - ga), a, b);
+  for (int i = 0; i < 16; ++i) {
+    ISOCAST_PRECISE float g = cubic_at(s) - iso;
+    if ((g >= 0.0f) == a_high)
+      a = s;
+    else
+      b = s;
+    ISOCAST_PRECISE float slope = (3.0f * e_c3 * s + 2.0f * e_c2) * s + e_c1;
+    ISOCAST_PRECISE float next = s - g / slope;
+    bool newton = next >= a && next <= b;  // false out of the bracket, or without a slope
+    if (!newton) next = 0.5f * (a + b);
+    ISOCAST_PRECISE float step = abs(next - s);
+    s = next;
+    if (newton && step <= 9.5367431640625e-07f) break;
   }
-  ISOCAST_PRECISE const float w = gb != ga ? clamp(ga / (ga - gb), 0.0f, 1.0f) : 0.5f;
-  ISOCAST_PRECISE const float r = a + w * (b - a);
-  return r;
+  return s;
 }
 
 // The gradient at local position q of the prepared cell c: the trilinear interpolation of the
@@ -367,7 +393,7 @@ void cell_crossings(ivec3 c, float ta, float tb) {
 // Voxel cell c (counted from the window's first voxel) over [ta, tb]: tested, and where active,
 // its crossings. The first cell of a walk that begins past the ray's entry takes its incoming
 // side from the cell before it.
-void visit_voxel_cell(ivec3 c, float ta, float tb) {
+ISOCAST_INLINE void visit_voxel_cell(ivec3 c, float ta, float tb) {
   const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
   if (e_fresh && ta > e_t0) {
     ivec3 prev = c;
@@ -391,6 +417,10 @@ void visit_voxel_cell(ivec3 c, float ta, float tb) {
   }
   if (e_active == 0u) {
     e_state = e_side;
+    return;
+  }
+  if (cell_no_crossing()) {
+    e_state = cell_exit_side();
     return;
   }
   cell_crossings(c + w, ta, tb);
