@@ -27,8 +27,8 @@ struct ControllerParams {
   double s_high = 7.0e-4, s_low = 3.5e-4;
   // Certified frames: also weigh the skipping baseline (every pixel's ray as pass 1 walks its
   // texels' rays) and take it where the model finds it cheaper than two-pass; after
-  // `baseline_frames` baseline frames, two-pass is predicted again (a baseline frame has no T
-  // to predict two-pass from).
+  // `baseline_frames` baseline frames (or as many more as keep the probe's work under 5% of
+  // theirs), two-pass is predicted again (a baseline frame has no T to predict two-pass from).
   bool choose_method = true;
   int baseline_frames = 8;
   // The first frame, a new image size, and the frame after a run of baseline frames start from
@@ -106,6 +106,8 @@ class AdaptiveController {
   int n_;
   Method method_ = Method::TwoPass;
   int baseline_run_ = 0;    // consecutive baseline frames
+  double probe_work_ = 0;   // the last probe's own work
+  static constexpr double kProbeShare = 0.05;
   int width_ = 0, height_ = 0;  // the image size the prediction or the last frame was for
   bool reprobe_ = false;    // a run of baseline frames ended: predict two-pass again
   // Certified: the work measured at each n the frames of this view have had.

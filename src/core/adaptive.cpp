@@ -129,6 +129,7 @@ int AdaptiveController::predict(const FrameStats& probe, int width, int height) 
   baseline_run_ = 0;
   measured_.clear();  // another image, or a view a run of baseline frames away
   const Model m = model_of_probe(probe, width, height);
+  probe_work_ = twopass_cost(model_of(probe), probe.n);
   int n = fastest(m, p_);
   const AuxAnalysis a = probe.analysis ? probe.analysis->aux : AuxAnalysis{};
   if (!probe.certified && a.s > 0)  // the largest n whose S, linear in n, stays under s_low
@@ -144,7 +145,12 @@ int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
   width_ = stats.width;
   height_ = stats.height;
   if (stats.method == Method::Baseline) {  // hold it a while, then predict (or measure) two-pass
-    if (++baseline_run_ >= p_.baseline_frames) {
+    // A probe as costly next to these frames as on a small image is spread over as many
+    // frames as keep it under kProbeShare of them.
+    const double frame = work_of(stats).rays1;
+    const double run = std::max(double(p_.baseline_frames),
+                                frame > 0 ? std::ceil(probe_work_ / (kProbeShare * frame)) : 0.0);
+    if (++baseline_run_ >= run) {
       method_ = Method::TwoPass;
       reprobe_ = true;
     }
