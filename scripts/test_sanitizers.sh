@@ -19,6 +19,13 @@ cmake --build build-asan -j2
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:strict_string_checks=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$PWD/tests/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# The install test builds a consumer project without the sanitizer flags, which cannot link an
-# instrumented library; the normal build runs it.
-ctest --test-dir build-asan --output-on-failure -j2 -E '^install\.' "$@"
+# Left to the normal build: the install test (it builds a consumer project without the
+# sanitizer flags, which cannot link an instrumented library), and the GL image-equality tests
+# and the real scans' comparison with the double-precision reference, which run the host code
+# the tests kept here run (GlBricks' errors and stats, GlAdaptive, GlCli, GlShaders, GlStats:
+# context, uploads, dispatches, read-backs) at 10-30x its time: 140-630 s each under ASan on
+# llvmpipe, the suite's whole time before.
+heavy='^install\.|^Builtins/GlEveryBuiltin\.|^GlParity\.|^GlCertify\.|^GlSkipping\.'
+heavy+='|^GlBricks\.(NonCubic|Transparent|EveryUpload|CtHead|Thousands|BeyondTheMax)'
+heavy+='|^Exact\.RealScansAgreeWithTheReference$'
+ctest --test-dir build-asan --output-on-failure -j2 -E "$heavy" "$@"
