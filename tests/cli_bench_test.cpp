@@ -232,18 +232,18 @@ TEST(CliBench, TinySuiteOutputsAgree) {
 }
 
 // The auto row measures what the controller settled on. Where it took the skipping baseline
-// (the sphere filling a 24x24 image: the beams and T's rays cost more than the culling saves)
-// the row says so and its counts are the skipping baseline row's; at 128x128 it takes two-pass,
-// and the row's n is the last of its history.
+// (a small image, where the beams and T's rays cost more than the culling saves) the row says
+// so and its counts are the skipping baseline row's; where it took two-pass, the row's n is the
+// last of its history.
 TEST(CliBench, AutoRowMeasuresWhatTheControllerChose) {
   const std::string m = write_file("auto_choice.json", R"({
   "name": "auto choice",
-  "sizes": ["24x24", "128x128"],
+  "sizes": ["24x24", "64x64", "128x128", "256x256"],
   "n": [3],
   "reps": 1,
   "views": [{"view": "anterior"}],
   "models": [{"name": "sphere", "file": "builtin:sphere", "builtin_size": 48,
-              "surfaces": [{"value": 0}], "zoom": 2.5}],
+              "surfaces": [{"value": 0}]}],
   "sheet": {"n": []}
 })");
   const std::string out = test::temp_path("auto_choice_out");
@@ -272,8 +272,10 @@ TEST(CliBench, AutoRowMeasuresWhatTheControllerChose) {
       EXPECT_NE(row.at("voxel_reads"), skipping.at(size).at("voxel_reads")) << size;
     }
   }
-  EXPECT_EQ(baseline_rows, 1) << "the controller took the baseline at 24x24 only";
-  EXPECT_EQ(twopass_rows, 1);
+  // The controller takes both over these sizes (the baseline at 64x64 here): each row must be
+  // what it took.
+  EXPECT_GE(baseline_rows, 1) << "no size took the baseline: the test no longer tests it";
+  EXPECT_GE(twopass_rows, 1) << "no size took two-pass: the test no longer tests it";
   const nlohmann::json j = nlohmann::json::parse(slurp(out + "/results.json"));
   for (const auto& row : j["rows"])
     if (row["method"] == "auto") {

@@ -61,6 +61,8 @@ NOT_RUN = [
     (r"^scripts/gpu_bundle\.sh", "ctest's gpu_bundle.clean_env makes and runs the bundle"),
     (r"^scripts/(demo|build|build_web|test|test_web)\.sh", "a step of scripts/test.sh itself"),
     (r"^node bench/web/", "needs the web build (scripts/build_web.sh; scripts/test_web.sh)"),
+    (r"^(\S+=\S+ )*scripts/bench_compare\.sh",
+     "builds another commit of the tree in a worktree before it measures (minutes)"),
     (r"^scripts/distributed_bench\.sh|^mpirun|--distributed",
      "mpirun over 1..4 ranks at 1024x1024 (minutes); tests/cli_distributed_test.cpp runs mpirun"),
     (r" \.\.\. ", "a sketch: `...` stands for a part left out (at the end, it is dropped)"),
@@ -69,7 +71,7 @@ NOT_RUN = [
 NAMES = [
     (r"^(isocast|/usr/bin/time)( [a-z]+)?$|^scripts/\S+\.py$",
      "a command named in the text, without its arguments"),
-    (r"^isocast info --raw-dims \S+$|^isocast render --view-file$",
+    (r"^isocast info --raw-dims \S+$|^isocast render --(view-file|stats)$",
      "an option named in the text, without the file it reads"),
 ]
 
