@@ -85,8 +85,11 @@ async function openBytes(name, bytes) {
 const gib = (bytes) => `${(bytes / 2 ** 30).toFixed(2)} GiB`;
 // A value of the data as it holds them: whole numbers for integer data (a suggested isovalue is
 // a histogram bin's centre, 253.0000055 for 253), else 6 significant digits, as `isocast info`.
+function integerData() {
+  return Boolean(state.info) && !state.info.type.startsWith("float");
+}
 function valueText(v) {
-  const integer = state.info && !state.info.type.startsWith("float");
+  const integer = integerData();
   if (integer && Math.abs(v - Math.round(v)) < 0.005) return String(Math.round(v));
   return String(integer ? +v.toFixed(2) : +v.toPrecision(6));
 }
@@ -173,7 +176,8 @@ function onWorker(msg) {
     $("suggested").innerHTML = "Suggested: ";
     for (const v of i.suggested) {
       const b = document.createElement("button");
-      b.textContent = valueText(v);
+      // A suggestion is offered at the data's precision: a whole value for integer data.
+      b.textContent = valueText(integerData() ? Math.round(v) : v);
       b.onclick = () => setSurfaceValue(state.selected, Number(b.textContent));  // as shown
       $("suggested").append(b);
     }
