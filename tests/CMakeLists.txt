@@ -13,6 +13,9 @@ target_compile_definitions(isocast_tests PRIVATE
   ISOCAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ISOCAST_CLI="$<TARGET_FILE:isocast_cli>")
 add_dependencies(isocast_tests isocast_cli)  # the CLI tests run the built binary
+if(ISOCAST_SANITIZE)  # the harness is not instrumented (CMakeLists.txt), the CLI it runs is
+  target_compile_definitions(isocast_tests PRIVATE ISOCAST_SANITIZED_CLI)
+endif()
 if(MPI_CXX_FOUND)  # cli_distributed_test.cpp runs `isocast render --distributed` under mpiexec
   target_compile_definitions(isocast_tests PRIVATE ISOCAST_HAS_MPI
     ISOCAST_MPIEXEC="${MPIEXEC_EXECUTABLE}")

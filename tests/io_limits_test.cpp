@@ -68,7 +68,7 @@ TEST(MemoryLimit, CliRefusesHugeHeaderUnderLowAddressSpaceLimit) {
   EXPECT_NE(small.err.find("memory limit of 1024 bytes"), std::string::npos) << small.err;
   EXPECT_EQ(test::run_cli("info --memory-limit lots \"" + path + "\"").status, 2);
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(ISOCAST_SANITIZED_CLI)
   GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: no "
                   "ulimit -v here";
 #else
