@@ -100,7 +100,9 @@ copy_bin "$build_dir/bin/isocast" "$out/bin/isocast"
 # unpacked here.
 glvnd=(libEGL.so.1 libOpenGL.so.0 libGLdispatch.so.0 libGL.so.1 libGLX.so.0)
 glvnd_pkgs=(libegl1 libopengl0 libgl1 libglx0 libglvnd0)
-find_lib() { ldconfig -p | awk -v n="$1" '$1 == n && /x86-64/ { print $NF; exit }'; }
+# awk reads ldconfig's whole list: leaving at the first match would end ldconfig by SIGPIPE, a
+# failure under pipefail that stopped the script now and then (gpu_bundle.clean_env's flake).
+find_lib() { ldconfig -p | awk -v n="$1" '$1 == n && /x86-64/ && p == "" { p = $NF } END { print p }'; }
 glvnd_paths=() glvnd_dir=
 for so in "${glvnd[@]}"; do
   p=
