@@ -45,17 +45,19 @@ TEST(AuxAnalysis, SolidAndDiagonalShapes) {
   EXPECT_EQ(bar.lone, 0u);
 }
 
-// Stats as a two-pass frame at n would report them: pass-1 and outline work chosen so that the
+// Pass 2's growth in the cost model: its work at m is P g(m) / g(n) (adaptive.h).
+double g(double m) { return 1 + 0.22 * std::log(m); }
+
+// Stats as a two-pass frame at n would report them: pass-1 and pass-2 work chosen so that the
 // fastest n of the cost model is `best`.
 FrameStats stats_at(int n, int best) {
   FrameStats s;
   s.n = n;
-  s.intersect = Intersect::Sampled;  // its work in samples
+  s.intersect = Intersect::Sampled;  // its work in samples, 8 reads' worth each
   s.method = Method::TwoPass;
-  // n* = n cbrt(2 P1 / O): with O = 2 P1 n^3 / best^3.
+  // cost(m) = P1 (n/m)^2 + P2 g(m) / g(n) is least where m^2 = 2 P1 n^2 g(n) / (0.22 P2).
   s.pass1.samples = 1'000'000;
-  s.classes[int(PixelClass::Outline)].samples =
-      std::uint64_t(2.0 * 1e6 * n * n * n / (double(best) * best * best));
+  s.pass2.samples = std::uint64_t(2.0 * 1e6 * n * n * g(n) / (0.22 * best * best));
   return s;
 }
 
@@ -84,7 +86,6 @@ TEST(Controller, LowersNWhenSRisesAndRaisesItWhenSFalls) {
 FrameStats certified_at(int n, int best) {
   FrameStats s = stats_at(n, best);
   s.certified = true;
-  s.pass2.samples = s.classes[int(PixelClass::Outline)].samples;
   return s;
 }
 
@@ -99,24 +100,25 @@ TEST(Controller, CertifiedFramesGoStraightToTheFastestN) {
       << "S far above s_high, yet n rises, straight to the fastest n";
   EXPECT_EQ(c.update(with_s(0), certified_at(16, 40)), 40) << "up to n_max = 64";
   EXPECT_EQ(c.update(with_s(0), certified_at(40, 6)), 6) << "and straight down";
-  // The model expects n = 7 only 2.4% cheaper than 6: within hold_tolerance, n holds.
+  // The model expects n = 7 only 0.4% cheaper than 6: within hold_tolerance, n holds.
   EXPECT_EQ(c.update(with_s(0), certified_at(6, 7)), 6);
   FrameStats s = certified_at(6, 6);
-  // Cell steps count as work: pass 1's beams (3x its samples) pull n up, pass 2's push it down.
-  // R = 1e6 + 3e6 cell steps, O = 2e6 * (1 + 1): n* = 6 cbrt(2 R / O) = 7.6, and cost(8) is
-  // 5.2% under cost(6) (7.58e6 against 8e6).
-  s.pass1.cells = 3'000'000;
-  s.skip_cells_visited = s.pass1.cells + s.pass2.samples;  // pass 2: one cell step a sample
-  EXPECT_EQ(c.fastest_n(s), 8);
-  EXPECT_EQ(c.update(with_s(0), s), 8);
+  // Cell steps count as work (3.2 reads' worth each): pass 1's pull n up (to 13, 13.5% under
+  // cost(6)), pass 2's push it down (to 11, 6% under).
+  s.pass1.cells = 10'000'000;
+  s.skip_cells_visited = s.pass1.cells;
+  EXPECT_EQ(c.fastest_n(s), 13);
+  s.skip_cells_visited += 20'000'000;
+  EXPECT_EQ(c.fastest_n(s), 11);
+  EXPECT_EQ(c.update(with_s(0), s), 11);
 }
 
 // Certified: the skipping baseline is taken where the model finds it cheaper than both this
 // frame and the best two-pass it expects, held for baseline_frames frames, then two-pass is
 // measured again.
 TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
-  // n = 3, 90000 texels whose rays take 10 samples each (R = 0.9e6); pass 2 1e6, half of it
-  // the outline band; the beams' boxes cover `beam_cells` cells (Bc = beam_cells / 4).
+  // n = 3, 90000 texels whose rays take 10 samples each (R = 7.2e6 reads' worth, and 1.2 a
+  // ray's setup); pass 2 8e6; the beams' boxes cover `beam_cells` cells (Bc = 1.4 beam_cells).
   auto frame = [](int side, std::uint64_t beam_cells) {
     FrameStats s;
     s.intersect = Intersect::Sampled;
@@ -127,30 +129,29 @@ TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
     s.pass1.samples = 900'000;
     s.beam_cells = beam_cells;
     s.pass2.samples = 1'000'000;
-    s.classes[int(PixelClass::Inner)].samples = 500'000;
-    s.classes[int(PixelClass::Outline)].samples = 500'000;
     AnalysisStats a;
     a.aux.texels = 90'000;
     s.analysis = a;
     return s;
   };
+  const double r = 7.2e6 + 1.2 * 90'000;
   ControllerParams p;
   p.n_start = 3;
   AdaptiveController c(p);
-  // No beams, 900x900 pixels: cost(m) = 0.9e6 (3/m)^2 + 0.5e6 + 0.5e6 (m/3), least at m = 5
-  // (1.66e6), far under the baseline's 10 samples a pixel, 8.1e6.
+  // No beams, 900x900 pixels: cost(m) = R (3/m)^2 + 8e6 g(m) / g(3), least at m = 10 (10.4e6),
+  // far under the baseline's R / 90000 a pixel, 65.8e6.
   const FrameStats light = frame(900, 0);
-  EXPECT_EQ(c.fastest_n(light), 5);
-  EXPECT_NEAR(c.twopass_work(light, 5), 0.9e6 * 9 / 25 + 0.5e6 + 0.5e6 * 5 / 3, 1);
-  EXPECT_NEAR(c.baseline_work(light), 8.1e6, 1);
+  EXPECT_EQ(c.fastest_n(light), 10);
+  EXPECT_NEAR(c.twopass_work(light, 10), r * 9 / 100 + 8e6 * g(10) / g(3), 1);
+  EXPECT_NEAR(c.baseline_work(light), r * 9, 1);
   c.update(AuxAnalysis{}, light);
   EXPECT_EQ(c.method(), Method::TwoPass);
   // Beams that cover 8e6 cells on a 300x300 image (a large surface, a small image): cost(m)
-  // gains 2e6 (3/m), least at m = 7 (2.69e6); this frame cost 3.9e6; the baseline 0.9e6.
+  // gains 11.2e6 at every m; this frame cost 26.5e6; the baseline R.
   const FrameStats heavy = frame(300, 8'000'000);
-  EXPECT_EQ(c.fastest_n(heavy), 7);
-  EXPECT_NEAR(c.twopass_work(heavy, 3), 3.9e6, 1);
-  EXPECT_NEAR(c.baseline_work(heavy), 0.9e6, 1);
+  EXPECT_EQ(c.fastest_n(heavy), 10);
+  EXPECT_NEAR(c.twopass_work(heavy, 3), r + 11.2e6 + 8e6, 1);
+  EXPECT_NEAR(c.baseline_work(heavy), r, 1);
   c.update(AuxAnalysis{}, heavy);
   EXPECT_EQ(c.method(), Method::Baseline);
   FrameStats base;
@@ -191,6 +192,9 @@ TEST(Controller, StaysWithinItsBounds) {
   AdaptiveController d{ControllerParams{}};
   d.update(with_s(0), certified_at(d.n(), 100));
   EXPECT_EQ(d.n(), kMaxN) << "by default up to the contract's largest n";
+  AdaptiveController e{ControllerParams{}};
+  for (int i = 0; i < 20; ++i) e.update(with_s(0), stats_at(e.n(), 100));
+  EXPECT_EQ(e.n(), ControllerParams{}.n_max_paper) << "uncertified: the paper's range";
 }
 
 TEST(Controller, DoesNotOscillateOnAConstantInput) {
@@ -211,25 +215,25 @@ TEST(Controller, DoesNotOscillateOnAConstantInput) {
   EXPECT_EQ(fast.n(), 6);
 }
 
-// Certified, a model that errs either way: read at n = 8 it expects n = 12 16% cheaper, read
-// at 12 it expects 8 13% cheaper. Both beyond hold_tolerance, so the model alone would hop
-// between them for ever; the work measured at each n settles it on the cheaper, 8.
+// Certified, a model that errs either way: read at n = 5 it expects n = 15 27% cheaper, read
+// at 15 it expects 5 9% cheaper. Both beyond hold_tolerance, so the model alone would hop
+// between them for ever; the work measured at each n settles it on the cheaper, 5.
 TEST(Controller, CertifiedDoesNotOscillateWhereTheModelErrs) {
   ControllerParams p;
-  p.n_start = 8;
+  p.n_start = 5;
   p.choose_method = false;
   AdaptiveController c(p);
   std::vector<int> ns;
   for (int i = 0; i < 12; ++i) {
     const int n = c.n();
-    ns.push_back(c.update(with_s(0), certified_at(n, n == 8 ? 12 : 8)));
+    ns.push_back(c.update(with_s(0), certified_at(n, n == 5 ? 15 : 5)));
   }
-  EXPECT_EQ(ns[0], 12) << "the model's first word is taken";
-  for (int i = 1; i < 12; ++i) EXPECT_EQ(ns[i], 8) << "frame " << i;
+  EXPECT_EQ(ns[0], 15) << "the model's first word is taken";
+  for (int i = 1; i < 12; ++i) EXPECT_EQ(ns[i], 5) << "frame " << i;
 }
 
 // The prediction reads a probe, two-pass at n = 3 on an image 6x smaller per side, as the full
-// image at n = 18: pass 1 as it is, pass 2's work times the pixel ratio (36).
+// image at n = 18: pass 1 as it is, pass 2's work times the pixel ratio (36) and as at n = 10.
 TEST(Controller, PredictsFromAProbe) {
   FrameStats probe;
   probe.n = 3;
@@ -237,12 +241,14 @@ TEST(Controller, PredictsFromAProbe) {
   probe.intersect = Intersect::Sampled;
   probe.method = Method::TwoPass;
   probe.certified = true;
-  // Full image: cost(m) = P (18/m)^2 + 36 O (m/18), least where m^3 = 18^3 * 2P / (36 O) = 12^3.
+  // Full image: cost(m) = R (18/m)^2 + 36 P g(m) / g(10), least where
+  // m^2 = 2 R 18^2 g(10) / (0.22 * 36 P) = 12^2.
   probe.pass1.samples = 1'000'000;
-  probe.classes[int(PixelClass::Outline)].samples = 187'500;
   AnalysisStats a;
   a.aux.texels = 34 * 34;
   probe.analysis = a;
+  const double r = 8e6 + 1.2 * 34 * 34;
+  probe.pass2.samples = std::uint64_t(2 * r * 18 * 18 * g(10) / (0.22 * 36 * 144) / 8);
   ControllerParams p;
   p.choose_method = false;
   AdaptiveController c(p);
@@ -254,14 +260,16 @@ TEST(Controller, PredictsFromAProbe) {
   probe.certified = false;
   probe.analysis->aux.s = 18 * p.s_low / 5.5;
   EXPECT_EQ(c.predict(probe, 600, 600), 5);
+  probe.analysis->aux.s = 0;  // a T too coarse to show thin features: the paper's range
+  EXPECT_EQ(c.predict(probe, 600, 600), p.n_max_paper);
   // The baseline, where it costs less than the best two-pass: every pixel's ray as T's.
   probe.certified = true;
   p.choose_method = true;
   AdaptiveController m(p);
   m.predict(probe, 600, 600);
-  EXPECT_EQ(m.method(), Method::TwoPass);  // 311e6 (1e6 / 1156 * 360000) vs 6.75e6 at n = 12
+  EXPECT_EQ(m.method(), Method::TwoPass);  // 2.5e9 (R / 1156 * 360000) vs 0.27e9 at n = 12
   probe.pass1.samples = 1'000;  // rays that skip almost everything: the baseline is cheaper
-  probe.classes[int(PixelClass::Outline)].samples = 5'000'000;
+  probe.pass2.samples = 5'000'000;
   m.predict(probe, 600, 600);
   EXPECT_EQ(m.method(), Method::Baseline);
 }

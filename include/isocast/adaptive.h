@@ -19,6 +19,9 @@ struct ControllerParams {
   // n_max is the contract's: certified, no n loses a pixel, and a large image of a large
   // surface is fastest past 10 (the CT head at 1024²: n = 14-16).
   int n_min = 3, n_max = kMaxN;
+  // The paper's uncertified two-pass goes no further: past it T misses more than S, measured at
+  // T's own scale, can warn of (at n = 64 a 48x48 image's T is a single texel).
+  int n_max_paper = 10;
   int n_start = 3;  // where there is no prediction (predict off, or an image too small)
   // Quality band on S (see AdaptiveController): above s_high n drops; n rises only when the S
   // predicted at n + 1 stays below s_low. Calibrated with growth on (RenderSettings::growth),
@@ -54,7 +57,7 @@ struct ControllerParams {
 //   quality ceiling  c = max(n_min, min(n - 1, floor(n * s_high / S)))   if S > s_high
 //                        n + 1                                          if S * (n + 1) / n < s_low
 //                        n                                              otherwise
-//   cost at n = m    cost(m) = (R + Bs) (n/m)^2 + Bc (n/m) + I + O (m/n)
+//   cost at n = m    cost(m) = (R + Bs) (n/m)^2 + Bc + P g(m) / g(n),  g(m) = 1 + 0.22 ln m
 //   fastest n        n* = the m in [n_min, n_max] of least cost(m)
 //   next             min(c, n*, n + 1), within [n_min, n_max]
 //
@@ -62,11 +65,12 @@ struct ControllerParams {
 // length in texels falls as 1/n, the texel count as 1/n^2), hence the predicted S * (n + 1) / n
 // and, when S is too high, the drop straight to the n where S would meet s_high: a view that
 // turns thin features towards the camera is answered in one frame, not one step a frame.
-// Work is in units of a sample's worth (work_of in adaptive.cpp; a voxel read of the exact
-// intersection counts 1/8, a cell step 1): R is pass 1's rays (T's texels fall as 1/m^2), Bs
-// the certified beams' walk steps (as many beams), Bc the cells their boxes cover (a wider
-// beam covers more, so they fall as 1/m only), O pass 2's outline and layer-change work (bands
-// that widen as m), I its inner work (about constant); pass 2 also counts 4 a pixel it traces.
+// Work is in voxel reads' worth, with weights fitted to measured pass times (work_of in
+// adaptive.cpp; a cell step of the pyramid counts 3.2, a ray's setup 1.2, a hit's shading 4.5):
+// R is pass 1's rays (T's texels fall as 1/m^2), Bs the certified beams' walk steps (as many
+// beams), Bc the cells their boxes cover (a beam m times wider covers m^2 times the cells a
+// step, so their total holds), P pass 2's work, which grows as g(m): each pixel starts where
+// its cell's beam proves the rays empty, further back for a wider beam.
 // Rising one step a frame and the gap between s_low and s_high keep a constant input from
 // oscillating.
 //
@@ -77,7 +81,8 @@ struct ControllerParams {
 // large surfaces, where the beams and T's share of the rays cost more than the culling saves,
 // are where the baseline wins.
 //
-// The prediction (predict): the same model fed by a probe frame instead of the frame before;
+// The prediction (predict): the same model fed by a probe frame instead of the frame before
+// (its P as if at m = 10: a probe's pass 2 reads per pixel what a full image's does there);
 // certified, n = n* and the baseline where it is cheaper than cost(n*); uncertified, also at
 // most the largest n whose S, grown linearly from the probe's, stays under s_low.
 class AdaptiveController {
@@ -97,7 +102,7 @@ class AdaptiveController {
   int update(const AuxAnalysis& analysis, const FrameStats& stats);
   int fastest_n(const FrameStats& stats) const;  // n* within the bounds
   // The model's work of two-pass at n = m, and of the skipping baseline, from a certified
-  // two-pass frame (in samples' worth, as fastest_n counts).
+  // two-pass frame (in voxel reads' worth, as fastest_n counts).
   double twopass_work(const FrameStats& stats, int m) const;
   double baseline_work(const FrameStats& stats) const;
 

@@ -30,76 +30,95 @@ AdaptiveController::AdaptiveController(ControllerParams p)
 
 namespace {
 
-// A frame's work as the model splits it, in units of one sample's worth (measured: about
-// 36 ns a unit on one core here; docs/design.md). A trilinear sample and a walk's cell step
-// count 1, a voxel read of the exact intersection 1/8 (a voxel cell's test reads 8 voxels), a
-// beam's walk step 1/2 and each cell its box covers 1/4, and pass 2's per-pixel work (the
-// ray, the cell's classification, the certified start) 4 a pixel it traces.
+// A frame's work as the model splits it, in voxel reads' worth. The weights are fitted to the
+// pass times of 180 one-thread frames here (the full bench's nine models at 512² and 1024², the
+// baseline and n = 2..28; docs/design.md): a voxel read of the exact intersection 1 (about
+// 6 ns), a trilinear sample 8, a walk's step through the pyramid 3.2, a beam's step 5.2 and each
+// cell its box covers 1.4, a ray's setup 1.2 and a hit's shading 4.5.
 struct Work {
   double rays1 = 0;       // pass 1's rays: the work a baseline takes per ray, times the texels
   double beam_steps = 0;  // pass 1's beams
   double beam_cells = 0;
-  double inner = 0;       // pass 2 but the band: about constant in n
-  double band = 0;        // pass 2's outline and layer-change pixels: bands that widen as n
+  double pass2 = 0;       // every pixel pass 2 traces
 };
-constexpr double kBeamStep = 0.5, kBeamCell = 0.25, kPass2Pixel = 4;
+constexpr double kSample = 8, kCellStep = 3.2, kBeamStep = 5.2, kBeamCell = 1.4, kRay = 1.2,
+                 kHit = 4.5;
+
+// T's texels: the analysis's count, else pass 1's traced pixels.
+double texels_of(const FrameStats& s) {
+  return double(s.analysis ? s.analysis->aux.texels
+                           : s.classes[int(PixelClass::Traced)].pixels);
+}
 
 Work work_of(const FrameStats& s) {
-  const double unit = s.intersect == Intersect::Exact ? 1.0 / 8 : 1.0;
-  Work w;
+  const double sample = s.intersect == Intersect::Exact ? 1 : kSample;
+  const double pixels = std::max(1.0, double(s.width) * double(s.height));
+  const double texels = texels_of(s);
+  // T's hits: the analysis counts them; without it, as many a texel as the image has a pixel.
+  const double hits1 = s.analysis ? double(s.analysis->aux.hits)
+                                  : double(s.hit_pixels) * texels / pixels;
   const double cells1 = double(s.pass1.cells - std::min(s.pass1.cells, s.beam_steps));
-  w.rays1 = double(s.pass1.samples + s.pass1.reads) * unit + cells1;
+  Work w;
+  w.rays1 = double(s.pass1.samples) * sample + double(s.pass1.reads) + kCellStep * cells1 +
+            kRay * texels + kHit * hits1;
   w.beam_steps = kBeamStep * double(s.beam_steps);
   w.beam_cells = kBeamCell * double(s.beam_cells);
-  // Pass 2's cell steps are shared by its classes as their work is.
-  const double work2 = double(s.pass2.samples + s.pass2.reads) * unit;
-  const double cells2 = double(s.skip_cells_visited - std::min(s.skip_cells_visited, s.pass1.cells));
-  const double scale = work2 > 0 ? 1 + cells2 / work2 : 1;
-  const ClassStats& o = s.classes[int(PixelClass::Outline)];
-  const ClassStats& l = s.classes[int(PixelClass::LayerChange)];
-  const ClassStats& i = s.classes[int(PixelClass::Inner)];
-  w.band = double(o.samples + l.samples) * unit * scale + kPass2Pixel * double(o.pixels + l.pixels);
-  w.inner = double(i.samples) * unit * scale + kPass2Pixel * double(i.pixels);
+  const double cells2 =
+      double(s.skip_cells_visited - std::min(s.skip_cells_visited, s.pass1.cells));
+  double traced2 = 0;
+  for (PixelClass c : {PixelClass::Inner, PixelClass::Outline, PixelClass::LayerChange})
+    traced2 += double(s.classes[int(c)].pixels);
+  w.pass2 = double(s.pass2.samples) * sample + double(s.pass2.reads) + kCellStep * cells2 +
+            kRay * traced2 + kHit * double(s.hit_pixels);
   return w;
 }
 
-// The model of one image's two-pass: its work at n (not necessarily an integer: a probe's T is
-// the full image's at n = probe_n times the probe's scale), T's texels and the image's pixels.
+// The model of one image's two-pass: its work with T at n (not necessarily an integer: a
+// probe's T is the full image's at n = probe_n times the probe's scale), pass 2's work as at n2,
+// T's texels and the image's pixels.
 struct Model {
   Work w;
-  double n = 1, texels = 1, pixels = 0;
+  double n = 1, n2 = 1, texels = 1, pixels = 0;
 };
 
 Model model_of(const FrameStats& s) {
-  return {work_of(s), double(s.n),
-          std::max(1.0, double(s.analysis ? s.analysis->aux.texels : 0)),
+  return {work_of(s), double(s.n), double(s.n), std::max(1.0, texels_of(s)),
           double(s.width) * double(s.height)};
 }
 
+// A probe's pass 2 works per pixel as a full image's does at this n (measured on the nine
+// models: the probe's reads per inner pixel are those of the full image at n = 8-12).
+constexpr double kProbePass2N = 10;
+
 // A probe of a width x height image: pass 1 is the full image's at n = probe.n * scale (the same
-// T, the same beams); pass 2's pixels, band and inner, are the full image's shrunk by the pixel
-// ratio (a band pixels wide at the probe's scale is `scale` times wider at full size).
+// T, the same beams); pass 2's work is the full image's shrunk by the pixel ratio.
 Model model_of_probe(const FrameStats& probe, int width, int height) {
   Model m = model_of(probe);
   const double ratio = double(width) * double(height) / std::max(1.0, m.pixels);
-  m.w.inner *= ratio;
-  m.w.band *= ratio;
+  m.w.pass2 *= ratio;
   m.n *= std::sqrt(ratio);
+  m.n2 = kProbePass2N;
   m.pixels = double(width) * double(height);
   return m;
 }
 
+// Pass 2's work per pixel grows as log n: each pixel starts where its cell's beam proves the
+// rays empty, a start that a wider beam sets further back (fitted: within 5% from n = 2 to 28).
+double pass2_growth(double n) { return 1 + 0.22 * std::log(n); }
+
 double twopass_cost(const Model& m, int n) {
-  // At n: T's rays and the beams' steps fall as 1/n^2 (there are (m.n/n)^2 as many); the cells
-  // a beam's box covers grow as the beam widens, so their total falls as 1/n only; the band
-  // widens as n.
+  // At n: T's rays and the beams' steps fall as 1/n^2 (there are (m.n/n)^2 as many); a beam n
+  // times wider covers n^2 times the cells a step, so their total holds.
   const double r = m.n / double(n);
-  return (m.w.rays1 + m.w.beam_steps) * r * r + m.w.beam_cells * r + m.w.inner + m.w.band / r;
+  return (m.w.rays1 + m.w.beam_steps) * r * r + m.w.beam_cells +
+         m.w.pass2 * pass2_growth(n) / pass2_growth(m.n2);
 }
 
-int fastest(const Model& m, const ControllerParams& p) {
+// The fastest n; uncertified (the paper's method) no larger than n_max_paper.
+int fastest(const Model& m, const ControllerParams& p, bool certified) {
+  const int top = certified ? p.n_max : std::min(p.n_max, p.n_max_paper);
   int best = p.n_min;
-  for (int n = p.n_min + 1; n <= p.n_max; ++n)
+  for (int n = p.n_min + 1; n <= top; ++n)
     if (twopass_cost(m, n) < twopass_cost(m, best)) best = n;
   return best;
 }
@@ -112,7 +131,9 @@ double AdaptiveController::twopass_work(const FrameStats& s, int m) const {
   return twopass_cost(model_of(s), m);
 }
 
-int AdaptiveController::fastest_n(const FrameStats& s) const { return fastest(model_of(s), p_); }
+int AdaptiveController::fastest_n(const FrameStats& s) const {
+  return fastest(model_of(s), p_, s.certified);
+}
 
 double AdaptiveController::baseline_work(const FrameStats& s) const {
   return baseline_cost(model_of(s));
@@ -130,7 +151,7 @@ int AdaptiveController::predict(const FrameStats& probe, int width, int height) 
   measured_.clear();  // another image, or a view a run of baseline frames away
   const Model m = model_of_probe(probe, width, height);
   probe_work_ = twopass_cost(model_of(probe), probe.n);
-  int n = fastest(m, p_);
+  int n = fastest(m, p_, probe.certified);
   const AuxAnalysis a = probe.analysis ? probe.analysis->aux : AuxAnalysis{};
   if (!probe.certified && a.s > 0)  // the largest n whose S, linear in n, stays under s_low
     n = std::min(n, int(std::floor(m.n * p_.s_low / a.s)));
@@ -159,7 +180,7 @@ int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
   baseline_run_ = 0;
   const int n = n_;
   const Model m = model_of(stats);
-  const int best = fastest(m, p_);
+  const int best = fastest(m, p_, stats.certified);
   if (stats.certified) {  // no n loses a pixel: speed alone decides, in one step
     // The frame's own work is measured, not modelled; one measured in the last frames at
     // another n outranks the model's estimate of it, so that a model that errs either side

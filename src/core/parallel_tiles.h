@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <thread>
 #include <vector>
 
@@ -12,6 +13,13 @@ namespace isocast {
 inline int resolve_threads(int requested) {
   if (requested > 0) return requested;
   return std::max(1, int(std::thread::hardware_concurrency()));
+}
+
+// The side of square tiles, at most `largest`, that cut a width x height range into at least 8
+// tiles a thread: fewer leave a thread idle while another finishes a costly tile.
+inline int balanced_tile(int width, int height, int threads, int largest) {
+  const double side = std::sqrt(double(width) * double(height) / (8.0 * std::max(1, threads)));
+  return std::clamp(int(side), 1, largest);
 }
 
 // f(x0, y0, x1, y1, thread) for each tile [x0, x1) x [y0, y1).

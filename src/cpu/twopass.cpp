@@ -167,7 +167,9 @@ class TwoPassFrame {
 
   // Pass 1: the rays of pixels (n*i, n*j), traced as the baseline traces them.
   void run_pass1(AuxImage& aux) {
-    parallel_tiles(aux.width, aux.height, 16, threads_,
+    // T is small at large n (26x26 texels at 512x512, n = 20), and its rays' cost uneven.
+    parallel_tiles(aux.width, aux.height, balanced_tile(aux.width, aux.height, threads_, 16),
+                   threads_,
                    [&](int i0, int j0, int i1, int j1, int thread) {
                      trace_aux_tile(sampler_, setup_, i0, j0, i1, j1, aux, counters_[thread]);
                    });
