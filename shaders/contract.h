@@ -28,6 +28,7 @@ namespace isocast::shader {
 #define ISOCAST_NOT_SEARCHED 2147483647  // growth: pass 2 never sampled the pixel (culled)
 #define ISOCAST_MAX_LEVELS 4             // levels of the min-max pyramid
 #define ISOCAST_MAX_CELL 256             // its largest cell side, in voxel cells
+#define ISOCAST_BEAM_VOXEL_BOX 2.0f  // a beam box over more voxel cells a pixel stops at the pyramid
 
 // ---------------------------------------------------------------- GL dispatch and bindings
 #define ISOCAST_LOCAL_SIZE 8             // compute work groups are 8 x 8 invocations

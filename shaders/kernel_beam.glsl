@@ -50,6 +50,12 @@ bool beam_active(int wl, vec3 lo, vec3 hi) {
   return box_active(wl, a, b);
 }
 
+// The voxel cells a box spans, at most.
+float box_voxel_cells(vec3 lo, vec3 hi) {
+  vec3 e = floor(hi) - floor(lo) + vec3(1.0f);
+  return e.x * e.y * e.z;
+}
+
 // The distance before which no ray of the pixels of cell (i, j) can sample an active cell of the
 // finest level; +inf when none can at all.
 float beam_depth(int i, int j) {
@@ -106,7 +112,11 @@ float beam_depth(int i, int j) {
     vec3 lo, hi;
     beam_box(u, u1, lo, hi);
     if (beam_active(l, lo, hi)) {
-      if (l == bottom) {
+      // A box over many voxel cells for its pixels stops at the pyramid's finest level: testing
+      // each cell (8 reads apiece) costs more than the pixels' walks from the earlier start
+      // (docs/design.md).
+      if (l == bottom ||
+          (l == 1 && box_voxel_cells(lo, hi) > ISOCAST_BEAM_VOXEL_BOX * float(P.config.z * P.config.z))) {
         depth = u;
         break;
       }

@@ -46,7 +46,7 @@ TEST(AuxAnalysis, SolidAndDiagonalShapes) {
 }
 
 // Pass 2's growth in the cost model: its work at m is P g(m) / g(n) (adaptive.h).
-double g(double m) { return 1 + 0.22 * std::log(m); }
+double g(double m) { return 1 + 0.12 * std::log(m); }
 
 // Stats as a two-pass frame at n would report them: pass-1 and pass-2 work chosen so that the
 // fastest n of the cost model is `best`.
@@ -55,9 +55,9 @@ FrameStats stats_at(int n, int best) {
   s.n = n;
   s.intersect = Intersect::Sampled;  // its work in samples, 8 reads' worth each
   s.method = Method::TwoPass;
-  // cost(m) = P1 (n/m)^2 + P2 g(m) / g(n) is least where m^2 = 2 P1 n^2 g(n) / (0.22 P2).
+  // cost(m) = P1 (n/m)^2 + P2 g(m) / g(n) is least where m^2 = 2 P1 n^2 g(n) / (0.12 P2).
   s.pass1.samples = 1'000'000;
-  s.pass2.samples = std::uint64_t(2.0 * 1e6 * n * n * g(n) / (0.22 * best * best));
+  s.pass2.samples = std::uint64_t(2.0 * 1e6 * n * n * g(n) / (0.12 * best * best));
   return s;
 }
 
@@ -100,25 +100,25 @@ TEST(Controller, CertifiedFramesGoStraightToTheFastestN) {
       << "S far above s_high, yet n rises, straight to the fastest n";
   EXPECT_EQ(c.update(with_s(0), certified_at(16, 40)), 40) << "up to n_max = 64";
   EXPECT_EQ(c.update(with_s(0), certified_at(40, 6)), 6) << "and straight down";
-  // The model expects n = 7 only 0.4% cheaper than 6: within hold_tolerance, n holds.
+  // The model expects n = 7 only 0.2% cheaper than 6: within hold_tolerance, n holds.
   EXPECT_EQ(c.update(with_s(0), certified_at(6, 7)), 6);
   FrameStats s = certified_at(6, 6);
-  // Cell steps count as work (3.2 reads' worth each): pass 1's pull n up (to 13, 13.5% under
-  // cost(6)), pass 2's push it down (to 11, 6% under).
+  // Cell steps count as work (4.2 reads' worth each): pass 1's pull n up (to 15, 12.9% under
+  // cost(6)), pass 2's push it down (to 12, 7% under).
   s.pass1.cells = 10'000'000;
   s.skip_cells_visited = s.pass1.cells;
-  EXPECT_EQ(c.fastest_n(s), 13);
+  EXPECT_EQ(c.fastest_n(s), 15);
   s.skip_cells_visited += 20'000'000;
-  EXPECT_EQ(c.fastest_n(s), 11);
-  EXPECT_EQ(c.update(with_s(0), s), 11);
+  EXPECT_EQ(c.fastest_n(s), 12);
+  EXPECT_EQ(c.update(with_s(0), s), 12);
 }
 
 // Certified: the skipping baseline is taken where the model finds it cheaper than both this
 // frame and the best two-pass it expects, held for baseline_frames frames, then two-pass is
 // measured again.
 TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
-  // n = 3, 90000 texels whose rays take 10 samples each (R = 7.2e6 reads' worth, and 1.2 a
-  // ray's setup); pass 2 8e6; the beams' boxes cover `beam_cells` cells (Bc = 1.4 beam_cells).
+  // n = 3, 90000 texels whose rays take 10 samples each (R = 7.2e6 reads' worth, and 0.35 a
+  // ray's setup); pass 2 8e6; the beams' boxes cover `beam_cells` cells (Bc = 0.8 beam_cells).
   auto frame = [](int side, std::uint64_t beam_cells) {
     FrameStats s;
     s.intersect = Intersect::Sampled;
@@ -134,23 +134,23 @@ TEST(Controller, CertifiedTakesTheSkippingBaselineWhereItIsCheaper) {
     s.analysis = a;
     return s;
   };
-  const double r = 7.2e6 + 1.2 * 90'000;
+  const double r = 7.2e6 + 0.35 * 90'000;
   ControllerParams p;
   p.n_start = 3;
   AdaptiveController c(p);
-  // No beams, 900x900 pixels: cost(m) = R (3/m)^2 + 8e6 g(m) / g(3), least at m = 10 (10.4e6),
-  // far under the baseline's R / 90000 a pixel, 65.8e6.
+  // No beams, 900x900 pixels: cost(m) = R (3/m)^2 + 8e6 g(m) / g(3), least at m = 12 (9.6e6),
+  // far under the baseline's R / 90000 a pixel, 65.1e6.
   const FrameStats light = frame(900, 0);
-  EXPECT_EQ(c.fastest_n(light), 10);
-  EXPECT_NEAR(c.twopass_work(light, 10), r * 9 / 100 + 8e6 * g(10) / g(3), 1);
+  EXPECT_EQ(c.fastest_n(light), 12);
+  EXPECT_NEAR(c.twopass_work(light, 12), r * 9 / 144 + 8e6 * g(12) / g(3), 1);
   EXPECT_NEAR(c.baseline_work(light), r * 9, 1);
   c.update(AuxAnalysis{}, light);
   EXPECT_EQ(c.method(), Method::TwoPass);
   // Beams that cover 8e6 cells on a 300x300 image (a large surface, a small image): cost(m)
-  // gains 11.2e6 at every m; this frame cost 26.5e6; the baseline R.
+  // gains 6.4e6 (3/m), least at m = 28; this frame cost 21.6e6; the baseline R.
   const FrameStats heavy = frame(300, 8'000'000);
-  EXPECT_EQ(c.fastest_n(heavy), 10);
-  EXPECT_NEAR(c.twopass_work(heavy, 3), r + 11.2e6 + 8e6, 1);
+  EXPECT_EQ(c.fastest_n(heavy), 28);
+  EXPECT_NEAR(c.twopass_work(heavy, 3), r + 6.4e6 + 8e6, 1);
   EXPECT_NEAR(c.baseline_work(heavy), r, 1);
   c.update(AuxAnalysis{}, heavy);
   EXPECT_EQ(c.method(), Method::Baseline);
@@ -215,8 +215,8 @@ TEST(Controller, DoesNotOscillateOnAConstantInput) {
   EXPECT_EQ(fast.n(), 6);
 }
 
-// Certified, a model that errs either way: read at n = 5 it expects n = 15 27% cheaper, read
-// at 15 it expects 5 9% cheaper. Both beyond hold_tolerance, so the model alone would hop
+// Certified, a model that errs either way: read at n = 5 it expects n = 15 20% cheaper, read
+// at 15 it expects 5 6% cheaper. Both beyond hold_tolerance, so the model alone would hop
 // between them for ever; the work measured at each n settles it on the cheaper, 5.
 TEST(Controller, CertifiedDoesNotOscillateWhereTheModelErrs) {
   ControllerParams p;
@@ -242,13 +242,13 @@ TEST(Controller, PredictsFromAProbe) {
   probe.method = Method::TwoPass;
   probe.certified = true;
   // Full image: cost(m) = R (18/m)^2 + 36 P g(m) / g(10), least where
-  // m^2 = 2 R 18^2 g(10) / (0.22 * 36 P) = 12^2.
+  // m^2 = 2 R 18^2 g(10) / (0.12 * 36 P) = 12^2.
   probe.pass1.samples = 1'000'000;
   AnalysisStats a;
   a.aux.texels = 34 * 34;
   probe.analysis = a;
-  const double r = 8e6 + 1.2 * 34 * 34;
-  probe.pass2.samples = std::uint64_t(2 * r * 18 * 18 * g(10) / (0.22 * 36 * 144) / 8);
+  const double r = 8e6 + 0.35 * 34 * 34;
+  probe.pass2.samples = std::uint64_t(2 * r * 18 * 18 * g(10) / (0.12 * 36 * 144) / 8);
   ControllerParams p;
   p.choose_method = false;
   AdaptiveController c(p);
@@ -267,7 +267,7 @@ TEST(Controller, PredictsFromAProbe) {
   p.choose_method = true;
   AdaptiveController m(p);
   m.predict(probe, 600, 600);
-  EXPECT_EQ(m.method(), Method::TwoPass);  // 2.5e9 (R / 1156 * 360000) vs 0.27e9 at n = 12
+  EXPECT_EQ(m.method(), Method::TwoPass);  // 2.5e9 (R / 1156 * 360000) vs 0.41e9 at n = 12
   probe.pass1.samples = 1'000;  // rays that skip almost everything: the baseline is cheaper
   probe.pass2.samples = 5'000'000;
   m.predict(probe, 600, 600);

@@ -57,7 +57,8 @@ struct ControllerParams {
 //   quality ceiling  c = max(n_min, min(n - 1, floor(n * s_high / S)))   if S > s_high
 //                        n + 1                                          if S * (n + 1) / n < s_low
 //                        n                                              otherwise
-//   cost at n = m    cost(m) = (R + Bs) (n/m)^2 + Bc + P g(m) / g(n),  g(m) = 1 + 0.22 ln m
+//   cost at n = m    cost(m) = (R + Bs) (n/m)^2 + Bc (n/m) + P g(m) / g(n)
+//                    with g(m) = 1 + 0.12 ln m
 //   fastest n        n* = the m in [n_min, n_max] of least cost(m)
 //   next             min(c, n*, n + 1), within [n_min, n_max]
 //
@@ -66,11 +67,11 @@ struct ControllerParams {
 // and, when S is too high, the drop straight to the n where S would meet s_high: a view that
 // turns thin features towards the camera is answered in one frame, not one step a frame.
 // Work is in voxel reads' worth, with weights fitted to measured pass times (work_of in
-// adaptive.cpp; a cell step of the pyramid counts 3.2, a ray's setup 1.2, a hit's shading 4.5):
+// adaptive.cpp; a cell step of the pyramid counts 4.2, a ray's setup 0.35, a hit's shading 5.2):
 // R is pass 1's rays (T's texels fall as 1/m^2), Bs the certified beams' walk steps (as many
-// beams), Bc the cells their boxes cover (a beam m times wider covers m^2 times the cells a
-// step, so their total holds), P pass 2's work, which grows as g(m): each pixel starts where
-// its cell's beam proves the rays empty, further back for a wider beam.
+// beams), Bc the pyramid cells their boxes cover (a wider beam covers more, so they fall as
+// 1/m only), P pass 2's work, which grows as g(m): each pixel starts where its cell's beam
+// proves the rays empty, further back for a wider beam.
 // Rising one step a frame and the gap between s_low and s_high keep a constant input from
 // oscillating.
 //

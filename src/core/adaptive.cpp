@@ -33,16 +33,16 @@ namespace {
 // A frame's work as the model splits it, in voxel reads' worth. The weights are fitted to the
 // pass times of 180 one-thread frames here (the full bench's nine models at 512² and 1024², the
 // baseline and n = 2..28; docs/design.md): a voxel read of the exact intersection 1 (about
-// 6 ns), a trilinear sample 8, a walk's step through the pyramid 3.2, a beam's step 5.2 and each
-// cell its box covers 1.4, a ray's setup 1.2 and a hit's shading 4.5.
+// 4 ns), a trilinear sample 8, a walk's step through the pyramid 4.2, a beam's step 7.2 and each
+// pyramid cell its box covers 0.8, a ray's setup 0.35 and a hit's shading 5.2.
 struct Work {
   double rays1 = 0;       // pass 1's rays: the work a baseline takes per ray, times the texels
   double beam_steps = 0;  // pass 1's beams
   double beam_cells = 0;
   double pass2 = 0;       // every pixel pass 2 traces
 };
-constexpr double kSample = 8, kCellStep = 3.2, kBeamStep = 5.2, kBeamCell = 1.4, kRay = 1.2,
-                 kHit = 4.5;
+constexpr double kSample = 8, kCellStep = 4.2, kBeamStep = 7.2, kBeamCell = 0.8, kRay = 0.35,
+                 kHit = 5.2;
 
 // T's texels: the analysis's count, else pass 1's traced pixels.
 double texels_of(const FrameStats& s) {
@@ -104,13 +104,14 @@ Model model_of_probe(const FrameStats& probe, int width, int height) {
 
 // Pass 2's work per pixel grows as log n: each pixel starts where its cell's beam proves the
 // rays empty, a start that a wider beam sets further back (fitted: within 5% from n = 2 to 28).
-double pass2_growth(double n) { return 1 + 0.22 * std::log(n); }
+double pass2_growth(double n) { return 1 + 0.12 * std::log(n); }
 
 double twopass_cost(const Model& m, int n) {
-  // At n: T's rays and the beams' steps fall as 1/n^2 (there are (m.n/n)^2 as many); a beam n
-  // times wider covers n^2 times the cells a step, so their total holds.
+  // At n: T's rays and the beams' steps fall as 1/n^2 (there are (m.n/n)^2 as many); the
+  // pyramid cells the beams' boxes cover, between 1/n^2 (boxes inside one cell) and constant
+  // (boxes many cells wide), about as 1/n.
   const double r = m.n / double(n);
-  return (m.w.rays1 + m.w.beam_steps) * r * r + m.w.beam_cells +
+  return (m.w.rays1 + m.w.beam_steps) * r * r + m.w.beam_cells * r +
          m.w.pass2 * pass2_growth(n) / pass2_growth(m.n2);
 }
 
