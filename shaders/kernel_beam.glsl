@@ -24,12 +24,12 @@ float b_kappa = 1.0f;
 float b_eps = 0.0f;
 
 void beam_box(float t0, float t1, ISOCAST_OUT(vec3) lo, ISOCAST_OUT(vec3) hi) {
-  const float t_far = t1 * b_kappa;
+  float t_far = t1 * b_kappa;
   lo = vec3(3.0e38f);
   hi = vec3(-3.0e38f);
   for (int c = 0; c < 4; ++c) {
-    const vec3 p0 = b_o[c] + b_d[c] * t0;
-    const vec3 p1 = b_o[c] + b_d[c] * t_far;
+    vec3 p0 = b_o[c] + b_d[c] * t0;
+    vec3 p1 = b_o[c] + b_d[c] * t_far;
     lo = min(lo, min(p0, p1));
     hi = max(hi, max(p0, p1));
   }
@@ -40,12 +40,12 @@ void beam_box(float t0, float t1, ISOCAST_OUT(vec3) lo, ISOCAST_OUT(vec3) hi) {
 // Whether a cell of walk level wl that the box touches is active; false for an empty box.
 bool beam_active(int wl, vec3 lo, vec3 hi) {
   if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) return false;
-  const ivec4 g = level_grid(wl);
-  const int shift = c_shift[wl];
-  const ivec3 last = ivec3(g.x - 1, g.y - 1, g.z - 1);
-  const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
-  const ivec3 a = min3(max3(ivec3(lo) - w, ivec3(0)) >> shift, last);
-  const ivec3 b = min3(max3(ivec3(hi) - w, ivec3(0)) >> shift, last);
+  ivec4 g = level_grid(wl);
+  int shift = c_shift[wl];
+  ivec3 last = ivec3(g.x - 1, g.y - 1, g.z - 1);
+  ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
+  ivec3 a = min3(max3(ivec3(lo) - w, ivec3(0)) >> shift, last);
+  ivec3 b = min3(max3(ivec3(hi) - w, ivec3(0)) >> shift, last);
   g_box += uint((b.x - a.x + 1) * (b.y - a.y + 1) * (b.z - a.z + 1));
   return box_active(wl, a, b);
 }
@@ -53,11 +53,11 @@ bool beam_active(int wl, vec3 lo, vec3 hi) {
 // The distance before which no ray of the pixels of cell (i, j) can sample an active cell of the
 // finest level; +inf when none can at all.
 float beam_depth(int i, int j) {
-  const int n = P.config.z;
-  const float x0 = float(n * i);
-  const float y0 = float(n * j);
-  const float x1 = float(min(n * i + n - 1, P.image.x - 1));
-  const float y1 = float(min(n * j + n - 1, P.image.y - 1));
+  int n = P.config.z;
+  float x0 = float(n * i);
+  float y0 = float(n * j);
+  float x1 = float(min(n * i + n - 1, P.image.x - 1));
+  float y1 = float(min(n * j + n - 1, P.image.y - 1));
   vec3 unused;
   camera_ray(x0, y0, b_o[0], b_d[0], unused);
   camera_ray(x1, y0, b_o[1], b_d[1], unused);
@@ -67,21 +67,21 @@ float beam_depth(int i, int j) {
   if (P.config.y == 0) {
     // |D|^2 = 1 + sx^2 + sy^2 over the cell's screen rectangle: its largest at a corner, its
     // smallest where the rectangle comes nearest the image centre.
-    const float sxa = (x0 + 0.5f) * P.screen.x + P.screen.y;
-    const float sxb = (x1 + 0.5f) * P.screen.x + P.screen.y;
-    const float sya = (y0 + 0.5f) * P.screen.z + P.screen.w;
-    const float syb = (y1 + 0.5f) * P.screen.z + P.screen.w;
-    const float mx = max(sxa * sxa, sxb * sxb), my = max(sya * sya, syb * syb);
-    const float nx = sxa * sxb <= 0.0f ? 0.0f : min(sxa * sxa, sxb * sxb);
-    const float ny = sya * syb <= 0.0f ? 0.0f : min(sya * sya, syb * syb);
+    float sxa = (x0 + 0.5f) * P.screen.x + P.screen.y;
+    float sxb = (x1 + 0.5f) * P.screen.x + P.screen.y;
+    float sya = (y0 + 0.5f) * P.screen.z + P.screen.w;
+    float syb = (y1 + 0.5f) * P.screen.z + P.screen.w;
+    float mx = max(sxa * sxa, sxb * sxb), my = max(sya * sya, syb * syb);
+    float nx = sxa * sxb <= 0.0f ? 0.0f : min(sxa * sxa, sxb * sxb);
+    float ny = sya * syb <= 0.0f ? 0.0f : min(sya * sya, syb * syb);
     b_kappa = sqrt((1.0f + mx + my) / (1.0f + nx + ny)) * 1.0001f;
   }
-  const float t_lo = P.beam.x;
-  const float t_hi = P.beam.y;
+  float t_lo = P.beam.x;
+  float t_hi = P.beam.y;
   float size = 1.0f;
   for (int c = 0; c < 4; ++c) {
-    const vec3 ao = abs(b_o[c]);
-    const vec3 ad = abs(b_d[c]);
+    vec3 ao = abs(b_o[c]);
+    vec3 ad = abs(b_d[c]);
     size = max(size, max(max(ao.x, ao.y), ao.z) + max(max(ad.x, ad.y), ad.z) * t_hi * b_kappa);
   }
   b_eps = size * 1.52587890625e-05f;  // 2^-16
@@ -89,8 +89,8 @@ float beam_depth(int i, int j) {
   // of the marches (kernel_walk.glsl); each step checks the beam's whole box.
   set_shifts();
   dda_ray((b_o[0] + b_o[1] + b_o[2] + b_o[3]) * 0.25f, (b_d[0] + b_d[1] + b_d[2] + b_d[3]) * 0.25f);
-  const int top = level_top();
-  const int bottom = level_bottom();
+  int top = level_top();
+  int bottom = level_bottom();
   int l = top;
   float u = t_lo;
   float parent_exit[ISOCAST_MAX_LEVELS + 1];

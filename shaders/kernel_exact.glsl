@@ -51,16 +51,16 @@ bool exact_mode() {
 // Where the ray meets the plane x_a = x: the one expression every cell's interval, every walk's
 // step and clip_ray's box use.
 ISOCAST_INLINE float plane_t(int a, float x) {
-  ISOCAST_PRECISE const float t = (x - r_o[a]) * e_inv[a];
+  ISOCAST_PRECISE float t = (x - r_o[a]) * e_inv[a];
   return t;
 }
 
 // The voxel cell along axis a that the ray is in at distance t: the cell m whose entry plane
 // it has reached and whose exit plane it has not (half-open), clamped to the volume's cells.
 int voxel_along(int a, float t) {
-  const int last = max(P.dims[a] - 2, 0);
+  int last = max(P.dims[a] - 2, 0);
   if (e_step[a] == 0) return clamp(int(r_o[a]), 0, last);
-  ISOCAST_PRECISE const float x = r_o[a] + r_d[a] * t;
+  ISOCAST_PRECISE float x = r_o[a] + r_d[a] * t;
   int m = clamp(int(max(x, 0.0f)), 0, last);
   if (e_step[a] > 0) {
     while (m < last && plane_t(a, float(m + 1)) <= t) ++m;
@@ -78,14 +78,14 @@ ivec3 voxel_cell_at(float t) {
 // Cell c of walk level wl (kernel_walk.glsl level_grid; 0: voxel cells): its entry (x) and exit
 // (y) along the ray, clipped to the box; its next cell is across the axes whose exit is y.
 vec2 cell_span(int wl, ivec3 c) {
-  const float side = float(level_grid(wl).w);
+  float side = float(level_grid(wl).w);
   float ta = e_t0;
   float tb = e_t1;
   for (int a = 0; a < 3; ++a) {
     if (e_step[a] == 0) continue;
-    const float lo = float(c[a]) * side + float(P.window[a]);
-    const float t_lo = plane_t(a, lo);
-    const float t_hi = plane_t(a, lo + side);
+    float lo = float(c[a]) * side + float(P.window[a]);
+    float t_lo = plane_t(a, lo);
+    float t_hi = plane_t(a, lo + side);
     ta = max(ta, e_step[a] > 0 ? t_lo : t_hi);
     tb = min(tb, e_step[a] > 0 ? t_hi : t_lo);
   }
@@ -98,14 +98,14 @@ vec2 cell_span(int wl, ivec3 c) {
 vec3 e_ent = vec3(0);
 vec3 e_ext = vec3(0);
 ISOCAST_INLINE void cell_planes(int wl, ivec3 c) {
-  const float side = float(level_grid(wl).w);
+  float side = float(level_grid(wl).w);
   for (int a = 0; a < 3; ++a) {
     e_ent[a] = -3.0e38f;
     e_ext[a] = 3.0e38f;
     if (e_step[a] == 0) continue;
-    const float lo = float(c[a]) * side + float(P.window[a]);
-    const float t_lo = plane_t(a, lo);
-    const float t_hi = plane_t(a, lo + side);
+    float lo = float(c[a]) * side + float(P.window[a]);
+    float t_lo = plane_t(a, lo);
+    float t_hi = plane_t(a, lo + side);
     e_ent[a] = e_step[a] > 0 ? t_lo : t_hi;
     e_ext[a] = e_step[a] > 0 ? t_hi : t_lo;
   }
@@ -118,14 +118,14 @@ ISOCAST_INLINE vec2 planes_span() {
 // Steps cell c (level wl) to the next along the ray, whose entry is c's exit tb, across every
 // axis whose exit is tb; false past the grid.
 ISOCAST_INLINE bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
-  const ivec4 g = level_grid(wl);
-  const float side = float(g.w);
+  ivec4 g = level_grid(wl);
+  float side = float(g.w);
   bool moved = false;
   for (int a = 0; a < 3; ++a) {
     if (e_step[a] == 0 || e_ext[a] > tb) continue;
     c[a] += e_step[a];
     e_ent[a] = e_ext[a];
-    const float lo = float(c[a]) * side + float(P.window[a]);
+    float lo = float(c[a]) * side + float(P.window[a]);
     e_ext[a] = plane_t(a, e_step[a] > 0 ? lo + side : lo);
     moved = true;
   }
@@ -135,7 +135,7 @@ ISOCAST_INLINE bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
 // ---------------------------------------------------------------- one voxel cell
 
 ISOCAST_INLINE float cubic_at(float s) {
-  ISOCAST_PRECISE const float f = ((e_c3 * s + e_c2) * s + e_c1) * s + e_c0;
+  ISOCAST_PRECISE float f = ((e_c3 * s + e_c2) * s + e_c1) * s + e_c0;
   return f;
 }
 
@@ -153,55 +153,55 @@ ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
     lo = min(lo, e_v[i]);
     hi = max(hi, e_v[i]);
   }
-  const float pad = max(abs(lo), abs(hi)) * 9.5367431640625e-07f;  // as range_active's
+  float pad = max(abs(lo), abs(hi)) * 9.5367431640625e-07f;  // as range_active's
   e_active = 0u;
   e_side = 0u;
   for (int s = 0; s < P.dims.w; ++s) {
-    const float iso = P.iso[s].x;
+    float iso = P.iso[s].x;
     if (nan_voxel || (iso >= lo - pad && iso <= hi + pad))
       e_active |= 1u << uint(s);
     else if (iso < lo)
       e_side |= 1u << uint(s);
   }
   if (e_active == 0u) return;
-  const vec3 corner = vec3(float(c.x), float(c.y), float(c.z));
-  ISOCAST_PRECISE const vec3 pa = ray_at(ta) - corner;
-  ISOCAST_PRECISE const vec3 pb = ray_at(tb) - corner;
-  ISOCAST_PRECISE const vec3 b = pb - pa;
+  vec3 corner = vec3(float(c.x), float(c.y), float(c.z));
+  ISOCAST_PRECISE vec3 pa = ray_at(ta) - corner;
+  ISOCAST_PRECISE vec3 pb = ray_at(tb) - corner;
+  ISOCAST_PRECISE vec3 b = pb - pa;
   e_a = pa;
   e_b = b;
   // Along x: each of the 4 edges (y, z) is p + q s.
-  ISOCAST_PRECISE const float d00 = e_v[1] - e_v[0];
-  ISOCAST_PRECISE const float d10 = e_v[3] - e_v[2];
-  ISOCAST_PRECISE const float d01 = e_v[5] - e_v[4];
-  ISOCAST_PRECISE const float d11 = e_v[7] - e_v[6];
-  ISOCAST_PRECISE const float p00 = e_v[0] + d00 * pa.x;
-  ISOCAST_PRECISE const float p10 = e_v[2] + d10 * pa.x;
-  ISOCAST_PRECISE const float p01 = e_v[4] + d01 * pa.x;
-  ISOCAST_PRECISE const float p11 = e_v[6] + d11 * pa.x;
-  ISOCAST_PRECISE const float q00 = d00 * b.x;
-  ISOCAST_PRECISE const float q10 = d10 * b.x;
-  ISOCAST_PRECISE const float q01 = d01 * b.x;
-  ISOCAST_PRECISE const float q11 = d11 * b.x;
+  ISOCAST_PRECISE float d00 = e_v[1] - e_v[0];
+  ISOCAST_PRECISE float d10 = e_v[3] - e_v[2];
+  ISOCAST_PRECISE float d01 = e_v[5] - e_v[4];
+  ISOCAST_PRECISE float d11 = e_v[7] - e_v[6];
+  ISOCAST_PRECISE float p00 = e_v[0] + d00 * pa.x;
+  ISOCAST_PRECISE float p10 = e_v[2] + d10 * pa.x;
+  ISOCAST_PRECISE float p01 = e_v[4] + d01 * pa.x;
+  ISOCAST_PRECISE float p11 = e_v[6] + d11 * pa.x;
+  ISOCAST_PRECISE float q00 = d00 * b.x;
+  ISOCAST_PRECISE float q10 = d10 * b.x;
+  ISOCAST_PRECISE float q01 = d01 * b.x;
+  ISOCAST_PRECISE float q11 = d11 * b.x;
   // Along y: each face (z) is the quadratic m0 + m1 s + m2 s^2.
-  ISOCAST_PRECISE const float dp0 = p10 - p00;
-  ISOCAST_PRECISE const float dq0 = q10 - q00;
-  ISOCAST_PRECISE const float dp1 = p11 - p01;
-  ISOCAST_PRECISE const float dq1 = q11 - q01;
-  ISOCAST_PRECISE const float m00 = p00 + dp0 * pa.y;
-  ISOCAST_PRECISE const float m01 = q00 + dp0 * b.y + dq0 * pa.y;
-  ISOCAST_PRECISE const float m02 = dq0 * b.y;
-  ISOCAST_PRECISE const float m10 = p01 + dp1 * pa.y;
-  ISOCAST_PRECISE const float m11 = q01 + dp1 * b.y + dq1 * pa.y;
-  ISOCAST_PRECISE const float m12 = dq1 * b.y;
+  ISOCAST_PRECISE float dp0 = p10 - p00;
+  ISOCAST_PRECISE float dq0 = q10 - q00;
+  ISOCAST_PRECISE float dp1 = p11 - p01;
+  ISOCAST_PRECISE float dq1 = q11 - q01;
+  ISOCAST_PRECISE float m00 = p00 + dp0 * pa.y;
+  ISOCAST_PRECISE float m01 = q00 + dp0 * b.y + dq0 * pa.y;
+  ISOCAST_PRECISE float m02 = dq0 * b.y;
+  ISOCAST_PRECISE float m10 = p01 + dp1 * pa.y;
+  ISOCAST_PRECISE float m11 = q01 + dp1 * b.y + dq1 * pa.y;
+  ISOCAST_PRECISE float m12 = dq1 * b.y;
   // Along z: the cubic.
-  ISOCAST_PRECISE const float n0 = m10 - m00;
-  ISOCAST_PRECISE const float n1 = m11 - m01;
-  ISOCAST_PRECISE const float n2 = m12 - m02;
-  ISOCAST_PRECISE const float c0 = m00 + n0 * pa.z;
-  ISOCAST_PRECISE const float c1 = m01 + n0 * b.z + n1 * pa.z;
-  ISOCAST_PRECISE const float c2 = m02 + n1 * b.z + n2 * pa.z;
-  ISOCAST_PRECISE const float c3 = n2 * b.z;
+  ISOCAST_PRECISE float n0 = m10 - m00;
+  ISOCAST_PRECISE float n1 = m11 - m01;
+  ISOCAST_PRECISE float n2 = m12 - m02;
+  ISOCAST_PRECISE float c0 = m00 + n0 * pa.z;
+  ISOCAST_PRECISE float c1 = m01 + n0 * b.z + n1 * pa.z;
+  ISOCAST_PRECISE float c2 = m02 + n1 * b.z + n2 * pa.z;
+  ISOCAST_PRECISE float c3 = n2 * b.z;
   e_c0 = c0;
   e_c1 = c1;
   e_c2 = c2;
@@ -236,7 +236,7 @@ ISOCAST_INLINE bool cell_no_crossing() {
 
 // The side of every isovalue the ray leaves the prepared cell on.
 ISOCAST_INLINE uint cell_exit_side() {
-  const float f1 = cubic_at(1.0f);
+  float f1 = cubic_at(1.0f);
   uint high = 0u;
   for (int s = 0; s < P.dims.w; ++s)
     if (f1 >= P.iso[s].x) high |= 1u << uint(s);
@@ -280,36 +280,36 @@ vec3 cell_gradient(ivec3 c, vec3 q) {
   g_reads += 24u;
   vec3 g[8];
   for (int i = 0; i < 8; ++i) {
-    const int x = i & 1;
-    const int y = (i >> 1) & 1;
-    const int z = (i >> 2) & 1;
-    const ivec3 v = ivec3(c.x + x, c.y + y, c.z + z);
+    int x = i & 1;
+    int y = (i >> 1) & 1;
+    int z = (i >> 2) & 1;
+    ivec3 v = ivec3(c.x + x, c.y + y, c.z + z);
     // Each difference: the corner's neighbour inside the cell (e_v) and the one outside it.
-    const float ox = voxel(ivec3(x == 0 ? v.x - 1 : v.x + 1, v.y, v.z));
-    const float oy = voxel(ivec3(v.x, y == 0 ? v.y - 1 : v.y + 1, v.z));
-    const float oz = voxel(ivec3(v.x, v.y, z == 0 ? v.z - 1 : v.z + 1));
-    ISOCAST_PRECISE const float gx = x == 0 ? e_v[i + 1] - ox : ox - e_v[i - 1];
-    ISOCAST_PRECISE const float gy = y == 0 ? e_v[i + 2] - oy : oy - e_v[i - 2];
-    ISOCAST_PRECISE const float gz = z == 0 ? e_v[i + 4] - oz : oz - e_v[i - 4];
+    float ox = voxel(ivec3(x == 0 ? v.x - 1 : v.x + 1, v.y, v.z));
+    float oy = voxel(ivec3(v.x, y == 0 ? v.y - 1 : v.y + 1, v.z));
+    float oz = voxel(ivec3(v.x, v.y, z == 0 ? v.z - 1 : v.z + 1));
+    ISOCAST_PRECISE float gx = x == 0 ? e_v[i + 1] - ox : ox - e_v[i - 1];
+    ISOCAST_PRECISE float gy = y == 0 ? e_v[i + 2] - oy : oy - e_v[i - 2];
+    ISOCAST_PRECISE float gz = z == 0 ? e_v[i + 4] - oz : oz - e_v[i - 4];
     g[i] = vec3(gx, gy, gz);
   }
-  const float fx = clamp(q.x, 0.0f, 1.0f);
-  const float fy = clamp(q.y, 0.0f, 1.0f);
-  const float fz = clamp(q.z, 0.0f, 1.0f);
-  ISOCAST_PRECISE const vec3 g00 = g[0] + (g[1] - g[0]) * fx;
-  ISOCAST_PRECISE const vec3 g10 = g[2] + (g[3] - g[2]) * fx;
-  ISOCAST_PRECISE const vec3 g01 = g[4] + (g[5] - g[4]) * fx;
-  ISOCAST_PRECISE const vec3 g11 = g[6] + (g[7] - g[6]) * fx;
-  ISOCAST_PRECISE const vec3 g0 = g00 + (g10 - g00) * fy;
-  ISOCAST_PRECISE const vec3 g1 = g01 + (g11 - g01) * fy;
-  ISOCAST_PRECISE const vec3 r = g0 + (g1 - g0) * fz;
+  float fx = clamp(q.x, 0.0f, 1.0f);
+  float fy = clamp(q.y, 0.0f, 1.0f);
+  float fz = clamp(q.z, 0.0f, 1.0f);
+  ISOCAST_PRECISE vec3 g00 = g[0] + (g[1] - g[0]) * fx;
+  ISOCAST_PRECISE vec3 g10 = g[2] + (g[3] - g[2]) * fx;
+  ISOCAST_PRECISE vec3 g01 = g[4] + (g[5] - g[4]) * fx;
+  ISOCAST_PRECISE vec3 g11 = g[6] + (g[7] - g[6]) * fx;
+  ISOCAST_PRECISE vec3 g0 = g00 + (g10 - g00) * fy;
+  ISOCAST_PRECISE vec3 g1 = g01 + (g11 - g01) * fy;
+  ISOCAST_PRECISE vec3 r = g0 + (g1 - g0) * fz;
   return r;
 }
 
 // The first lattice sample past distance t: what T keeps of a crossing (kernel_twopass.glsl
 // reads its surface and direction, and its distance to pick the nearest).
 int lattice_past(float t) {
-  ISOCAST_PRECISE const float k = ceil((t - r_t_in) / r_h);
+  ISOCAST_PRECISE float k = ceil((t - r_t_in) / r_h);
   return int(clamp(k, 0.0f, float(ISOCAST_CROSSING_MAX_K)));
 }
 
@@ -318,18 +318,18 @@ int lattice_past(float t) {
 void cell_crossings(ivec3 c, float ta, float tb) {
   // The monotone pieces: [0, 1] split at the roots of f' = 3 c3 s^2 + 2 c2 s + c1 inside it,
   // by the stable quadratic formula (which also serves c3 = 0).
-  ISOCAST_PRECISE const float qa = 3.0f * e_c3;
-  ISOCAST_PRECISE const float qb = 2.0f * e_c2;
-  ISOCAST_PRECISE const float disc = qb * qb - 4.0f * qa * e_c1;
+  ISOCAST_PRECISE float qa = 3.0f * e_c3;
+  ISOCAST_PRECISE float qb = 2.0f * e_c2;
+  ISOCAST_PRECISE float disc = qb * qb - 4.0f * qa * e_c1;
   float split[4];
   split[0] = 0.0f;
   int pieces = 1;
   if (disc >= 0.0f) {
-    ISOCAST_PRECISE const float q = -0.5f * (qb + (qb >= 0.0f ? sqrt(disc) : -sqrt(disc)));
+    ISOCAST_PRECISE float q = -0.5f * (qb + (qb >= 0.0f ? sqrt(disc) : -sqrt(disc)));
     float r1 = qa != 0.0f ? q / qa : 2.0f;
     float r2 = q != 0.0f ? e_c1 / q : 2.0f;
     if (r2 < r1) {
-      const float r = r1;
+      float r = r1;
       r1 = r2;
       r2 = r;
     }
@@ -345,12 +345,12 @@ void cell_crossings(ivec3 c, float ta, float tb) {
   bool hit_rising[3 * ISOCAST_MAX_SURFACES];
   int n = 0;
   for (int s = 0; s < P.dims.w; ++s) {
-    const uint bit = 1u << uint(s);
+    uint bit = 1u << uint(s);
     if ((e_active & bit) == 0u) continue;
-    const float iso = P.iso[s].x;
+    float iso = P.iso[s].x;
     bool high = (e_state & bit) != 0u;
     for (int i = 0; i < pieces; ++i) {
-      const bool next = value[i + 1] >= iso;
+      bool next = value[i + 1] >= iso;
       if (next != high) {
         hit_s[n] = piece_root(split[i], split[i + 1], value[i], value[i + 1], iso);
         hit_surface[n] = s;
@@ -363,19 +363,19 @@ void cell_crossings(ivec3 c, float ta, float tb) {
   e_state = cell_exit_side();
   for (int i = 1; i < n; ++i)
     for (int j = i; j > 0 && hit_s[j] < hit_s[j - 1]; --j) {
-      const float t = hit_s[j];
+      float t = hit_s[j];
       hit_s[j] = hit_s[j - 1];
       hit_s[j - 1] = t;
-      const int s = hit_surface[j];
+      int s = hit_surface[j];
       hit_surface[j] = hit_surface[j - 1];
       hit_surface[j - 1] = s;
-      const bool r = hit_rising[j];
+      bool r = hit_rising[j];
       hit_rising[j] = hit_rising[j - 1];
       hit_rising[j - 1] = r;
     }
   for (int i = 0; i < n && !ray_done(); ++i) {
-    ISOCAST_PRECISE const float t = ta + hit_s[i] * (tb - ta);
-    ISOCAST_PRECISE const vec3 q = e_a + e_b * hit_s[i];
+    ISOCAST_PRECISE float t = ta + hit_s[i] * (tb - ta);
+    ISOCAST_PRECISE vec3 q = e_a + e_b * hit_s[i];
     composite_shaded(t, hit_surface[i], cell_gradient(c, q));
     if (ISOCAST_RECORD) {
       if (g_crossing_count < ISOCAST_MAX_CROSSINGS) {
@@ -394,15 +394,15 @@ void cell_crossings(ivec3 c, float ta, float tb) {
 // its crossings. The first cell of a walk that begins past the ray's entry takes its incoming
 // side from the cell before it.
 ISOCAST_INLINE void visit_voxel_cell(ivec3 c, float ta, float tb) {
-  const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
+  ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
   if (e_fresh && ta > e_t0) {
     ivec3 prev = c;
     for (int a = 0; a < 3; ++a) {
       if (e_step[a] == 0) continue;
-      const float lo = float(c[a] + w[a]);
+      float lo = float(c[a] + w[a]);
       if (plane_t(a, e_step[a] > 0 ? lo : lo + 1.0f) == ta) prev[a] -= e_step[a];
     }
-    const vec2 span = cell_span(0, prev);
+    vec2 span = cell_span(0, prev);
     cell_prepare(prev + w, span.x, span.y);
     e_state = cell_exit_side();
     e_fresh = false;
@@ -438,12 +438,12 @@ void part_span() {
   if (P.window.w == 0) return;
   for (int a = 0; a < 3; ++a) {
     if (e_step[a] == 0) {  // the ray stays in one cell along a
-      const float m = float(voxel_along(a, 0.0f));
+      float m = float(voxel_along(a, 0.0f));
       if (!(m >= P.own_lo[a] && m < P.own_hi[a])) e_p1 = e_p0;
       continue;
     }
-    const float t_lo = plane_t(a, P.own_lo[a]);
-    const float t_hi = plane_t(a, P.own_hi[a]);
+    float t_lo = plane_t(a, P.own_lo[a]);
+    float t_hi = plane_t(a, P.own_hi[a]);
     e_p0 = max(e_p0, e_step[a] > 0 ? t_lo : t_hi);
     e_p1 = min(e_p1, e_step[a] > 0 ? t_hi : t_lo);
   }
@@ -472,22 +472,22 @@ void exact_begin() {
 void exact_walk(float t_start, bool near) {
   if (r_count <= 0) return;
   exact_begin();
-  const float t_walk = max(max(t_start, e_t0), e_p0);
+  float t_walk = max(max(t_start, e_t0), e_p0);
   if (!(t_walk < min(e_t1, e_p1))) return;
   set_shifts();
-  const int top = skipping() ? level_top() : 0;
-  const ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
-  const ivec3 v0 = voxel_cell_at(t_walk) - w;
+  int top = skipping() ? level_top() : 0;
+  ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
+  ivec3 v0 = voxel_cell_at(t_walk) - w;
   int l = near ? 0 : top;
   ivec3 c = v0 >> c_shift[l];
   cell_planes(l, c);
   float t_cur = t_walk;
   for (int guard = 0; guard < 1 << 26; ++guard) {
-    const vec2 span = planes_span();
+    vec2 span = planes_span();
     bool descend = false;
     if (l > 0) {
       ISOCAST_COUNT(g_cells);
-      const vec2 r = cell_range(l - 1, c);
+      vec2 r = cell_range(l - 1, c);
       if (range_active(r, true)) {
         descend = true;
       } else {  // every isovalue is on one side of the whole cell
@@ -510,11 +510,11 @@ void exact_walk(float t_start, bool near) {
     if (!(span.y < min(e_t1, e_p1)) || !cell_next(l, c, span.y)) return;
     t_cur = span.y;
     // Up again while the step left the cell of the level above.
-    const int level = l;
+    int level = l;
     while (l < top) {
-      const int up = c_shift[l + 1] - c_shift[l];
-      const ivec3 pw = was >> up;
-      const ivec3 pc = c >> up;
+      int up = c_shift[l + 1] - c_shift[l];
+      ivec3 pw = was >> up;
+      ivec3 pc = c >> up;
       if (pw.x == pc.x && pw.y == pc.y && pw.z == pc.z) break;
       l += 1;
       c = pc;

@@ -16,11 +16,11 @@ float inf_float() {
 }
 
 float ray_t(int k) {
-  ISOCAST_PRECISE const float t = r_t_in + float(k) * r_h;
+  ISOCAST_PRECISE float t = r_t_in + float(k) * r_h;
   return t;
 }
 vec3 ray_at(float t) {
-  ISOCAST_PRECISE const vec3 p = r_o + r_d * t;
+  ISOCAST_PRECISE vec3 p = r_o + r_d * t;
   return p;
 }
 
@@ -29,25 +29,25 @@ vec3 ray_at(float t) {
 // backends' beams of rays (kernel_beam.glsl).
 void camera_ray(float px, float py, ISOCAST_OUT(vec3) o, ISOCAST_OUT(vec3) d,
                 ISOCAST_OUT(vec3) dir_world) {
-  ISOCAST_PRECISE const float sx = (px + 0.5f) * P.screen.x + P.screen.y;
-  ISOCAST_PRECISE const float sy = (py + 0.5f) * P.screen.z + P.screen.w;
-  const vec3 eye = vec3(P.eye.x, P.eye.y, P.eye.z);
-  const vec3 forward = vec3(P.forward.x, P.forward.y, P.forward.z);
-  const vec3 right = vec3(P.right.x, P.right.y, P.right.z);
-  const vec3 up = vec3(P.up.x, P.up.y, P.up.z);
-  const vec3 world_forward = vec3(P.world_forward.x, P.world_forward.y, P.world_forward.z);
+  ISOCAST_PRECISE float sx = (px + 0.5f) * P.screen.x + P.screen.y;
+  ISOCAST_PRECISE float sy = (py + 0.5f) * P.screen.z + P.screen.w;
+  vec3 eye = vec3(P.eye.x, P.eye.y, P.eye.z);
+  vec3 forward = vec3(P.forward.x, P.forward.y, P.forward.z);
+  vec3 right = vec3(P.right.x, P.right.y, P.right.z);
+  vec3 up = vec3(P.up.x, P.up.y, P.up.z);
+  vec3 world_forward = vec3(P.world_forward.x, P.world_forward.y, P.world_forward.z);
   if (P.config.y != 0) {
-    ISOCAST_PRECISE const vec3 origin = eye + right * sx + up * sy;
+    ISOCAST_PRECISE vec3 origin = eye + right * sx + up * sy;
     o = origin;
     d = forward;
     dir_world = world_forward;
   } else {
     // |forward + right*sx + up*sy| = sqrt(1 + sx^2 + sy^2): the basis is orthonormal.
-    ISOCAST_PRECISE const float inv_len = 1.0f / sqrt(1.0f + sx * sx + sy * sy);
-    const vec3 world_right = vec3(P.world_right.x, P.world_right.y, P.world_right.z);
-    const vec3 world_up = vec3(P.world_up.x, P.world_up.y, P.world_up.z);
-    ISOCAST_PRECISE const vec3 dir = (forward + right * sx + up * sy) * inv_len;
-    ISOCAST_PRECISE const vec3 dw = (world_forward + world_right * sx + world_up * sy) * inv_len;
+    ISOCAST_PRECISE float inv_len = 1.0f / sqrt(1.0f + sx * sx + sy * sy);
+    vec3 world_right = vec3(P.world_right.x, P.world_right.y, P.world_right.z);
+    vec3 world_up = vec3(P.world_up.x, P.world_up.y, P.world_up.z);
+    ISOCAST_PRECISE vec3 dir = (forward + right * sx + up * sy) * inv_len;
+    ISOCAST_PRECISE vec3 dw = (world_forward + world_right * sx + world_up * sy) * inv_len;
     o = eye;
     d = dir;
     dir_world = dw;
@@ -60,7 +60,7 @@ void camera_ray(float px, float py, ISOCAST_OUT(vec3) o, ISOCAST_OUT(vec3) d,
 // every sample's position is computed. Positions move monotonically with k along each axis
 // (float rounding is monotone), so each test changes its answer at most once along the ray.
 bool part_test(int k, int a, bool upper) {
-  const vec3 p = ray_at(ray_t(k));
+  vec3 p = ray_at(ray_t(k));
   return upper ? p[a] < P.own_hi[a] : p[a] >= P.own_lo[a];
 }
 
@@ -75,7 +75,7 @@ int part_boundary(int a, bool upper, bool becomes, float k_est) {
 
 // Where the ray along axis a reaches `bound`, in samples (an estimate).
 float part_estimate(int a, float bound) {
-  const float t = (bound - r_o[a]) / r_d[a];
+  float t = (bound - r_o[a]) / r_d[a];
   return clamp((t - r_t_in) / r_h, -1.0f, float(r_count) + 1.0f);
 }
 
@@ -86,13 +86,13 @@ void clip_part() {
   int kb = 0;
   int ke = r_count;
   for (int a = 0; a < 3; ++a) {
-    const float da = r_d[a];
+    float da = r_d[a];
     if (da == 0.0f) {  // the position along a is r_o[a] for every sample
       if (!(r_o[a] >= P.own_lo[a] && r_o[a] < P.own_hi[a])) ke = 0;
       continue;
     }
-    const float k_lo = part_estimate(a, P.own_lo[a]);
-    const float k_hi = part_estimate(a, P.own_hi[a]);
+    float k_lo = part_estimate(a, P.own_lo[a]);
+    float k_hi = part_estimate(a, P.own_hi[a]);
     if (da > 0.0f) {
       kb = max(kb, part_boundary(a, false, true, k_lo));
       ke = min(ke, part_boundary(a, true, false, k_hi));
@@ -116,18 +116,18 @@ void clip_ray() {
   float t0 = 0.0f;
   float t1 = uintBitsToFloat(0x7F7FFFFFu);  // the largest float
   for (int a = 0; a < 3; ++a) {
-    const float oa = r_o[a];
-    const float da = r_d[a];
-    const float hi = P.box_hi[a];
+    float oa = r_o[a];
+    float da = r_d[a];
+    float hi = P.box_hi[a];
     if (da == 0.0f) {
       if (oa < 0.0f || oa > hi) return;
       continue;
     }
-    ISOCAST_PRECISE const float inv = 1.0f / da;
+    ISOCAST_PRECISE float inv = 1.0f / da;
     ISOCAST_PRECISE float ta = (0.0f - oa) * inv;
     ISOCAST_PRECISE float tb = (hi - oa) * inv;
     if (ta > tb) {
-      const float tmp = ta;
+      float tmp = ta;
       ta = tb;
       tb = tmp;
     }
@@ -136,7 +136,7 @@ void clip_ray() {
   }
   if (!(t1 >= t0)) return;
   r_t_in = t0;
-  ISOCAST_PRECISE const float span = (t1 - t0) / r_h;
+  ISOCAST_PRECISE float span = (t1 - t0) / r_h;
   r_count = int(span) + 1;
   if (P.window.w != 0 && P.mode.x == 0) clip_part();  // the exact walk keeps its own part
 }

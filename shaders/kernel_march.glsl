@@ -9,9 +9,9 @@ int march(int k, float fk, int stop_surface) {
   if (skipping()) return march_skipping(k, fk, stop_surface);
   float prev = fk;
   for (int kk = k + 1; kk < r_count; ++kk) {
-    const float cur = sample_k(kk);
+    float cur = sample_k(kk);
     if (crossed_any(prev, cur)) {
-      const bool stop = composite_segment(kk, prev, cur, stop_surface);
+      bool stop = composite_segment(kk, prev, cur, stop_surface);
       if (stop || ray_done()) return kk;
     }
     prev = cur;
@@ -37,9 +37,9 @@ void march_front(int last) {
 // first samples are taken one by one (the prediction is usually right); with the pyramid the
 // rest of the way back skips what cannot hold the surface.
 int back_off(int k, int k_floor, int surface, bool rising, ISOCAST_OUT(float) fk) {
-  const float iso = P.iso[surface].x;
+  float iso = P.iso[surface].x;
   fk = 0.0f;
-  const int k_near = skipping() ? max(k_floor, k - 3) : k_floor;
+  int k_near = skipping() ? max(k_floor, k - 3) : k_floor;
   for (; k >= k_near; --k) {
     fk = sample_k(k);
     if (above(fk, iso) != rising) return k;

@@ -5,13 +5,13 @@
 // A premultiplied colour (composited front to back) over the background, un-premultiplied and
 // rounded to 8 bits.
 uvec4 premultiplied_to_rgba8(vec4 acc) {
-  const vec4 bg = P.background;
-  ISOCAST_PRECISE const float rest = (1.0f - acc.a) * bg.a;
-  ISOCAST_PRECISE const float a = acc.a + rest;
-  ISOCAST_PRECISE const vec3 premul = vec3(acc.r, acc.g, acc.b) + rest * vec3(bg.r, bg.g, bg.b);
-  ISOCAST_PRECISE const vec3 v = a > 0.0f ? premul / a : vec3(0);
-  ISOCAST_PRECISE const vec3 rgb = clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f;
-  ISOCAST_PRECISE const float a8 = clamp(a, 0.0f, 1.0f) * 255.0f + 0.5f;
+  vec4 bg = P.background;
+  ISOCAST_PRECISE float rest = (1.0f - acc.a) * bg.a;
+  ISOCAST_PRECISE float a = acc.a + rest;
+  ISOCAST_PRECISE vec3 premul = vec3(acc.r, acc.g, acc.b) + rest * vec3(bg.r, bg.g, bg.b);
+  ISOCAST_PRECISE vec3 v = a > 0.0f ? premul / a : vec3(0);
+  ISOCAST_PRECISE vec3 rgb = clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f;
+  ISOCAST_PRECISE float a8 = clamp(a, 0.0f, 1.0f) * 255.0f + 0.5f;
   return uvec4(uvec3(rgb), uint(a8));
 }
 

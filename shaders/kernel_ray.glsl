@@ -9,7 +9,7 @@
 // ---------------------------------------------------------------- the result of one ray
 
 vec4 g_acc = vec4(0);  // premultiplied colour, composited front to back
-float g_depth = uintBitsToFloat(0x7F800000u);  // the first hit, world mm; +inf on a miss
+float g_depth = 0.0f;  // the first hit, world mm; +inf on a miss (reset_result)
 int g_layer = -1;      // the surface of the first hit, -1 on a miss
 int g_crossing_count = 0;
 uint g_crossings[ISOCAST_MAX_CROSSINGS];  // packed as T's (ISOCAST_CROSSING_*)
@@ -50,13 +50,13 @@ float sample_k(int k) {
 
 // Central differences one voxel apart, in index space (6 samples).
 vec3 gradient(vec3 p) {
-  ISOCAST_PRECISE const vec3 px = vec3(p.x + 1.0f, p.y, p.z);
-  ISOCAST_PRECISE const vec3 mx = vec3(p.x - 1.0f, p.y, p.z);
-  ISOCAST_PRECISE const vec3 py = vec3(p.x, p.y + 1.0f, p.z);
-  ISOCAST_PRECISE const vec3 my = vec3(p.x, p.y - 1.0f, p.z);
-  ISOCAST_PRECISE const vec3 pz = vec3(p.x, p.y, p.z + 1.0f);
-  ISOCAST_PRECISE const vec3 mz = vec3(p.x, p.y, p.z - 1.0f);
-  ISOCAST_PRECISE const vec3 g =
+  ISOCAST_PRECISE vec3 px = vec3(p.x + 1.0f, p.y, p.z);
+  ISOCAST_PRECISE vec3 mx = vec3(p.x - 1.0f, p.y, p.z);
+  ISOCAST_PRECISE vec3 py = vec3(p.x, p.y + 1.0f, p.z);
+  ISOCAST_PRECISE vec3 my = vec3(p.x, p.y - 1.0f, p.z);
+  ISOCAST_PRECISE vec3 pz = vec3(p.x, p.y, p.z + 1.0f);
+  ISOCAST_PRECISE vec3 mz = vec3(p.x, p.y, p.z - 1.0f);
+  ISOCAST_PRECISE vec3 g =
       vec3(sample_volume(px) - sample_volume(mx), sample_volume(py) - sample_volume(my),
            sample_volume(pz) - sample_volume(mz));
   return g;
@@ -72,11 +72,11 @@ bool crossed_any(float a, float b) {
 float refine(int k, float f_lo, float f_hi, float iso) {
   float t_lo = ray_t(k - 1);
   float t_hi = ray_t(k);
-  const bool side_lo = above(f_lo, iso);
+  bool side_lo = above(f_lo, iso);
   for (int i = 0; i < P.config.x; ++i) {
-    ISOCAST_PRECISE const float t_mid = 0.5f * (t_lo + t_hi);
+    ISOCAST_PRECISE float t_mid = 0.5f * (t_lo + t_hi);
     ISOCAST_COUNT(g_samples);
-    const float f_mid = sample_volume(ray_at(t_mid));
+    float f_mid = sample_volume(ray_at(t_mid));
     if (above(f_mid, iso) == side_lo) {
       t_lo = t_mid;
       f_lo = f_mid;
@@ -85,9 +85,9 @@ float refine(int k, float f_lo, float f_hi, float iso) {
       f_hi = f_mid;
     }
   }
-  ISOCAST_PRECISE const float denom = f_hi - f_lo;
-  ISOCAST_PRECISE const float w = denom != 0.0f ? clamp((iso - f_lo) / denom, 0.0f, 1.0f) : 0.5f;
-  ISOCAST_PRECISE const float t = t_lo + w * (t_hi - t_lo);
+  ISOCAST_PRECISE float denom = f_hi - f_lo;
+  ISOCAST_PRECISE float w = denom != 0.0f ? clamp((iso - f_lo) / denom, 0.0f, 1.0f) : 0.5f;
+  ISOCAST_PRECISE float t = t_lo + w * (t_hi - t_lo);
   return t;
 }
 
@@ -98,19 +98,19 @@ void composite_shaded(float t, int s, vec3 g) {
     g_depth = t;
     g_layer = s;
   }
-  ISOCAST_PRECISE const vec3 n =
+  ISOCAST_PRECISE vec3 n =
       vec3(P.normal_row0.x * g.x + P.normal_row0.y * g.y + P.normal_row0.z * g.z,
            P.normal_row1.x * g.x + P.normal_row1.y * g.y + P.normal_row1.z * g.z,
            P.normal_row2.x * g.x + P.normal_row2.y * g.y + P.normal_row2.z * g.z);
-  ISOCAST_PRECISE const float len = sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
-  ISOCAST_PRECISE const float nd = n.x * r_dir_world.x + n.y * r_dir_world.y + n.z * r_dir_world.z;
-  ISOCAST_PRECISE const float ndotl = len > 0.0f ? abs(nd) / len : 1.0f;
-  ISOCAST_PRECISE const float light = P.shading.x + P.shading.y * ndotl;
-  ISOCAST_PRECISE const float spec = P.shading.z * pow(ndotl, P.shading.w);
-  const vec4 c = P.color[s];
-  ISOCAST_PRECISE const float w = (1.0f - g_acc.a) * c.a;
-  ISOCAST_PRECISE const vec3 lit = min(vec3(c.r, c.g, c.b) * light + spec, vec3(1.0f));
-  ISOCAST_PRECISE const vec4 acc = g_acc + vec4(w * lit, w);
+  ISOCAST_PRECISE float len = sqrt(n.x * n.x + n.y * n.y + n.z * n.z);
+  ISOCAST_PRECISE float nd = n.x * r_dir_world.x + n.y * r_dir_world.y + n.z * r_dir_world.z;
+  ISOCAST_PRECISE float ndotl = len > 0.0f ? abs(nd) / len : 1.0f;
+  ISOCAST_PRECISE float light = P.shading.x + P.shading.y * ndotl;
+  ISOCAST_PRECISE float spec = P.shading.z * pow(ndotl, P.shading.w);
+  vec4 c = P.color[s];
+  ISOCAST_PRECISE float w = (1.0f - g_acc.a) * c.a;
+  ISOCAST_PRECISE vec3 lit = min(vec3(c.r, c.g, c.b) * light + spec, vec3(1.0f));
+  ISOCAST_PRECISE vec4 acc = g_acc + vec4(w * lit, w);
   g_acc = acc;
 }
 
@@ -128,9 +128,9 @@ bool composite_segment(int k, float f_prev, float f_cur, int stop_surface) {
   bool hit_rising[ISOCAST_MAX_SURFACES];
   int n = 0;
   for (int s = 0; s < P.dims.w; ++s) {
-    const float iso = P.iso[s].x;
-    const bool a = above(f_prev, iso);
-    const bool b = above(f_cur, iso);
+    float iso = P.iso[s].x;
+    bool a = above(f_prev, iso);
+    bool b = above(f_cur, iso);
     if (a != b) {
       hit_t[n] = refine(k, f_prev, f_cur, iso);
       hit_s[n] = s;
@@ -141,13 +141,13 @@ bool composite_segment(int k, float f_prev, float f_cur, int stop_surface) {
   // Nearest first; insertion sort, as n is almost always 1.
   for (int i = 1; i < n; ++i)
     for (int j = i; j > 0 && hit_t[j] < hit_t[j - 1]; --j) {
-      const float t = hit_t[j];
+      float t = hit_t[j];
       hit_t[j] = hit_t[j - 1];
       hit_t[j - 1] = t;
-      const int s = hit_s[j];
+      int s = hit_s[j];
       hit_s[j] = hit_s[j - 1];
       hit_s[j - 1] = s;
-      const bool r = hit_rising[j];
+      bool r = hit_rising[j];
       hit_rising[j] = hit_rising[j - 1];
       hit_rising[j - 1] = r;
     }

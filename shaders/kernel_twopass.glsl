@@ -2,8 +2,9 @@
 // backends: T's packed texels, the predicted start, the crossing-sequence comparison, the cell
 // classification with the 4x4 footprint's poke band, the search of an inner or outline pixel
 // (the paper's method), and the certified search that starts at the cell's beam depth
-// (kernel_beam.glsl). Needs kernel_march.glsl, and from the backend `aux`, T's texels (an
-// AuxTexel array in GLSL, a pointer in C++), with P.image.zw its size.
+// (kernel_beam.glsl). Needs kernel_march.glsl, and from the backend T's texels through
+// accessors (aux_depth, aux_color, aux_header, aux_t_in, aux_crossing, aux_beam: a storage
+// buffer, an array or textures), with P.image.zw its size.
 
 // ---------------------------------------------------------------- T
 
@@ -11,16 +12,16 @@ uint texel_index(int i, int j) {
   return uint(j) * uint(P.image.z) + uint(i);
 }
 int texel_layer(uint t) {
-  return int(aux[t].header & ISOCAST_HEADER_LAYER_MASK) - 1;
+  return int(aux_header(t) & ISOCAST_HEADER_LAYER_MASK) - 1;
 }
 bool texel_hit(uint t) {
-  return (aux[t].header & ISOCAST_HEADER_LAYER_MASK) != 0u;
+  return (aux_header(t) & ISOCAST_HEADER_LAYER_MASK) != 0u;
 }
 int texel_count(uint t) {
-  return int((aux[t].header >> ISOCAST_HEADER_COUNT_SHIFT) & 0xFu);
+  return int((aux_header(t) >> ISOCAST_HEADER_COUNT_SHIFT) & 0xFu);
 }
 bool texel_done(uint t) {
-  return (aux[t].header & ISOCAST_HEADER_DONE) != 0u;
+  return (aux_header(t) & ISOCAST_HEADER_DONE) != 0u;
 }
 int crossing_k(uint c) {
   return int(c & ISOCAST_CROSSING_K_MASK);
@@ -34,27 +35,27 @@ bool crossing_rising(uint c) {
 
 // The distance along texel t's ray of the sample past its crossing c.
 float crossing_t(uint t, uint c) {
-  ISOCAST_PRECISE const float at = aux[t].t_in + float(crossing_k(c)) * P.box_hi.w;
+  ISOCAST_PRECISE float at = aux_t_in(t) + float(crossing_k(c)) * P.box_hi.w;
   return at;
 }
 
 // Texel t's crossing c on this ray's lattice: the texel's k, moved by the difference of the
 // two rays' box entries (each ray's lattice starts at its own t_in).
 int predicted_k(uint t, uint c) {
-  ISOCAST_PRECISE const float k = ceil((crossing_t(t, c) - r_t_in) / r_h);
+  ISOCAST_PRECISE float k = ceil((crossing_t(t, c) - r_t_in) / r_h);
   return int(k);
 }
 
 // The same crossings (surface and direction), none forgotten, the same end.
 bool same_sequence(uint a, uint b) {
-  const uint ha = aux[a].header;
-  const uint hb = aux[b].header;
-  const uint mask = (0xFu << ISOCAST_HEADER_COUNT_SHIFT) | ISOCAST_HEADER_DONE;
+  uint ha = aux_header(a);
+  uint hb = aux_header(b);
+  uint mask = (0xFu << ISOCAST_HEADER_COUNT_SHIFT) | ISOCAST_HEADER_DONE;
   if ((ha & mask) != (hb & mask) || ((ha | hb) & ISOCAST_HEADER_OVERFLOW) != 0u) return false;
-  const int count = texel_count(a);
+  int count = texel_count(a);
   for (int i = 0; i < count; ++i)
-    if ((aux[a].crossings[i] & ~ISOCAST_CROSSING_K_MASK) !=
-        (aux[b].crossings[i] & ~ISOCAST_CROSSING_K_MASK))
+    if ((aux_crossing(a, i) & ~ISOCAST_CROSSING_K_MASK) !=
+        (aux_crossing(b, i) & ~ISOCAST_CROSSING_K_MASK))
       return false;
   return true;
 }
@@ -71,7 +72,8 @@ int c_sides = 0;            // culled cells: sides (1 top, 2 bottom, 4 left, 8 r
 bool consider(uint t) {
   if (!texel_hit(t)) return false;
   if (!c_has_nearest ||
-      crossing_t(t, aux[t].crossings[0]) < crossing_t(c_nearest, aux[c_nearest].crossings[0])) {
+      crossing_t(t, aux_crossing(t, 0)) <
+          crossing_t(c_nearest, aux_crossing(c_nearest, 0))) {
     c_has_nearest = true;
     c_nearest = t;
   }
@@ -79,10 +81,10 @@ bool consider(uint t) {
 }
 
 void classify_cell(int i, int j) {
-  const int aw = P.image.z;
-  const int ah = P.image.w;
-  const int i1 = min(i + 1, aw - 1);
-  const int j1 = min(j + 1, ah - 1);
+  int aw = P.image.z;
+  int ah = P.image.w;
+  int i1 = min(i + 1, aw - 1);
+  int j1 = min(j + 1, ah - 1);
   c_q[0] = texel_index(i, j);
   c_q[1] = texel_index(i1, j);
   c_q[2] = texel_index(i, j1);
@@ -119,10 +121,10 @@ void classify_cell(int i, int j) {
 // traced as outline.
 int pixel_class(int x, int y, int i, int j) {
   if (c_class != ISOCAST_CLASS_CULLED || c_sides == 0) return c_class;
-  const int n = P.config.z;
-  const int band = (n + 3) / 4;
-  const int x0 = n * i;
-  const int y0 = n * j;
+  int n = P.config.z;
+  int band = (n + 3) / 4;
+  int x0 = n * i;
+  int y0 = n * j;
   if (((c_sides & 1) != 0 && y - y0 <= band) || ((c_sides & 2) != 0 && y0 + n - y <= band) ||
       ((c_sides & 4) != 0 && x - x0 <= band) || ((c_sides & 8) != 0 && x0 + n - x <= band))
     return ISOCAST_CLASS_OUTLINE;
@@ -140,17 +142,17 @@ void march_rest(int k) {
 
 // All four texels saw the same crossings: find each one near its predicted lattice index.
 void search_inner() {
-  const uint q0 = c_q[0];
-  const int count = texel_count(q0);
+  uint q0 = c_q[0];
+  int count = texel_count(q0);
   int k_floor = r_first;
   for (int j = 0; j < count; ++j) {
-    const uint c0 = aux[q0].crossings[j];
+    uint c0 = aux_crossing(q0, j);
     int k_pred = predicted_k(q0, c0);
-    for (int t = 1; t < 4; ++t) k_pred = min(k_pred, predicted_k(c_q[t], aux[c_q[t]].crossings[j]));
-    const int s = crossing_surface(c0);
-    const int start = clamp(k_pred - 1 - ISOCAST_MARGIN_SAMPLES, k_floor, r_count - 1);
+    for (int t = 1; t < 4; ++t) k_pred = min(k_pred, predicted_k(c_q[t], aux_crossing(c_q[t], j)));
+    int s = crossing_surface(c0);
+    int start = clamp(k_pred - 1 - ISOCAST_MARGIN_SAMPLES, k_floor, r_count - 1);
     float fk = 0.0f;
-    const int kb = back_off(start, k_floor, s, crossing_rising(c0), fk);
+    int kb = back_off(start, k_floor, s, crossing_rising(c0), fk);
     if (j == 0) g_k_first = max(kb, r_first);
     if (kb < 0) {  // not where T said: march on
       march_rest(k_floor);
@@ -167,11 +169,11 @@ void search_inner() {
 // Outline (some texels missed) and layer change (texels disagree): start before the nearest
 // predicted crossing and march to the exit as the baseline does.
 void search_from_nearest() {
-  const uint nearest = aux[c_nearest].crossings[0];
-  const int start =
+  uint nearest = aux_crossing(c_nearest, 0);
+  int start =
       clamp(predicted_k(c_nearest, nearest) - 1 - ISOCAST_MARGIN_SAMPLES, r_first, r_count - 1);
   float fk = 0.0f;
-  const int kb = back_off(start, r_first, crossing_surface(nearest), crossing_rising(nearest), fk);
+  int kb = back_off(start, r_first, crossing_surface(nearest), crossing_rising(nearest), fk);
   g_k_first = max(kb, r_first);
   if (kb < 0) {
     march_rest(r_first);
@@ -183,8 +185,8 @@ void search_from_nearest() {
 // The paper's search with the exact intersection: the walk starts a margin before the nearest
 // first hit its texels saw (lossy, as the paper's: what lies between T's rays may be missed).
 void search_exact_from_nearest() {
-  const float margin = float(1 + ISOCAST_MARGIN_SAMPLES) * r_h;
-  exact_from(crossing_t(c_nearest, aux[c_nearest].crossings[0]) - 2.0f * r_h - margin);
+  float margin = float(1 + ISOCAST_MARGIN_SAMPLES) * r_h;
+  exact_from(crossing_t(c_nearest, aux_crossing(c_nearest, 0)) - 2.0f * r_h - margin);
 }
 
 // Pass 2's search of a pixel of class cls (not culled), on the ray the backend has set.
@@ -208,8 +210,8 @@ uint g_corrected = 0u;  // T's prediction for this pixel was refused by the cert
 // classify_cell(i, j): starts where the cell's beam is certified and marches with skipping to
 // the end. Returns the pixel's class (ISOCAST_CLASS_CULLED when the beam is empty).
 int search_certified(int i, int j, int x, int y) {
-  const float depth = aux[texel_index(i, j)].beam;
-  const int t_class = pixel_class(x, y, i, j);
+  float depth = aux_beam(texel_index(i, j));
+  int t_class = pixel_class(x, y, i, j);
   g_certified = 0u;
   g_corrected = 0u;
   if (isinf(depth)) {
@@ -220,16 +222,16 @@ int search_certified(int i, int j, int x, int y) {
   // the surfaces T did not see (a culled cell, or a surface in front of its prediction).
   if (t_class == ISOCAST_CLASS_CULLED)
     g_corrected = 1u;
-  else if (crossing_t(c_nearest, aux[c_nearest].crossings[0]) - 2.0f * r_h > depth)
+  else if (crossing_t(c_nearest, aux_crossing(c_nearest, 0)) - 2.0f * r_h > depth)
     g_corrected = 1u;
-  const int cls = t_class == ISOCAST_CLASS_CULLED ? ISOCAST_CLASS_OUTLINE : t_class;
+  int cls = t_class == ISOCAST_CLASS_CULLED ? ISOCAST_CLASS_OUTLINE : t_class;
   if (r_count <= 0) return cls;
   if (exact_mode()) {  // the walk's cells before the depth are empty: the same roots
     if (depth > r_t_in) g_certified = 1u;
     exact_walk(depth, true);
     return cls;
   }
-  const int k0 = floor_pos((depth - r_t_in) / r_h) - 1;
+  int k0 = floor_pos((depth - r_t_in) / r_h) - 1;
   if (k0 >= r_count) {  // the whole ray before the certified depth: it meets nothing
     g_certified = 1u;
     return cls;

@@ -18,9 +18,9 @@
 // between any two of them. The walk's cell stepping is plain float DDA; it only decides where
 // chunks end, never what is skipped.
 //
-// Needs kernel_lattice.glsl and kernel_ray.glsl, and from the backend `pyr`, the pyramid's
-// words (a uint array in GLSL, a pointer in C++), and `vec2 voxel_range(ivec3 c)`, the least and
-// largest of voxel cell c's 8 voxels as the sampler reads them.
+// Needs kernel_lattice.glsl and kernel_ray.glsl, and from the backend `uint pyr_word(uint w)`,
+// the pyramid's word w (a storage buffer, an array or a texture), and `vec2 voxel_range(ivec3
+// c)`, the least and largest of voxel cell c's 8 voxels as the sampler reads them.
 
 bool skipping() {
   return P.skip.x > 0 && (P.skip.w & ISOCAST_SKIP_MARCHES) != 0;
@@ -33,7 +33,7 @@ int floor_pos(float x) {
   return int(x);
 }
 int ceil_pos(float x) {
-  const int i = int(x);
+  int i = int(x);
   return float(i) < x ? i + 1 : i;
 }
 
@@ -48,11 +48,12 @@ ivec3 max3(ivec3 a, ivec3 b) {
 
 // The range of values of cell c of pyramid level l, in data units.
 ISOCAST_INLINE vec2 cell_range(int l, ivec3 c) {
-  const ivec4 g = P.skip_grid[l];
-  const uint cell = (uint(c.z) * uint(g.y) + uint(c.y)) * uint(g.x) + uint(c.x);
-  const uint w = uint(P.skip_offset[l]) + cell * uint(P.skip.z);
-  if (P.skip.y == ISOCAST_RANGE_F32) return vec2(uintBitsToFloat(pyr[w]), uintBitsToFloat(pyr[w + 1u]));
-  const uint v = pyr[w];
+  ivec4 g = P.skip_grid[l];
+  uint cell = (uint(c.z) * uint(g.y) + uint(c.y)) * uint(g.x) + uint(c.x);
+  uint w = uint(P.skip_offset[l]) + cell * uint(P.skip.z);
+  if (P.skip.y == ISOCAST_RANGE_F32)
+    return vec2(uintBitsToFloat(pyr_word(w)), uintBitsToFloat(pyr_word(w + 1u)));
+  uint v = pyr_word(w);
   if (P.skip.y == ISOCAST_RANGE_U16) return vec2(float(v & 0xFFFFu), float(v >> 16));
   return vec2(float(int(v << 16) >> 16), float(int(v) >> 16));
 }
@@ -60,12 +61,12 @@ ISOCAST_INLINE vec2 cell_range(int l, ivec3 c) {
 // Whether an isovalue lies in the range r; `data` says r is in data units (the pyramid's), else
 // in the sampler's (a voxel cell's corners as the sampler reads them).
 ISOCAST_INLINE bool range_active(vec2 r, bool data) {
-  const float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // 2^-20: 8 ulps
-  const float lo = r.x - pad;
-  const float hi = r.y + pad;
+  float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // 2^-20: 8 ulps
+  float lo = r.x - pad;
+  float hi = r.y + pad;
   bool any = false;
   for (int s = 0; s < P.dims.w; ++s) {
-    const float iso = data ? P.iso[s].y : P.iso[s].x;
+    float iso = data ? P.iso[s].y : P.iso[s].x;
     any = any || (iso >= lo && iso <= hi);
   }
   return any;
@@ -124,9 +125,15 @@ vec3 c_dv = vec3(0);
 vec3 c_inv_d = vec3(0);                // 1 / c_dv (0 where it is 0)
 int c_shift[ISOCAST_MAX_LEVELS + 1];   // log2 of each level's cell side
 
+// log2 of a power of two (findLSB is not GLSL ES 3.00).
+int log2_pow2(int side) {
+  int s = 0;
+  while (s < 30 && (1 << s) < side) ++s;
+  return s;
+}
 void set_shifts() {
   c_shift[0] = 0;
-  for (int l = 1; l <= P.skip.x; ++l) c_shift[l] = findLSB(P.skip_grid[l - 1].w);
+  for (int l = 1; l <= P.skip.x; ++l) c_shift[l] = log2_pow2(P.skip_grid[l - 1].w);
 }
 
 // The cell of level wl whose voxels sample k reads, from the sample's position as the sampler
@@ -138,14 +145,14 @@ int cell_along(float x, int a, int shift, int cells) {
   return min(max(int(clamp(x, 0.0f, P.box_hi[a])) - P.window[a], 0) >> shift, cells - 1);
 }
 void cell_of(int wl, int k, ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
-  const vec3 p = ray_at(ray_t(k));
-  const ivec4 g = level_grid(wl);
-  const int shift = c_shift[wl];
+  vec3 p = ray_at(ray_t(k));
+  ivec4 g = level_grid(wl);
+  int shift = c_shift[wl];
   lo = ivec3(cell_along(p.x, 0, shift, g.x), cell_along(p.y, 1, shift, g.y),
              cell_along(p.z, 2, shift, g.z));
   hi = lo;
   if ((P.skip.w & ISOCAST_SKIP_FILTERED) == 0) return;
-  const float blur = 0.00390625f;
+  float blur = 0.00390625f;
   lo = ivec3(cell_along(p.x - blur, 0, shift, g.x), cell_along(p.y - blur, 1, shift, g.y),
              cell_along(p.z - blur, 2, shift, g.z));
   hi = ivec3(cell_along(p.x + blur, 0, shift, g.x), cell_along(p.y + blur, 1, shift, g.y),
@@ -156,8 +163,8 @@ void cell_of(int wl, int k, ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
 // and how far apart those faces are; 3e38 along an axis the ray does not move on.
 vec2 dda_axis(float x, float d, float inv_d, float side, float u) {
   if (d == 0.0f) return vec2(3.0e38f);
-  const float c = float(int(max(x, 0.0f) * (1.0f / side)));  // the cell it starts in
-  const float bound = (d > 0.0f ? c + 1.0f : c) * side;
+  float c = float(int(max(x, 0.0f) * (1.0f / side)));  // the cell it starts in
+  float bound = (d > 0.0f ? c + 1.0f : c) * side;
   return vec2(u + max((bound - x) * inv_d, 0.0f), side * abs(inv_d));
 }
 
@@ -190,12 +197,12 @@ float dda_step(int wl) {
 
 // The DDA of level wl from u (a point the ray passes), in the window's cells.
 void dda_begin(int wl, float u) {
-  const vec3 d = c_dv;
-  const vec3 p = c_o + d * u - vec3(float(P.window.x), float(P.window.y), float(P.window.z));
-  const float side = float(level_grid(wl).w);
-  const vec2 x = dda_axis(p.x, d.x, c_inv_d.x, side, u);
-  const vec2 y = dda_axis(p.y, d.y, c_inv_d.y, side, u);
-  const vec2 z = dda_axis(p.z, d.z, c_inv_d.z, side, u);
+  vec3 d = c_dv;
+  vec3 p = c_o + d * u - vec3(float(P.window.x), float(P.window.y), float(P.window.z));
+  float side = float(level_grid(wl).w);
+  vec2 x = dda_axis(p.x, d.x, c_inv_d.x, side, u);
+  vec2 y = dda_axis(p.y, d.y, c_inv_d.y, side, u);
+  vec2 z = dda_axis(p.z, d.z, c_inv_d.z, side, u);
   c_umax[wl] = vec3(x.x, y.x, z.x);
   c_delta[wl] = vec3(x.y, y.y, z.y);
   c_uentry[wl] = u;
@@ -208,7 +215,7 @@ void walk_begin(int k_first, int k_last, int dir) {
   c_level = level_top();
   c_limit[c_level] = k_last;
   c_begin = k_first;
-  const vec3 ad = abs(r_d);
+  vec3 ad = abs(r_d);
   c_gaps = max(max(ad.x, ad.y), ad.z) * r_h >= 1.0f;
   c_inv_h = 1.0f / r_h;
   dda_ray(r_o, dir > 0 ? r_d : -r_d);
@@ -225,12 +232,12 @@ int last_sample_at(float u) {
 // of the finest level that is active, or inside an inactive box of cells of some level.
 // False when the walk is through.
 bool walk_next(ISOCAST_OUT(int) ka, ISOCAST_OUT(int) kb, ISOCAST_OUT(bool) is_active) {
-  const int bottom = level_bottom();
+  int bottom = level_bottom();
   while ((c_end - c_k) * c_dir >= 0) {
-    const int l = c_level;
+    int l = c_level;
     // The DDA moves on to the next cell of this level; a descent starts where this one began.
-    const float u_exit = dda_step(l);
-    const float u_entry = c_uentry[l];
+    float u_exit = dda_step(l);
+    float u_entry = c_uentry[l];
     c_uentry[l] = u_exit;
     ISOCAST_COUNT(g_cells);
     ka = c_k;
@@ -250,7 +257,7 @@ bool walk_next(ISOCAST_OUT(int) ka, ISOCAST_OUT(int) kb, ISOCAST_OUT(bool) is_ac
       lo = min3(lo, plo);
       hi = max3(hi, phi);
     }
-    const bool act = box_active(l, lo, hi);
+    bool act = box_active(l, lo, hi);
     if (act && l > bottom) {  // look closer: this cell's samples, at the next finer level
       c_limit[l - 1] = kb;
       c_level = l - 1;
@@ -299,9 +306,9 @@ int march_skipping(int k, float fk, int stop_surface) {
       }
     }
     for (int k2 = max(from, taken + 1); k2 <= to; ++k2) {
-      const float cur = sample_k(k2);
+      float cur = sample_k(k2);
       if (crossed_any(prev, cur)) {
-        const bool stop = composite_segment(k2, prev, cur, stop_surface);
+        bool stop = composite_segment(k2, prev, cur, stop_surface);
         if (stop || ray_done()) return k2;
       }
       prev = cur;
@@ -324,7 +331,7 @@ int back_off_skipping(int from, int k_floor, float iso, bool rising, ISOCAST_OUT
   while (walk_next(ka, kb, is_active)) {
     if (!is_active && in_run) continue;
     in_run = !is_active;
-    const int to = is_active ? kb : ka;
+    int to = is_active ? kb : ka;
     for (int k2 = ka; k2 >= to; --k2) {
       fk = sample_k(k2);
       if (above(fk, iso) != rising) return k2;

@@ -123,7 +123,7 @@ void main() {
     const int i = p.x / n, j = p.y / n;
     if (p.x % n == 0 && p.y % n == 0) {  // this pixel's ray is a texel of T: reuse it
       const uint t = texel_index(i, j);
-      store_pixel(p, unpack_rgba8(aux[t].color), aux[t].depth, texel_layer(t),
+      store_pixel(p, unpack_rgba8(aux_color(t)), aux_depth(t), texel_layer(t),
                   ISOCAST_CLASS_TRACED);
       store_growth_state(p, 0, texel_hit(t));
     } else {

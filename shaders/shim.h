@@ -1,10 +1,12 @@
-// The language shim that lets one kernel source compile as GLSL 4.50 and as C++20.
+// The language shim that lets one kernel source compile as GLSL 4.50, GLSL ES 3.00 and C++20.
 //
 // The shared kernel files (kernel_*.glsl) are written in the common subset of the two languages:
 // GLSL types and functions (vec3, ivec3, uint, floor, clamp, min, ...), which C++ gets from GLM
 // with GLSL's semantics; float literals with an `f` suffix (C++ would make `1.0` a double);
-// component access (.x, .r), never swizzles; no array parameters. What differs is behind these
-// macros. In C++ the kernel files are included into a class body (src/cpu/ray_kernel.h), so
+// component access (.x, .r), never swizzles; no array parameters; for ES, no `const` locals
+// (ES wants constant initializers), explicit int/uint/float conversions, and T and the pyramid
+// read through accessor functions (aux_header(t), pyr_word(w), ...) each backend defines.
+// What differs is behind these macros. In C++ the kernel files are included into a class body (src/cpu/ray_kernel.h), so
 // their globals become the members of one ray's state and their functions its methods; in GLSL
 // the host pastes them after this file and the contract (src/gl/shader_program.cpp).
 #ifndef ISOCAST_SHADERS_SHIM_H
@@ -32,7 +34,13 @@ using namespace glm;  // the GLSL names, inside this namespace only
 #define ISOCAST_OUT(type) out type
 #define ISOCAST_INOUT(type) inout type
 #define ISOCAST_INLINE
+#ifdef GL_ES  // GLSL ES 3.00 (WebGL2) has no `precise`: its compiler may fuse (docs/design.md)
+#define ISOCAST_PRECISE
+precision highp float;
+precision highp int;
+#else
 #define ISOCAST_PRECISE precise
+#endif
 #ifdef ISOCAST_STATS
 #define ISOCAST_COUNT(var) ++var
 #else

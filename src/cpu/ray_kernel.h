@@ -83,6 +83,14 @@ class RayKernel : public RayLattice {
   const cpu::Sampler<Voxel>& sampler_;
   const AuxTexel* aux;
   const uint* pyr;  // the min-max pyramid's words, when skipping
+  // The kernels' reads of T and the pyramid (kernel_twopass.glsl, kernel_walk.glsl).
+  float aux_depth(uint t) const { return aux[t].depth; }
+  uint aux_color(uint t) const { return aux[t].color; }
+  uint aux_header(uint t) const { return aux[t].header; }
+  float aux_t_in(uint t) const { return aux[t].t_in; }
+  uint aux_crossing(uint t, int c) const { return aux[t].crossings[c]; }
+  float aux_beam(uint t) const { return aux[t].beam; }
+  [[gnu::always_inline]] uint pyr_word(uint w) const { return pyr[w]; }
 
  public:
 #include "shaders/kernel_ray.glsl"

@@ -1,5 +1,5 @@
 // Trilinear sampling of a volume in index space, in its stored type, converted to float: the
-// CPU side of the kernels' sample_volume() (the GL side is shaders/gl_volume.glsl).
+// CPU side of the kernels' sample_volume() (the GPUs' is shaders/gpu_sampling.glsl).
 #pragma once
 
 #include <algorithm>

@@ -529,6 +529,7 @@ class GlRenderer final : public Renderer {
     auto it = programs_.find(key);
     if (it == programs_.end()) {
       std::vector<std::string> files = {"shim.h",          "contract.h",       "gl_volume.glsl",
+                                        "gpu_sampling.glsl",
                                         "kernel_lattice.glsl", "kernel_pixel.glsl", "kernel_ray.glsl",
                                         "kernel_walk.glsl",
                                         "kernel_march.glsl",   "kernel_exact.glsl",

@@ -9,7 +9,7 @@
 // axis is split into bricks that overlap by one voxel, so that every trilinear cell lies wholly
 // inside one brick, and the bricks are packed side by side into one 3-D texture, the atlas, each
 // axis within the limit. A kernel finds a sample's brick by integer division and its place in
-// the atlas in a table (shaders/gl_volume.glsl): one texture, so no per-sample branch.
+// the atlas in a table (shaders/gpu_sampling.glsl): one texture, so no per-sample branch.
 #pragma once
 
 #include <array>
