@@ -105,6 +105,7 @@ float beam_depth(int i, int j) {
   // No return inside the loop: Mesa's llvmpipe compiled one here as a plain break, ending the
   // walk with the cell's depth lost (seen as culled cells on builtin:filaments at n = 7).
   float depth = inf_float();
+  float box_limit = ISOCAST_BEAM_VOXEL_BOX * float(P.config.z * P.config.z);
   while (u < t_hi) {
     float u1 = min(dda_step(l), l < top ? parent_exit[l + 1] : t_hi);
     u1 = max(u1, u);  // the DDA's float faces may lag a hair: the box still covers [u, u1]
@@ -115,8 +116,7 @@ float beam_depth(int i, int j) {
       // A box over many voxel cells for its pixels stops at the pyramid's finest level: testing
       // each cell (8 reads apiece) costs more than the pixels' walks from the earlier start
       // (docs/design.md).
-      if (l == bottom ||
-          (l == 1 && box_voxel_cells(lo, hi) > ISOCAST_BEAM_VOXEL_BOX * float(P.config.z * P.config.z))) {
+      if (l == bottom || (l == 1 && box_voxel_cells(lo, hi) > box_limit)) {
         depth = u;
         break;
       }

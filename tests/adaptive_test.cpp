@@ -46,7 +46,9 @@ TEST(AuxAnalysis, SolidAndDiagonalShapes) {
 }
 
 // Pass 2's growth in the cost model: its work at m is P g(m) / g(n) (adaptive.h).
-double g(double m) { return 1 + 0.12 * std::log(m); }
+double g(double m) {
+  return 1 + 0.12 * std::log(m);
+}
 
 // Stats as a two-pass frame at n would report them: pass-1 and pass-2 work chosen so that the
 // fastest n of the cost model is `best`.

@@ -84,10 +84,10 @@ int run(SequenceCliOptions& o, const CLI::App& command) {
     spec.pyramid_ahead = o.pyramid == "reader";
     if (command.count("--frames") == 0) spec.frames = o.frames = int(opened.series.steps());
   } else if (spec.kind == SequenceKind::Animated) {
-    const std::string prefix = "builtin:";
-    if (o.volume_spec.rfind(prefix, 0) != 0)
+    const auto builtin = builtin_name(o.volume_spec);
+    if (!builtin)
       throw InputError("--kind animated needs an animated built-in, e.g. builtin:metaballs");
-    const std::string name = o.volume_spec.substr(prefix.size());
+    const std::string name = *builtin;
     spec.animated_volume = [&, name](int i) {
       return make_builtin(name, o.builtin_size, double(i) / o.frames).volume;
     };

@@ -51,11 +51,16 @@ void check_step(const Volume& volume, const RenderSettings& settings) {
   }
 }
 
+std::optional<std::string> builtin_name(const std::string& spec) {
+  const std::string prefix = "builtin:";
+  if (spec.rfind(prefix, 0) != 0) return std::nullopt;
+  return spec.substr(prefix.size());
+}
+
 VolumeSeries open_series(const std::string& spec, const LoadOptions& options, int builtin_size,
                          int builtin_steps) {
-  const std::string prefix = "builtin:";
-  if (spec.rfind(prefix, 0) == 0)
-    return builtin_series(spec.substr(prefix.size()), builtin_size, builtin_steps);
+  if (const auto name = builtin_name(spec))
+    return builtin_series(*name, builtin_size, builtin_steps);
   return VolumeSeries::open(spec, options);
 }
 
@@ -64,11 +69,9 @@ OpenedVolume open_volume(const std::string& spec, const LoadOptions& options, in
   OpenedVolume out;
   out.series = open_series(spec, options, builtin_size, builtin_steps);
   check_time_step(out.series, options.time_step);
-  const std::string prefix = "builtin:";
-  if (spec.rfind(prefix, 0) == 0) {
-    const std::string name = spec.substr(prefix.size());
+  if (const auto name = builtin_name(spec)) {
     BuiltinVolume b =
-        make_builtin(name, builtin_size, double(options.time_step) / double(out.series.steps()));
+        make_builtin(*name, builtin_size, double(options.time_step) / double(out.series.steps()));
     out.volume = std::move(b.volume);
     out.builtin_surfaces = std::move(b.surfaces);
     return out;

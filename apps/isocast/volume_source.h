@@ -26,6 +26,9 @@ struct OpenedVolume {
   mutable std::optional<Histogram> histogram_;
 };
 
+// The NAME of a `builtin:NAME` spec; nothing for a file.
+std::optional<std::string> builtin_name(const std::string& spec);
+
 // `spec`: a file, a pattern or folder of files (VolumeSeries::open), or builtin:NAME (a moving
 // one cut into `builtin_steps` steps); reads no step.
 VolumeSeries open_series(const std::string& spec, const LoadOptions& options, int builtin_size,

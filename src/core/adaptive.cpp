@@ -39,15 +39,14 @@ struct Work {
   double rays1 = 0;       // pass 1's rays: the work a baseline takes per ray, times the texels
   double beam_steps = 0;  // pass 1's beams
   double beam_cells = 0;
-  double pass2 = 0;       // every pixel pass 2 traces
+  double pass2 = 0;  // every pixel pass 2 traces
 };
 constexpr double kSample = 8, kCellStep = 4.2, kBeamStep = 7.2, kBeamCell = 0.8, kRay = 0.35,
                  kHit = 5.2;
 
 // T's texels: the analysis's count, else pass 1's traced pixels.
 double texels_of(const FrameStats& s) {
-  return double(s.analysis ? s.analysis->aux.texels
-                           : s.classes[int(PixelClass::Traced)].pixels);
+  return double(s.analysis ? s.analysis->aux.texels : s.classes[int(PixelClass::Traced)].pixels);
 }
 
 Work work_of(const FrameStats& s) {
@@ -55,8 +54,8 @@ Work work_of(const FrameStats& s) {
   const double pixels = std::max(1.0, double(s.width) * double(s.height));
   const double texels = texels_of(s);
   // T's hits: the analysis counts them; without it, as many a texel as the image has a pixel.
-  const double hits1 = s.analysis ? double(s.analysis->aux.hits)
-                                  : double(s.hit_pixels) * texels / pixels;
+  const double hits1 =
+      s.analysis ? double(s.analysis->aux.hits) : double(s.hit_pixels) * texels / pixels;
   const double cells1 = double(s.pass1.cells - std::min(s.pass1.cells, s.beam_steps));
   Work w;
   w.rays1 = double(s.pass1.samples) * sample + double(s.pass1.reads) + kCellStep * cells1 +
@@ -104,7 +103,9 @@ Model model_of_probe(const FrameStats& probe, int width, int height) {
 
 // Pass 2's work per pixel grows as log n: each pixel starts where its cell's beam proves the
 // rays empty, a start that a wider beam sets further back (fitted: within 5% from n = 2 to 28).
-double pass2_growth(double n) { return 1 + 0.12 * std::log(n); }
+double pass2_growth(double n) {
+  return 1 + 0.12 * std::log(n);
+}
 
 double twopass_cost(const Model& m, int n) {
   // At n: T's rays and the beams' steps fall as 1/n^2 (there are (m.n/n)^2 as many); the
@@ -124,7 +125,9 @@ int fastest(const Model& m, const ControllerParams& p, bool certified) {
   return best;
 }
 
-double baseline_cost(const Model& m) { return m.w.rays1 / m.texels * m.pixels; }
+double baseline_cost(const Model& m) {
+  return m.w.rays1 / m.texels * m.pixels;
+}
 
 }  // namespace
 

@@ -261,7 +261,7 @@ Camera camera_for(const Volume& v, const ViewSpec& view, const ModelSpec& model,
 }
 
 Volume load_model(const ModelSpec& m) {
-  if (m.file.rfind("builtin:", 0) == 0) return cli::open_volume(m.file, {}, m.builtin_size).volume;
+  if (cli::builtin_name(m.file)) return cli::open_volume(m.file, {}, m.builtin_size).volume;
   LoadOptions load;
   load.raw = m.raw;
   return load_volume(m.file, load);

@@ -24,10 +24,6 @@
 namespace isocast::bench {
 namespace {
 
-bool is_builtin(const std::string& file) {
-  return file.rfind("builtin:", 0) == 0;
-}
-
 bool wanted(const RunOptions& o, const ModelSpec& m) {
   return o.only.empty() || std::find(o.only.begin(), o.only.end(), m.name) != o.only.end();
 }
@@ -261,7 +257,7 @@ OursAtPeer ours_at_peer(Renderer& r, RendererOptions& options, const Volume& v, 
 void check_files(const Manifest& m, const RunOptions& o, std::vector<std::string>& skipped,
                  std::vector<const ModelSpec*>& missing) {
   for (const ModelSpec& model : m.models) {
-    if (!wanted(o, model) || is_builtin(model.file) || std::filesystem::exists(model.file))
+    if (!wanted(o, model) || cli::builtin_name(model.file) || std::filesystem::exists(model.file))
       continue;
     if (!model.optional)
       throw InputError(m.path + ": model '" + model.name + "': " + model.file +

@@ -34,16 +34,14 @@ int run_distributed(const DistributedJob&) {
 
 namespace {
 
-const std::string kBuiltin = "builtin:";
-
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // The volume's box `box` (a one-voxel box: its header), from the file or the built-in.
 BuiltinVolume open_box(const DistributedJob& job, const VoxelBox& box) {
-  if (job.volume_spec.rfind(kBuiltin, 0) == 0)
-    return make_builtin(job.volume_spec.substr(kBuiltin.size()), job.builtin_size, 0, box);
+  if (const auto name = builtin_name(job.volume_spec))
+    return make_builtin(*name, job.builtin_size, 0, box);
   LoadOptions load = job.load;
   load.region = box;
   BuiltinVolume b;

@@ -55,7 +55,7 @@ Shown open_shown(const std::string& spec, const LoadOptions& load, int builtin_s
                  int builtin_steps) {
   Shown s;
   s.opened = open_volume(spec, load, builtin_size, builtin_steps);
-  s.spec = spec.rfind("builtin:", 0) == 0 ? spec : std::filesystem::absolute(spec).string();
+  s.spec = builtin_name(spec) ? spec : std::filesystem::absolute(spec).string();
   return s;
 }
 
@@ -77,7 +77,7 @@ ViewerState initial_state(const ViewerOptions& o, const SavedView* file, const S
   if (!o.intersect.empty()) st.view.intersect = *parse_intersect(o.intersect);  // CLI11 checked
   st.home = st.view.camera;
   st.time_step = o.volume.time_step;
-  st.volume_path = shown.spec.rfind("builtin:", 0) == 0 ? "" : shown.spec;
+  st.volume_path = builtin_name(shown.spec) ? "" : shown.spec;
   return st;
 }
 
