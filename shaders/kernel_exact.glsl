@@ -42,8 +42,16 @@ vec3 e_b = vec3(0);  // the way to the exit, in the same
 uint e_active = 0u;  // surfaces whose isovalue the cell's range holds
 uint e_side = 0u;    // the high side of the others
 
+// A backend may fix the intersection at compile time (WebGL2 does, so that a software
+// rasterizer's compiler sees only one of the two; the CPU and native GL decide per frame).
 bool exact_mode() {
+#if defined(ISOCAST_EXACT_ONLY)
+  return true;
+#elif defined(ISOCAST_SAMPLED_ONLY)
+  return false;
+#else
   return P.mode.x != 0;
+#endif
 }
 
 // ---------------------------------------------------------------- planes and cells

@@ -22,8 +22,13 @@
 // the pyramid's word w (a storage buffer, an array or a texture), and `vec2 voxel_range(ivec3
 // c)`, the least and largest of voxel cell c's 8 voxels as the sampler reads them.
 
+// ISOCAST_NO_SKIP: the backend compiled a variant without skipping (as exact_mode()).
 bool skipping() {
+#ifdef ISOCAST_NO_SKIP
+  return false;
+#else
   return P.skip.x > 0 && (P.skip.w & ISOCAST_SKIP_MARCHES) != 0;
+#endif
 }
 
 // floor and ceil where x >= 0 is all that matters: by truncation, one instruction on both

@@ -49,7 +49,8 @@ function(isocast_web_variant variant)
   target_link_options(${lib} PUBLIC ${ISOCAST_WEB_LINK} ${ARGN})
 
   # The page's module: web/src/worker.js loads isocast-st.js or isocast-mt.js.
-  add_executable(isocast_module_${variant} bindings.cpp session.cpp nifti_volume.cpp)
+  add_executable(isocast_module_${variant} bindings.cpp session.cpp session_gpu.cpp
+    nifti_volume.cpp)
   set_target_properties(isocast_module_${variant} PROPERTIES OUTPUT_NAME isocast-${variant}
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/web)
   target_compile_options(isocast_module_${variant} PRIVATE ${ISOCAST_WARNINGS})
@@ -57,6 +58,18 @@ function(isocast_web_variant variant)
   target_link_options(isocast_module_${variant} PRIVATE -lembind -sMODULARIZE=1
     -sEXPORT_NAME=createIsocast -sFORCE_FILESYSTEM=1 "-sEXPORTED_RUNTIME_METHODS=[FS]")
 endfunction()
+
+# The kernels' GLSL for the page's WebGL2 backend (web/src/webgl2/programs.js), beside the
+# module: the page fetches them from its own server (/wasm/shaders/).
+file(GLOB ISOCAST_WEB_SHADERS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl
+  ${PROJECT_SOURCE_DIR}/shaders/*.h ${PROJECT_SOURCE_DIR}/shaders/*.frag)
+set(ISOCAST_WEB_SHADER_DIR ${PROJECT_BINARY_DIR}/web/shaders)
+add_custom_command(OUTPUT ${ISOCAST_WEB_SHADER_DIR}/.stamp
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ISOCAST_WEB_SHADER_DIR}
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${ISOCAST_WEB_SHADERS} ${ISOCAST_WEB_SHADER_DIR}
+  COMMAND ${CMAKE_COMMAND} -E touch ${ISOCAST_WEB_SHADER_DIR}/.stamp
+  DEPENDS ${ISOCAST_WEB_SHADERS} COMMENT "Copying the kernels' GLSL for the page" VERBATIM)
+add_custom_target(isocast_web_shaders ALL DEPENDS ${ISOCAST_WEB_SHADER_DIR}/.stamp)
 
 isocast_web_variant(st)
 target_link_options(isocast_module_st PRIVATE -sENVIRONMENT=web,worker,node)

@@ -89,6 +89,7 @@ void Session::take(Volume volume, std::optional<std::vector<Surface>> surfaces,
   }
   adaptive_ = std::make_unique<AdaptiveRenderer>(*renderer_);
   frame_ = Frame{};
+  gpu_ = Gpu{};
 }
 
 std::string Session::open_file(const std::string& path) {
@@ -155,6 +156,7 @@ std::string Session::finish_nifti() {
     if (pending_step_) {
       volume_ = std::move(v);
       time_step_ = *std::exchange(pending_step_, std::nullopt);
+      gpu_.voxels.clear();
     } else {
       take(std::move(v), std::nullopt, nifti_->time_steps);
     }
@@ -177,6 +179,7 @@ std::string Session::step(int step) {
     options.time_step = step;
     volume_ = read_file(file_, options);
     time_step_ = step;
+    gpu_.voxels.clear();
     return info();
   });
 }
@@ -203,33 +206,42 @@ std::string Session::info() const {
   });
 }
 
+Session::View Session::view_of(const std::string& request) const {
+  if (volume_.empty()) throw InputError("no volume is open");
+  const Json req = Json::parse(request);
+  SavedView view = view_from_json(req.at("view").dump(), "the page's view");
+  view.camera.width = req.at("width").get<int>();
+  view.camera.height = req.at("height").get<int>();
+  View v;
+  RenderSettings& settings = v.settings;
+  settings.surfaces = view.surfaces.empty() ? surfaces_ : view.surfaces;
+  settings.intersect = view.intersect;
+  settings.method = view.method;
+  settings.growth = view.growth;
+  settings.skip = view.skip;
+  settings.certify = view.certify;
+  if (view.n > 0) settings.n = view.n;
+  v.adaptive = view.n == 0;
+  v.camera = make_orbit_camera(volume_, view.camera);
+  if (req.contains("pan"))
+    apply_pan(v.camera, volume_, req["pan"].at(0).get<double>(), req["pan"].at(1).get<double>());
+  v.threads = req.value("threads", 1);
+  v.compare = req.value("compare", false);
+  return v;
+}
+
 std::string Session::render(const std::string& request) {
   return guarded([&] {
-    if (volume_.empty()) throw InputError("no volume is open");
-    const Json req = Json::parse(request);
-    SavedView view = view_from_json(req.at("view").dump(), "the page's view");
-    view.camera.width = req.at("width").get<int>();
-    view.camera.height = req.at("height").get<int>();
-    RenderSettings settings;
-    settings.surfaces = view.surfaces.empty() ? surfaces_ : view.surfaces;
-    settings.intersect = view.intersect;
-    settings.method = view.method;
-    settings.growth = view.growth;
-    settings.skip = view.skip;
-    settings.certify = view.certify;
-    if (view.n > 0) settings.n = view.n;
-    Camera camera = make_orbit_camera(volume_, view.camera);
-    if (req.contains("pan"))
-      apply_pan(camera, volume_, req["pan"].at(0).get<double>(), req["pan"].at(1).get<double>());
+    const View v = view_of(request);
     RendererOptions options;
-    options.cpu.threads = req.value("threads", 1);
+    options.cpu.threads = v.threads;
     renderer_->set_options(options);
-    frame_ = view.n == 0 ? adaptive_->render(volume_, camera, settings)
-                         : renderer_->render(volume_, camera, settings);
+    frame_ = v.adaptive ? adaptive_->render(volume_, v.camera, v.settings)
+                        : renderer_->render(volume_, v.camera, v.settings);
     Json out{{"stats", stats_json(frame_.stats)}};
-    if (req.value("compare", false))
+    if (v.compare)
       out["fidelity"] =
-          fidelity_json(compare_with_exact(*renderer_, volume_, camera, settings, frame_));
+          fidelity_json(compare_with_exact(*renderer_, volume_, v.camera, v.settings, frame_));
     return out.dump();
   });
 }

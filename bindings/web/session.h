@@ -8,12 +8,14 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "isocast/adaptive.h"
 #include "isocast/histogram.h"
 #include "isocast/render.h"
 #include "isocast/volume.h"
+#include "core/minmax_pyramid.h"
 #include "nifti_volume.h"
 
 namespace isocast::web {
@@ -51,6 +53,8 @@ class Session {
   std::string render(const std::string& request);
   // The last frame's RGBA8 pixels, row 0 at the top (valid until the next render).
   const std::vector<Rgba8>& pixels() const { return frame_.color.pixels; }
+  // ... and its layers (-1: a miss), for the tests' hit/miss comparisons.
+  const std::vector<std::int8_t>& layers() const { return frame_.layer.pixels; }
   // A view preset's azimuth and elevation ({"azimuth", "elevation"}), and the view a volume
   // opens with: SavedView{}'s defaults (the adaptive n, certified two-pass, exact) and the
   // volume's surfaces.
@@ -60,11 +64,37 @@ class Session {
   // The largest volume the page accepts, in bytes: the 2 GiB heap less room for frames.
   static std::size_t memory_limit();
 
+  // The WebGL2 backend's frame (web/src/webgl2/, session_gpu.cpp), in steps around the GPU's:
+  // gpu_begin(request, as render()'s plus "bricks" and "stride", the volume texture's brick
+  // grid) builds the frame's FrameParams (gpu_params()) with the GPU controller's n and method
+  // when n is auto, and answers what to draw; after pass 1 the page copies T's words (t0, t3:
+  // 8 words a texel) into gpu_words(...) and calls gpu_analyze() while pass 2 draws; then pass
+  // 2's words (4 a pixel) and gpu_end(timings), which decodes the frame (pixels() as after
+  // render()), feeds the controller and answers as render() does.
+  std::string gpu_begin(const std::string& request);
+  const std::vector<std::uint8_t>& gpu_params() const { return gpu_.params; }
+  const std::vector<std::uint32_t>& gpu_pyramid() const;
+  // The volume as the GPU's 3-D texture holds it: {"format": "u8" | "i8" | "u16" | "i16" |
+  // "f32", "dims"}; gpu_voxels() its voxels (converted to float where no integer format fits).
+  std::string gpu_volume();
+  std::pair<const std::uint8_t*, std::size_t> gpu_voxels() const;
+  std::vector<std::uint32_t>& gpu_words(std::size_t count);
+  std::string gpu_analyze();
+  std::string gpu_end(const std::string& timings);
+
  private:
   // Makes `volume` the session's, step 0 of `time_steps`, with these surfaces or, unset, a
   // file's defaults.
   void take(Volume volume, std::optional<std::vector<Surface>> surfaces,
             std::int64_t time_steps = 1);
+  // A request's camera and settings (render(), gpu_begin()).
+  struct View {
+    Camera camera;
+    RenderSettings settings;
+    bool adaptive = false, compare = false;
+    int threads = 1;
+  };
+  View view_of(const std::string& request) const;
   // Allocates step `step` of the open NIfTI in pending_; begin_nifti's answer.
   std::string allocate_nifti_step(std::int64_t step);
 
@@ -81,6 +111,19 @@ class Session {
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<AdaptiveRenderer> adaptive_;
   Frame frame_;
+  // The WebGL2 frame in flight and the GPU's own controller (no probe: it would be a frame of
+  // its own on the GPU; the controller starts at n_start and learns from the frames).
+  struct Gpu {
+    std::vector<std::uint8_t> params;  // FrameParams
+    std::vector<std::uint8_t> voxels;  // as the texture holds them; empty until asked
+    std::vector<std::uint32_t> words;  // T's or the image's words, from the page
+    std::shared_ptr<const MinMaxPyramid> pyramid;
+    View view;
+    FrameStats stats;
+    std::optional<AnalysisStats> analysis;
+    AdaptiveController controller{gpu_controller_params()};
+  } gpu_;
+  static ControllerParams gpu_controller_params();
 };
 
 }  // namespace isocast::web

@@ -1,7 +1,8 @@
 // The page: opens a volume (file, drop, ?url=, built-in), edits the surfaces and the method,
 // orbits, pans and zooms, steps and plays a volume's time steps, and shows the worker's frames
-// (worker.js renders them with the library's CPU kernels in WebAssembly). Low resolution while
-// the view moves, full when it rests.
+// (worker.js renders them with the library's kernels: in WebAssembly on the CPU, or compiled
+// for the GPU by the WebGL2 backend, as `backend` and ?backend= ask). Low resolution while the
+// view moves, full when it rests; full while it moves too where the GPU keeps up.
 import {drawHistogram, valueAt} from "./histogram.js";
 import {readNifti} from "./nifti.js";
 import {readLink, writeLink} from "./view_link.js";
@@ -10,6 +11,10 @@ const $ = (id) => document.getElementById(id);
 const canvas = $("canvas");
 const PRESETS = ["anterior", "posterior", "left", "right", "superior", "inferior"];
 const REST_MS = 150;  // a view unchanged this long is rendered at full resolution
+// A WebGL2 frame this fast keeps the drag at full resolution (about 30 frames a second).
+const KEEP_UP_MS = 33;
+const query = new URLSearchParams(location.search);
+const BACKENDS = ["auto", "webgl2", "wasm"];
 
 const state = {
   ready: null,     // the worker's {threaded, threads, memoryLimit, builtins}
@@ -26,6 +31,11 @@ const state = {
   wantedStep: null,// the next step to show, once it is answered
   playing: false,  // steps on, looping, after each step's full frame
   stepTimes: [],   // when the last steps were drawn while playing, for the steps per second
+  backend: BACKENDS.includes(query.get("backend")) ? query.get("backend") : "auto",
+  maxBrick: Number(query.get("brick")) || 0,  // forces the GPU's bricks smaller (tests)
+  log: query.has("log"),  // a JSON line per frame on the console (docs/benchmarks.md)
+  wantLayers: false,      // the tests ask for each frame's layers
+  gpuLine: "",            // said once: why WebGL2 does not draw
 };
 window.isocastPage = state;  // for the browser tests and the web benchmark
 
@@ -199,6 +209,7 @@ function onWorker(msg) {
   } else if (msg.frame) {
     state.inFlight = false;
     drawFrame(msg);
+    backendLine(msg.frame);
     if (state.wanted) {
       const w = state.wanted;
       state.wanted = null;
@@ -272,8 +283,9 @@ function syncTime() {
 function drawFrame(msg) {
   const {width, height} = msg.request;
   const image = new ImageData(msg.pixels, width, height);
-  const interactive = width !== canvas.width || height !== canvas.height;
-  if (interactive) {  // a low-resolution frame, scaled up
+  const scaled = width !== canvas.width || height !== canvas.height;
+  const interactive = scaled || Boolean(msg.request.full);  // a drag's frame
+  if (scaled) {  // a low-resolution frame, scaled up
     const small = new OffscreenCanvas(width, height);
     small.getContext("2d").putImageData(image, 0, 0);
     const g = canvas.getContext("2d");
@@ -282,20 +294,46 @@ function drawFrame(msg) {
   } else {
     canvas.getContext("2d").putImageData(image, 0, 0);
   }
-  state.lastFrame = {stats: msg.frame.stats, fidelity: msg.frame.fidelity, width, height,
-                     interactive};
+  const fr = msg.frame;
+  state.lastFrame = {stats: fr.stats, fidelity: fr.fidelity, width, height, interactive,
+                     backend: fr.backend, reason: fr.reason, timing: fr.timing,
+                     wall: fr.wall_ms, layers: msg.layers, full: msg.request.full};
+  if (state.log)
+    console.log("isocast-frame " + JSON.stringify({
+      backend: fr.backend, width, height, method: fr.stats.method, n: fr.stats.n,
+      intersect: fr.stats.intersect, time_ms: fr.stats.time_ms,
+      pass1_ms: fr.stats.time_pass1_ms, pass2_ms: fr.stats.time_pass2_ms,
+      timing: fr.timing || "wasm", wall_ms: fr.wall_ms, renderer: fr.renderer}));
   const count = interactive ? "dragFrames" : "frames";
   canvas.dataset[count] = String(Number(canvas.dataset[count] || 0) + 1);
   showStats();
+}
+
+// Says once on the page why WebGL2 does not draw when it was asked to, or when it was lost.
+function backendLine(frame) {
+  const said = frame.backend === "wasm" && (state.backend === "webgl2" ||
+               /lost|refused/.test(frame.reason)) ? frame.reason : "";
+  if (said && said !== state.gpuLine) {
+    const box = $("message");
+    box.textContent = said;
+    box.hidden = false;
+  }
+  state.gpuLine = said;
 }
 
 function showStats() {
   const f = state.lastFrame, s = f.stats;
   const work = s.intersect === "exact" ? `${s.voxel_reads ?? s.reads} voxel reads`
                                        : `${s.samples} samples`;
-  let text = `${s.time_ms.toFixed(1)} ms at ${f.width} x ${f.height}` +
-             `${f.interactive ? " (dragging)" : ""}\n${s.method}, n ${s.n}, ${s.threads} ` +
-             `thread${s.threads > 1 ? "s" : ""}\n${work}`;
+  const gpu = f.backend === "webgl2";
+  const dragging = f.interactive ? " (dragging)" : f.full ? " (dragging, the GPU keeps up)" : "";
+  let text = `${s.time_ms.toFixed(1)} ms at ${f.width} x ${f.height}${dragging}\n` +
+             `backend ${f.backend}: ${f.reason}\n${s.method}, n ${s.n}` +
+             (gpu ? `\npass 1 ${s.time_pass1_ms.toFixed(1)} ms, pass 2 ` +
+                    `${s.time_pass2_ms.toFixed(1)} ms (${f.timing === "gpu" ? "GPU timer" :
+                    "wall time: no EXT_disjoint_timer_query_webgl2"})`
+                 : `, ${s.threads} thread${s.threads > 1 ? "s" : ""}`) +
+             `\n${work}${gpu ? " (each pixel's, summed)" : ""}`;
   if (f.fidelity) text += `\nwrong pixels ${f.fidelity.wrong_pixels} against the exact surface`;
   $("stats").textContent = text;
 }
@@ -330,17 +368,33 @@ function send(interactive) {
     canvas.width = w;
     canvas.height = h;
   }
-  const f = interactive ? Number($("drag-factor").value) : 1;
+  // Full resolution while the view moves when the last full WebGL2 frame kept up.
+  const last = state.lastFrame;
+  const keepUp = interactive && last && last.backend === "webgl2" &&
+                 (last.full || !last.interactive) && last.wall < KEEP_UP_MS;
+  const f = interactive && !keepUp ? Number($("drag-factor").value) : 1;
   state.inFlight = true;
   worker.postMessage({render: {view: state.view, width: Math.max(1, Math.round(w / f)),
                                height: Math.max(1, Math.round(h / f)), pan: state.pan,
                                threads: Number($("threads").value),
-                               compare: !interactive && $("compare").checked}});
+                               compare: !interactive && $("compare").checked,
+                               backend: state.backend, maxBrick: state.maxBrick,
+                               full: keepUp, layers: state.wantLayers}});
 }
 
 // --- controls ---------------------------------------------------------------------------------
 
+state.loseContext = () => worker.postMessage({loseContext: true});
+
 function setupControls() {
+  $("backend").value = state.backend;
+  $("backend").onchange = () => {
+    state.backend = $("backend").value;
+    const q = new URLSearchParams(location.search);
+    q.set("backend", state.backend);
+    history.replaceState(null, "", `${location.pathname}?${q}${location.hash}`);
+    render(false);
+  };
   for (const name of state.ready.builtins) $("builtin").add(new Option(`builtin:${name}`, name));
   $("builtin").add(new Option("built-in volume...", ""), 0);
   $("builtin").value = "";
