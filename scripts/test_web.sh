@@ -4,4 +4,4 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 node --require ./tests/web/fflate_global.cjs build-web/tests/web_kernels_test.js
-ISOCAST_CLI=$PWD/build/bin/isocast node --test tests/web/browser_test.mjs
+ISOCAST_CLI=$PWD/build/bin/isocast node --test tests/web/browser_test.mjs tests/web/webgl2_test.mjs

@@ -7,9 +7,12 @@ import {join} from "node:path";
 import puppeteer from "../../web/node_modules/puppeteer-core/lib/esm/puppeteer/puppeteer-core.js";
 import {serve} from "../../web/serve.mjs";
 
-export function launch() {
+// `args` replace the GPU flags: the default has no GPU (the page draws in WebAssembly);
+// SWIFTSHADER gives WebGL2 on ANGLE's software Vulkan (webgl2_test.mjs).
+export const SWIFTSHADER = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"];
+export function launch(args = ["--disable-gpu"]) {
   return puppeteer.launch({executablePath: "/usr/bin/chromium", headless: true,
-                           args: ["--no-sandbox", "--disable-gpu"]});
+                           args: ["--no-sandbox", ...args]});
 }
 
 // The page on a server of its own, cross-origin isolated (the -pthread module) or not (one

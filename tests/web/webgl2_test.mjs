@@ -1,0 +1,257 @@
+// The page's WebGL2 backend (web/src/webgl2/) in Debian's headless Chromium on SwiftShader
+// (ANGLE's software Vulkan: WebGL2, MAX_3D_TEXTURE_SIZE 2048, 8 draw buffers): its images
+// against the native CPU's of the same view within the native GL parity tolerance (hit/miss
+// under 0.05%, colour PSNR over 50 dB: tests/gl_parity_test.cpp) for every method on ribs,
+// filaments, torus and the CT head; certified two-pass against its own exact full traversal,
+// bricked against unbricked, bit for bit; auto's choice on a software rasterizer; a lost
+// context, after which the page draws in WebAssembly; and the line a page without WebGL2 shows.
+// `node --test tests/web/webgl2_test.mjs`; ISOCAST_CLI names the native CLI.
+import assert from "node:assert/strict";
+import {execFileSync} from "node:child_process";
+import {existsSync, mkdtempSync, readFileSync, writeFileSync} from "node:fs";
+import {tmpdir} from "node:os";
+import {dirname, join} from "node:path";
+import {after, before, describe, test} from "node:test";
+import {fileURLToPath} from "node:url";
+
+import {frames, launch, openFile, openPage, settled, SWIFTSHADER} from "./page_driver.mjs";
+
+const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
+const cli = process.env.ISOCAST_CLI || join(root, "build", "bin", "isocast");
+const SIZE = 128;  // small images keep SwiftShader's frames short
+const MAX_HIT_MISS = 0.0005, MIN_PSNR = 50;
+const head = join(root, "data", "ct", "cranium.nrrd");
+const dir = mkdtempSync(join(tmpdir(), "isocast-webgl2-"));
+
+// Every method the backend draws: certified two-pass, the paper's two-pass (growth off: it runs
+// in WebAssembly only), the skipping and the plain baseline; exact and sampled.
+const METHODS = [
+  {name: "certified two-pass, exact", method: "twopass", certify: true, n: 4},
+  {name: "two-pass, exact", method: "twopass", certify: false, n: 3},
+  {name: "skipping baseline, exact", method: "baseline", skip: "minmax"},
+  {name: "plain baseline, exact", method: "baseline", skip: "none"},
+  {name: "certified two-pass, sampled", method: "twopass", certify: true, n: 4,
+   intersect: "sampled"},
+  {name: "two-pass, sampled", method: "twopass", certify: false, n: 3, intersect: "sampled"},
+  {name: "plain baseline, sampled", method: "baseline", skip: "none", intersect: "sampled"},
+];
+
+// Draws the page's view with `change` applied at SIZE x SIZE; the frame the page keeps.
+async function draw(page, change = {}) {
+  const n = await frames(page);
+  await page.evaluate((change, size) => {
+    const s = window.isocastPage;
+    s.size = `${size}x${size}`;
+    s.wantLayers = true;
+    Object.assign(s.view, {growth: false, skip: "minmax", intersect: "exact"}, change);
+    s.render(false);
+  }, change, SIZE);
+  await settled(page, n);
+  return page.evaluate(() => {
+    const s = window.isocastPage, c = document.getElementById("canvas");
+    return {backend: s.lastFrame.backend, reason: s.lastFrame.reason, view: s.view,
+            stats: s.lastFrame.stats, layers: Array.from(s.lastFrame.layers),
+            pixels: Array.from(c.getContext("2d").getImageData(0, 0, c.width, c.height).data)};
+  });
+}
+
+// The native CLI's frame of the same view on the CPU: RGBA and hit per pixel, row 0 at the top.
+function native(volume, view) {
+  const file = join(dir, "view.json"), png = join(dir, "native.png"), pfm = join(dir, "d.pfm");
+  writeFileSync(file, JSON.stringify(view));
+  execFileSync(cli, ["render", "--volume", volume, "--view-file", file, "--size",
+                     `${SIZE}x${SIZE}`, "--backend", "cpu", "--out", png, "--depth", pfm],
+               {stdio: ["ignore", "ignore", "inherit"]});
+  const bytes = readFileSync(pfm);
+  let at = 0;
+  for (let lines = 0; lines < 3; ++at) if (bytes[at] === 10) ++lines;
+  const depth = new Float32Array(bytes.buffer.slice(bytes.byteOffset + at,
+                                                    bytes.byteOffset + bytes.length));
+  const hits = new Uint8Array(SIZE * SIZE);
+  for (let y = 0; y < SIZE; ++y)  // PFM rows go bottom to top
+    for (let x = 0; x < SIZE; ++x) hits[y * SIZE + x] = Number.isFinite(depth[(SIZE - 1 - y) *
+                                                                               SIZE + x]);
+  return {png: readFileSync(png).toString("base64"), hits};
+}
+
+async function decodePng(page, b64) {
+  return page.evaluate(async (b64) => {
+    const bytes = Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes], {type: "image/png"}),
+                                           {colorSpaceConversion: "none", premultiplyAlpha: "none"});
+    const g = new OffscreenCanvas(bitmap.width, bitmap.height).getContext("2d");
+    g.drawImage(bitmap, 0, 0);
+    return Array.from(g.getImageData(0, 0, bitmap.width, bitmap.height).data);
+  }, b64);
+}
+
+// Hit/miss share and colour PSNR (RGB, as compare_frames) of a frame against the CPU's.
+async function parity(page, frame, volume) {
+  const ref = native(volume, frame.view);
+  const rgba = await decodePng(page, ref.png);
+  let hitMiss = 0, sq = 0;
+  for (let p = 0; p < SIZE * SIZE; ++p) {
+    if ((frame.layers[p] >= 0) !== Boolean(ref.hits[p])) ++hitMiss;
+    for (let c = 0; c < 3; ++c) sq += (frame.pixels[4 * p + c] - rgba[4 * p + c]) ** 2;
+  }
+  const mse = sq / (3 * SIZE * SIZE);
+  return {hitMiss: hitMiss / (SIZE * SIZE), psnr: mse > 0 ? 10 * Math.log10(255 * 255 / mse)
+                                                           : Infinity,
+          hits: frame.layers.filter((l) => l >= 0).length};
+}
+
+const differing = (a, b) => a.pixels.filter((v, i) => v !== b.pixels[i]).length;
+const figures = [];
+
+describe("the WebGL2 backend on SwiftShader", () => {
+  let browser, ctx;
+  before(async () => {
+    browser = await launch(SWIFTSHADER);
+    ctx = await openPage(browser, false, "?backend=webgl2");
+  });
+  after(async () => {
+    if (ctx) {
+      await ctx.page.close();
+      ctx.server.close();
+    }
+    if (browser) await browser.close();
+    for (const f of figures) console.log(`# ${f}`);
+  });
+
+  test("webgl2 draws, and says on what", async () => {
+    const f = await draw(ctx.page);
+    assert.equal(f.backend, "webgl2", f.reason);
+    assert.match(f.reason, /backend=webgl2 asked, on .*SwiftShader/);
+    assert.match(f.stats.renderer, /^WebGL2: /);
+    assert.match(await ctx.page.$eval("#stats", (s) => s.textContent), /backend webgl2/);
+  });
+
+  const volumes = [["ribs", "builtin:ribs"], ["filaments", "builtin:filaments"],
+                   ["torus", "builtin:torus"], ["the CT head", head]];
+  for (const [name, volume] of volumes) {
+    test(`${name}: every method within the native GL parity tolerance of the CPU`,
+         {skip: volume === head && !existsSync(head) && "data/ct/cranium.nrrd is missing"},
+         async () => {
+      const {page} = ctx;
+      if (volume === head) {
+        await openFile(page, head);
+      } else {
+        const n = await frames(page);
+        await page.select("#builtin", volume.slice(8));
+        await settled(page, n);
+      }
+      for (const m of METHODS) {
+        const {name: what, ...change} = m;
+        const f = await draw(page, change);
+        assert.equal(f.backend, "webgl2", `${what}: ${f.reason}`);
+        const p = await parity(page, f, volume);
+        figures.push(`${name}, ${what}: hit/miss ${(100 * p.hitMiss).toFixed(3)}%, PSNR ` +
+                     `${p.psnr === Infinity ? "inf" : p.psnr.toFixed(1)} dB, ${p.hits} hits, ` +
+                     `${f.stats.time_ms.toFixed(1)} ms`);
+        assert.ok(p.hits > 200, `${what}: the surface covers ${p.hits} pixels`);
+        assert.ok(p.hitMiss <= MAX_HIT_MISS, `${what}: hit/miss ${p.hitMiss}`);
+        assert.ok(p.psnr >= MIN_PSNR, `${what}: PSNR ${p.psnr} dB`);
+      }
+    });
+  }
+
+  test("certified two-pass is WebGL2's own exact full traversal bit for bit", async () => {
+    const {page} = ctx;
+    const n = await frames(page);
+    await page.select("#builtin", "filaments");
+    await settled(page, n);
+    const full = await draw(page, {method: "baseline", skip: "minmax", intersect: "exact"});
+    for (const k of [2, 5, 9]) {
+      const f = await draw(page, {method: "twopass", certify: true, n: k});
+      assert.equal(f.backend, "webgl2");
+      assert.equal(differing(f, full), 0, `n = ${k}`);
+    }
+  });
+
+  test("bricked equals unbricked, bit for bit", async () => {
+    const {page} = ctx;
+    const n = await frames(page);
+    await page.select("#builtin", "torus");
+    await settled(page, n);
+    const whole = await draw(page, {method: "twopass", certify: true, n: 3});
+    assert.equal(whole.stats.bricks, 1);
+    await page.evaluate(() => (window.isocastPage.maxBrick = 40));
+    try {
+      for (const change of [{method: "twopass", certify: true, n: 3},
+                            {method: "baseline", skip: "none", intersect: "sampled"}]) {
+        const unbricked = change.intersect ? await (async () => {
+          await page.evaluate(() => (window.isocastPage.maxBrick = 0));
+          const f = await draw(page, change);
+          await page.evaluate(() => (window.isocastPage.maxBrick = 40));
+          return f;
+        })() : whole;
+        const f = await draw(page, change);
+        // ceil((128 - 1) / (40 - 1)) = 4 bricks per axis, as native GL splits it
+        assert.equal(f.stats.bricks, 64);
+        assert.equal(differing(f, unbricked), 0, JSON.stringify(change));
+      }
+    } finally {
+      await page.evaluate(() => (window.isocastPage.maxBrick = 0));
+    }
+  });
+
+  test("a lost context is said, and the page goes on in WebAssembly", async () => {
+    const {page} = ctx;
+    await draw(page, {method: "twopass", certify: true, n: 3});
+    await page.evaluate(() => window.isocastPage.loseContext());
+    const f = await draw(page, {method: "twopass", certify: true, n: 4});
+    assert.equal(f.backend, "wasm");
+    assert.match(f.reason, /context was lost/);
+    assert.match(await page.$eval("#message", (m) => m.textContent), /context was lost/);
+    assert.equal(await page.$eval("#message", (m) => m.hidden), false);
+    const again = await draw(page, {method: "baseline", skip: "minmax"});
+    assert.equal(again.backend, "wasm");
+    const p = await parity(page, again, "builtin:torus");
+    assert.equal(p.hitMiss, 0);
+    assert.equal(p.psnr, Infinity, "WebAssembly draws the CPU's image bit for bit");
+  });
+
+  test("auto takes WebAssembly on a software rasterizer, and says why", async () => {
+    const auto = await openPage(browser, false, "?backend=auto");
+    try {
+      const f = await draw(auto.page);
+      assert.equal(f.backend, "wasm");
+      assert.match(f.reason, /^auto: WebGL2 here is a software rasterizer \(.*SwiftShader/);
+      assert.equal(await auto.page.$eval("#backend", (b) => b.value), "auto");
+    } finally {
+      await auto.page.close();
+      auto.server.close();
+    }
+  });
+
+  test("no uncaught error on the page", () => assert.deepEqual(ctx.errors, []));
+});
+
+// Chromium's switches leave a worker's OffscreenCanvas its WebGL2 (SwiftShader), so the browser
+// is made to answer as one without WebGL does: getContext gives null in the worker.
+describe("a browser without WebGL2", () => {
+  let browser, ctx;
+  before(async () => {
+    browser = await launch();
+    ctx = await openPage(browser, false, "?backend=wasm");
+    const [worker] = ctx.page.workers();
+    await worker.evaluate(() => (OffscreenCanvas.prototype.getContext = () => null));
+    await ctx.page.evaluate(() => (window.isocastPage.backend = "webgl2"));
+  });
+  after(async () => {
+    if (ctx) {
+      await ctx.page.close();
+      ctx.server.close();
+    }
+    if (browser) await browser.close();
+  });
+
+  test("backend=webgl2: a line says so, and WebAssembly draws the frame", async () => {
+    const f = await draw(ctx.page);
+    assert.equal(f.backend, "wasm");
+    assert.match(f.reason, /^no WebGL2 \(the browser gives no WebGL2 context\): drawn in WebAssembly$/);
+    assert.match(await ctx.page.$eval("#message", (m) => m.textContent), /^no WebGL2/);
+    assert.equal(await ctx.page.$eval("#message", (m) => m.hidden), false);
+    assert.ok(f.layers.filter((l) => l >= 0).length > 200, "the canvas shows no surface");
+  });
+});
