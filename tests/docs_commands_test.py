@@ -61,6 +61,8 @@ NOT_RUN = [
     (r"^scripts/gpu_bundle\.sh", "ctest's gpu_bundle.clean_env makes and runs the bundle"),
     (r"^scripts/(demo|build|build_web|test|test_web)\.sh", "a step of scripts/test.sh itself"),
     (r"^node bench/web/", "needs the web build (scripts/build_web.sh; scripts/test_web.sh)"),
+    (r"^node web/serve\.mjs", "serves the page until stopped (as scripts/web.sh does); the "
+                              "browser tests of scripts/test_web.sh start it"),
     (r"^(\S+=\S+ )*scripts/bench_compare\.sh",
      "builds another commit of the tree in a worktree before it measures (minutes)"),
     (r"^scripts/distributed_bench\.sh|^mpirun|--distributed",
