@@ -16,6 +16,7 @@
 #include "isocast/fidelity.h"
 #include "isocast/io.h"
 #include "isocast/view.h"
+#include "json_guard.h"
 #include "nifti_volume.h"
 
 namespace isocast::web {
@@ -28,15 +29,6 @@ constexpr std::size_t kHeapBytes = std::size_t(2) << 30;  // the link's MAXIMUM_
 // What a frame, the min-max pyramid and the worker's copies need beside the voxels.
 constexpr std::size_t kHeadroomBytes = std::size_t(256) << 20;
 
-// Runs f, returning its JSON text, or {"error": message} for what it throws.
-template <class F>
-std::string guarded(F&& f) {
-  try {
-    return f();
-  } catch (const std::exception& e) {
-    return Json{{"error", e.what()}}.dump();
-  }
-}
 
 // Moves the camera across the view: `pan` in half image heights at the volume's centre.
 void apply_pan(Camera& camera, const Volume& volume, double pan_x, double pan_y) {

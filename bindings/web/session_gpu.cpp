@@ -9,6 +9,7 @@
 #include "core/stats_json.h"
 #include "isocast/error.h"
 #include "isocast/fidelity.h"
+#include "json_guard.h"
 #include "session.h"
 
 namespace isocast::web {
@@ -17,15 +18,6 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 using Clock = std::chrono::steady_clock;
-
-template <class F>
-std::string guarded(F&& f) {
-  try {
-    return f();
-  } catch (const std::exception& e) {
-    return Json{{"error", e.what()}}.dump();
-  }
-}
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();

@@ -102,7 +102,7 @@ Model model_of_probe(const FrameStats& probe, int width, int height) {
 }
 
 // Pass 2's work per pixel grows as log n: each pixel starts where its cell's beam proves the
-// rays empty, a start that a wider beam sets further back (fitted: within 5% from n = 2 to 28).
+// rays empty, a start that a wider beam sets further back (fitted on the nine models, n = 2..28).
 double pass2_growth(double n) {
   return 1 + 0.12 * std::log(n);
 }

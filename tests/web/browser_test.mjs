@@ -16,7 +16,7 @@ import {dirname, join, resolve} from "node:path";
 import {after, before, describe, test} from "node:test";
 import {fileURLToPath} from "node:url";
 
-import {choose, frames, launch, nativePng, openFile, openPage, settled, showStep}
+import {choose, decodePng, frames, launch, nativePng, openFile, openPage, settled, showStep}
   from "./page_driver.mjs";
 
 const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
@@ -43,17 +43,13 @@ async function againstNative(page, file) {
   const {view, info} = await page.evaluate(() => window.isocastPage);
   const png = nativePng(cli, resolve(dir, file), view, SIZE, dir,
                         ["--time", String(info.time_step)]);
-  return page.evaluate(async (b64) => {
-    const bytes = Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0));
-    const bitmap = await createImageBitmap(new Blob([bytes], {type: "image/png"}),
-                                           {colorSpaceConversion: "none", premultiplyAlpha: "none"});
-    const ref = new OffscreenCanvas(bitmap.width, bitmap.height).getContext("2d");
-    ref.drawImage(bitmap, 0, 0);
+  const ref = await decodePng(page, png);
+  return page.evaluate((ref) => {
     const c = document.getElementById("canvas");
-    if (c.width !== bitmap.width || c.height !== bitmap.height)
-      return {size: `${c.width}x${c.height} against ${bitmap.width}x${bitmap.height}`};
+    if (c.width !== ref.width || c.height !== ref.height)
+      return {size: `${c.width}x${c.height} against ${ref.width}x${ref.height}`};
     const a = c.getContext("2d").getImageData(0, 0, c.width, c.height).data;
-    const b = ref.getImageData(0, 0, c.width, c.height).data;
+    const b = ref.data;
     let count = 0, worst = 0;
     for (let i = 0; i < a.length; i += 4) {
       let d = 0;
@@ -62,7 +58,7 @@ async function againstNative(page, file) {
       worst = Math.max(worst, d);
     }
     return {pixels: count, worst};
-  }, png);
+  }, ref);
 }
 
 for (const isolated of [true, false]) {

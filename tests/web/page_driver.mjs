@@ -79,3 +79,17 @@ export function nativePng(cli, volume, view, size, dir, extra = []) {
                      "--out", png, ...extra], {stdio: ["ignore", "ignore", "inherit"]});
   return readFileSync(png).toString("base64");
 }
+
+// A PNG (base64) decoded by the browser without colour management: {width, height, data} with
+// data its RGBA bytes.
+export async function decodePng(page, b64) {
+  return page.evaluate(async (b64) => {
+    const bytes = Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0));
+    const bitmap = await createImageBitmap(new Blob([bytes], {type: "image/png"}),
+                                           {colorSpaceConversion: "none", premultiplyAlpha: "none"});
+    const g = new OffscreenCanvas(bitmap.width, bitmap.height).getContext("2d");
+    g.drawImage(bitmap, 0, 0);
+    const data = Array.from(g.getImageData(0, 0, bitmap.width, bitmap.height).data);
+    return {width: bitmap.width, height: bitmap.height, data};
+  }, b64);
+}

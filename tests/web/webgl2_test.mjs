@@ -14,7 +14,8 @@ import {dirname, join} from "node:path";
 import {after, before, describe, test} from "node:test";
 import {fileURLToPath} from "node:url";
 
-import {frames, launch, openFile, openPage, settled, SWIFTSHADER} from "./page_driver.mjs";
+import {decodePng, frames, launch, openFile, openPage, settled, SWIFTSHADER}
+    from "./page_driver.mjs";
 
 const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
 const cli = process.env.ISOCAST_CLI || join(root, "build", "bin", "isocast");
@@ -74,21 +75,10 @@ function native(volume, view) {
   return {png: readFileSync(png).toString("base64"), hits};
 }
 
-async function decodePng(page, b64) {
-  return page.evaluate(async (b64) => {
-    const bytes = Uint8Array.from(atob(b64), (ch) => ch.charCodeAt(0));
-    const bitmap = await createImageBitmap(new Blob([bytes], {type: "image/png"}),
-                                           {colorSpaceConversion: "none", premultiplyAlpha: "none"});
-    const g = new OffscreenCanvas(bitmap.width, bitmap.height).getContext("2d");
-    g.drawImage(bitmap, 0, 0);
-    return Array.from(g.getImageData(0, 0, bitmap.width, bitmap.height).data);
-  }, b64);
-}
-
 // Hit/miss share and colour PSNR (RGB, as compare_frames) of a frame against the CPU's.
 async function parity(page, frame, volume) {
   const ref = native(volume, frame.view);
-  const rgba = await decodePng(page, ref.png);
+  const rgba = (await decodePng(page, ref.png)).data;
   let hitMiss = 0, sq = 0;
   for (let p = 0; p < SIZE * SIZE; ++p) {
     if ((frame.layers[p] >= 0) !== Boolean(ref.hits[p])) ++hitMiss;
