@@ -96,4 +96,16 @@ float voxel(ivec3 v) {
   return fetch(q);
 #endif
 }
+bool voxels_may_be_nan() {
+  return true;  // the texture's format is the host's choice; checking costs little on a GPU
+}
+float e_o[24];
+void load_neighbours(ivec3 c) {
+  for (int i = 0; i < 8; ++i) {
+    ivec3 v = ivec3(c.x + (i & 1), c.y + ((i >> 1) & 1), c.z + ((i >> 2) & 1));
+    e_o[3 * i] = voxel(ivec3((i & 1) == 0 ? v.x - 1 : v.x + 1, v.y, v.z));
+    e_o[3 * i + 1] = voxel(ivec3(v.x, (i & 2) == 0 ? v.y - 1 : v.y + 1, v.z));
+    e_o[3 * i + 2] = voxel(ivec3(v.x, v.y, (i & 4) == 0 ? v.z - 1 : v.z + 1));
+  }
+}
 

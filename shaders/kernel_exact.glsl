@@ -21,7 +21,12 @@
 //   float e_v[8];              the current voxel cell's voxels (bit 0 x, bit 1 y, bit 2 z),
 //   void load_cell(ivec3 c);   read from voxel cell c (the far ones clamped to the volume), in
 //                              the sampler's units
-//   float voxel(ivec3 v);      one voxel, its index clamped to the volume
+//   bool voxels_may_be_nan();  false where the volume's type has no NaN (integers)
+//   float e_o[24];             ... and the 24 voxels beside it that the gradient reads,
+//   void load_neighbours(ivec3 c); read into e_o from voxel cell c: for its corner i (bits as
+//                              e_v's), the neighbour outside the cell along x, y and z
+//                              (e_o[3 i], e_o[3 i + 1], e_o[3 i + 2]), each index clamped to
+//                              the volume
 
 uint e_state = 0u;    // bit s: the ray is on the high side (f >= iso) of surface s
 bool e_fresh = true;  // no cell visited yet: e_state is not known
@@ -65,7 +70,7 @@ ISOCAST_INLINE float plane_t(int a, float x) {
 
 // The voxel cell along axis a that the ray is in at distance t: the cell m whose entry plane
 // it has reached and whose exit plane it has not (half-open), clamped to the volume's cells.
-int voxel_along(int a, float t) {
+ISOCAST_INLINE int voxel_along(int a, float t) {
   int last = max(P.dims[a] - 2, 0);
   if (e_step[a] == 0) return clamp(int(r_o[a]), 0, last);
   ISOCAST_PRECISE float x = r_o[a] + r_d[a] * t;
@@ -79,7 +84,7 @@ int voxel_along(int a, float t) {
   }
   return m;
 }
-ivec3 voxel_cell_at(float t) {
+ISOCAST_INLINE ivec3 voxel_cell_at(float t) {
   return ivec3(voxel_along(0, t), voxel_along(1, t), voxel_along(2, t));
 }
 
@@ -157,7 +162,7 @@ ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
   float hi = e_v[0];
   bool nan_voxel = false;
   for (int i = 0; i < 8; ++i) {
-    nan_voxel = nan_voxel || isnan(e_v[i]);
+    if (voxels_may_be_nan()) nan_voxel = nan_voxel || isnan(e_v[i]);
     lo = min(lo, e_v[i]);
     hi = max(hi, e_v[i]);
   }
@@ -286,16 +291,17 @@ float piece_root(float s0, float s1, float f0, float f1, float iso) {
 // trilinear field give), from the cell's 8 voxels and the 24 around them.
 vec3 cell_gradient(ivec3 c, vec3 q) {
   g_reads += 24u;
+  load_neighbours(c);
   vec3 g[8];
+  ISOCAST_UNROLL
   for (int i = 0; i < 8; ++i) {
     int x = i & 1;
     int y = (i >> 1) & 1;
     int z = (i >> 2) & 1;
-    ivec3 v = ivec3(c.x + x, c.y + y, c.z + z);
     // Each difference: the corner's neighbour inside the cell (e_v) and the one outside it.
-    float ox = voxel(ivec3(x == 0 ? v.x - 1 : v.x + 1, v.y, v.z));
-    float oy = voxel(ivec3(v.x, y == 0 ? v.y - 1 : v.y + 1, v.z));
-    float oz = voxel(ivec3(v.x, v.y, z == 0 ? v.z - 1 : v.z + 1));
+    float ox = e_o[3 * i];
+    float oy = e_o[3 * i + 1];
+    float oz = e_o[3 * i + 2];
     ISOCAST_PRECISE float gx = x == 0 ? e_v[i + 1] - ox : ox - e_v[i - 1];
     ISOCAST_PRECISE float gy = y == 0 ? e_v[i + 2] - oy : oy - e_v[i - 2];
     ISOCAST_PRECISE float gz = z == 0 ? e_v[i + 4] - oz : oz - e_v[i - 4];

@@ -89,7 +89,7 @@ int level_bottom() {
   return (P.skip.w & ISOCAST_SKIP_VOXELS) != 0 ? 0 : 1;
 }
 // Cells per axis (xyz) and the cell side in voxel cells (w) of level wl.
-ivec4 level_grid(int wl) {
+ISOCAST_INLINE ivec4 level_grid(int wl) {
   if (wl > 0) return P.skip_grid[wl - 1];
   return ivec4(max(P.window_dims.x - 1, 1), max(P.window_dims.y - 1, 1),
                max(P.window_dims.z - 1, 1), 1);

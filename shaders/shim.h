@@ -15,8 +15,13 @@
 #ifdef __cplusplus
 #include <glm/glm.hpp>
 
+#include <cmath>
+
 namespace isocast::shader {
 using namespace glm;  // the GLSL names, inside this namespace only
+// GLSL's abs of a float clears the sign bit, one instruction; GLM's compares and negates.
+using glm::abs;
+[[gnu::always_inline]] inline float abs(float x) { return std::fabs(x); }
 }  // namespace isocast::shader
 
 #define ISOCAST_OUT(type) type&
@@ -24,6 +29,9 @@ using namespace glm;  // the GLSL names, inside this namespace only
 // The functions of the walks' inner loops, inlined into them on the CPU (GCC's heuristics
 // otherwise keep them out of line, and the ray's state in memory across each call).
 #define ISOCAST_INLINE [[gnu::always_inline]]
+// A short loop of constant trip count unrolled, so that its indices into the cell's arrays are
+// constants (GCC keeps the gradient's 8 corners a loop otherwise).
+#define ISOCAST_UNROLL _Pragma("GCC unroll 8")
 // C++ does not contract a*b+c into an fma: the build says -ffp-contract=off (CMakeLists.txt);
 // GLSL must be told so with `precise`.
 #define ISOCAST_PRECISE
@@ -34,6 +42,7 @@ using namespace glm;  // the GLSL names, inside this namespace only
 #define ISOCAST_OUT(type) out type
 #define ISOCAST_INOUT(type) inout type
 #define ISOCAST_INLINE
+#define ISOCAST_UNROLL
 #ifdef GL_ES  // GLSL ES 3.00 (WebGL2) has no `precise`: its compiler may fuse (docs/design.md)
 #define ISOCAST_PRECISE
 precision highp float;

@@ -4,6 +4,8 @@
 // from the Camera and rounded once (the GL backend builds them in float from FrameParams).
 #pragma once
 
+#include <type_traits>
+
 #include "core/frame_params.h"
 #include "cpu/sampler.h"
 #include "isocast/render.h"
@@ -79,7 +81,11 @@ class RayKernel : public RayLattice {
   }
   float e_v[8];  // kernel_exact.glsl's voxel cell
   [[gnu::always_inline]] void load_cell(ivec3 c) { sampler_.cell_voxels(c.x, c.y, c.z, e_v); }
-  [[gnu::always_inline]] float voxel(ivec3 v) const { return sampler_.voxel(v.x, v.y, v.z); }
+  static constexpr bool voxels_may_be_nan() { return std::is_floating_point_v<Voxel>; }
+  float e_o[24];  // ... and the gradient's neighbours of it
+  [[gnu::always_inline]] void load_neighbours(ivec3 c) {
+    sampler_.cell_neighbours(c.x, c.y, c.z, e_o);
+  }
   const cpu::Sampler<Voxel>& sampler_;
   const AuxTexel* aux;
   const uint* pyr;  // the min-max pyramid's words, when skipping

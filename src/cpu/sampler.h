@@ -49,13 +49,38 @@ class Sampler {
   // Voxel cell (i, j, k)'s 8 voxels in the whole volume's index space (bit 0 x, bit 1 y, bit 2
   // z), the far ones clamped as sample() clamps them: the exact intersection's reads.
   [[gnu::always_inline]] void cell_voxels(int i, int j, int k, float* v) const {
-    const std::size_t di = i + 1 < ex_ ? 1 : 0;
-    const std::size_t dj = j + 1 < ey_ ? sy_ : 0;
-    const std::size_t dk = k + 1 < ez_ ? sz_ : 0;
     const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
-    v[0] = float(c[0]), v[1] = float(c[di]), v[2] = float(c[dj]), v[3] = float(c[dj + di]);
-    v[4] = float(c[dk]), v[5] = float(c[dk + di]), v[6] = float(c[dk + dj]);
-    v[7] = float(c[dk + dj + di]);
+    if (i + 1 < ex_ && j + 1 < ey_ && k + 1 < ez_)  // none clamped: fixed offsets
+      corners(c, 1, sy_, sz_, v);
+    else
+      corners(c, i + 1 < ex_ ? 1 : 0, j + 1 < ey_ ? sy_ : 0, k + 1 < ez_ ? sz_ : 0, v);
+  }
+
+  // The 24 voxels beside voxel cell (i, j, k) that its gradient reads (kernel_exact.glsl's
+  // load_neighbours): for corner v (bit 0 x, bit 1 y, bit 2 z), its neighbour outside the cell
+  // along x, y and z, each as voxel() reads it. Away from the border none is clamped, and they
+  // are read at fixed offsets from the cell's first voxel.
+  [[gnu::always_inline]] void cell_neighbours(int i, int j, int k, float* o) const {
+    const int ox = ex_ - nx_, oy = ey_ - ny_, oz = ez_ - nz_;
+    if (i > ox && i + 2 < ex_ && j > oy && j + 2 < ey_ && k > oz && k + 2 < ez_) {
+      const std::ptrdiff_t sy = std::ptrdiff_t(sy_), sz = std::ptrdiff_t(sz_);
+      const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+#pragma GCC unroll 8
+      for (int v = 0; v < 8; ++v) {
+        const int x = v & 1, y = (v >> 1) & 1, z = (v >> 2) & 1;
+        const T* p = c + (x + y * sy + z * sz);
+        o[3 * v] = float(p[x != 0 ? 1 : -1]);
+        o[3 * v + 1] = float(p[y != 0 ? sy : -sy]);
+        o[3 * v + 2] = float(p[z != 0 ? sz : -sz]);
+      }
+      return;
+    }
+    for (int v = 0; v < 8; ++v) {
+      const int x = i + (v & 1), y = j + ((v >> 1) & 1), z = k + ((v >> 2) & 1);
+      o[3 * v] = voxel((v & 1) != 0 ? x + 1 : x - 1, y, z);
+      o[3 * v + 1] = voxel(x, (v & 2) != 0 ? y + 1 : y - 1, z);
+      o[3 * v + 2] = voxel(x, y, (v & 4) != 0 ? z + 1 : z - 1);
+    }
   }
 
   // One voxel, its whole-volume index clamped to the voxels held.
@@ -90,6 +115,12 @@ class Sampler {
 
  private:
   [[gnu::always_inline]] static float lerp(float a, float b, float t) { return a + (b - a) * t; }
+  [[gnu::always_inline]] static void corners(const T* c, std::size_t di, std::size_t dj,
+                                             std::size_t dk, float* v) {
+    v[0] = float(c[0]), v[1] = float(c[di]), v[2] = float(c[dj]), v[3] = float(c[dj + di]);
+    v[4] = float(c[dk]), v[5] = float(c[dk + di]), v[6] = float(c[dk + dj]);
+    v[7] = float(c[dk + dj + di]);
+  }
   const T* data_;
   int nx_, ny_, nz_;    // the voxels held
   int ex_, ey_, ez_;    // one past the last of them, in the whole volume
