@@ -69,6 +69,7 @@ std::string Session::gpu_begin(const std::string& request) {
     gpu_.analysis.reset();
     FrameStats& st = gpu_.stats;
     st = FrameStats{};
+    st.backend = Backend::WebGl2;
     st.method = s.method;
     st.intersect = s.intersect;
     st.volume = volume_.source;

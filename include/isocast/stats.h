@@ -29,8 +29,9 @@ enum class Intersect { Exact, Sampled };
 const char* intersect_name(Intersect i);                      // "exact", "sampled"
 std::optional<Intersect> parse_intersect(const std::string& name);
 
-enum class Backend { Cpu, Gl };
-const char* backend_name(Backend b);  // "cpu", "gl"
+// WebGl2: the page's WebGL2 backend (web/src/webgl2/), whose frames the web session decodes.
+enum class Backend { Cpu, Gl, WebGl2 };
+const char* backend_name(Backend b);  // "cpu", "gl", "webgl2"
 
 // Per-pixel classes of the two-pass algorithm (the paper's Fig. 4); the baseline traces all.
 enum class PixelClass : std::uint8_t { Traced, Culled, Inner, Outline, LayerChange, Count };
@@ -121,7 +122,7 @@ struct AnalysisStats {
 
 struct FrameStats {
   Backend backend = Backend::Cpu;
-  std::string renderer;  // "cpu reference", or the GL renderer string
+  std::string renderer;  // "cpu reference", the GL renderer string, or "WebGL2: " and the GPU
   // Why make_renderer chose this backend, e.g. why auto took the CPU; empty for a renderer
   // made by make_cpu_renderer or make_gl_renderer.
   std::string backend_reason;

@@ -57,7 +57,15 @@ std::optional<Intersect> parse_intersect(const std::string& name) {
 }
 
 const char* backend_name(Backend b) {
-  return b == Backend::Cpu ? "cpu" : "gl";
+  switch (b) {
+    case Backend::Cpu:
+      return "cpu";
+    case Backend::Gl:
+      return "gl";
+    case Backend::WebGl2:
+      return "webgl2";
+  }
+  return "?";
 }
 
 const char* pixel_class_name(PixelClass c) {
