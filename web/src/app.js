@@ -11,7 +11,8 @@ const $ = (id) => document.getElementById(id);
 const canvas = $("canvas");
 const PRESETS = ["anterior", "posterior", "left", "right", "superior", "inferior"];
 const REST_MS = 150;  // a view unchanged this long is rendered at full resolution
-// A WebGL2 frame this fast keeps the drag at full resolution (about 30 frames a second).
+// A WebGL2 frame this fast (its wall time in the worker) keeps the drag at full resolution:
+// about 30 frames a second. ?keepup=MS sets another (tests: 0, never).
 const KEEP_UP_MS = 33;
 const query = new URLSearchParams(location.search);
 const BACKENDS = ["auto", "webgl2", "wasm"];
@@ -26,13 +27,16 @@ const state = {
   inFlight: false, // a render request is with the worker
   wanted: null,    // the next frame's {interactive}
   restTimer: 0,
-  lastFrame: null, // {stats, fidelity, width, height, interactive}
+  lastFrame: null, // {stats, fidelity, width, height, interactive, drag, ...}
+  drag: null,      // the frame in flight's drag: {keepUp, factor, lastMs} (send)
   stepping: false, // a time step request is with the worker
   wantedStep: null,// the next step to show, once it is answered
   playing: false,  // steps on, looping, after each step's full frame
   stepTimes: [],   // when the last steps were drawn while playing, for the steps per second
   backend: BACKENDS.includes(query.get("backend")) ? query.get("backend") : "auto",
   maxBrick: Number(query.get("brick")) || 0,  // forces the GPU's bricks smaller (tests)
+  max3d: Number(query.get("max3d")) || 0,     // a smaller GPU's MAX_3D_TEXTURE_SIZE (tests)
+  keepUpMs: query.has("keepup") ? Number(query.get("keepup")) : KEEP_UP_MS,
   log: query.has("log"),  // a JSON line per frame on the console (docs/benchmarks.md)
   wantLayers: false,      // the tests ask for each frame's layers
   gpuLine: "",            // said once: why WebGL2 does not draw
@@ -284,7 +288,8 @@ function drawFrame(msg) {
   const {width, height} = msg.request;
   const image = new ImageData(msg.pixels, width, height);
   const scaled = width !== canvas.width || height !== canvas.height;
-  const interactive = scaled || Boolean(msg.request.full);  // a drag's frame
+  const drag = state.drag;  // null: a frame of the view at rest
+  const interactive = scaled || Boolean(drag);
   if (scaled) {  // a low-resolution frame, scaled up
     const small = new OffscreenCanvas(width, height);
     small.getContext("2d").putImageData(image, 0, 0);
@@ -297,7 +302,7 @@ function drawFrame(msg) {
   const fr = msg.frame;
   state.lastFrame = {stats: fr.stats, fidelity: fr.fidelity, width, height, interactive,
                      backend: fr.backend, reason: fr.reason, timing: fr.timing,
-                     wall: fr.wall_ms, layers: msg.layers, full: msg.request.full};
+                     wall: fr.wall_ms, layers: msg.layers, drag};
   if (state.log)
     console.log("isocast-frame " + JSON.stringify({
       backend: fr.backend, width, height, method: fr.stats.method, n: fr.stats.n,
@@ -326,7 +331,12 @@ function showStats() {
   const work = s.intersect === "exact" ? `${s.voxel_reads ?? s.reads} voxel reads`
                                        : `${s.samples} samples`;
   const gpu = f.backend === "webgl2";
-  const dragging = f.interactive ? " (dragging)" : f.full ? " (dragging, the GPU keeps up)" : "";
+  const d = f.drag, last = d && d.lastMs !== null ? `${d.lastMs.toFixed(1)} ms` : "";
+  const dragging = !d ? ""
+    : d.keepUp ? ` (dragging at full resolution: the GPU keeps up, the last frame ${last}, ` +
+                 `under ${state.keepUpMs} ms)`
+    : ` (dragging at 1/${d.factor} resolution` +
+      (last ? `: the last WebGL2 frame took ${last}, over ${state.keepUpMs} ms)` : ")");
   let text = `${s.time_ms.toFixed(1)} ms at ${f.width} x ${f.height}${dragging}\n` +
              `backend ${f.backend}: ${f.reason}\n${s.method}, n ${s.n}` +
              (gpu ? `\npass 1 ${s.time_pass1_ms.toFixed(1)} ms, pass 2 ` +
@@ -334,7 +344,9 @@ function showStats() {
                     "wall time: no EXT_disjoint_timer_query_webgl2"})`
                  : `, ${s.threads} thread${s.threads > 1 ? "s" : ""}`) +
              `\n${work}${gpu ? " (each pixel's, summed)" : ""}`;
-  if (f.fidelity) text += `\nwrong pixels ${f.fidelity.wrong_pixels} against the exact surface`;
+  if (f.fidelity)
+    text += `\nwrong pixels ${f.fidelity.wrong_pixels} of ${f.fidelity.pixels} against the exact ` +
+            "surface (the exact full traversal, in WebAssembly)";
   $("stats").textContent = text;
 }
 
@@ -368,18 +380,21 @@ function send(interactive) {
     canvas.width = w;
     canvas.height = h;
   }
-  // Full resolution while the view moves when the last full WebGL2 frame kept up.
+  // Full resolution while the view moves when the last full-resolution WebGL2 frame (at rest,
+  // or a drag's that kept up) kept up.
   const last = state.lastFrame;
-  const keepUp = interactive && last && last.backend === "webgl2" &&
-                 (last.full || !last.interactive) && last.wall < KEEP_UP_MS;
+  const lastMs = last && last.backend === "webgl2" && (!last.interactive || last.drag?.keepUp)
+    ? last.wall : null;
+  const keepUp = interactive && lastMs !== null && lastMs < state.keepUpMs;
   const f = interactive && !keepUp ? Number($("drag-factor").value) : 1;
+  state.drag = interactive ? {keepUp, factor: f, lastMs} : null;
   state.inFlight = true;
   worker.postMessage({render: {view: state.view, width: Math.max(1, Math.round(w / f)),
                                height: Math.max(1, Math.round(h / f)), pan: state.pan,
                                threads: Number($("threads").value),
                                compare: !interactive && $("compare").checked,
                                backend: state.backend, maxBrick: state.maxBrick,
-                               full: keepUp, layers: state.wantLayers}});
+                               max3d: state.max3d, layers: state.wantLayers}});
 }
 
 // --- controls ---------------------------------------------------------------------------------

@@ -58,7 +58,8 @@ export class WebGL2Renderer {
     this.ctx = context;
     this.gl = context.gl;
     this.programs = new Programs(this.gl, sources);
-    this.volume = null;      // the uploaded volume and its key
+    this.volume = null;      // the uploaded volume and its id (key and limits)
+    this.refused = null;     // {id, message}: the volume the GPU refused, not tried again
     this.pyramid = null;     // {texture, key}
     this.aux = null;         // T
     this.image = null;
@@ -70,15 +71,22 @@ export class WebGL2Renderer {
     this.queries = context.timer ? [gl.createQuery(), gl.createQuery()] : null;
   }
 
-  // The session's volume as a texture (once per volume and brick size); {bricks, ms}.
-  ensureVolume(session, key, what, maxBrick) {
-    if (this.volume && this.volume.key === key && this.volume.maxBrick === maxBrick)
-      return 0;
+  // The session's volume as a texture, once per volume and `limits` (uploadVolume's); the
+  // upload's ms. A volume refused (a limit it breaks) is refused again without a second try,
+  // which could take the GPU's memory from the page again.
+  ensureVolume(session, key, what, limits) {
+    const id = `${key}/${limits.maxBrick}/${limits.max3d}`;
+    if (this.volume && this.volume.id === id) return 0;
+    if (this.refused && this.refused.id === id) throw new Error(this.refused.message);
     const gl = this.gl, t0 = performance.now();
     this.releaseVolume();
     const info = answer(session.gpuVolume());
-    const v = uploadVolume(gl, info, session.gpuVoxels(), what, maxBrick);
-    this.volume = {...v, key, maxBrick};
+    try {
+      this.volume = {...uploadVolume(gl, info, session.gpuVoxels(), what, limits), id};
+    } catch (e) {
+      this.refused = {id, message: e.message};
+      throw e;
+    }
     return performance.now() - t0;
   }
 
@@ -153,7 +161,7 @@ export class WebGL2Renderer {
   async frame(session, request) {
     const gl = this.gl;
     const upload = this.ensureVolume(session, request.volumeKey, request.volumeName,
-                                     request.maxBrick || 0);
+                                     {maxBrick: request.maxBrick || 0, max3d: request.max3d || 0});
     const v = this.volume;
     const plan = answer(session.gpuBegin(JSON.stringify({...request, bricks: v.grid,
                                                          stride: v.stride})));

@@ -3,7 +3,8 @@
 // the native GL backend splits it (src/gl/volume_texture.cpp) when an axis is wider than
 // MAX_3D_TEXTURE_SIZE, or than a brick size forced smaller: bricks overlapping by one voxel,
 // packed side by side into one atlas texture, with a table of their offsets. A volume that no
-// atlas holds, or that the GPU has no memory for, is refused with the limit it breaks.
+// atlas holds, or that the GPU has no memory for, is refused with the limit it breaks: WebGL
+// tells no free memory (native GL asks NVX/ATI), so the driver's GL_OUT_OF_MEMORY is that limit.
 const FORMATS = {
   u8: ["R8UI", "RED_INTEGER", "UNSIGNED_BYTE", Uint8Array],
   i8: ["R8I", "RED_INTEGER", "BYTE", Int8Array],
@@ -57,14 +58,19 @@ export function tableTexture(gl, unit, data, texelWords, internal, format, type,
 }
 
 // Uploads the session's volume; {texture, bricks (offsets' texture or null), grid, stride,
-// count, format, bytes}. `what` names the volume in messages.
-export function uploadVolume(gl, volume, voxels, what, maxBrick = 0) {
+// count, format, bytes}. `what` names the volume in messages. `limits`: maxBrick, a brick side
+// forced smaller (?brick=N); max3d, MAX_3D_TEXTURE_SIZE lowered as a smaller GPU's (?max3d=N:
+// 256 on some phones); 0 for none.
+export function uploadVolume(gl, volume, voxels, what, {maxBrick = 0, max3d = 0} = {}) {
   const [internal, format, type, Array] = FORMATS[volume.format];
   const dims = volume.dims;
-  const max = gl.getParameter(gl.MAX_3D_TEXTURE_SIZE);
+  const gpuMax = gl.getParameter(gl.MAX_3D_TEXTURE_SIZE);
+  const lowered = max3d > 1 && max3d < gpuMax;
+  const max = lowered ? max3d : gpuMax;
   const forced = maxBrick > 1 && maxBrick < max;
   const side = forced ? maxBrick : max;
   const b = brickLayout(dims, side);
+  const name = `${what} (${dims.join(" x ")} ${internal})`;
   let atlas = dims.slice(), slots = [1, 1, 1];
   if (b.count > 1) {
     const fit = b.cell.map((c) => Math.floor(max / c));
@@ -72,18 +78,21 @@ export function uploadVolume(gl, volume, voxels, what, maxBrick = 0) {
     slots[1] = Math.min(Math.floor((b.count - 1) / slots[0]) + 1, fit[1]);
     slots[2] = Math.floor((b.count - 1) / (slots[0] * slots[1])) + 1;
     if (slots[2] > fit[2])
-      throw new Error(`${what} needs ${b.count} bricks of ${b.cell.join(" x ")}, more than one ` +
+      throw new Error(`${name} needs ${b.count} bricks of ${b.cell.join(" x ")}, more than one ` +
                       `3-D texture holds (MAX_3D_TEXTURE_SIZE is ${max}` +
+                      `${lowered ? `, lowered by ?max3d from the GPU's ${gpuMax}` : ""}` +
                       `${forced ? ", bricks forced smaller" : ""})`);
     atlas = b.cell.map((c, a) => c * slots[a]);
   }
   const bytes = atlas[0] * atlas[1] * atlas[2] * Array.BYTES_PER_ELEMENT;
+  const outOfMemory = () => new Error(`${name} needs ${mib(bytes)} of texture memory, more ` +
+                                      "than the GPU has free (GL_OUT_OF_MEMORY)");
   while (gl.getError() !== gl.NO_ERROR) {}
   const texture = intTexture(gl, UNITS.u_volume, gl.TEXTURE_3D);
   gl.texStorage3D(gl.TEXTURE_3D, 1, gl[internal], atlas[0], atlas[1], atlas[2]);
   if (gl.getError() === gl.OUT_OF_MEMORY) {
     gl.deleteTexture(texture);
-    throw new Error(`${what} needs ${mib(bytes)} of texture memory: the GPU is out of memory`);
+    throw outOfMemory();
   }
   // WebGL reads no shared memory (the threaded module's heap): the voxels are copied once.
   const data = new Array(voxels.slice().buffer);
@@ -115,11 +124,11 @@ export function uploadVolume(gl, volume, voxels, what, maxBrick = 0) {
   const error = gl.getError();
   if (error === gl.OUT_OF_MEMORY) {
     gl.deleteTexture(texture);
-    throw new Error(`${what} needs ${mib(bytes)} of texture memory: the GPU is out of memory`);
+    throw outOfMemory();
   }
   if (error !== gl.NO_ERROR) {
     gl.deleteTexture(texture);
-    throw new Error(`${what}: the volume's upload failed (WebGL error 0x${error.toString(16)})`);
+    throw new Error(`${name}: the volume's upload failed (WebGL error 0x${error.toString(16)})`);
   }
   const bricks = b.count > 1 ? tableTexture(gl, UNITS.u_bricks, offsets, 4, "RGBA32I", "RGBA_INTEGER",
                                             "INT", `${what}'s brick table`) : null;
