@@ -124,7 +124,7 @@ struct FrameStats {
   Backend backend = Backend::Cpu;
   std::string renderer;  // "cpu reference", the GL renderer string, or "WebGL2: " and the GPU
   // Why make_renderer chose this backend, e.g. why auto took the CPU; empty for a renderer
-  // made by make_cpu_renderer or make_gl_renderer.
+  // made by make_cpu_renderer or make_gl_renderer. A WebGL2 frame's: the page's choice.
   std::string backend_reason;
   std::string volume;    // the volume's source: a file or a built-in
   Method method = Method::Baseline;

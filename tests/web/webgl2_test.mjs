@@ -264,8 +264,9 @@ describe("the WebGL2 backend on SwiftShader", () => {
     const kept = await dragFrame(page);
     assert.deepEqual([kept.drag.backend, kept.drag.width], ["webgl2", SIZE]);
     assert.ok(kept.drag.panel.includes(
-        `${SIZE} x ${SIZE} (dragging at full resolution: the GPU keeps up, the last frame ` +
-        `${rest.wall.toFixed(1)} ms, under ${KEEP_UP} ms)`), kept.drag.panel);
+        `${SIZE} x ${SIZE} (dragging at full resolution: the GPU keeps up, its last ` +
+        `full-resolution frame ${rest.wall.toFixed(1)} ms, within ${KEEP_UP} ms)`),
+              kept.drag.panel);
     assert.equal(kept.rest.drag, null);
     await page.evaluate(() => (window.isocastPage.keepUpMs = 0));  // no frame keeps up
     try {
@@ -276,8 +277,8 @@ describe("the WebGL2 backend on SwiftShader", () => {
       const low = Math.round(SIZE / factor);
       assert.deepEqual([slow.drag.backend, slow.drag.width], ["webgl2", low]);
       assert.ok(slow.drag.panel.includes(
-          `${low} x ${low} (dragging at 1/3 resolution: the last WebGL2 frame took ` +
-          `${slowRest.wall.toFixed(1)} ms, over 0 ms)`), slow.drag.panel);
+          `${low} x ${low} (dragging at 1/3 resolution: the GPU's last full-resolution frame ` +
+          `took ${slowRest.wall.toFixed(1)} ms, over 0 ms)`), slow.drag.panel);
       assert.equal(slow.rest.width, SIZE);
     } finally {
       await page.evaluate((ms) => (window.isocastPage.keepUpMs = ms), KEEP_UP);

@@ -11,8 +11,8 @@ const $ = (id) => document.getElementById(id);
 const canvas = $("canvas");
 const PRESETS = ["anterior", "posterior", "left", "right", "superior", "inferior"];
 const REST_MS = 150;  // a view unchanged this long is rendered at full resolution
-// A WebGL2 frame this fast (its wall time in the worker) keeps the drag at full resolution:
-// about 30 frames a second. ?keepup=MS sets another (tests: 0, never).
+// A full-resolution WebGL2 frame this fast (its wall time in the worker) keeps the drag at full
+// resolution: about 30 frames a second. ?keepup=MS sets another (tests; 0: never).
 const KEEP_UP_MS = 33;
 const query = new URLSearchParams(location.search);
 const BACKENDS = ["auto", "webgl2", "wasm"];
@@ -29,6 +29,7 @@ const state = {
   restTimer: 0,
   lastFrame: null, // {stats, fidelity, width, height, interactive, drag, ...}
   drag: null,      // the frame in flight's drag: {keepUp, factor, lastMs} (send)
+  fullMs: null,    // the last full-resolution frame's wall time, if WebGL2 drew it
   stepping: false, // a time step request is with the worker
   wantedStep: null,// the next step to show, once it is answered
   playing: false,  // steps on, looping, after each step's full frame
@@ -36,7 +37,8 @@ const state = {
   backend: BACKENDS.includes(query.get("backend")) ? query.get("backend") : "auto",
   maxBrick: Number(query.get("brick")) || 0,  // forces the GPU's bricks smaller (tests)
   max3d: Number(query.get("max3d")) || 0,     // a smaller GPU's MAX_3D_TEXTURE_SIZE (tests)
-  keepUpMs: query.has("keepup") ? Number(query.get("keepup")) : KEEP_UP_MS,
+  keepUpMs: Number.isFinite(parseFloat(query.get("keepup"))) ? parseFloat(query.get("keepup"))
+                                                             : KEEP_UP_MS,
   log: query.has("log"),  // a JSON line per frame on the console (docs/benchmarks.md)
   wantLayers: false,      // the tests ask for each frame's layers
   gpuLine: "",            // said once: why WebGL2 does not draw
@@ -300,6 +302,7 @@ function drawFrame(msg) {
     canvas.getContext("2d").putImageData(image, 0, 0);
   }
   const fr = msg.frame;
+  if (!scaled) state.fullMs = fr.backend === "webgl2" ? fr.wall_ms : null;
   state.lastFrame = {stats: fr.stats, fidelity: fr.fidelity, width, height, interactive,
                      backend: fr.backend, reason: fr.reason, timing: fr.timing,
                      wall: fr.wall_ms, layers: msg.layers, drag};
@@ -333,10 +336,11 @@ function showStats() {
   const gpu = f.backend === "webgl2";
   const d = f.drag, last = d && d.lastMs !== null ? `${d.lastMs.toFixed(1)} ms` : "";
   const dragging = !d ? ""
-    : d.keepUp ? ` (dragging at full resolution: the GPU keeps up, the last frame ${last}, ` +
-                 `under ${state.keepUpMs} ms)`
+    : d.keepUp ? ` (dragging at full resolution: the GPU keeps up, its last full-resolution ` +
+                 `frame ${last}, within ${state.keepUpMs} ms)`
     : ` (dragging at 1/${d.factor} resolution` +
-      (last ? `: the last WebGL2 frame took ${last}, over ${state.keepUpMs} ms)` : ")");
+      (last ? `: the GPU's last full-resolution frame took ${last}, over ${state.keepUpMs} ms)`
+            : ")");
   let text = `${s.time_ms.toFixed(1)} ms at ${f.width} x ${f.height}${dragging}\n` +
              `backend ${f.backend}: ${f.reason}\n${s.method}, n ${s.n}` +
              (gpu ? `\npass 1 ${s.time_pass1_ms.toFixed(1)} ms, pass 2 ` +
@@ -380,12 +384,10 @@ function send(interactive) {
     canvas.width = w;
     canvas.height = h;
   }
-  // Full resolution while the view moves when the last full-resolution WebGL2 frame (at rest,
-  // or a drag's that kept up) kept up.
-  const last = state.lastFrame;
-  const lastMs = last && last.backend === "webgl2" && (!last.interactive || last.drag?.keepUp)
-    ? last.wall : null;
-  const keepUp = interactive && lastMs !== null && lastMs < state.keepUpMs;
+  // Full resolution while the view moves when the last full-resolution frame (at rest, or a
+  // drag's that kept up) was WebGL2's and kept up.
+  const lastMs = state.fullMs;
+  const keepUp = interactive && lastMs !== null && lastMs <= state.keepUpMs;
   const f = interactive && !keepUp ? Number($("drag-factor").value) : 1;
   state.drag = interactive ? {keepUp, factor: f, lastMs} : null;
   state.inFlight = true;
