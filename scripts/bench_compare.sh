@@ -101,8 +101,34 @@ for i in "${!configs[@]}"; do
     render "$new" "c${i}_new_$r" "${args[@]}"
   done
   line=$(python3 - "$out" "$i" "$reps" "$name" <<'EOF'
-import array, filecmp, json, math, sys
+import array, filecmp, json, math, sys, zlib
 out, i, reps, name = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+def pixels(side):  # the PNG's RGBA bytes (8-bit, not interlaced: write_png's), unfiltered
+    data = open("%s/c%d_%s_0.png" % (out, i, side), "rb").read()
+    pos, idat, w, h = 8, b"", 0, 0
+    while pos < len(data):
+        n, kind = int.from_bytes(data[pos:pos + 4], "big"), data[pos + 4:pos + 8]
+        if kind == b"IHDR":
+            w, h = int.from_bytes(data[pos + 8:pos + 12], "big"), int.from_bytes(data[pos + 12:pos + 16], "big")
+        elif kind == b"IDAT":
+            idat += data[pos + 8:pos + 8 + n]
+        pos += 12 + n
+    raw, stride = zlib.decompress(idat), 4 * w
+    rows, prev = [], bytearray(stride)
+    for y in range(h):
+        f, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for x in range(stride) if f else ():
+            a = line[x - 4] if x >= 4 else 0
+            b, c = prev[x], prev[x - 4] if x >= 4 else 0
+            if f == 1: line[x] = (line[x] + a) & 255
+            elif f == 2: line[x] = (line[x] + b) & 255
+            elif f == 3: line[x] = (line[x] + (a + b) // 2) & 255
+            else:
+                pa, pb, pc = abs(b - c), abs(a - c), abs(a + b - 2 * c)
+                line[x] = (line[x] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append(bytes(line))
+        prev = line
+    return b"".join(rows)
 def depth(side):  # the PFM depth image: a header of three lines, then floats
     data = open("%s/c%d_%s_0.pfm" % (out, i, side), "rb").read()
     start = 0
@@ -117,7 +143,9 @@ def best(side):
     runs = [json.load(open("%s/c%d_%s_%d.json" % (out, i, side, r))) for r in range(reps)]
     return min(runs, key=lambda s: s["time_ms"])
 a, b = best("old"), best("new")
-if filecmp.cmp("%s/c%d_old_0.png" % (out, i), "%s/c%d_new_0.png" % (out, i), shallow=False):
+# The same pixels, though the two builds may compress them differently.
+if filecmp.cmp("%s/c%d_old_0.png" % (out, i), "%s/c%d_new_0.png" % (out, i), shallow=False) or \
+        pixels("old") == pixels("new"):
     image = "same"
 else:  # how far: the pixels whose depth moved, and by how much (mm)
     da, db = depth("old"), depth("new")
