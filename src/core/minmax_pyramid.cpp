@@ -72,56 +72,195 @@ Range<V> load(const std::uint32_t* w) {
   return r;
 }
 
+// The type level 0 folds voxels in: the voxels' own for 8- and 16-bit integers (converting
+// them to RangeValue is exact and monotone, so it commutes with the minimum and maximum), else
+// RangeValue, the float every voxel is converted to as it is read.
+template <class T>
+using FoldValue = std::conditional_t<std::is_integral_v<T> && sizeof(T) <= 2, T, float>;
+
+// lo[x], hi[x] and nan[x] take in voxel x of R rows.
+template <int R, class T, class A>
+[[gnu::always_inline]] inline void fold_rows_body(A* __restrict lo, A* __restrict hi,
+                                                  std::int32_t* __restrict nan, std::size_t n,
+                                                  const T* const (&rows)[R]) {
+  for (std::size_t x = 0; x < n; ++x) {
+    A v[R];
+    for (int r = 0; r < R; ++r) v[r] = A(rows[r][x]);
+    A u = lo[x], w = hi[x];
+    for (int r = 0; r < R; ++r) {
+      u = v[r] < u ? v[r] : u;
+      w = w < v[r] ? v[r] : w;
+    }
+    lo[x] = u;
+    hi[x] = w;
+    if constexpr (std::is_floating_point_v<A>) {
+      std::int32_t q = nan[x];
+      // isunordered(a, b): a or b is NaN, one instruction for two voxels
+      for (int r = 0; r + 1 < R; r += 2) q |= -std::int32_t(std::isunordered(v[r], v[r + 1]));
+      if constexpr (R % 2 == 1) q |= -std::int32_t(v[R - 1] != v[R - 1]);
+      nan[x] = q;
+    }
+  }
+}
+
+template <int R, class T, class A>
+void fold_rows_base(A* lo, A* hi, std::int32_t* nan, std::size_t n, const T* const (&rows)[R]) {
+  fold_rows_body<R>(lo, hi, nan, n, rows);
+}
+
+// The same with 32-byte vectors where the processor has them (the same instructions, twice as
+// wide: the same ranges, bit for bit). Level 0 reads each voxel once from memory, and at 16-byte
+// vectors one core spends longer on the voxels than memory takes to bring them.
+#if defined(__x86_64__) && defined(__GNUC__)
+template <int R, class T, class A>
+[[gnu::target("avx2")]] void fold_rows_avx2(A* lo, A* hi, std::int32_t* nan, std::size_t n,
+                                            const T* const (&rows)[R]) {
+  fold_rows_body<R>(lo, hi, nan, n, rows);
+}
+const bool has_avx2 = __builtin_cpu_supports("avx2");
+#endif
+
+template <int R, class T, class A>
+void fold_rows(A* lo, A* hi, std::int32_t* nan, std::size_t n, const T* const (&rows)[R]) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (has_avx2) return fold_rows_avx2<R>(lo, hi, nan, n, rows);
+#endif
+  fold_rows_base<R>(lo, hi, nan, n, rows);
+}
+
+// The running ranges of lines of voxel columns along x: lo[x], hi[x] and, for floats, nan[x]
+// (all ones once a NaN was seen: the minimum and maximum skip NaN, which lets the compiler
+// vectorise each as one instruction). Ties keep the value folded first, as the voxel-by-voxel
+// fold in z, y, x order does (-0 and +0 stay apart, bit for bit).
+template <class A>
+struct Lines {
+  std::vector<A> lo, hi;
+  std::vector<std::int32_t> nan;
+  std::size_t n = 0;  // voxels a line
+
+  void resize(std::size_t lines, std::size_t nx) {
+    n = nx;
+    lo.resize(lines * nx);
+    hi.resize(lines * nx);
+    if constexpr (std::is_floating_point_v<A>) nan.resize(lines * nx);
+  }
+  void reset(std::size_t l) {
+    std::fill_n(lo.data() + l * n, n, std::numeric_limits<A>::max());
+    std::fill_n(hi.data() + l * n, n, std::numeric_limits<A>::lowest());
+    if constexpr (std::is_floating_point_v<A>) std::fill_n(nan.data() + l * n, n, 0);
+  }
+  void copy(std::size_t from, std::size_t to) {
+    std::copy_n(lo.data() + from * n, n, lo.data() + to * n);
+    std::copy_n(hi.data() + from * n, n, hi.data() + to * n);
+    if constexpr (std::is_floating_point_v<A>)
+      std::copy_n(nan.data() + from * n, n, nan.data() + to * n);
+  }
+  // Line l takes in R rows of voxels, each of its values loaded and stored once.
+  template <int R, class T>
+  void fold(std::size_t l, const T* const* rows) {
+    const T* p[R];
+    for (int r = 0; r < R; ++r) p[r] = rows[r];
+    fold_rows<R>(lo.data() + l * n, hi.data() + l * n,
+                 std::is_floating_point_v<A> ? nan.data() + l * n : nullptr, n, p);
+  }
+  // Line l takes in `count` rows of voxels, eight at a time and the rest in one pass.
+  template <class T>
+  void fold(std::size_t l, const T* const* rows, std::size_t count) {
+    std::size_t i = 0;
+    for (; i + 8 <= count; i += 8) fold<8>(l, rows + i);
+    switch (count - i) {
+      case 7: return fold<7>(l, rows + i);
+      case 6: return fold<6>(l, rows + i);
+      case 5: return fold<5>(l, rows + i);
+      case 4: return fold<4>(l, rows + i);
+      case 3: return fold<3>(l, rows + i);
+      case 2: return fold<2>(l, rows + i);
+      case 1: return fold<1>(l, rows + i);
+      default: return;
+    }
+  }
+  // Line l takes in line m.
+  void merge(std::size_t l, std::size_t m) {
+    A* __restrict a = lo.data() + l * n;
+    A* __restrict b = hi.data() + l * n;
+    const A* __restrict c = lo.data() + m * n;
+    const A* __restrict d = hi.data() + m * n;
+    for (std::size_t x = 0; x < n; ++x) {
+      a[x] = c[x] < a[x] ? c[x] : a[x];
+      b[x] = b[x] < d[x] ? d[x] : b[x];
+    }
+    if constexpr (std::is_floating_point_v<A>) {
+      std::int32_t* __restrict f = nan.data() + l * n;
+      const std::int32_t* __restrict g = nan.data() + m * n;
+      for (std::size_t x = 0; x < n; ++x) f[x] |= g[x];
+    }
+  }
+};
+
 template <class T>
 void build_levels(const Volume& volume, const T* data, MinMaxPyramid& p, int threads) {
   using V = RangeValue<T>;
+  using A = FoldValue<T>;
   const int wpc = p.words_per_cell;
   const std::int64_t nx = volume.dims()[0], ny = volume.dims()[1], nz = volume.dims()[2];
   const int workers =
       threads > 0 ? threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  // Level 0: the range of each cell's (S+1)^3 voxels, one cell row (cy, cz) per task. The
-  // row's (S+1)^2 voxel rows are first folded into one, voxel by voxel along x (a loop the
-  // compiler vectorises: the minimum and maximum ignore NaN, which is flagged beside them),
-  // then that row into the cells, overlapping by one voxel.
+  // Level 0: the range of each cell's (S+1)^3 voxels. A cell row (cy, cz) folds its voxel rows
+  // into one line, voxel by voxel along x, then that line into the cells, overlapping by one
+  // voxel. Its rows shared with row cy + 1 are read again while still in cache; the voxel plane
+  // shared with layer cz + 1 is folded once (into line 1 + cy, which that layer starts from), so
+  // every voxel is read from memory once. A task is a slab of layers, several a thread.
   {
     const int s = p.cells[0];
     const int gx = p.grid[0][0], gy = p.grid[0][1], gz = p.grid[0][2];
     std::uint32_t* out = p.words.data() + p.offsets[0];
-    struct Scratch {
-      std::vector<V> lo, hi;
-      std::vector<unsigned char> nan;
-    };
-    std::vector<Scratch> scratch(static_cast<std::size_t>(workers));
-    parallel_tiles(gy, gz, 1, workers, [&](int cy, int cz, int, int, int thread) {
-      Scratch& w = scratch[std::size_t(thread)];
-      w.lo.assign(std::size_t(nx), std::numeric_limits<V>::max());
-      w.hi.assign(std::size_t(nx), std::numeric_limits<V>::lowest());
-      w.nan.assign(std::size_t(nx), 0);
-      V* lo = w.lo.data();
-      V* hi = w.hi.data();
-      unsigned char* nan = w.nan.data();
-      const std::int64_t y0 = std::int64_t(cy) * s, z0 = std::int64_t(cz) * s;
-      for (std::int64_t z = z0; z <= std::min(z0 + s, nz - 1); ++z)
-        for (std::int64_t y = y0; y <= std::min(y0 + s, ny - 1); ++y) {
-          const T* r = data + (z * ny + y) * nx;
-          for (std::int64_t x = 0; x < nx; ++x) {
-            const V v = V(r[x]);
-            lo[x] = v < lo[x] ? v : lo[x];
-            hi[x] = hi[x] < v ? v : hi[x];
-            if constexpr (std::is_floating_point_v<V>) nan[x] |= v != v;
+    std::vector<Lines<A>> scratch(static_cast<std::size_t>(workers));
+    const int slab = std::max(1, gz / (4 * workers));
+    parallel_tiles(gz, 1, slab, workers, [&](int c0, int, int c1, int, int thread) {
+      Lines<A>& w = scratch[std::size_t(thread)];
+      if (w.n == 0) w.resize(std::size_t(gy) + 1, std::size_t(nx));
+      std::vector<const T*> rows;
+      const auto add_plane = [&](std::int64_t z, std::int64_t y0, std::int64_t y1) {
+        for (std::int64_t y = y0; y <= y1; ++y) rows.push_back(data + (z * ny + y) * nx);
+      };
+      for (int cz = c0; cz < c1; ++cz) {
+        const std::int64_t z0 = std::int64_t(cz) * s, z1 = std::min(z0 + s, nz - 1);
+        const bool last_shared = z1 == z0 + s;
+        for (int cy = 0; cy < gy; ++cy) {
+          const std::int64_t y0 = std::int64_t(cy) * s, y1 = std::min(y0 + s, ny - 1);
+          const std::size_t shared = 1 + std::size_t(cy);
+          rows.clear();
+          if (cz > c0)
+            w.copy(shared, 0);
+          else
+            w.reset(0), add_plane(z0, y0, y1);
+          for (std::int64_t z = z0 + 1; z <= z1 - (last_shared ? 1 : 0); ++z) add_plane(z, y0, y1);
+          w.fold(0, rows.data(), rows.size());
+          if (last_shared) {
+            rows.clear();
+            add_plane(z1, y0, y1);
+            w.reset(shared);
+            w.fold(shared, rows.data(), rows.size());
+            w.merge(0, shared);
+          }
+          const A* lo = w.lo.data();
+          const A* hi = w.hi.data();
+          const std::int32_t* nan = w.nan.data();
+          for (int cx = 0; cx < gx; ++cx) {
+            const std::int64_t x0 = std::int64_t(cx) * s, x1 = std::min(x0 + s, nx - 1);
+            A a = lo[x0], b = hi[x0];
+            std::int32_t any_nan = 0;
+            for (std::int64_t x = x0; x <= x1; ++x) {
+              a = lo[x] < a ? lo[x] : a;
+              b = b < hi[x] ? hi[x] : b;
+              if constexpr (std::is_floating_point_v<A>) any_nan |= nan[x];
+            }
+            Range<V> c{V(a), V(b)};
+            if constexpr (std::is_floating_point_v<A>)
+              if (any_nan) c.add(std::numeric_limits<V>::quiet_NaN());  // always active
+            store(c, out + ((std::size_t(cz) * gy + cy) * gx + std::size_t(cx)) * wpc);
           }
         }
-      for (int cx = 0; cx < gx; ++cx) {
-        const std::int64_t x0 = std::int64_t(cx) * s, x1 = std::min(x0 + s, nx - 1);
-        Range<V> c;
-        bool any_nan = false;
-        for (std::int64_t x = x0; x <= x1; ++x) {
-          c.add(Range<V>{lo[x], hi[x]});
-          any_nan = any_nan || nan[x];
-        }
-        if constexpr (std::is_floating_point_v<V>)
-          if (any_nan) c.add(std::numeric_limits<V>::quiet_NaN());  // always active
-        store(c, out + ((std::size_t(cz) * gy + cy) * gx + std::size_t(cx)) * wpc);
       }
     });
   }
