@@ -117,13 +117,13 @@ template <int R, class T, class A>
                                             const T* const (&rows)[R]) {
   fold_rows_body<R>(lo, hi, nan, n, rows);
 }
-const bool has_avx2 = __builtin_cpu_supports("avx2");
 #endif
 
 template <int R, class T, class A>
 void fold_rows(A* lo, A* hi, std::int32_t* nan, std::size_t n, const T* const (&rows)[R]) {
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (has_avx2) return fold_rows_avx2<R>(lo, hi, nan, n, rows);
+  static const bool avx2 = __builtin_cpu_supports("avx2");  // asked once, after start-up
+  if (avx2) return fold_rows_avx2<R>(lo, hi, nan, n, rows);
 #endif
   fold_rows_base<R>(lo, hi, nan, n, rows);
 }
