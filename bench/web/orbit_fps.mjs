@@ -1,6 +1,6 @@
 // The page's frames per second while orbiting a volume, as a user drags it: headless Chromium
 // without a GPU (the WebAssembly backend), the CT head's skin by default, a scripted drag that
-// sweeps the azimuth back and forth (0.4 degrees a pixel, a pointer event every 16 ms) for
+// sweeps the azimuth back and forth (0.4 degrees a pixel, a pointer move every 8 ms) for
 // --seconds. The page draws at 1/3 of its size while the view moves (its "While dragging"
 // setting) and at full size once it rests. Prints the frames drawn while dragging per second,
 // their size and the median of their frame times (the worker's time_ms).
@@ -44,35 +44,48 @@ if (threads) await choose(page, "#threads", threads);
 const box = await (await page.$("#canvas")).boundingBox();
 const x = box.x + box.width / 2, y = box.y + box.height / 2;
 const results = [];
+// Each frame drawn while dragging, as the page counts it (canvas.dataset.dragFrames), with its
+// size and time, collected in the page so that the drag loop only moves the mouse.
+await page.evaluate(() => {
+  const c = document.getElementById("canvas");
+  window.orbitFrames = [];
+  new MutationObserver(() => {
+    const f = window.isocastPage.lastFrame;
+    if (f && f.interactive)
+      window.orbitFrames.push({width: f.width, height: f.height, ms: f.stats.time_ms,
+                               method: f.stats.method, n: f.stats.n});
+  }).observe(c, {attributes: true, attributeFilter: ["data-drag-frames"]});
+});
 for (let run = 0; run < runs; ++run) {
-  const before = await page.$eval("#canvas", (c) => Number(c.dataset.dragFrames || 0));
-  const times = [];
-  let seen = before, drawn = null;
+  await page.evaluate(() => (window.orbitFrames = []));
   await page.mouse.move(x, y);
   await page.mouse.down();
+  // The moves are dispatched in the page, as fast as a pointer sends them (every 8 ms), with the
+  // pressed mouse's pointer id: the page's handlers take them as the drag's.
   const start = Date.now();
-  for (let t = 0; (t = Date.now() - start) < seconds * 1000;) {
-    // +-300 px: the azimuth sweeps +-120 degrees every 4 s
-    await page.mouse.move(x + 300 * Math.sin((2 * Math.PI * t) / 4000), y);
-    const f = await page.evaluate(() => {
-      const s = window.isocastPage, c = document.getElementById("canvas");
-      return {count: Number(c.dataset.dragFrames || 0), frame: s.lastFrame &&
-              {interactive: s.lastFrame.interactive, width: s.lastFrame.width,
-               height: s.lastFrame.height, ms: s.lastFrame.stats.time_ms,
-               method: s.lastFrame.stats.method, n: s.lastFrame.stats.n}};
-    });
-    if (f.count > seen && f.frame && f.frame.interactive) {
-      times.push(f.frame.ms);
-      drawn = f.frame;
-    }
-    seen = f.count;
-    await new Promise((r) => setTimeout(r, 16));
-  }
+  const events = await page.evaluate((x, y, ms) => new Promise((done) => {
+    const c = document.getElementById("canvas"), t0 = performance.now();
+    let n = 0;
+    const timer = setInterval(() => {
+      const t = performance.now() - t0;
+      if (t >= ms) {
+        clearInterval(timer);
+        done(n);
+        return;
+      }
+      // +-300 px: the azimuth sweeps +-120 degrees every 4 s
+      c.dispatchEvent(new PointerEvent("pointermove", {
+        pointerId: 1, pointerType: "mouse", isPrimary: true, buttons: 1, bubbles: true,
+        clientX: x + 300 * Math.sin((2 * Math.PI * t) / 4000), clientY: y}));
+      ++n;
+    }, 8);
+  }), x, y, seconds * 1000);
   const elapsed = (Date.now() - start) / 1000;
-  const frames = (await page.$eval("#canvas", (c) => Number(c.dataset.dragFrames))) - before;
+  const drawn = await page.evaluate(() => window.orbitFrames);
   await page.mouse.up();
   await settled(page);
-  results.push({fps: frames / elapsed, frames, elapsed, ms: median(times), drawn});
+  results.push({fps: drawn.length / elapsed, frames: drawn.length, elapsed, events,
+                ms: median(drawn.map((f) => f.ms)), drawn: drawn[drawn.length - 1]});
 }
 const used = await page.evaluate(() => Number(document.getElementById("threads").value));
 const last = results[results.length - 1].drawn;
@@ -80,8 +93,9 @@ console.log(`Orbiting ${volume.split("/").pop()} (iso ${iso}) on a ${size} canva
             `${used} thread${used > 1 ? "s" : ""}; frames while dragging at ` +
             `${last.width}x${last.height} (${last.method}, n ${last.n} the last):`);
 for (const r of results)
-  console.log(`  ${r.fps.toFixed(1)} frames per second (${r.frames} in ${r.elapsed.toFixed(1)} s), ` +
-              `median frame ${r.ms.toFixed(1)} ms`);
+  console.log(`  ${r.fps.toFixed(1)} frames per second (${r.frames} in ${r.elapsed.toFixed(1)} s, ` +
+              `${(r.events / r.elapsed).toFixed(0)} pointer moves a second), median frame ` +
+              `${r.ms.toFixed(1)} ms`);
 console.log(`median of ${runs}: ${median(results.map((r) => r.fps)).toFixed(1)} frames per second`);
 await page.close();
 server.close();
