@@ -93,9 +93,9 @@ console.log(`Orbiting ${volume.split("/").pop()} (iso ${iso}) on a ${size} canva
             `${used} thread${used > 1 ? "s" : ""}; frames while dragging at ` +
             `${last.width}x${last.height} (${last.method}, n ${last.n} the last):`);
 for (const r of results)
-  console.log(`  ${r.fps.toFixed(1)} frames per second (${r.frames} in ${r.elapsed.toFixed(1)} s, ` +
-              `${(r.events / r.elapsed).toFixed(0)} pointer moves a second), median frame ` +
-              `${r.ms.toFixed(1)} ms`);
+  console.log(`  ${r.fps.toFixed(1)} frames per second (${r.frames} in ` +
+              `${r.elapsed.toFixed(1)} s, ${(r.events / r.elapsed).toFixed(0)} pointer moves a ` +
+              `second), median frame ${r.ms.toFixed(1)} ms`);
 console.log(`median of ${runs}: ${median(results.map((r) => r.fps)).toFixed(1)} frames per second`);
 await page.close();
 server.close();

@@ -128,6 +128,41 @@ void fold_rows(A* lo, A* hi, std::int32_t* nan, std::size_t n, const T* const (&
   fold_rows_base<R>(lo, hi, nan, n, rows);
 }
 
+// lo[x], hi[x] and nan[x] take in those of another line (restrict parameters: for 8-bit lines
+// the compiler would otherwise assume they alias and leave the loop scalar).
+template <class A>
+void merge_lines(A* __restrict lo, A* __restrict hi, std::int32_t* __restrict nan,
+                 const A* __restrict lo2, const A* __restrict hi2,
+                 const std::int32_t* __restrict nan2, std::size_t n) {
+  for (std::size_t x = 0; x < n; ++x) {
+    lo[x] = lo2[x] < lo[x] ? lo2[x] : lo[x];
+    hi[x] = hi[x] < hi2[x] ? hi2[x] : hi[x];
+  }
+  if constexpr (std::is_floating_point_v<A>)
+    for (std::size_t x = 0; x < n; ++x) nan[x] |= nan2[x];
+}
+
+// The ranges of a line's cells: cell c takes in values c s .. c s + s (the last ones clipped to
+// the line's n).
+template <class A>
+void line_cells(const A* __restrict lo, const A* __restrict hi, const std::int32_t* __restrict nan,
+                std::size_t n, int s, A* __restrict clo, A* __restrict chi,
+                std::int32_t* __restrict cnan, std::size_t cells) {
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::size_t x0 = c * std::size_t(s), x1 = std::min(x0 + std::size_t(s), n - 1);
+    A u = lo[x0], w = hi[x0];
+    std::int32_t q = 0;
+    for (std::size_t x = x0; x <= x1; ++x) {
+      u = lo[x] < u ? lo[x] : u;
+      w = w < hi[x] ? hi[x] : w;
+      if constexpr (std::is_floating_point_v<A>) q |= nan[x];
+    }
+    clo[c] = u;
+    chi[c] = w;
+    if constexpr (std::is_floating_point_v<A>) cnan[c] = q;
+  }
+}
+
 // The running ranges of lines of voxel columns along x: lo[x], hi[x] and, for floats, nan[x]
 // (all ones once a NaN was seen: the minimum and maximum skip NaN, which lets the compiler
 // vectorise each as one instruction). Ties keep the value folded first, as the voxel-by-voxel
@@ -181,19 +216,9 @@ struct Lines {
   }
   // Line l takes in line m.
   void merge(std::size_t l, std::size_t m) {
-    A* __restrict a = lo.data() + l * n;
-    A* __restrict b = hi.data() + l * n;
-    const A* __restrict c = lo.data() + m * n;
-    const A* __restrict d = hi.data() + m * n;
-    for (std::size_t x = 0; x < n; ++x) {
-      a[x] = c[x] < a[x] ? c[x] : a[x];
-      b[x] = b[x] < d[x] ? d[x] : b[x];
-    }
-    if constexpr (std::is_floating_point_v<A>) {
-      std::int32_t* __restrict f = nan.data() + l * n;
-      const std::int32_t* __restrict g = nan.data() + m * n;
-      for (std::size_t x = 0; x < n; ++x) f[x] |= g[x];
-    }
+    merge_lines(lo.data() + l * n, hi.data() + l * n,
+                std::is_floating_point_v<A> ? nan.data() + l * n : nullptr, lo.data() + m * n,
+                hi.data() + m * n, std::is_floating_point_v<A> ? nan.data() + m * n : nullptr, n);
   }
 };
 
@@ -214,11 +239,12 @@ void build_levels(const Volume& volume, const T* data, MinMaxPyramid& p, int thr
     const int s = p.cells[0];
     const int gx = p.grid[0][0], gy = p.grid[0][1], gz = p.grid[0][2];
     std::uint32_t* out = p.words.data() + p.offsets[0];
-    std::vector<Lines<A>> scratch(static_cast<std::size_t>(workers));
+    std::vector<Lines<A>> scratch(static_cast<std::size_t>(workers)), cells(scratch.size());
     const int slab = std::max(1, gz / (4 * workers));
     parallel_tiles(gz, 1, slab, workers, [&](int c0, int, int c1, int, int thread) {
       Lines<A>& w = scratch[std::size_t(thread)];
-      if (w.n == 0) w.resize(std::size_t(gy) + 1, std::size_t(nx));
+      Lines<A>& cell = cells[std::size_t(thread)];  // one line's cells
+      if (w.n == 0) w.resize(std::size_t(gy) + 1, std::size_t(nx)), cell.resize(1, std::size_t(gx));
       std::vector<const T*> rows;
       const auto add_plane = [&](std::int64_t z, std::int64_t y0, std::int64_t y1) {
         for (std::int64_t y = y0; y <= y1; ++y) rows.push_back(data + (z * ny + y) * nx);
@@ -243,21 +269,12 @@ void build_levels(const Volume& volume, const T* data, MinMaxPyramid& p, int thr
             w.fold(shared, rows.data(), rows.size());
             w.merge(0, shared);
           }
-          const A* lo = w.lo.data();
-          const A* hi = w.hi.data();
-          const std::int32_t* nan = w.nan.data();
+          line_cells(w.lo.data(), w.hi.data(), w.nan.data(), std::size_t(nx), s, cell.lo.data(),
+                     cell.hi.data(), cell.nan.data(), std::size_t(gx));
           for (int cx = 0; cx < gx; ++cx) {
-            const std::int64_t x0 = std::int64_t(cx) * s, x1 = std::min(x0 + s, nx - 1);
-            A a = lo[x0], b = hi[x0];
-            std::int32_t any_nan = 0;
-            for (std::int64_t x = x0; x <= x1; ++x) {
-              a = lo[x] < a ? lo[x] : a;
-              b = b < hi[x] ? hi[x] : b;
-              if constexpr (std::is_floating_point_v<A>) any_nan |= nan[x];
-            }
-            Range<V> c{V(a), V(b)};
-            if constexpr (std::is_floating_point_v<A>)
-              if (any_nan) c.add(std::numeric_limits<V>::quiet_NaN());  // always active
+            Range<V> c{V(cell.lo[std::size_t(cx)]), V(cell.hi[std::size_t(cx)])};
+            if constexpr (std::is_floating_point_v<A>)  // a NaN: always active
+              if (cell.nan[std::size_t(cx)]) c.add(std::numeric_limits<V>::quiet_NaN());
             store(c, out + ((std::size_t(cz) * gy + cy) * gx + std::size_t(cx)) * wpc);
           }
         }
