@@ -109,7 +109,7 @@ void fold_rows_base(A* lo, A* hi, std::int32_t* nan, std::size_t n, const T* con
 }
 
 // The same with 32-byte vectors where the processor has them (the same instructions, twice as
-// wide: the same ranges, bit for bit); about a tenth off a 512^3 float build on one thread.
+// wide: the same ranges, bit for bit): 5-10% off a 512^3 float build on one thread.
 #if defined(__x86_64__) && defined(__GNUC__)
 template <int R, class T, class A>
 [[gnu::target("avx2")]] void fold_rows_avx2(A* lo, A* hi, std::int32_t* nan, std::size_t n,
