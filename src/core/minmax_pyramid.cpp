@@ -103,11 +103,6 @@ template <int R, class T, class A>
   }
 }
 
-template <int R, class T, class A>
-void fold_rows_base(A* lo, A* hi, std::int32_t* nan, std::size_t n, const T* const (&rows)[R]) {
-  fold_rows_body<R>(lo, hi, nan, n, rows);
-}
-
 // The same with 32-byte vectors where the processor has them (the same instructions, twice as
 // wide: the same ranges, bit for bit): 5-10% off a 512^3 float build on one thread.
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -124,7 +119,7 @@ void fold_rows(A* lo, A* hi, std::int32_t* nan, std::size_t n, const T* const (&
   static const bool avx2 = __builtin_cpu_supports("avx2");  // asked once, after start-up
   if (avx2) return fold_rows_avx2<R>(lo, hi, nan, n, rows);
 #endif
-  fold_rows_base<R>(lo, hi, nan, n, rows);
+  fold_rows_body<R>(lo, hi, nan, n, rows);
 }
 
 // lo[x], hi[x] and nan[x] take in those of another line (restrict parameters: for 8-bit lines

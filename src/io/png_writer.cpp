@@ -16,8 +16,8 @@ void write_png(const std::string& path, const Image<Rgba8>& image) {
   png.width = png_uint_32(image.width);
   png.height = png_uint_32(image.height);
   png.format = PNG_FORMAT_RGBA;
-  // zlib's fastest level and no per-row filter search: a 1024x1024 frame is written in a
-  // fraction of the time (docs/benchmarks.md), a little larger; every reader decodes it alike.
+  // zlib's fastest level and no per-row filter search: a 1024x1024 frame in a fifth of the
+  // instructions, its file about 40% larger (docs/benchmarks.md); the same pixels.
   png.flags = PNG_IMAGE_FLAG_FAST;
   if (!png_image_write_to_file(&png, path.c_str(), 0, image.pixels.data(), 0, nullptr)) {
     const std::string why = png.message;
