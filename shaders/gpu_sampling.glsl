@@ -83,11 +83,22 @@ vec2 voxel_range(ivec3 c) {
 }
 
 // The exact intersection's reads (kernel_exact.glsl): a voxel cell's 8 voxels by texelFetch,
-// from the one brick that holds the cell, and single voxels, their index clamped.
+// from the one brick that holds the cell, with their range (a GPU reads them once, so it keeps
+// them: load_cell_voxels has nothing left to do), and single voxels, their index clamped.
 float e_v[8];
-void load_cell(ivec3 c) {
-  for (int v = 0; v < 8; ++v) e_v[v] = fetch(cell_voxel(c, v));
+vec2 load_cell(ivec3 c) {
+  float lo = uintBitsToFloat(0x7F800000u);
+  float hi = -lo;
+  bool nan_voxel = false;
+  for (int v = 0; v < 8; ++v) {
+    e_v[v] = fetch(cell_voxel(c, v));
+    nan_voxel = nan_voxel || isnan(e_v[v]);
+    lo = min(lo, e_v[v]);
+    hi = max(hi, e_v[v]);
+  }
+  return nan_voxel ? vec2(-uintBitsToFloat(0x7F800000u), uintBitsToFloat(0x7F800000u)) : vec2(lo, hi);
 }
+void load_cell_voxels(ivec3 c) {}
 float voxel(ivec3 v) {
   ivec3 q = clamp(v, ivec3(0), ivec3(P.dims.x - 1, P.dims.y - 1, P.dims.z - 1));
 #ifdef ISOCAST_BRICKED
@@ -95,9 +106,6 @@ float voxel(ivec3 v) {
 #else
   return fetch(q);
 #endif
-}
-bool voxels_may_be_nan() {
-  return true;  // the texture's format is the host's choice; checking costs little on a GPU
 }
 float e_o[24];
 void load_neighbours(ivec3 c) {

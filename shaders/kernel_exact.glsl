@@ -19,9 +19,11 @@
 //
 // Needs kernel_ray.glsl and kernel_walk.glsl, and from the backend:
 //   float e_v[8];              the current voxel cell's voxels (bit 0 x, bit 1 y, bit 2 z),
-//   void load_cell(ivec3 c);   read from voxel cell c (the far ones clamped to the volume), in
-//                              the sampler's units
-//   bool voxels_may_be_nan();  false where the volume's type has no NaN (integers)
+//   vec2 load_cell(ivec3 c);   the least and largest of voxel cell c's 8 voxels (the far ones
+//                              clamped to the volume), in the sampler's units, -/+ infinity
+//                              where one is NaN; a backend may fill e_v here already
+//   void load_cell_voxels(ivec3 c); fills e_v from cell c (called after load_cell(c), only for
+//                              a cell whose range holds an isovalue)
 //   float e_o[24];             ... and the 24 voxels beside it that the gradient reads,
 //   void load_neighbours(ivec3 c); read into e_o from voxel cell c: for its corner i (bits as
 //                              e_v's), the neighbour outside the cell along x, y and z
@@ -105,44 +107,56 @@ vec2 cell_span(int wl, ivec3 c) {
   return vec2(ta, tb);
 }
 
-// The walk's current cell: its entry and exit plane along each axis (-/+3e38 where the ray does
-// not move), the same expressions as cell_span's, kept from cell to cell: a step's new entry
-// plane is the old exit plane, the same float.
-vec3 e_ent = vec3(0);
-vec3 e_ext = vec3(0);
-ISOCAST_INLINE void cell_planes(int wl, ivec3 c) {
-  float side = float(level_grid(wl).w);
+// The walk's current cell: its entry and exit plane along each axis (-/+ the largest float
+// where the ray does not move, which no exit before the box's can reach), the same expressions
+// as cell_span's, kept from cell to cell: a step's new entry plane is the old exit plane, the
+// same float. The walk keeps them in its own variables, and the level's cell side in `side`.
+ISOCAST_INLINE void cell_planes(float side, ivec3 c, ISOCAST_OUT(vec3) ent, ISOCAST_OUT(vec3) ext) {
+  float far = uintBitsToFloat(0x7F7FFFFFu);
   for (int a = 0; a < 3; ++a) {
-    e_ent[a] = -3.0e38f;
-    e_ext[a] = 3.0e38f;
+    ent[a] = -far;
+    ext[a] = far;
     if (e_step[a] == 0) continue;
     float lo = float(c[a]) * side + float(P.window[a]);
     float t_lo = plane_t(a, lo);
     float t_hi = plane_t(a, lo + side);
-    e_ent[a] = e_step[a] > 0 ? t_lo : t_hi;
-    e_ext[a] = e_step[a] > 0 ? t_hi : t_lo;
+    ent[a] = e_step[a] > 0 ? t_lo : t_hi;
+    ext[a] = e_step[a] > 0 ? t_hi : t_lo;
   }
-}
-ISOCAST_INLINE vec2 planes_span() {
-  return vec2(max(e_t0, max(max(e_ent.x, e_ent.y), e_ent.z)),
-              min(e_t1, min(min(e_ext.x, e_ext.y), e_ext.z)));
 }
 
-// Steps cell c (level wl) to the next along the ray, whose entry is c's exit tb, across every
-// axis whose exit is tb; false past the grid.
-ISOCAST_INLINE bool cell_next(int wl, ISOCAST_INOUT(ivec3) c, float tb) {
-  ivec4 g = level_grid(wl);
-  float side = float(g.w);
-  bool moved = false;
+// Steps cell c (cells of `side`) to the next along the ray, whose entry is c's exit tb, across
+// every axis whose exit is tb. tb must be the least exit (below the box's): at least one axis
+// steps, and none that the ray does not move along.
+ISOCAST_INLINE void cell_next(float side, ISOCAST_INOUT(ivec3) c, float tb,
+                              ISOCAST_INOUT(vec3) ent, ISOCAST_INOUT(vec3) ext) {
+  ISOCAST_UNROLL
   for (int a = 0; a < 3; ++a) {
-    if (e_step[a] == 0 || e_ext[a] > tb) continue;
+    if (ext[a] > tb) continue;
     c[a] += e_step[a];
-    e_ent[a] = e_ext[a];
+    ent[a] = ext[a];
     float lo = float(c[a]) * side + float(P.window[a]);
-    e_ext[a] = plane_t(a, e_step[a] > 0 ? lo + side : lo);
-    moved = true;
+    ext[a] = plane_t(a, e_step[a] > 0 ? lo + side : lo);
   }
-  return moved && c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < g.x && c.y < g.y && c.z < g.z;
+}
+
+// Whether lo <= c <= hi componentwise: one unsigned comparison an axis (below lo wraps above).
+ISOCAST_INLINE bool in_box(ivec3 c, ivec3 lo, ivec3 hi) {
+  return uint(c.x - lo.x) <= uint(hi.x - lo.x) && uint(c.y - lo.y) <= uint(hi.y - lo.y) &&
+         uint(c.z - lo.z) <= uint(hi.z - lo.z);
+}
+
+// The cells of level wl that the walk may step through without a change of level: those inside
+// the current cell of the level above (all of the grid at the top), clipped to the grid.
+ISOCAST_INLINE void level_box(int wl, int top, ivec3 c, ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
+  ivec4 g = level_grid(wl);
+  lo = ivec3(0);
+  hi = ivec3(g.x - 1, g.y - 1, g.z - 1);
+  if (wl >= top) return;
+  int up = c_shift[wl + 1] - c_shift[wl];
+  ivec3 first = (c >> up) << up;
+  lo = max3(lo, first);
+  hi = min3(hi, first + ivec3((1 << up) - 1));
 }
 
 // ---------------------------------------------------------------- one voxel cell
@@ -152,31 +166,30 @@ ISOCAST_INLINE float cubic_at(float s) {
   return f;
 }
 
+// What a voxel cell's range r (load_cell's) decides: the isovalues it holds (`holds`), and of
+// the others those below it (`high`: the ray is on their high side throughout the cell). A NaN
+// voxel's range holds every isovalue: lo - pad is -infinity there and hi + pad infinity.
+ISOCAST_INLINE void range_sides(vec2 r, ISOCAST_OUT(uint) holds, ISOCAST_OUT(uint) high) {
+  float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // as range_active's
+  holds = 0u;
+  high = 0u;
+  for (int s = 0; s < P.dims.w; ++s) {
+    float iso = P.iso[s].x;
+    if (iso >= r.x - pad && iso <= r.y + pad)
+      holds |= 1u << uint(s);
+    else if (iso < r.x)
+      high |= 1u << uint(s);
+  }
+}
+
 // Reads voxel cell c and sets what the cell decides: which isovalues its range holds, the side
 // of the others, and the cubic of the field over [ta, tb].
 ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
   ISOCAST_COUNT(g_tests);
   g_reads += 8u;
-  load_cell(c);
-  float lo = e_v[0];
-  float hi = e_v[0];
-  bool nan_voxel = false;
-  for (int i = 0; i < 8; ++i) {
-    if (voxels_may_be_nan()) nan_voxel = nan_voxel || isnan(e_v[i]);
-    lo = min(lo, e_v[i]);
-    hi = max(hi, e_v[i]);
-  }
-  float pad = max(abs(lo), abs(hi)) * 9.5367431640625e-07f;  // as range_active's
-  e_active = 0u;
-  e_side = 0u;
-  for (int s = 0; s < P.dims.w; ++s) {
-    float iso = P.iso[s].x;
-    if (nan_voxel || (iso >= lo - pad && iso <= hi + pad))
-      e_active |= 1u << uint(s);
-    else if (iso < lo)
-      e_side |= 1u << uint(s);
-  }
+  range_sides(load_cell(c), e_active, e_side);
   if (e_active == 0u) return;
+  load_cell_voxels(c);
   vec3 corner = vec3(float(c.x), float(c.y), float(c.z));
   ISOCAST_PRECISE vec3 pa = ray_at(ta) - corner;
   ISOCAST_PRECISE vec3 pb = ray_at(tb) - corner;
@@ -487,44 +500,62 @@ void exact_walk(float t_start, bool near) {
   if (r_count <= 0) return;
   exact_begin();
   float t_walk = max(max(t_start, e_t0), e_p0);
-  if (!(t_walk < min(e_t1, e_p1))) return;
+  float t_end = min(e_t1, e_p1);
+  if (!(t_walk < t_end)) return;
   set_shifts();
   int top = skipping() ? level_top() : 0;
   ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
   ivec3 v0 = voxel_cell_at(t_walk) - w;
   int l = near ? 0 : top;
   ivec3 c = v0 >> c_shift[l];
-  cell_planes(l, c);
+  // The level's state, set again at each change of level: its cell side, the planes of the
+  // current cell, and the box of cells it steps through before it must look at the levels.
+  float side = float(level_grid(l).w);
+  vec3 ent = vec3(0);
+  vec3 ext = vec3(0);
+  cell_planes(side, c, ent, ext);
+  ivec3 box_lo = ivec3(0);
+  ivec3 box_hi = ivec3(0);
+  level_box(l, top, c, box_lo, box_hi);
   float t_cur = t_walk;
+  // The voxel cell at t_v: descents through several levels at one t_cur search it once.
+  float t_v = t_walk;
   for (int guard = 0; guard < 1 << 26; ++guard) {
-    vec2 span = planes_span();
-    bool descend = false;
+    float ta = max(e_t0, max(max(ent.x, ent.y), ent.z));
+    float tb = min(e_t1, min(min(ext.x, ext.y), ext.z));
     if (l > 0) {
       ISOCAST_COUNT(g_cells);
       vec2 r = cell_range(l - 1, c);
-      if (range_active(r, true)) {
-        descend = true;
-      } else {  // every isovalue is on one side of the whole cell
-        e_state = 0u;
-        for (int s = 0; s < P.dims.w; ++s)
-          if (P.iso[s].y < r.x) e_state |= 1u << uint(s);
-        e_fresh = false;
+      if (range_active(r, true)) {  // look closer: its cells of the level below
+        l -= 1;
+        if (t_cur != t_v) {
+          v0 = voxel_cell_at(t_cur) - w;
+          t_v = t_cur;
+        }
+        c = v0 >> c_shift[l];
+        side = float(level_grid(l).w);
+        cell_planes(side, c, ent, ext);
+        level_box(l, top, c, box_lo, box_hi);
+        continue;
       }
+      // every isovalue is on one side of the whole cell
+      e_state = 0u;
+      for (int s = 0; s < P.dims.w; ++s)
+        if (P.iso[s].y < r.x) e_state |= 1u << uint(s);
+      e_fresh = false;
     } else {
-      visit_voxel_cell(c, span.x, span.y);
+      visit_voxel_cell(c, ta, tb);
       if (ray_done()) return;
     }
-    if (descend) {
-      l -= 1;
-      c = (voxel_cell_at(t_cur) - w) >> c_shift[l];
-      cell_planes(l, c);
-      continue;
-    }
+    if (!(tb < t_end)) return;
     ivec3 was = c;
-    if (!(span.y < min(e_t1, e_p1)) || !cell_next(l, c, span.y)) return;
-    t_cur = span.y;
-    // Up again while the step left the cell of the level above.
-    int level = l;
+    cell_next(side, c, tb, ent, ext);
+    t_cur = tb;
+    bool inside = in_box(c, box_lo, box_hi);  // the common case: the same level, in the grid
+    if (inside) continue;
+    ivec4 g = level_grid(l);
+    if (!(c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < g.x && c.y < g.y && c.z < g.z)) return;
+    // Up while the step left the cell of the level above.
     while (l < top) {
       int up = c_shift[l + 1] - c_shift[l];
       ivec3 pw = was >> up;
@@ -534,7 +565,9 @@ void exact_walk(float t_start, bool near) {
       c = pc;
       was = pw;
     }
-    if (l != level) cell_planes(l, c);
+    side = float(level_grid(l).w);
+    cell_planes(side, c, ent, ext);
+    level_box(l, top, c, box_lo, box_hi);
   }
 }
 

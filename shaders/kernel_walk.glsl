@@ -136,7 +136,10 @@ int log2_pow2(int side) {
   while (s < 30 && (1 << s) < side) ++s;
   return s;
 }
+bool c_shifts_set = false;  // they depend on P alone: once per kernel
 void set_shifts() {
+  if (c_shifts_set) return;
+  c_shifts_set = true;
   c_shift[0] = 0;
   for (int l = 1; l <= P.skip.x; ++l) c_shift[l] = log2_pow2(P.skip_grid[l - 1].w);
 }

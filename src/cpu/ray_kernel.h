@@ -79,14 +79,19 @@ class RayKernel : public RayLattice {
   [[gnu::always_inline]] vec2 voxel_range(ivec3 c) const {
     return sampler_.corner_range(c.x, c.y, c.z);
   }
-  float e_v[8];  // kernel_exact.glsl's voxel cell
-  [[gnu::always_inline]] void load_cell(ivec3 c) { sampler_.cell_voxels(c.x, c.y, c.z, e_v); }
-  static constexpr bool voxels_may_be_nan() { return std::is_floating_point_v<Voxel>; }
+  float e_v[8];  // kernel_exact.glsl's voxel cell: its range first, its voxels where needed
+  [[gnu::always_inline]] vec2 load_cell(ivec3 c) const {
+    return sampler_.cell_range(c.x, c.y, c.z);
+  }
+  [[gnu::always_inline]] void load_cell_voxels(ivec3 c) {
+    sampler_.cell_voxels(c.x, c.y, c.z, e_v);
+  }
   float e_o[24];  // ... and the gradient's neighbours of it
   [[gnu::always_inline]] void load_neighbours(ivec3 c) {
     sampler_.cell_neighbours(c.x, c.y, c.z, e_o);
   }
-  const cpu::Sampler<Voxel>& sampler_;
+  // A copy, as P: its fields stay in registers across the kernel's stores.
+  const cpu::Sampler<Voxel> sampler_;
   const AuxTexel* aux;
   const uint* pyr;  // the min-max pyramid's words, when skipping
   // The kernels' reads of T and the pyramid (kernel_twopass.glsl, kernel_walk.glsl).

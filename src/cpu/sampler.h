@@ -5,10 +5,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "isocast/volume.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace isocast::cpu {
 
@@ -36,11 +43,21 @@ class Sampler {
   // The least and largest of voxel cell (i, j, k)'s 8 voxels (counted from the window's
   // origin), as sample() reads them there (the far neighbours clamped to the voxels held).
   [[gnu::always_inline]] glm::vec2 corner_range(int i, int j, int k) const {
+    return cell_range(i + ex_ - nx_, j + ey_ - ny_, k + ez_ - nz_);
+  }
+
+  // The same of voxel cell (i, j, k) in the whole volume's index space; -/+ infinity where one
+  // is NaN (unordered: every isovalue is in range). Found in the voxels' own type and converted
+  // after: every type converts to float monotonically, so that is the least and largest of the
+  // floats cell_voxels gives.
+  [[gnu::always_inline]] glm::vec2 cell_range(int i, int j, int k) const {
+    const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+    if (i + 1 < ex_ && j + 1 < ey_ && k + 1 < ez_) return voxel_range8(c, sy_, sz_);
     float v[8];
-    cell_voxels(i + ex_ - nx_, j + ey_ - ny_, k + ez_ - nz_, v);
+    corners(c, i + 1 < ex_ ? 1 : 0, j + 1 < ey_ ? sy_ : 0, k + 1 < ez_ ? sz_ : 0, v);
     float lo = v[0], hi = lo;
     for (const float f : v) {
-      if (f != f) return {-INFINITY, INFINITY};  // NaN: unordered, always active
+      if (f != f) return {-INFINITY, INFINITY};
       lo = std::min(lo, f), hi = std::max(hi, f);
     }
     return {lo, hi};
@@ -121,6 +138,52 @@ class Sampler {
     v[4] = float(c[dk]), v[5] = float(c[dk + di]), v[6] = float(c[dk + dj]);
     v[7] = float(c[dk + dj + di]);
   }
+  // The range of the 8 voxels of a cell away from the far border: 4 pairs of neighbours along
+  // x, at c, c + dj, c + dk and c + dj + dk.
+  [[gnu::always_inline]] static glm::vec2 voxel_range8(const T* c, std::size_t dj,
+                                                       std::size_t dk) {
+#if defined(__SSE2__)
+    if constexpr (std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>) {
+      // 8 lanes of 16 bits; unsigned ones ordered as signed by flipping their top bit.
+      const __m128i flip = _mm_set1_epi16(std::is_same_v<T, std::uint16_t> ? -32768 : 0);
+      __m128i v = _mm_xor_si128(_mm_setr_epi32(pair(c), pair(c + dj), pair(c + dk), pair(c + dj + dk)), flip);
+      __m128i lo = _mm_min_epi16(v, _mm_srli_si128(v, 8)), hi = _mm_max_epi16(v, _mm_srli_si128(v, 8));
+      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 4)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 4));
+      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 2)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 2));
+      lo = _mm_xor_si128(lo, flip), hi = _mm_xor_si128(hi, flip);
+      return {float(T(_mm_cvtsi128_si32(lo))), float(T(_mm_cvtsi128_si32(hi)))};
+    } else if constexpr (std::is_same_v<T, float>) {
+      const __m128 a = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c)),
+                                    reinterpret_cast<const __m64*>(c + dj));
+      const __m128 b = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c + dk)),
+                                    reinterpret_cast<const __m64*>(c + dj + dk));
+      const __m128 nan = _mm_or_ps(_mm_cmpunord_ps(a, a), _mm_cmpunord_ps(b, b));
+      if (_mm_movemask_ps(nan) != 0) return {-INFINITY, INFINITY};
+      __m128 lo = _mm_min_ps(a, b), hi = _mm_max_ps(a, b);
+      lo = _mm_min_ps(lo, _mm_movehl_ps(lo, lo)), hi = _mm_max_ps(hi, _mm_movehl_ps(hi, hi));
+      lo = _mm_min_ss(lo, _mm_shuffle_ps(lo, lo, 1)), hi = _mm_max_ss(hi, _mm_shuffle_ps(hi, hi, 1));
+      return {_mm_cvtss_f32(lo), _mm_cvtss_f32(hi)};
+    }
+#endif
+    const T v[8] = {c[0], c[1], c[dj], c[dj + 1], c[dk], c[dk + 1], c[dk + dj], c[dk + dj + 1]};
+    if constexpr (std::is_floating_point_v<T>) {
+      for (const T f : v)
+        if (f != f) return {-INFINITY, INFINITY};
+    }
+    const T lo = std::min(std::min(std::min(v[0], v[1]), std::min(v[2], v[3])),
+                          std::min(std::min(v[4], v[5]), std::min(v[6], v[7])));
+    const T hi = std::max(std::max(std::max(v[0], v[1]), std::max(v[2], v[3])),
+                          std::max(std::max(v[4], v[5]), std::max(v[6], v[7])));
+    return {float(lo), float(hi)};
+  }
+#if defined(__SSE2__)
+  // Two neighbouring 16-bit voxels as one 32-bit lane.
+  [[gnu::always_inline]] static int pair(const T* p) {
+    int v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+#endif
   const T* data_;
   int nx_, ny_, nz_;    // the voxels held
   int ex_, ey_, ez_;    // one past the last of them, in the whole volume
