@@ -1,0 +1,120 @@
+// The CPU sampler's voxel-cell range (cpu/sampler.h cell_range), which the exact walk tests
+// every voxel cell by: found in the voxels' own type (SSE2 lanes for 16-bit and float voxels,
+// unsigned ones by a flipped top bit), it must equal the least and largest of the floats the
+// cell's 8 voxels convert to, for every type, at the extremes of each, and at the far border
+// where the voxels are clamped.
+#include "cpu/sampler.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "isocast/volume.h"
+
+namespace isocast {
+namespace {
+
+// Every voxel cell of v, away from and at the border, against the floats of cell_voxels.
+template <class T>
+void expect_ranges_match(const Volume& v) {
+  const cpu::Sampler<T> s(v);
+  const auto d = v.dims();
+  for (int k = 0; k < int(d[2]); ++k)  // the last cell of an axis: its far voxels clamped
+    for (int j = 0; j < int(d[1]); ++j)
+      for (int i = 0; i < int(d[0]); ++i) {
+        float f[8];
+        s.cell_voxels(i, j, k, f);
+        bool nan = false;
+        float lo = f[0], hi = f[0];
+        for (const float x : f) {
+          nan = nan || std::isnan(x);
+          lo = std::min(lo, x), hi = std::max(hi, x);
+        }
+        const glm::vec2 r = s.cell_range(i, j, k);
+        if (nan) {
+          EXPECT_EQ(r.x, -INFINITY) << "NaN voxel in cell " << i << " " << j << " " << k;
+          EXPECT_EQ(r.y, INFINITY);
+        } else {
+          EXPECT_EQ(r.x, lo) << "cell " << i << " " << j << " " << k;
+          EXPECT_EQ(r.y, hi) << "cell " << i << " " << j << " " << k;
+        }
+      }
+}
+
+// A 7 x 5 x 4 volume of T: random values with the type's least and largest, and zero, planted.
+template <class T>
+Volume random_volume(ScalarType type, unsigned seed) {
+  Volume v = Volume::allocate({7, 5, 4}, type, "sampler test");
+  std::mt19937 rng(seed);
+  T* p = v.as<T>();
+  const std::vector<T> planted{std::numeric_limits<T>::lowest(), std::numeric_limits<T>::max(),
+                               T(0), T(1)};
+  for (std::size_t i = 0; i < v.voxel_count(); ++i) {
+    if (rng() % 4 == 0) {
+      p[i] = planted[rng() % planted.size()];
+    } else if constexpr (std::is_floating_point_v<T>) {
+      p[i] = T(std::uniform_real_distribution<double>(-1e3, 1e3)(rng));
+    } else {
+      p[i] = T(std::uniform_int_distribution<long long>(std::numeric_limits<T>::lowest(),
+                                                        std::numeric_limits<T>::max())(rng));
+    }
+  }
+  return v;
+}
+
+template <class T>
+void check_type(ScalarType type) {
+  for (unsigned seed = 0; seed < 4; ++seed) expect_ranges_match<T>(random_volume<T>(type, seed));
+}
+
+TEST(SamplerRange, EqualsTheFloatsOfItsVoxelsForEveryType) {
+  check_type<std::uint8_t>(ScalarType::UInt8);
+  check_type<std::int8_t>(ScalarType::Int8);
+  check_type<std::uint16_t>(ScalarType::UInt16);
+  check_type<std::int16_t>(ScalarType::Int16);
+  check_type<std::uint32_t>(ScalarType::UInt32);
+  check_type<std::int32_t>(ScalarType::Int32);
+  check_type<float>(ScalarType::Float32);
+  check_type<double>(ScalarType::Float64);
+}
+
+// Unsigned 16-bit voxels on both sides of the top bit, where a signed comparison would order
+// 40000 below 100.
+TEST(SamplerRange, UnsignedSixteenBitOrdersAcrossTheTopBit) {
+  Volume v = Volume::allocate({2, 2, 2}, ScalarType::UInt16, "sampler test");
+  const std::uint16_t values[8] = {100, 40000, 32767, 32768, 65535, 0, 200, 300};
+  std::copy(values, values + 8, v.as<std::uint16_t>());
+  const glm::vec2 r = cpu::Sampler<std::uint16_t>(v).cell_range(0, 0, 0);
+  EXPECT_EQ(r.x, 0.0f);
+  EXPECT_EQ(r.y, 65535.0f);
+  expect_ranges_match<std::uint16_t>(v);
+}
+
+// Float voxels: NaN anywhere in the cell, infinities, and signed zeros.
+TEST(SamplerRange, FloatNanInfinitiesAndZeros) {
+  Volume v = Volume::allocate({2, 2, 2}, ScalarType::Float32, "sampler test");
+  float* p = v.as<float>();
+  const cpu::Sampler<float> s(v);
+  for (int at = 0; at < 8; ++at) {  // a NaN in each of the 8 places
+    std::fill(p, p + 8, 1.0f);
+    p[at] = std::numeric_limits<float>::quiet_NaN();
+    const glm::vec2 r = s.cell_range(0, 0, 0);
+    EXPECT_EQ(r.x, -INFINITY) << "NaN at voxel " << at;
+    EXPECT_EQ(r.y, INFINITY) << "NaN at voxel " << at;
+  }
+  const float values[8] = {-0.0f, 0.0f, INFINITY, -INFINITY, 2.5f, -7.0f, 1e-40f, -1e-40f};
+  std::copy(values, values + 8, p);
+  const glm::vec2 r = s.cell_range(0, 0, 0);
+  EXPECT_EQ(r.x, -INFINITY);
+  EXPECT_EQ(r.y, INFINITY);
+  std::fill(p, p + 8, 0.0f);
+  p[3] = -0.0f;
+  EXPECT_EQ(s.cell_range(0, 0, 0).x, 0.0f);  // either zero: they compare equal
+}
+
+}  // namespace
+}  // namespace isocast
