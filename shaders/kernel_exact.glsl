@@ -555,6 +555,25 @@ void exact_walk(float t_start, bool near) {
     if (inside) continue;
     ivec4 g = level_grid(l);
     if (!(c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < g.x && c.y < g.y && c.z < g.z)) return;
+    // From voxel cells into the next pyramid cell of the finest level, inside the same cell of
+    // the level above it: where that cell is active, the walk would go up to it, test it and
+    // come down again to this voxel cell; it stays instead (the same test and count), its
+    // planes already stepped, as the full walk steps them.
+    if (l == 0 && top > 0) {
+      ivec3 pc = c >> c_shift[1];
+      bool same_above = top == 1;
+      if (!same_above) {
+        int up2 = c_shift[2];
+        ivec3 aw = was >> up2;
+        ivec3 ac = c >> up2;
+        same_above = aw.x == ac.x && aw.y == ac.y && aw.z == ac.z;
+      }
+      if (same_above && range_active(cell_range(0, pc), true)) {
+        ISOCAST_COUNT(g_cells);
+        level_box(0, top, c, box_lo, box_hi);
+        continue;
+      }
+    }
     // Up while the step left the cell of the level above.
     while (l < top) {
       int up = c_shift[l + 1] - c_shift[l];
