@@ -18,6 +18,11 @@ option(ISOCAST_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)"
 # target has fma (-march=x86-64-v3, aarch64), and the kernels' results, bit for bit the same
 # between methods and against GL (where `precise` forbids it), must not rest on the target.
 add_compile_options(-ffp-contract=off)
+# GLM's functions always inlined: the kernels index vectors (v[a]) and combine them in their
+# inner loops, and where GCC's inliner runs out of budget in a large function (the exact walk,
+# some voxel types' instances and not others) it calls them instead: a call per component
+# read, pass 2 1.5-1.9x slower (docs/design.md).
+add_compile_definitions(GLM_FORCE_INLINE)
 
 set(ISOCAST_WARNINGS -Wall -Wextra -Wshadow)
 if(ISOCAST_WERROR)
