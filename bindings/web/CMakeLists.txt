@@ -28,12 +28,13 @@ foreach(f nifti_reader dicom_reader png_reader png_writer image_writer volume_lo
 endforeach()
 list(APPEND ISOCAST_WEB_LIBRARY_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/inflate_fflate.cpp)
 
-# Off by default, as measured (docs/benchmarks.md, "In the browser"): SIMD (the kernels trace one
-# ray at a time, which clang does not vectorise: the same CPU time per frame within 3%).
-option(ISOCAST_WEB_SIMD "Compile the web module with WebAssembly SIMD (-msimd128)" OFF)
+# WebAssembly SIMD, with emscripten's SSE2 headers: the CPU sampler's voxel-cell range
+# (src/cpu/sampler.h) takes the same SSE2 lanes as natively (docs/benchmarks.md, "In the
+# browser"). Every browser of the last years runs it (Chrome 91, Firefox 89, Safari 16.4).
+option(ISOCAST_WEB_SIMD "Compile the web module with WebAssembly SIMD (-msimd128 -msse2)" ON)
 set(ISOCAST_WEB_COMPILE -O3 -fwasm-exceptions)
 if(ISOCAST_WEB_SIMD)
-  list(APPEND ISOCAST_WEB_COMPILE -msimd128)
+  list(APPEND ISOCAST_WEB_COMPILE -msimd128 -msse2)
 endif()
 set(ISOCAST_WEB_LINK -O3 -fwasm-exceptions -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2GB
   -sINITIAL_MEMORY=64MB)
