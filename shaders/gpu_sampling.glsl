@@ -70,16 +70,23 @@ ivec3 cell_voxel(ivec3 c, int v) {
 #endif
 }
 
-vec2 voxel_range(ivec3 c) {
-  float lo = uintBitsToFloat(0x7F800000u);
-  float hi = -lo;
-  for (int v = 0; v < 8; ++v) {
-    float f = fetch(cell_voxel(c, v));
-    if (isnan(f)) return vec2(-uintBitsToFloat(0x7F800000u), uintBitsToFloat(0x7F800000u));
-    lo = min(lo, f);
-    hi = max(hi, f);
+// The least and largest of a cell's 8 voxels; -/+ infinity where one is NaN.
+vec2 range8(float v[8]) {
+  float lo = v[0];
+  float hi = v[0];
+  bool nan_voxel = false;
+  for (int i = 0; i < 8; ++i) {
+    nan_voxel = nan_voxel || isnan(v[i]);
+    lo = min(lo, v[i]);
+    hi = max(hi, v[i]);
   }
-  return vec2(lo, hi);
+  return nan_voxel ? vec2(-uintBitsToFloat(0x7F800000u), uintBitsToFloat(0x7F800000u)) : vec2(lo, hi);
+}
+
+vec2 voxel_range(ivec3 c) {
+  float v[8];
+  for (int i = 0; i < 8; ++i) v[i] = fetch(cell_voxel(c, i));
+  return range8(v);
 }
 
 // The exact intersection's reads (kernel_exact.glsl): a voxel cell's 8 voxels by texelFetch,
@@ -87,16 +94,8 @@ vec2 voxel_range(ivec3 c) {
 // them: load_cell_voxels has nothing left to do), and single voxels, their index clamped.
 float e_v[8];
 vec2 load_cell(ivec3 c) {
-  float lo = uintBitsToFloat(0x7F800000u);
-  float hi = -lo;
-  bool nan_voxel = false;
-  for (int v = 0; v < 8; ++v) {
-    e_v[v] = fetch(cell_voxel(c, v));
-    nan_voxel = nan_voxel || isnan(e_v[v]);
-    lo = min(lo, e_v[v]);
-    hi = max(hi, e_v[v]);
-  }
-  return nan_voxel ? vec2(-uintBitsToFloat(0x7F800000u), uintBitsToFloat(0x7F800000u)) : vec2(lo, hi);
+  for (int v = 0; v < 8; ++v) e_v[v] = fetch(cell_voxel(c, v));
+  return range8(e_v);
 }
 void load_cell_voxels(ivec3 c) {}
 float voxel(ivec3 v) {

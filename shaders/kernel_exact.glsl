@@ -159,6 +159,16 @@ ISOCAST_INLINE void level_box(int wl, int top, ivec3 c, ISOCAST_OUT(ivec3) lo, I
   hi = min3(hi, first + ivec3((1 << up) - 1));
 }
 
+// The walk's state on entering cell c of level wl: the level's cell side, the cell's planes, and
+// the box of cells it steps through before it must look at the levels.
+ISOCAST_INLINE void level_enter(int wl, int top, ivec3 c, ISOCAST_OUT(float) side,
+                                ISOCAST_OUT(vec3) ent, ISOCAST_OUT(vec3) ext,
+                                ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
+  side = float(level_grid(wl).w);
+  cell_planes(side, c, ent, ext);
+  level_box(wl, top, c, lo, hi);
+}
+
 // ---------------------------------------------------------------- one voxel cell
 
 ISOCAST_INLINE float cubic_at(float s) {
@@ -508,15 +518,13 @@ void exact_walk(float t_start, bool near) {
   ivec3 v0 = voxel_cell_at(t_walk) - w;
   int l = near ? 0 : top;
   ivec3 c = v0 >> c_shift[l];
-  // The level's state, set again at each change of level: its cell side, the planes of the
-  // current cell, and the box of cells it steps through before it must look at the levels.
-  float side = float(level_grid(l).w);
+  // The level's state, set again at each change of level (level_enter).
+  float side = 1.0f;
   vec3 ent = vec3(0);
   vec3 ext = vec3(0);
-  cell_planes(side, c, ent, ext);
   ivec3 box_lo = ivec3(0);
   ivec3 box_hi = ivec3(0);
-  level_box(l, top, c, box_lo, box_hi);
+  level_enter(l, top, c, side, ent, ext, box_lo, box_hi);
   float t_cur = t_walk;
   // The voxel cell at t_v: descents through several levels at one t_cur search it once.
   float t_v = t_walk;
@@ -533,9 +541,7 @@ void exact_walk(float t_start, bool near) {
           t_v = t_cur;
         }
         c = v0 >> c_shift[l];
-        side = float(level_grid(l).w);
-        cell_planes(side, c, ent, ext);
-        level_box(l, top, c, box_lo, box_hi);
+        level_enter(l, top, c, side, ent, ext, box_lo, box_hi);
         continue;
       }
       // every isovalue is on one side of the whole cell
@@ -551,10 +557,9 @@ void exact_walk(float t_start, bool near) {
     ivec3 was = c;
     cell_next(side, c, tb, ent, ext);
     t_cur = tb;
-    bool inside = in_box(c, box_lo, box_hi);  // the common case: the same level, in the grid
-    if (inside) continue;
+    if (in_box(c, box_lo, box_hi)) continue;  // the common case: the same level, in the grid
     ivec4 g = level_grid(l);
-    if (!(c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < g.x && c.y < g.y && c.z < g.z)) return;
+    if (!in_box(c, ivec3(0), ivec3(g.x - 1, g.y - 1, g.z - 1))) return;
     // From voxel cells into the next pyramid cell of the finest level, inside the same cell of
     // the level above it: where that cell is active, the walk would go up to it, test it and
     // come down again to this voxel cell; it stays instead (the same test and count), its
@@ -584,9 +589,7 @@ void exact_walk(float t_start, bool near) {
       c = pc;
       was = pw;
     }
-    side = float(level_grid(l).w);
-    cell_planes(side, c, ent, ext);
-    level_box(l, top, c, box_lo, box_hi);
+    level_enter(l, top, c, side, ent, ext, box_lo, box_hi);
   }
 }
 

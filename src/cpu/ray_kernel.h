@@ -4,8 +4,6 @@
 // from the Camera and rounded once (the GL backend builds them in float from FrameParams).
 #pragma once
 
-#include <type_traits>
-
 #include "core/frame_params.h"
 #include "cpu/sampler.h"
 #include "isocast/render.h"

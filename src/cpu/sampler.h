@@ -53,14 +53,7 @@ class Sampler {
   [[gnu::always_inline]] glm::vec2 cell_range(int i, int j, int k) const {
     const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
     if (i + 1 < ex_ && j + 1 < ey_ && k + 1 < ez_) return voxel_range8(c, sy_, sz_);
-    float v[8];
-    corners(c, i + 1 < ex_ ? 1 : 0, j + 1 < ey_ ? sy_ : 0, k + 1 < ez_ ? sz_ : 0, v);
-    float lo = v[0], hi = lo;
-    for (const float f : v) {
-      if (f != f) return {-INFINITY, INFINITY};
-      lo = std::min(lo, f), hi = std::max(hi, f);
-    }
-    return {lo, hi};
+    return range_tree(c, i + 1 < ex_ ? 1 : 0, j + 1 < ey_ ? sy_ : 0, k + 1 < ez_ ? sz_ : 0);
   }
 
   // Voxel cell (i, j, k)'s 8 voxels in the whole volume's index space (bit 0 x, bit 1 y, bit 2
@@ -165,7 +158,13 @@ class Sampler {
       return {_mm_cvtss_f32(lo), _mm_cvtss_f32(hi)};
     }
 #endif
-    const T v[8] = {c[0], c[1], c[dj], c[dj + 1], c[dk], c[dk + 1], c[dk + dj], c[dk + dj + 1]};
+    return range_tree(c, 1, dj, dk);
+  }
+  // The same, any type, with the corners at offsets di, dj, dk (0 where clamped): a min/max
+  // tree in the voxels' own type.
+  [[gnu::always_inline]] static glm::vec2 range_tree(const T* c, std::size_t di, std::size_t dj,
+                                                     std::size_t dk) {
+    const T v[8] = {c[0], c[di], c[dj], c[dj + di], c[dk], c[dk + di], c[dk + dj], c[dk + dj + di]};
     if constexpr (std::is_floating_point_v<T>) {
       for (const T f : v)
         if (f != f) return {-INFINITY, INFINITY};
