@@ -16,16 +16,24 @@ std::string slurp(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
+// The scratch folder lives as long as the test process: ctest starts one process per test, so
+// folders left behind would pile up by the hundred on every run. ISOCAST_KEEP_TEST_FILES keeps it
+// for a look at what a failing test wrote.
+struct ScratchDir {
+  std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("isocast_tests_" + std::to_string(::getpid()));
+  ScratchDir() { std::filesystem::create_directories(path); }
+  ~ScratchDir() {
+    std::error_code ignored;
+    if (!std::getenv("ISOCAST_KEEP_TEST_FILES")) std::filesystem::remove_all(path, ignored);
+  }
+};
+
 }  // namespace
 
 std::string temp_path(const std::string& name) {
-  static const std::filesystem::path dir = [] {
-    auto d =
-        std::filesystem::temp_directory_path() / ("isocast_tests_" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return (dir / name).string();
+  static const ScratchDir dir;
+  return (dir.path / name).string();
 }
 
 CliResult run_cli(const std::string& args, const std::string& prefix) {

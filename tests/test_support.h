@@ -11,7 +11,8 @@
 
 namespace isocast::test {
 
-// A path for a scratch file, in a folder of this test binary's own (created on first use).
+// A path for a scratch file, in a folder of this test process's own (created on first use,
+// removed when the process exits unless ISOCAST_KEEP_TEST_FILES is set).
 std::string temp_path(const std::string& name);
 
 // Runs the built `isocast` binary with `args` (already quoted as a shell would need), under
