@@ -1,5 +1,5 @@
-// The CPU sampler's voxel-cell range (cpu/sampler.h cell_range), which the exact walk tests
-// every voxel cell by: found in the voxels' own type (SSE2 lanes for 16-bit and float voxels,
+// The CPU sampler's voxel-cell range (cpu/sampler.h cell_range, and grid_cell_range for the
+// walks' cells), which the exact walk tests every voxel cell by: found in the voxels' own type (SSE2 lanes for 16-bit and float voxels,
 // unsigned ones by a flipped top bit), it must equal the least and largest of the floats the
 // cell's 8 voxels convert to, for every type, at the extremes of each, and at the far border
 // where the voxels are clamped.
@@ -35,6 +35,18 @@ void expect_ranges_match(const Volume& v) {
           lo = std::min(lo, x), hi = std::max(hi, x);
         }
         const glm::vec2 r = s.cell_range(i, j, k);
+        // A cell of the walks' grid (max(d - 1, 1) cells an axis): the reads without the
+        // per-cell border test give the same.
+        if (i <= std::max(int(d[0]) - 2, 0) && j <= std::max(int(d[1]) - 2, 0) &&
+            k <= std::max(int(d[2]) - 2, 0)) {
+          float g[8];
+          s.grid_cell_voxels(i, j, k, g);
+          for (int c = 0; c < 8; ++c)
+            EXPECT_TRUE(g[c] == f[c] || (std::isnan(g[c]) && std::isnan(f[c])))
+                << "grid cell " << i << " " << j << " " << k << " voxel " << c;
+          const glm::vec2 gr = s.grid_cell_range(i, j, k);
+          EXPECT_TRUE(gr.x == r.x && gr.y == r.y) << "grid cell " << i << " " << j << " " << k;
+        }
         if (nan) {
           EXPECT_EQ(r.x, -INFINITY) << "NaN voxel in cell " << i << " " << j << " " << k;
           EXPECT_EQ(r.y, INFINITY);
@@ -45,10 +57,11 @@ void expect_ranges_match(const Volume& v) {
       }
 }
 
-// A 7 x 5 x 4 volume of T: random values with the type's least and largest, and zero, planted.
+// A volume of T (7 x 5 x 4 unless told): random values with the type's least and largest, and
+// zero, planted.
 template <class T>
-Volume random_volume(ScalarType type, unsigned seed) {
-  Volume v = Volume::allocate({7, 5, 4}, type, "sampler test");
+Volume random_volume(ScalarType type, unsigned seed, Dims dims = {7, 5, 4}) {
+  Volume v = Volume::allocate(dims, type, "sampler test");
   std::mt19937 rng(seed);
   T* p = v.as<T>();
   const std::vector<T> planted{std::numeric_limits<T>::lowest(), std::numeric_limits<T>::max(),
@@ -80,6 +93,15 @@ TEST(SamplerRange, EqualsTheFloatsOfItsVoxelsForEveryType) {
   check_type<std::int32_t>(ScalarType::Int32);
   check_type<float>(ScalarType::Float32);
   check_type<double>(ScalarType::Float64);
+}
+
+// A volume one voxel thick along an axis: its single layer of cells reads that voxel twice.
+TEST(SamplerRange, OneVoxelThickVolumes) {
+  for (const Dims dims : {Dims{7, 1, 4}, Dims{1, 5, 4}, Dims{7, 5, 1}, Dims{1, 1, 1}}) {
+    SCOPED_TRACE(testing::Message() << dims[0] << " x " << dims[1] << " x " << dims[2]);
+    expect_ranges_match<std::int16_t>(random_volume<std::int16_t>(ScalarType::Int16, 7, dims));
+    expect_ranges_match<float>(random_volume<float>(ScalarType::Float32, 8, dims));
+  }
 }
 
 // Unsigned 16-bit voxels on both sides of the top bit, where a signed comparison would order

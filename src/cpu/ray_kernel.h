@@ -78,11 +78,12 @@ class RayKernel : public RayLattice {
     return sampler_.corner_range(c.x, c.y, c.z);
   }
   float e_v[8];  // kernel_exact.glsl's voxel cell: its range first, its voxels where needed
+  // The exact walk reads only cells of the voxel grid.
   [[gnu::always_inline]] vec2 load_cell(ivec3 c) const {
-    return sampler_.cell_range(c.x, c.y, c.z);
+    return sampler_.grid_cell_range(c.x, c.y, c.z);
   }
   [[gnu::always_inline]] void load_cell_voxels(ivec3 c) {
-    sampler_.cell_voxels(c.x, c.y, c.z, e_v);
+    sampler_.grid_cell_voxels(c.x, c.y, c.z, e_v);
   }
   float e_o[24];  // ... and the gradient's neighbours of it
   [[gnu::always_inline]] void load_neighbours(ivec3 c) {

@@ -38,7 +38,8 @@ class Sampler {
         sy_(std::size_t(nx_)),
         sz_(std::size_t(nx_) * std::size_t(ny_)),
         first_(std::size_t(v.window().origin[2]) * sz_ + std::size_t(v.window().origin[1]) * sy_ +
-               std::size_t(v.window().origin[0])) {}
+               std::size_t(v.window().origin[0])),
+        flat_(nx_ < 2 || ny_ < 2 || nz_ < 2) {}
 
   // The least and largest of voxel cell (i, j, k)'s 8 voxels (counted from the window's
   // origin), as sample() reads them there (the far neighbours clamped to the voxels held).
@@ -54,6 +55,21 @@ class Sampler {
     const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
     if (i + 1 < ex_ && j + 1 < ey_ && k + 1 < ez_) return voxel_range8(c, sy_, sz_);
     return range_tree(c, i + 1 < ex_ ? 1 : 0, j + 1 < ey_ ? sy_ : 0, k + 1 < ez_ ? sz_ : 0);
+  }
+
+  // cell_range and cell_voxels of a cell of the voxel grid the walks step through (kernel_walk
+  // .glsl level_grid(0): its first voxel at most the second-to-last held along each axis that
+  // holds two or more): its far voxels are clamped only along an axis that holds one voxel, so
+  // where none does, they are read without a test a cell.
+  [[gnu::always_inline]] glm::vec2 grid_cell_range(int i, int j, int k) const {
+    if (flat_) return cell_range(i, j, k);
+    return voxel_range8(data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_),
+                        sy_, sz_);
+  }
+  [[gnu::always_inline]] void grid_cell_voxels(int i, int j, int k, float* v) const {
+    if (flat_) return cell_voxels(i, j, k, v);
+    corners(data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_), 1, sy_,
+            sz_, v);
   }
 
   // Voxel cell (i, j, k)'s 8 voxels in the whole volume's index space (bit 0 x, bit 1 y, bit 2
@@ -189,6 +205,7 @@ class Sampler {
   float hx_, hy_, hz_;  // the whole volume's box of voxel centres
   std::size_t sy_, sz_;
   std::size_t first_;  // the index the first voxel held would have in the window's rows
+  bool flat_;          // an axis holds a single voxel
 };
 
 }  // namespace isocast::cpu
