@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "isocast/builtin.h"
+#include "isocast/fidelity.h"
 #include "isocast/render.h"
 
 namespace isocast {
@@ -186,6 +187,20 @@ TEST(Baseline, BadSettingsAreInputErrors) {
   bad_step.surfaces = b.surfaces;
   bad_step.step = -1;
   EXPECT_ANY_THROW(make_cpu_renderer()->render(b.volume, make_orbit_camera(b.volume, p), bad_step));
+}
+
+// The frame that built the min-max pyramid compares with a baseline that found it built: both
+// times leave the build out, as the bench's do.
+TEST(Speedup, TimesLeaveOutThePyramidBuild) {
+  Frame test, baseline;
+  test.stats.time_ms = 30, test.stats.skip_build_ms = 10;
+  baseline.stats.time_ms = 40;
+  const Speedup s = speedup_over(test, baseline);
+  EXPECT_DOUBLE_EQ(s.time, 2.0);
+  EXPECT_DOUBLE_EQ(s.baseline_time_ms, 40.0);
+  baseline.stats.skip_build_ms = 20;  // the other way round
+  test.stats.skip_build_ms = 0;
+  EXPECT_DOUBLE_EQ(speedup_over(test, baseline).time, 20.0 / 30.0);
 }
 
 }  // namespace

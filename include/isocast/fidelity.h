@@ -14,7 +14,7 @@ namespace isocast {
 Fidelity compare_frames(const Frame& test, const Frame& reference, double step);
 
 // What `baseline` cost against `test`, a render of the same view (baseline / test, in samples
-// and in time).
+// and in time; the times without the min-max pyramid's build, which the first of them pays).
 Speedup speedup_over(const Frame& test, const Frame& baseline);
 
 // `test` against `plain`, the plain baseline of the same view (skip none): the fidelity and the

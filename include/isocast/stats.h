@@ -72,6 +72,8 @@ struct Fidelity {
 
 // What a baseline of the same view cost, and how much less this frame did (baseline / frame).
 // Work is counted in voxel reads (FrameStats::voxel_reads), one unit for both intersections.
+// Times are the frames' without the min-max pyramid's build (FrameStats::skip_build_ms): the
+// build is once per volume, and whichever frame comes first pays it.
 struct Speedup {
   std::uint64_t baseline_reads = 0;
   double baseline_time_ms = 0;

@@ -57,10 +57,13 @@ Fidelity compare_frames(const Frame& test, const Frame& ref, double step) {
 Speedup speedup_over(const Frame& test, const Frame& baseline) {
   Speedup s;
   s.baseline_reads = baseline.stats.voxel_reads();
-  s.baseline_time_ms = baseline.stats.time_ms;
+  // Both frames without the min-max pyramid's build, as the bench times them: the build is once
+  // per volume, and the baselines, rendered after the frame, find it built.
+  s.baseline_time_ms = baseline.stats.time_ms - baseline.stats.skip_build_ms;
+  const double test_ms = test.stats.time_ms - test.stats.skip_build_ms;
   const std::uint64_t reads = test.stats.voxel_reads();
   s.reads = reads ? double(s.baseline_reads) / double(reads) : 0.0;
-  s.time = test.stats.time_ms > 0 ? s.baseline_time_ms / test.stats.time_ms : 0.0;
+  s.time = test_ms > 0 ? s.baseline_time_ms / test_ms : 0.0;
   return s;
 }
 
