@@ -278,6 +278,60 @@ TEST(Controller, PredictsFromAProbe) {
 
 // On real renders: the predicted n's measured work (the frame's counts in the model's units)
 // is within 15% of the least over n = 3..24, and a certified settle renders one frame.
+// A renderer that counts its frames, around the CPU's.
+class CountingRenderer : public Renderer {
+ public:
+  Backend backend() const override { return cpu_->backend(); }
+  Frame render(const Volume& v, const Camera& c, const RenderSettings& s) override {
+    sizes.push_back(c.width);
+    return cpu_->render(v, c, s);
+  }
+  void set_options(const RendererOptions& o) override { cpu_->set_options(o); }
+  void prefetch(const Volume& next) override { cpu_->prefetch(next); }
+  std::vector<int> sizes;  // the width of each frame rendered
+
+ private:
+  std::unique_ptr<Renderer> cpu_ = make_cpu_renderer();
+};
+
+// Certified, every n draws the same image: the first frame of an image size is two-pass at
+// n_start_certified, with no probe before it, and the frames after it take the model's n; with
+// probe_certified, a probe comes first. The paper's uncertified frames are probed.
+TEST(Controller, CertifiedFramesStartWithoutAProbe) {
+  const BuiltinVolume b = make_builtin("torus", 64);
+  CameraParams cp;
+  cp.width = cp.height = 240;
+  const Camera cam = make_orbit_camera(b.volume, cp);
+  RenderSettings s;
+  s.surfaces = b.surfaces;
+  {
+    CountingRenderer r;
+    AdaptiveRenderer adaptive(r);
+    const Frame f = adaptive.render(b.volume, cam, s);
+    EXPECT_EQ(r.sizes, std::vector<int>{240}) << "one frame, no probe";
+    EXPECT_EQ(f.stats.method, Method::TwoPass);
+    EXPECT_EQ(f.stats.n, ControllerParams{}.n_start_certified);
+    adaptive.render(b.volume, cam, s);
+    EXPECT_EQ(r.sizes.size(), 2u) << "the next frame of the size: no probe either";
+  }
+  {
+    ControllerParams p;
+    p.probe_certified = true;
+    CountingRenderer r;
+    AdaptiveRenderer adaptive(r, p);
+    adaptive.render(b.volume, cam, s);
+    EXPECT_EQ(r.sizes, (std::vector<int>{(240 + p.probe_scale - 1) / p.probe_scale, 240}));
+  }
+  {
+    RenderSettings paper = s;
+    paper.certify = false;
+    CountingRenderer r;
+    AdaptiveRenderer adaptive(r);
+    adaptive.render(b.volume, cam, paper);
+    EXPECT_EQ(r.sizes.size(), 2u) << "the paper's frames start from a probe";
+  }
+}
+
 TEST(Controller, ThePredictionIsNearTheCheapestMeasuredN) {
   auto cpu = make_cpu_renderer();
   for (const auto& [name, size, side] :
@@ -292,6 +346,7 @@ TEST(Controller, ThePredictionIsNearTheCheapestMeasuredN) {
     s.surfaces = b.surfaces;
     ControllerParams p;
     p.choose_method = false;
+    p.probe_certified = true;  // the probe's prediction is what this measures
     const AdaptiveController model(p);
     double least = 0;
     int cheapest = 0;

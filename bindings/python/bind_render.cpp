@@ -531,17 +531,23 @@ outside 1..16384).)")
       .def_readwrite("baseline_frames", &ControllerParams::baseline_frames,
                      "Baseline frames before two-pass is predicted again.")
       .def_readwrite("predict", &ControllerParams::predict,
-                     "Start each image size from a probe (two-pass at probe_n on the image "
-                     "probe_scale times smaller) instead of n_start.")
+                     "Start each image size from a prediction instead of n_start: for the "
+                     "paper's uncertified frames a probe (two-pass at probe_n on the image "
+                     "probe_scale times smaller), for certified ones n_start_certified.")
       .def_readwrite("probe_scale", &ControllerParams::probe_scale)
       .def_readwrite("probe_n", &ControllerParams::probe_n)
+      .def_readwrite("n_start_certified", &ControllerParams::n_start_certified,
+                     "With predict on, where certified frames of a new image size start, "
+                     "without a probe (every n draws the same image there).")
+      .def_readwrite("probe_certified", &ControllerParams::probe_certified,
+                     "Probe certified frames too, as the paper's are.")
       .def_readwrite("hold_tolerance", &ControllerParams::hold_tolerance,
                      "Certified: n moves to the fastest n only when it is this much cheaper.");
   py::class_<PyAdaptive>(m, "AdaptiveRenderer",
                          R"(Two-pass with the adaptive n, frame after frame (the CLI's --n auto).
 
-Each render uses the n chosen from the frame before (the first of an image size, the n a
-probe predicts); the Frame's stats record T's lone and
+Each render uses the n chosen from the frame before (the first of an image size: certified,
+n_start_certified; the paper's frames, the n a probe predicts); the Frame's stats record T's lone and
 tooth counts, S and next_n. On the GL backend T is analysed on a worker thread while the GPU
 draws pass 2.)")
       .def(py::init([](PyRenderer& r, const ControllerParams& p) {
@@ -582,7 +588,7 @@ draws pass 2.)")
           py::arg("volume"), py::arg("camera"), py::arg("settings"), py::arg("max_frames") = 8,
           "Renders the same view until the controller keeps its n (at most max_frames times) "
           "and returns the last Frame, as the CLI's --n auto does; certified, the first frame "
-          "(at the predicted n) is the image every n gives, so it is the one returned.");
+          "(at n_start_certified) is the image every n gives, so it is the one returned.");
   m.def(
       "analyze_aux",
       [](py::array_t<std::int8_t, py::array::c_style | py::array::forcecast> layers) {

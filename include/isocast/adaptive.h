@@ -41,6 +41,13 @@ struct ControllerParams {
   // a few percent of a frame; off, the controller starts at n_start and learns from the frames.
   bool predict = true;
   int probe_scale = 6, probe_n = 3;
+  // With predict on, certified frames, where every n draws the same image, take no probe: a new
+  // image size starts two-pass at n_start_certified and the frames take it from there (after a
+  // run of baseline frames, two-pass at the n the controller had). A probe costs 5-10% of a
+  // frame, and on the bench's models its prediction came no nearer the best measured choice than
+  // a fixed n = 12 (docs/design.md). probe_certified probes them as the paper's frames are.
+  int n_start_certified = 12;
+  bool probe_certified = false;
   // Certified two-pass moves to the fastest n only when the model expects it at least this much
   // cheaper than the n it has: the model's estimate from another n is not exact, and a constant
   // input must not make n hop between two near-equal costs.
@@ -98,6 +105,9 @@ class AdaptiveController {
   // Sets n and the method for the next width x height frame from a probe of it (two-pass at
   // probe.n on an image of probe.width x probe.height, T analysed); returns n.
   int predict(const FrameStats& probe, int width, int height);
+  // The same for a certified frame without a probe (probe_certified off): two-pass, at
+  // n_start_certified for a new image size, else at the n it had; returns n.
+  int start_certified(int width, int height);
   // Feeds frame i's results (T's analysis: two-pass frames only); returns (and keeps) the n
   // for frame i+1, whose method is method().
   int update(const AuxAnalysis& analysis, const FrameStats& stats);
@@ -126,7 +136,8 @@ class AdaptiveController {
 };
 
 // Two-pass with the controller's n, frame after frame: each frame is rendered with the n chosen
-// from the frame before (or predicted by a probe, whose time the frame's time_ms includes), and
+// from the frame before (or predicted by a probe, whose time the frame's time_ms includes; or,
+// certified, started at n_start_certified), and
 // its stats record T's analysis and the n chosen for the next one.
 class AdaptiveRenderer {
  public:

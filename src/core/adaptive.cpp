@@ -166,6 +166,19 @@ int AdaptiveController::predict(const FrameStats& probe, int width, int height) 
   return n_;
 }
 
+int AdaptiveController::start_certified(int width, int height) {
+  if (width != width_ || height != height_)
+    n_ = std::clamp(p_.n_start_certified, p_.n_min, p_.n_max);
+  width_ = width;
+  height_ = height;
+  reprobe_ = false;
+  baseline_run_ = 0;
+  measured_.clear();
+  probe_work_ = 0;  // no probe to spread over the baseline frames: they run baseline_frames
+  method_ = Method::TwoPass;
+  return n_;
+}
+
 int AdaptiveController::update(const AuxAnalysis& a, const FrameStats& stats) {
   width_ = stats.width;
   height_ = stats.height;
@@ -224,12 +237,15 @@ Frame AdaptiveRenderer::render(const Volume& volume, const Camera& camera,
   double probe_ms = 0, probe_build_ms = 0;  // the frame's, as the probe built the pyramid
   const ControllerParams& p = c_.params();
   // The probe: the same view on an image probe_scale times smaller, two-pass at probe_n; too
-  // small an image (T under 2x2) is not probed, the controller keeps its n.
+  // small an image (T under 2x2) is not probed, the controller keeps its n. Certified frames
+  // start without one (ControllerParams::probe_certified).
   Camera small = camera;
   small.width = (camera.width + p.probe_scale - 1) / p.probe_scale;
   small.height = (camera.height + p.probe_scale - 1) / p.probe_scale;
-  if (c_.wants_probe(camera.width, camera.height) && p.probe_scale > 1 &&
-      std::min(small.width, small.height) >= 2 * p.probe_n) {
+  const bool wants = c_.wants_probe(camera.width, camera.height);
+  if (wants && settings.certify && !p.probe_certified) {
+    c_.start_certified(camera.width, camera.height);
+  } else if (wants && p.probe_scale > 1 && std::min(small.width, small.height) >= 2 * p.probe_n) {
     RenderSettings ps = settings;
     ps.method = Method::TwoPass;
     ps.n = p.probe_n;

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "isocast/adaptive.h"
 #include "progress.h"
 #include "writers.h"
 
@@ -27,9 +28,11 @@ std::string results_page(const Results& r, const PageFigures& figures) {
        "counting warm-up render. The plain baseline, the reference of every figure, is the "
        "exact ray caster that tests every voxel cell. Acceleration is baseline / this on the "
        "same backend, camera and size in the same run. \"auto\" is the adaptive controller "
-       "settled on the view (`AdaptiveRenderer::settle`), then measured as the other rows at "
-       "what it settled on: two-pass at its n with T's analysis included, or the skipping "
-       "baseline (its n then reads \"baseline\"). Fidelity is against the exact baseline, so a sampled row's wrong pixels are "
+       "settled on the view (`AdaptiveRenderer::settle`; certified, one frame at n = "
+    << ControllerParams{}.n_start_certified << ", and the "
+       "next frame where the controller takes another n or the baseline from it), then "
+       "measured as the other rows at what it settled on: two-pass at its n with T's analysis "
+       "included, or the skipping baseline (its n then reads \"baseline\"). Fidelity is against the exact baseline, so a sampled row's wrong pixels are "
        "what sampling steps over; efficiency is voxel reads / (covered pixels x 32). The "
        "machine is shared: trust the reads, compare times only within this run.\n\n"
     << "## Table 1\n\n"

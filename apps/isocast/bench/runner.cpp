@@ -90,8 +90,12 @@ Measured measure(Renderer& r, RendererOptions& options, const Volume& v, const C
 }
 
 // The adaptive controller settled on the view (AdaptiveRenderer::settle), then measured as
-// the configurations are at what it settled on: the method and n of its last frame (the image
-// `--n auto` gives), the skipping baseline or two-pass at n with T's analysis.
+// the configurations are at what it settled on: the method and n of its last frame, the
+// skipping baseline or two-pass at n with T's analysis. Certified, settle stops at its first
+// frame (every n draws the image `--n auto` gives), two-pass at n_start_certified; where the
+// controller takes another n or the baseline from it, the view's next frame is rendered too
+// (its n in the history), and that is what is measured: the frames of a still view after the
+// first.
 struct Settled {
   Measured m;
   RenderSettings settings;
@@ -101,7 +105,12 @@ Settled measure_auto(Renderer& r, RendererOptions& options, const Volume& v, con
                      RenderSettings s, int frames, int warmup, int reps) {
   AdaptiveRenderer adaptive(r);
   Settled a;
-  const Frame last = adaptive.settle(v, c, s, frames, &a.history);
+  Frame last = adaptive.settle(v, c, s, frames, &a.history);
+  if (last.stats.next_method != last.stats.method ||
+      (last.stats.method == Method::TwoPass && last.stats.next_n != last.stats.n)) {
+    last = adaptive.render(v, c, s);
+    a.history.push_back(last.stats.method == Method::Baseline ? 0 : last.stats.n);
+  }
   s.method = last.stats.method;
   s.n = last.stats.n;
   s.analyze_aux = s.method == Method::TwoPass;
