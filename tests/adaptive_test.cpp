@@ -276,8 +276,6 @@ TEST(Controller, PredictsFromAProbe) {
   EXPECT_EQ(m.method(), Method::Baseline);
 }
 
-// On real renders: the predicted n's measured work (the frame's counts in the model's units)
-// is within 15% of the least over n = 3..24, and a certified settle renders one frame.
 // A renderer that counts its frames, around the CPU's.
 class CountingRenderer : public Renderer {
  public:
@@ -332,6 +330,8 @@ TEST(Controller, CertifiedFramesStartWithoutAProbe) {
   }
 }
 
+// On real renders: the predicted n's measured work (the frame's counts in the model's units)
+// is within 15% of the least over n = 3..24, and a certified settle renders one frame.
 TEST(Controller, ThePredictionIsNearTheCheapestMeasuredN) {
   auto cpu = make_cpu_renderer();
   for (const auto& [name, size, side] :

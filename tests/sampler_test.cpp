@@ -1,6 +1,6 @@
 // The CPU sampler's voxel-cell range (cpu/sampler.h cell_range, and grid_cell_range for the
-// walks' cells), which the exact walk tests every voxel cell by: found in the voxels' own type (SSE2 lanes for 16-bit and float voxels,
-// unsigned ones by a flipped top bit), it must equal the least and largest of the floats the
+// walks' cells), which the exact walk tests every voxel cell by: found in the voxels' own type
+// (SSE2 lanes for 16-bit and float voxels, unsigned ones by a flipped top bit), it must equal the least and largest of the floats the
 // cell's 8 voxels convert to, for every type, at the extremes of each, and at the far border
 // where the voxels are clamped.
 #include "cpu/sampler.h"

@@ -118,6 +118,9 @@ class AdaptiveController {
   double baseline_work(const FrameStats& stats) const;
 
  private:
+  // A new image size, or two-pass again after a run of baseline frames: what the frames before
+  // measured no longer holds.
+  void begin(int width, int height);
   ControllerParams p_;
   int n_;
   Method method_ = Method::TwoPass;

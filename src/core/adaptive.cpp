@@ -147,12 +147,16 @@ bool AdaptiveController::wants_probe(int width, int height) const {
   return p_.predict && (reprobe_ || width != width_ || height != height_);
 }
 
-int AdaptiveController::predict(const FrameStats& probe, int width, int height) {
+void AdaptiveController::begin(int width, int height) {
   width_ = width;
   height_ = height;
   reprobe_ = false;
   baseline_run_ = 0;
   measured_.clear();  // another image, or a view a run of baseline frames away
+}
+
+int AdaptiveController::predict(const FrameStats& probe, int width, int height) {
+  begin(width, height);
   const Model m = model_of_probe(probe, width, height);
   probe_work_ = twopass_cost(model_of(probe), probe.n);
   int n = fastest(m, p_, probe.certified);
@@ -169,11 +173,7 @@ int AdaptiveController::predict(const FrameStats& probe, int width, int height) 
 int AdaptiveController::start_certified(int width, int height) {
   if (width != width_ || height != height_)
     n_ = std::clamp(p_.n_start_certified, p_.n_min, p_.n_max);
-  width_ = width;
-  height_ = height;
-  reprobe_ = false;
-  baseline_run_ = 0;
-  measured_.clear();
+  begin(width, height);
   probe_work_ = 0;  // no probe to spread over the baseline frames: they run baseline_frames
   method_ = Method::TwoPass;
   return n_;

@@ -52,7 +52,7 @@ class Sampler {
   // after: every type converts to float monotonically, so that is the least and largest of the
   // floats cell_voxels gives.
   [[gnu::always_inline]] glm::vec2 cell_range(int i, int j, int k) const {
-    const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+    const T* c = first_voxel(i, j, k);
     if (i + 1 < ex_ && j + 1 < ey_ && k + 1 < ez_) return voxel_range8(c, sy_, sz_);
     return range_tree(c, i + 1 < ex_ ? 1 : 0, j + 1 < ey_ ? sy_ : 0, k + 1 < ez_ ? sz_ : 0);
   }
@@ -63,19 +63,17 @@ class Sampler {
   // where none does, they are read without a test a cell.
   [[gnu::always_inline]] glm::vec2 grid_cell_range(int i, int j, int k) const {
     if (flat_) return cell_range(i, j, k);
-    return voxel_range8(data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_),
-                        sy_, sz_);
+    return voxel_range8(first_voxel(i, j, k), sy_, sz_);
   }
   [[gnu::always_inline]] void grid_cell_voxels(int i, int j, int k, float* v) const {
     if (flat_) return cell_voxels(i, j, k, v);
-    corners(data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_), 1, sy_,
-            sz_, v);
+    corners(first_voxel(i, j, k), 1, sy_, sz_, v);
   }
 
   // Voxel cell (i, j, k)'s 8 voxels in the whole volume's index space (bit 0 x, bit 1 y, bit 2
   // z), the far ones clamped as sample() clamps them: the exact intersection's reads.
   [[gnu::always_inline]] void cell_voxels(int i, int j, int k, float* v) const {
-    const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+    const T* c = first_voxel(i, j, k);
     if (i + 1 < ex_ && j + 1 < ey_ && k + 1 < ez_)  // none clamped: fixed offsets
       corners(c, 1, sy_, sz_, v);
     else
@@ -90,7 +88,7 @@ class Sampler {
     const int ox = ex_ - nx_, oy = ey_ - ny_, oz = ez_ - nz_;
     if (i > ox && i + 2 < ex_ && j > oy && j + 2 < ey_ && k > oz && k + 2 < ez_) {
       const std::ptrdiff_t sy = std::ptrdiff_t(sy_), sz = std::ptrdiff_t(sz_);
-      const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+      const T* c = first_voxel(i, j, k);
 #pragma GCC unroll 8
       for (int v = 0; v < 8; ++v) {
         const int x = v & 1, y = (v >> 1) & 1, z = (v >> 2) & 1;
@@ -130,8 +128,7 @@ class Sampler {
     const std::size_t di = i + 1 < ex_ ? 1 : 0;
     const std::size_t dj = j + 1 < ey_ ? sy_ : 0;
     const std::size_t dk = k + 1 < ez_ ? sz_ : 0;
-    // Unsigned arithmetic wraps, so subtracting the window's first voxel last is exact.
-    const T* c = data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+    const T* c = first_voxel(i, j, k);
     const float c00 = lerp(float(c[0]), float(c[di]), fx);
     const float c10 = lerp(float(c[dj]), float(c[dj + di]), fx);
     const float c01 = lerp(float(c[dk]), float(c[dk + di]), fx);
@@ -140,6 +137,11 @@ class Sampler {
   }
 
  private:
+  // Voxel (i, j, k) of the whole volume's index space among those held. Unsigned arithmetic
+  // wraps, so subtracting the window's first voxel last is exact.
+  [[gnu::always_inline]] const T* first_voxel(int i, int j, int k) const {
+    return data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+  }
   [[gnu::always_inline]] static float lerp(float a, float b, float t) { return a + (b - a) * t; }
   [[gnu::always_inline]] static void corners(const T* c, std::size_t di, std::size_t dj,
                                              std::size_t dk, float* v) {
