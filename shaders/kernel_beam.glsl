@@ -56,14 +56,13 @@ float box_voxel_cells(vec3 lo, vec3 hi) {
   return e.x * e.y * e.z;
 }
 
-// The distance before which no ray of the pixels of cell (i, j) can sample an active cell of the
-// finest level; +inf when none can at all.
-float beam_depth(int i, int j) {
-  int n = P.config.z;
-  float x0 = float(n * i);
-  float y0 = float(n * j);
-  float x1 = float(min(n * i + n - 1, P.image.x - 1));
-  float y1 = float(min(n * j + n - 1, P.image.y - 1));
+// The distance before which no ray of the pixels [px0, px1] x [py0, py1] can sample an active
+// cell of the finest level, none doing so before t_from; +inf when none can at all.
+float beam_depth_over(int px0, int py0, int px1, int py1, float t_from, float box_limit) {
+  float x0 = float(px0);
+  float y0 = float(py0);
+  float x1 = float(px1);
+  float y1 = float(py1);
   vec3 unused;
   camera_ray(x0, y0, b_o[0], b_d[0], unused);
   camera_ray(x1, y0, b_o[1], b_d[1], unused);
@@ -82,7 +81,7 @@ float beam_depth(int i, int j) {
     float ny = sya * syb <= 0.0f ? 0.0f : min(sya * sya, syb * syb);
     b_kappa = sqrt((1.0f + mx + my) / (1.0f + nx + ny)) * 1.0001f;
   }
-  float t_lo = P.beam.x;
+  float t_lo = max(P.beam.x, t_from);
   float t_hi = P.beam.y;
   float size = 1.0f;
   for (int c = 0; c < 4; ++c) {
@@ -105,7 +104,6 @@ float beam_depth(int i, int j) {
   // No return inside the loop: Mesa's llvmpipe compiled one here as a plain break, ending the
   // walk with the cell's depth lost (seen as culled cells on builtin:filaments at n = 7).
   float depth = inf_float();
-  float box_limit = ISOCAST_BEAM_VOXEL_BOX * float(P.config.z * P.config.z);
   while (u < t_hi) {
     float u1 = min(dda_step(l), l < top ? parent_exit[l + 1] : t_hi);
     u1 = max(u1, u);  // the DDA's float faces may lag a hair: the box still covers [u, u1]
@@ -129,4 +127,12 @@ float beam_depth(int i, int j) {
     }
   }
   return depth;
+}
+
+// The beam of the pixels of cell (i, j) of T.
+float beam_depth(int i, int j) {
+  int n = P.config.z;
+  return beam_depth_over(n * i, n * j, min(n * i + n - 1, P.image.x - 1),
+                         min(n * j + n - 1, P.image.y - 1), P.beam.x,
+                         ISOCAST_BEAM_VOXEL_BOX * float(n * n));
 }

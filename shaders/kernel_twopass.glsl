@@ -207,9 +207,11 @@ uint g_certified = 0u;  // this pixel started past its entry, or was culled, by 
 uint g_corrected = 0u;  // T's prediction for this pixel was refused by the certificate
 
 // Pass 2 of pixel (x, y) in cell (i, j), on the ray the backend has set, after
-// classify_cell(i, j): starts where the cell's beam is certified and marches with skipping to
-// the end. Returns the pixel's class (ISOCAST_CLASS_CULLED when the beam is empty).
-int search_certified(int i, int j, int x, int y) {
+// classify_cell(i, j): starts at `start`, where the beam of a part of the cell's pixels that
+// holds this one is certified (at or past the cell's own, aux_beam; +inf where that beam is
+// empty), and marches with skipping to the end. Returns the pixel's class
+// (ISOCAST_CLASS_CULLED when the cell's beam is empty).
+int search_certified_from(int i, int j, int x, int y, float start) {
   float depth = aux_beam(texel_index(i, j));
   int t_class = pixel_class(x, y, i, j);
   g_certified = 0u;
@@ -226,12 +228,16 @@ int search_certified(int i, int j, int x, int y) {
     g_corrected = 1u;
   int cls = t_class == ISOCAST_CLASS_CULLED ? ISOCAST_CLASS_OUTLINE : t_class;
   if (r_count <= 0) return cls;
-  if (exact_mode()) {  // the walk's cells before the depth are empty: the same roots
-    if (depth > r_t_in) g_certified = 1u;
-    exact_walk(depth, true);
+  if (isinf(start)) {  // this pixel's part of the cell meets no active cell
+    g_certified = 1u;
     return cls;
   }
-  int k0 = floor_pos((depth - r_t_in) / r_h) - 1;
+  if (exact_mode()) {  // the walk's cells before the start are empty: the same roots
+    if (start > r_t_in) g_certified = 1u;
+    exact_walk(start, true);
+    return cls;
+  }
+  int k0 = floor_pos((start - r_t_in) / r_h) - 1;
   if (k0 >= r_count) {  // the whole ray before the certified depth: it meets nothing
     g_certified = 1u;
     return cls;
@@ -243,4 +249,9 @@ int search_certified(int i, int j, int x, int y) {
   g_certified = 1u;
   march(k0, sample_k(k0), -1);
   return cls;
+}
+
+// ... starting where the cell's beam is certified.
+int search_certified(int i, int j, int x, int y) {
+  return search_certified_from(i, j, x, y, aux_beam(texel_index(i, j)));
 }

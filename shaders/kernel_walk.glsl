@@ -98,10 +98,39 @@ ISOCAST_INLINE bool level_active(int wl, ivec3 c) {
   return wl > 0 ? range_active(cell_range(wl - 1, c), true) : range_active(voxel_range(c), false);
 }
 
+// What the range r of all the voxels of a box of voxel cells says of its cells: 1, one of them
+// is active; 0, none is; -1, it cannot say. r is the union of the cells' ranges. An isovalue
+// inside it lies between two voxels of the box, and so (the voxels being connected) between
+// two neighbouring ones, which share a cell: that cell's range holds it. An isovalue outside
+// r widened by r's pad is outside every cell's widened range (a cell's pad is at most r's, and
+// float rounding is monotone). Only one in r's margin needs the cells one by one.
+int box_range_active(vec2 r) {
+  float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // as range_active's
+  float lo = r.x - pad;
+  float hi = r.y + pad;
+  int result = 0;
+  for (int s = 0; s < P.dims.w; ++s) {
+    float iso = P.iso[s].x;
+    if (iso >= r.x && iso <= r.y)
+      result = 1;
+    else if (result == 0 && iso >= lo && iso <= hi)
+      result = -1;
+  }
+  return result;
+}
+
 // Whether any cell of level wl in the box [a, b] of cells is active. Like range_active, without a
-// return inside a loop (see beam_depth).
+// return inside a loop (see beam_depth). A backend that defines ISOCAST_VOXEL_BOX_RANGE gives
+// `vec2 voxel_box_range(ivec3 a, ivec3 b)`, the range of all the voxels of voxel cells a .. b,
+// read once each (the CPU; a GPU's texture cache already serves the cells' shared voxels).
 ISOCAST_INLINE bool box_active(int wl, ivec3 a, ivec3 b) {
   if (a.x == b.x && a.y == b.y && a.z == b.z) return level_active(wl, a);  // the common case
+#if defined(ISOCAST_VOXEL_BOX_RANGE)
+  if (wl == 0) {
+    int decided = box_range_active(voxel_box_range(a, b));
+    if (decided >= 0) return decided == 1;
+  }
+#endif
   bool any = false;
   for (int z = a.z; z <= b.z && !any; ++z)
     for (int y = a.y; y <= b.y && !any; ++y)

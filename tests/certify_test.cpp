@@ -28,9 +28,11 @@ class CertifyEveryBuiltin : public testing::TestWithParam<std::string> {};
 TEST_P(CertifyEveryBuiltin, EqualsThePlainBaselineAtEveryN) {
   auto cpu = make_cpu_renderer();
   const BuiltinVolume b = make_builtin(GetParam(), 61);  // 61 - 1: not a multiple of 8 or 32
-  // Oblique, along an axis (grazing the axis-aligned faces), and along the cube's diagonal.
+  // Oblique, along an axis (grazing the axis-aligned faces), and along the cube's diagonal. From
+  // n = 7 on, pass 2 splits each cell into parts with beams of their own (4 + 3 pixels at 7, 7 +
+  // 6 at 13), and the images' sides are multiples of neither.
   for (const CameraParams& p : {view(30, 20, 97), view(0, 0, 80, true), view(45, 35.26439, 73)})
-    for (int n = 2; n <= 10; ++n)
+    for (int n = 2; n <= 13; ++n)
       test::expect_certified_exact(*cpu, b.volume, b.surfaces, n, p);
 }
 
@@ -40,7 +42,7 @@ TEST(Certify, TheRealScansEqualThePlainBaseline) {
   auto cpu = make_cpu_renderer();
   const int found = test::for_each_sample_scan([&](const Volume& v, const test::SampleScan& s) {
     for (const CameraParams& p : {view(35, 20, 160), view(180, 0, 128, true)})
-      for (int n : {2, 3, 5, 8, 10}) test::expect_certified_exact(*cpu, v, s.surfaces, n, p);
+      for (int n : {2, 3, 5, 7, 8, 10, 13}) test::expect_certified_exact(*cpu, v, s.surfaces, n, p);
   });
   if (!found)
     GTEST_SKIP() << "no sample scans in " << test::data_dir() << " (scripts/fetch_data.sh)";

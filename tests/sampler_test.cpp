@@ -2,7 +2,8 @@
 // walks' cells), which the exact walk tests every voxel cell by: found in the voxels' own type
 // (SSE2 lanes for 16-bit and float voxels, unsigned ones by a flipped top bit), it must equal the least and largest of the floats the
 // cell's 8 voxels convert to, for every type, at the extremes of each, and at the far border
-// where the voxels are clamped.
+// where the voxels are clamped; a box of cells read at once (box_range) must equal the union of
+// its cells' ranges.
 #include "cpu/sampler.h"
 
 #include <gtest/gtest.h>
@@ -102,6 +103,51 @@ TEST(SamplerRange, OneVoxelThickVolumes) {
     expect_ranges_match<std::int16_t>(random_volume<std::int16_t>(ScalarType::Int16, 7, dims));
     expect_ranges_match<float>(random_volume<float>(ScalarType::Float32, 8, dims));
   }
+}
+
+// A box of voxel cells read at once (box_range, the beams' test of a box): the union of its
+// cells' ranges, for every box of a volume of each type, the far border's clamped voxels and a
+// NaN among them included.
+template <class T>
+void expect_box_ranges_match(const Volume& v) {
+  const cpu::Sampler<T> s(v);
+  const auto d = v.dims();
+  const glm::ivec3 cells{int(d[0]), int(d[1]), int(d[2])};  // the last ones clamped
+  int boxes = 0;
+  for (int az = 0; az < cells.z; ++az)
+    for (int bz = az; bz < cells.z; ++bz)
+      for (int ay = 0; ay < cells.y; ++ay)
+        for (int by = ay; by < cells.y; ++by)
+          for (int ax = 0; ax < cells.x; ++ax)
+            for (int bx = ax; bx < cells.x; ++bx) {
+              glm::vec2 u(INFINITY, -INFINITY);
+              for (int k = az; k <= bz; ++k)
+                for (int j = ay; j <= by; ++j)
+                  for (int i = ax; i <= bx; ++i) {
+                    const glm::vec2 r = s.corner_range(i, j, k);
+                    u = {std::min(u.x, r.x), std::max(u.y, r.y)};
+                  }
+              const glm::vec2 r = s.box_range({ax, ay, az}, {bx, by, bz});
+              ASSERT_TRUE(r.x == u.x && r.y == u.y)
+                  << "box " << ax << " " << ay << " " << az << " .. " << bx << " " << by << " "
+                  << bz << ": " << r.x << " " << r.y << " against " << u.x << " " << u.y;
+              ++boxes;
+            }
+  EXPECT_GT(boxes, 0);
+}
+
+TEST(SamplerRange, ABoxIsTheUnionOfItsCells) {
+  expect_box_ranges_match<std::uint8_t>(random_volume<std::uint8_t>(ScalarType::UInt8, 1));
+  expect_box_ranges_match<std::int16_t>(random_volume<std::int16_t>(ScalarType::Int16, 2));
+  expect_box_ranges_match<std::uint16_t>(random_volume<std::uint16_t>(ScalarType::UInt16, 3));
+  expect_box_ranges_match<std::int32_t>(random_volume<std::int32_t>(ScalarType::Int32, 4));
+  expect_box_ranges_match<double>(random_volume<double>(ScalarType::Float64, 5));
+  Volume f = random_volume<float>(ScalarType::Float32, 6);
+  expect_box_ranges_match<float>(f);
+  f.as<float>()[2 * 7 * 5 + 3 * 7 + 6] = std::numeric_limits<float>::quiet_NaN();  // far x border
+  expect_box_ranges_match<float>(f);
+  for (const Dims dims : {Dims{7, 1, 4}, Dims{1, 1, 1}})
+    expect_box_ranges_match<std::int16_t>(random_volume<std::int16_t>(ScalarType::Int16, 9, dims));
 }
 
 // Unsigned 16-bit voxels on both sides of the top bit, where a signed comparison would order

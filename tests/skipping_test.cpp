@@ -7,9 +7,11 @@
 // GL variants of the same checks are in gl_parity_test.cpp.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include "core/minmax_pyramid.h"
@@ -359,6 +361,94 @@ TEST(SkippingWalk, InactiveChunksHoldOnlySamplesInInactiveCells) {
   EXPECT_GT(inactive, chunks / 4) << "the volume should leave much to skip";
   EXPECT_GT(chunks, 10000u);
   std::printf("[walk] %llu chunks, %llu inactive\n", (unsigned long long)chunks, (unsigned long long)inactive);
+}
+
+}  // namespace
+}  // namespace isocast
+
+namespace isocast {
+namespace {
+
+// box_active over voxel cells, which the CPU decides from the range of all the box's voxels
+// (kernel_walk.glsl box_range_active): the same answer as its cells tested one by one, on
+// int16 voxels with isovalues at a voxel's value, just inside and just outside the 8 ulps every
+// range is widened by, several at once, and on float voxels with a NaN.
+// Returns how many of its random boxes were active and how many not.
+template <class T>
+std::array<int, 2> expect_boxes_decide_as_their_cells(const Volume& v,
+                                                      const std::vector<Surface>& surfaces) {
+  const Camera cam = make_orbit_camera(v, view(30, 20, 16, false));
+  RenderSettings s = test::settings_for(surfaces, Method::Baseline, 1, {2});
+  const cpu::FrameSetup setup = cpu::make_frame_setup(v, cam, s);
+  const cpu::Sampler<T> sampler(v);
+  cpu::RayKernel<T> k(setup, sampler);
+  const auto d = v.dims();
+  std::mt19937 rng(3);
+  int active = 0, inactive = 0;
+  for (int b = 0; b < 4000; ++b) {
+    shader::ivec3 lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      const int cells = std::max(int(d[a]) - 1, 1);
+      const int x = int(rng() % cells), y = int(rng() % cells);
+      lo[a] = std::min(x, y), hi[a] = std::min(std::max(x, y), lo[a] + 2);
+    }
+    bool any = false;
+    for (int z = lo.z; z <= hi.z; ++z)
+      for (int y = lo.y; y <= hi.y; ++y)
+        for (int x = lo.x; x <= hi.x; ++x) any = any || k.level_active(0, shader::ivec3(x, y, z));
+    EXPECT_EQ(k.box_active(0, lo, hi), any)
+        << "box " << lo.x << " " << lo.y << " " << lo.z << " .. " << hi.x << " " << hi.y << " "
+        << hi.z;
+    (any ? active : inactive)++;
+  }
+  return {active, inactive};
+}
+
+TEST(SkippingWalk, ABoxOfVoxelCellsIsActiveWhereOneOfItsCellsIs) {
+  // Mostly 0, with voxels of 1000 scattered: boxes that hold none, one, or several.
+  Volume v = Volume::allocate({13, 11, 9}, ScalarType::Int16);
+  std::mt19937 rng(21);
+  for (std::size_t i = 0; i < v.voxel_count(); ++i)
+    v.as<std::int16_t>()[i] = std::int16_t(rng() % 40 == 0 ? 1000 : rng() % 60 == 0 ? -1000 : 0);
+  const float pad = 1000.0f * 9.5367431640625e-07f;  // kernel_walk.glsl range_active's
+  for (const double iso : {1000.0, 500.0, 1000.0 + 0.5 * pad, 0.0, -3.0}) {
+    SCOPED_TRACE(testing::Message() << "isovalue " << iso);
+    const auto [active, inactive] =
+        expect_boxes_decide_as_their_cells<std::int16_t>(v, {{iso, {1, 1, 1, 1}}});
+    EXPECT_GT(active, 100);
+    if (iso != 0.0) {  // at 0, every box holds a cell of 0s
+      EXPECT_GT(inactive, 100);
+    }
+  }
+  // Past the margin of the largest voxel: no box is active.
+  EXPECT_EQ(expect_boxes_decide_as_their_cells<std::int16_t>(v, {{1000.0 + 2.0 * pad, {}}})[0], 0);
+  const auto [active, inactive] = expect_boxes_decide_as_their_cells<std::int16_t>(
+      v, {{1000.0 + 2.0 * pad, {1, 1, 1, 1}}, {-500.0, {1, 1, 1, 1}}});
+  EXPECT_GT(active, 100);
+  EXPECT_GT(inactive, 100);
+  // An isovalue in the box's margin but in no cell's: 10, 500, 1000 along x. Just under 10 by
+  // 0.9 of the box's pad (1000's), more than the pad of the cell of 10 and 500.
+  Volume ramp = Volume::allocate({4, 2, 2}, ScalarType::Int16);
+  for (std::size_t i = 0; i < ramp.voxel_count(); ++i)
+    ramp.as<std::int16_t>()[i] = std::array<std::int16_t, 4>{10, 500, 1000, 1000}[i % 4];
+  {
+    const Camera cam = make_orbit_camera(ramp, view(30, 20, 16, false));
+    const double iso = 10.0 - 0.9 * pad;
+    const cpu::FrameSetup setup = cpu::make_frame_setup(
+        ramp, cam, test::settings_for({{iso, {1, 1, 1, 1}}}, Method::Baseline, 1, {2}));
+    const cpu::Sampler<std::int16_t> sampler(ramp);
+    cpu::RayKernel<std::int16_t> k(setup, sampler);
+    EXPECT_FALSE(k.level_active(0, shader::ivec3(0, 0, 0)));
+    EXPECT_FALSE(k.box_active(0, shader::ivec3(0, 0, 0), shader::ivec3(2, 0, 0)));
+  }
+  Volume f = random_volume<float>({9, 7, 6}, ScalarType::Float32, -1, 1, 22);
+  for (std::size_t i = 0; i < f.voxel_count(); ++i) f.as<float>()[i] = f.as<float>()[i] * 0.4f;
+  for (std::size_t i = 0; i < f.voxel_count(); i += 37) f.as<float>()[i] = 0.9f;
+  f.as<float>()[5 * 9 * 7 + 3 * 9 + 4] = std::numeric_limits<float>::quiet_NaN();
+  const auto [f_active, f_inactive] =
+      expect_boxes_decide_as_their_cells<float>(f, {{0.5, {1, 1, 1, 1}}});
+  EXPECT_GT(f_active, 100);
+  EXPECT_GT(f_inactive, 100);
 }
 
 }  // namespace

@@ -77,6 +77,10 @@ class RayKernel : public RayLattice {
   [[gnu::always_inline]] vec2 voxel_range(ivec3 c) const {
     return sampler_.corner_range(c.x, c.y, c.z);
   }
+  // A box of voxel cells tested at once (kernel_walk.glsl box_active): the voxels of a box
+  // are read once, not once for each of the cells that share them.
+#define ISOCAST_VOXEL_BOX_RANGE
+  vec2 voxel_box_range(ivec3 lo, ivec3 hi) const { return sampler_.box_range(lo, hi); }
   float e_v[8];  // kernel_exact.glsl's voxel cell: its range first, its voxels where needed
   // The exact walk reads only cells of the voxel grid.
   [[gnu::always_inline]] vec2 load_cell(ivec3 c) const {

@@ -47,6 +47,31 @@ class Sampler {
     return cell_range(i + ex_ - nx_, j + ey_ - ny_, k + ez_ - nz_);
   }
 
+  // The least and largest of the voxels of voxel cells lo .. hi (counted from the window's
+  // origin, lo <= hi), the far ones clamped as corner_range clamps them: the union of those
+  // cells' corner_range, each voxel read once (a box of 2x2x2 cells has 27 voxels, against 64
+  // cell by cell). -/+ infinity where one is NaN.
+  glm::vec2 box_range(glm::ivec3 lo, glm::ivec3 hi) const {
+    const int ox = ex_ - nx_, oy = ey_ - ny_, oz = ez_ - nz_;
+    const int x0 = lo.x + ox, y0 = lo.y + oy, z0 = lo.z + oz;
+    const int x1 = std::min(hi.x + 1 + ox, ex_ - 1), y1 = std::min(hi.y + 1 + oy, ey_ - 1),
+              z1 = std::min(hi.z + 1 + oz, ez_ - 1);
+    T least = *first_voxel(x0, y0, z0), largest = least;
+    bool nan = false;
+    for (int k = z0; k <= z1; ++k)
+      for (int j = y0; j <= y1; ++j) {
+        const T* row = first_voxel(x0, j, k);
+        for (int i = 0; i <= x1 - x0; ++i) {
+          const T v = row[i];
+          if constexpr (std::is_floating_point_v<T>) nan = nan || v != v;
+          least = std::min(least, v);
+          largest = std::max(largest, v);
+        }
+      }
+    if (nan) return {-INFINITY, INFINITY};
+    return {float(least), float(largest)};
+  }
+
   // The same of voxel cell (i, j, k) in the whole volume's index space; -/+ infinity where one
   // is NaN (unordered: every isovalue is in range). Found in the voxels' own type and converted
   // after: every type converts to float monotonically, so that is the least and largest of the

@@ -20,6 +20,21 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Pass 2's parts of a cell of T (certified): cells of n >= 7 pixels a side split into 2 x 2
+// parts, each with its own beam (kernel_beam.glsl beam_depth_over) from where the cell's ends:
+// a pixel starts where its part's rays may first meet an active cell. A part's beam costs
+// about what a few pixels' walks through the cells it skips cost, so smaller parts lose
+// (measured on six models at n = 4..20: parts of 2 and 3 pixels cost up to 1.35x the pass, of
+// 4-10 pixels they save up to 21%; docs/design.md). A part's beam walks down to the voxel
+// cells unless its box spans more than kPartVoxelBox of them a pixel (the cell's own beam
+// stops at ISOCAST_BEAM_VOXEL_BOX): its start is the point of it. The GPUs keep one beam a
+// cell: their pass 2 is a thread a pixel, with no cell's loop to share a part's beam in.
+int part_side(int n) {
+  const int half = (n + 1) / 2;
+  return half >= 4 ? half : n;
+}
+constexpr float kPartVoxelBox = 8.0f;
+
 // A texel of T as pixel (x, y): pass 2 copies the pixels whose rays T traced.
 template <class Kernel>
 void store_texel(Frame& frame, int x, int y, const AuxImage& aux, int i, int j, Kernel& k) {
@@ -100,6 +115,23 @@ void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup, const A
         c.class_pixels[int(PixelClass::Culled)] += (x_end - n * i) * (y_end - n * j) - 1;
         continue;
       }
+      // The cell's four parts, each with its own beam from the cell's depth on: their pixels
+      // start where their part's rays may first meet an active cell, not the whole cell's.
+      const int part = part_side(n);
+      float part_depth[4];
+      if (certify && part < n) {
+        k.reset_result();
+        const float from = aux.at(i, j).beam;
+        for (int q = 0; q < 4; ++q) {
+          const int px = n * i + (q & 1) * part, py = n * j + (q >> 1) * part;
+          part_depth[q] = px < x_end && py < y_end
+                              ? k.beam_depth_over(px, py, std::min(px + part, x_end) - 1,
+                                                  std::min(py + part, y_end) - 1, from,
+                                                  kPartVoxelBox * float(part * part))
+                              : INFINITY;
+        }
+        c.cells += k.g_cells;
+      }
       for (int y = n * j; y < y_end; ++y)
         for (int x = n * i; x < x_end; ++x) {
           if (x == n * i && y == n * j) {  // this pixel's ray is a texel of T: reuse it
@@ -112,7 +144,10 @@ void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup, const A
           int cls = 0;
           if (certify) {
             k.make_ray(x, y);
-            cls = k.search_certified(i, j, x, y);
+            cls = part < n ? k.search_certified_from(
+                                 i, j, x, y,
+                                 part_depth[(y - n * j >= part ? 2 : 0) + (x - n * i >= part)])
+                           : k.search_certified(i, j, x, y);
             c.certified += k.g_certified;
             c.corrected += k.g_corrected;
             if (!k.g_certified) c.fallback[cls]++;
