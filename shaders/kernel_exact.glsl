@@ -180,7 +180,7 @@ ISOCAST_INLINE float cubic_at(float s) {
 // the others those below it (`high`: the ray is on their high side throughout the cell). A NaN
 // voxel's range holds every isovalue: lo - pad is -infinity there and hi + pad infinity.
 ISOCAST_INLINE void range_sides(vec2 r, ISOCAST_OUT(uint) holds, ISOCAST_OUT(uint) high) {
-  float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // as range_active's
+  float pad = range_pad(r);
   holds = 0u;
   high = 0u;
   for (int s = 0; s < P.dims.w; ++s) {

@@ -63,10 +63,16 @@ ISOCAST_INLINE vec2 cell_range(int l, ivec3 c) {
   return vec2(float(int(v << 16) >> 16), float(int(v) >> 16));
 }
 
+// How far every range is widened for the float rounding of the trilinear lerps: 2^-20 of its
+// largest magnitude, 8 ulps.
+ISOCAST_INLINE float range_pad(vec2 r) {
+  return max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;
+}
+
 // Whether an isovalue lies in the range r; `data` says r is in data units (the pyramid's), else
 // in the sampler's (a voxel cell's corners as the sampler reads them).
 ISOCAST_INLINE bool range_active(vec2 r, bool data) {
-  float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // 2^-20: 8 ulps
+  float pad = range_pad(r);
   float lo = r.x - pad;
   float hi = r.y + pad;
   bool any = false;
@@ -105,7 +111,7 @@ ISOCAST_INLINE bool level_active(int wl, ivec3 c) {
 // r widened by r's pad is outside every cell's widened range (a cell's pad is at most r's, and
 // float rounding is monotone). Only one in r's margin needs the cells one by one.
 int box_range_active(vec2 r) {
-  float pad = max(abs(r.x), abs(r.y)) * 9.5367431640625e-07f;  // as range_active's
+  float pad = range_pad(r);
   float lo = r.x - pad;
   float hi = r.y + pad;
   int result = 0;

@@ -24,8 +24,8 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 // parts, each with its own beam (kernel_beam.glsl beam_depth_over) from where the cell's ends:
 // a pixel starts where its part's rays may first meet an active cell. A part's beam costs
 // about what a few pixels' walks through the cells it skips cost, so smaller parts lose
-// (measured on six models at n = 4..20: parts of 2 and 3 pixels cost up to 1.35x the pass, of
-// 4-10 pixels they save up to 21%; docs/design.md). A part's beam walks down to the voxel
+// (measured on six models at n = 4..16: parts of 2 and 3 pixels cost up to 1.35x the two
+// passes, of 4-8 pixels they save up to 21% and lose up to 1.6%; docs/design.md). A part's beam walks down to the voxel
 // cells unless its box spans more than kPartVoxelBox of them a pixel (the cell's own beam
 // stops at ISOCAST_BEAM_VOXEL_BOX): its start is the point of it. The GPUs keep one beam a
 // cell: their pass 2 is a thread a pixel, with no cell's loop to share a part's beam in.
@@ -144,10 +144,10 @@ void shade_cell_tile(const Sampler<T>& sampler, const FrameSetup& setup, const A
           int cls = 0;
           if (certify) {
             k.make_ray(x, y);
-            cls = part < n ? k.search_certified_from(
-                                 i, j, x, y,
-                                 part_depth[(y - n * j >= part ? 2 : 0) + (x - n * i >= part)])
-                           : k.search_certified(i, j, x, y);
+            const float start = part < n ? part_depth[(y - n * j >= part ? 2 : 0) +
+                                                      (x - n * i >= part)]
+                                         : aux.at(i, j).beam;
+            cls = k.search_certified_from(i, j, x, y, start);
             c.certified += k.g_certified;
             c.corrected += k.g_corrected;
             if (!k.g_certified) c.fallback[cls]++;
