@@ -1,5 +1,6 @@
 // Readers and writers on good files: values, type and geometry survive, in every format and
 // encoding, with files written by isocast itself, by hand, by niftilib and by libpng.
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <png.h>
 
@@ -370,7 +371,7 @@ TEST(PngWriter, ReadsBackWithLibpng) {
   png.format = PNG_FORMAT_RGBA;
   std::vector<Rgba8> pixels(15);
   ASSERT_TRUE(png_image_finish_read(&png, nullptr, pixels.data(), 0, nullptr)) << png.message;
-  EXPECT_EQ(pixels, image.pixels);  // row 0 at the top in both
+  EXPECT_TRUE(std::equal(pixels.begin(), pixels.end(), image.pixels.begin(), image.pixels.end()));  // row 0 at the top in both
 }
 
 TEST(DepthImage, PfmAndNrrdRoundTripWithInfinity) {

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "isocast/image_memory.h"
+
 namespace isocast {
 
 struct Rgba8 {
@@ -14,7 +16,7 @@ struct Rgba8 {
 template <class T>
 struct Image {
   int width = 0, height = 0;
-  std::vector<T> pixels;
+  std::vector<T, ImageAllocator<T>> pixels;
 
   Image() = default;
   Image(int w, int h, T fill = T{}) : width(w), height(h), pixels(std::size_t(w) * h, fill) {}

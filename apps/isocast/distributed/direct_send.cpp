@@ -37,8 +37,8 @@ void check(int code, const char* what) {
   throw InputError(std::string(what) + ": " + std::string(text, std::size_t(length)));
 }
 
-template <class T>
-void gather_band(const std::vector<T>& band, std::vector<T>& whole, const std::vector<int>& counts,
+template <class T, class Whole>
+void gather_band(const std::vector<T>& band, Whole& whole, const std::vector<int>& counts,
                  const std::vector<int>& displs, const ByteType& type, int rank) {
   check(MPI_Gatherv(band.data(), int(band.size()), type.get(), rank == 0 ? whole.data() : nullptr,
                     counts.data(), displs.data(), type.get(), 0, MPI_COMM_WORLD),

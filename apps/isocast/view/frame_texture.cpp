@@ -12,7 +12,7 @@ FrameTexture::~FrameTexture() {
 }
 
 void FrameTexture::upload(const Image<Rgba8>& image) {
-  std::vector<Rgba8> opaque = image.pixels;
+  std::vector<Rgba8> opaque(image.pixels.begin(), image.pixels.end());
   for (Rgba8& p : opaque) p.a = 255;
   if (!texture_) glGenTextures(1, &texture_);
   glBindTexture(GL_TEXTURE_2D, texture_);
