@@ -355,13 +355,21 @@ int lattice_past(float t) {
 void cell_crossings(ivec3 c, float ta, float tb) {
   // The monotone pieces: [0, 1] split at the roots of f' = 3 c3 s^2 + 2 c2 s + c1 inside it,
   // by the stable quadratic formula (which also serves c3 = 0).
+  // Where f' keeps one sign over [0, 1] by a margin (its Bernstein coefficients c1, c1 + c2 and
+  // c1 + 2 c2 + 3 c3 all on one side of it), its roots lie well outside [0, 1], where the
+  // formula's rounding cannot bring one in: the cubic is one piece, as the formula would find,
+  // without its square root and divisions (most cells the rays cross the surface in).
+  ISOCAST_PRECISE float d1 = e_c1 + e_c2;
+  ISOCAST_PRECISE float d2 = d1 + e_c2 + 3.0f * e_c3;
+  ISOCAST_PRECISE float d_margin = (abs(e_c1) + 2.0f * abs(e_c2) + 3.0f * abs(e_c3)) * 2.44140625e-04f;
+  bool monotone = min(e_c1, min(d1, d2)) > d_margin || max(e_c1, max(d1, d2)) < -d_margin;
   ISOCAST_PRECISE float qa = 3.0f * e_c3;
   ISOCAST_PRECISE float qb = 2.0f * e_c2;
   ISOCAST_PRECISE float disc = qb * qb - 4.0f * qa * e_c1;
   float split[4];
   split[0] = 0.0f;
   int pieces = 1;
-  if (disc >= 0.0f) {
+  if (!monotone && disc >= 0.0f) {
     ISOCAST_PRECISE float q = -0.5f * (qb + (qb >= 0.0f ? sqrt(disc) : -sqrt(disc)));
     float r1 = qa != 0.0f ? q / qa : 2.0f;
     float r2 = q != 0.0f ? e_c1 / q : 2.0f;
