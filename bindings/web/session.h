@@ -52,9 +52,9 @@ class Session {
   // renders, keeps the frame's colours for pixels(), returns the frame's stats.
   std::string render(const std::string& request);
   // The last frame's RGBA8 pixels, row 0 at the top (valid until the next render).
-  const std::vector<Rgba8>& pixels() const { return frame_.color.pixels; }
+  const auto& pixels() const { return frame_.color.pixels; }
   // ... and its layers (-1: a miss), for the tests' hit/miss comparisons.
-  const std::vector<std::int8_t>& layers() const { return frame_.layer.pixels; }
+  const auto& layers() const { return frame_.layer.pixels; }
   // A view preset's azimuth and elevation ({"azimuth", "elevation"}), and the view a volume
   // opens with: SavedView{}'s defaults (the adaptive n, certified two-pass, exact) and the
   // volume's surfaces.
