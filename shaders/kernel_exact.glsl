@@ -359,12 +359,12 @@ void cell_crossings(ivec3 c, float ta, float tb) {
   // c1 + 2 c2 + 3 c3 all on one side of it), its roots lie well outside [0, 1], where the
   // formula's rounding cannot bring one in: the cubic is one piece, as the formula would find,
   // without its square root and divisions (most cells the rays cross the surface in).
-  ISOCAST_PRECISE float d1 = e_c1 + e_c2;
-  ISOCAST_PRECISE float d2 = d1 + e_c2 + 3.0f * e_c3;
-  ISOCAST_PRECISE float d_margin = (abs(e_c1) + 2.0f * abs(e_c2) + 3.0f * abs(e_c3)) * 2.44140625e-04f;
-  bool monotone = min(e_c1, min(d1, d2)) > d_margin || max(e_c1, max(d1, d2)) < -d_margin;
   ISOCAST_PRECISE float qa = 3.0f * e_c3;
   ISOCAST_PRECISE float qb = 2.0f * e_c2;
+  ISOCAST_PRECISE float d1 = e_c1 + e_c2;
+  ISOCAST_PRECISE float d2 = d1 + e_c2 + qa;
+  ISOCAST_PRECISE float d_margin = (abs(e_c1) + abs(qb) + abs(qa)) * 2.44140625e-04f;
+  bool monotone = min(e_c1, min(d1, d2)) > d_margin || max(e_c1, max(d1, d2)) < -d_margin;
   ISOCAST_PRECISE float disc = qb * qb - 4.0f * qa * e_c1;
   float split[4];
   split[0] = 0.0f;

@@ -75,7 +75,8 @@ TEST(ImageMemory, OnlyTheLastFreedAreKept) {
 }
 
 TEST(ImageMemory, ThreadsShareItSafely) {
-  // Under the thread sanitizer, a race in the freed images' list fails this.
+  // Four threads at once, two sizes: a race in the freed images' list would hand one block to
+  // two images, and one of them would not read back what it was filled with.
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([t] {

@@ -371,7 +371,8 @@ TEST(PngWriter, ReadsBackWithLibpng) {
   png.format = PNG_FORMAT_RGBA;
   std::vector<Rgba8> pixels(15);
   ASSERT_TRUE(png_image_finish_read(&png, nullptr, pixels.data(), 0, nullptr)) << png.message;
-  EXPECT_TRUE(std::equal(pixels.begin(), pixels.end(), image.pixels.begin(), image.pixels.end()));  // row 0 at the top in both
+  // Row 0 at the top in both.
+  EXPECT_TRUE(std::equal(pixels.begin(), pixels.end(), image.pixels.begin(), image.pixels.end()));
 }
 
 TEST(DepthImage, PfmAndNrrdRoundTripWithInfinity) {

@@ -25,10 +25,11 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 // a pixel starts where its part's rays may first meet an active cell. A part's beam costs
 // about what a few pixels' walks through the cells it skips cost, so smaller parts lose
 // (measured on six models at n = 4..16: parts of 2 and 3 pixels cost up to 1.35x the two
-// passes, of 4-8 pixels they save up to 21% and lose up to 1.6%; docs/design.md). A part's beam walks down to the voxel
-// cells unless its box spans more than kPartVoxelBox of them a pixel (the cell's own beam
-// stops at ISOCAST_BEAM_VOXEL_BOX): its start is the point of it. The GPUs keep one beam a
-// cell: their pass 2 is a thread a pixel, with no cell's loop to share a part's beam in.
+// passes, of 4-8 pixels they save up to 21% and lose up to 1.6%; docs/design.md). A part's
+// beam walks down to the voxel cells unless its box spans more than kPartVoxelBox of them a
+// pixel (the cell's own beam stops at ISOCAST_BEAM_VOXEL_BOX): its start is the point of it.
+// The GPUs keep one beam a cell: their pass 2 is a thread a pixel, with no cell's loop to share
+// a part's beam in.
 int part_side(int n) {
   const int half = (n + 1) / 2;
   return half >= 4 ? half : n;
