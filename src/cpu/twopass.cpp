@@ -58,6 +58,41 @@ AuxImage make_aux_image(int width, int height, int n) {
   return aux;
 }
 
+namespace {
+
+// Pass 1's beams come in blocks of kBeamBlock x kBeamBlock cells of T: a block walks its own beam,
+// which holds all its cells' rays, and its quarters walk theirs from its depth, down to single
+// cells; a block whose beam meets no active cell culls all its cells at once. A cell's beam
+// walked from the top of the pyramid at the ray's entry spends most of its steps in the empty
+// space in front of the surface, which its block's walk crosses once for 16 cells (measured on
+// six models at n = 4..20: pass 1 0.36-0.9x the time; docs/design.md). A block's beam stops at
+// the pyramid's finest level: its voxel cells cost more to test than its quarters' walks from
+// the earlier start.
+constexpr int kBeamBlock = 4;
+
+// The beams of the cells of T that texels [i0, i1) x [j0, j1) start, all with pixels, none of
+// whose rays samples an active cell before `from`.
+template <class Kernel>
+void block_beams(Kernel& k, AuxImage& aux, int n, int width, int height, int i0, int j0, int i1,
+                 int j1, float from) {
+  const int px1 = std::min(n * i1, width) - 1, py1 = std::min(n * j1, height) - 1;
+  const bool cell = i1 - i0 == 1 && j1 - j0 == 1;
+  const float voxel_box = cell ? ISOCAST_BEAM_VOXEL_BOX * float(n * n) : 0.0f;
+  const float depth = k.beam_depth_over(n * i0, n * j0, px1, py1, from, voxel_box);
+  if (cell || std::isinf(depth)) {
+    for (int j = j0; j < j1; ++j)
+      for (int i = i0; i < i1; ++i) aux.at(i, j).beam = depth;
+    return;
+  }
+  const int im = i0 + (i1 - i0 + 1) / 2, jm = j0 + (j1 - j0 + 1) / 2;
+  block_beams(k, aux, n, width, height, i0, j0, im, jm, depth);
+  if (im < i1) block_beams(k, aux, n, width, height, im, j0, i1, jm, depth);
+  if (jm < j1) block_beams(k, aux, n, width, height, i0, jm, im, j1, depth);
+  if (im < i1 && jm < j1) block_beams(k, aux, n, width, height, im, jm, i1, j1, depth);
+}
+
+}  // namespace
+
 template <class T>
 void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0, int j0, int i1,
                     int j1, AuxImage& aux, Counters& c) {
@@ -70,18 +105,10 @@ void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0, 
       k.reset_result();
       k.make_ray(double(n) * i, double(n) * j);
       k.trace_all();
-      AuxTexel& t = aux.at(i, j);
-      t = k.make_texel();
+      aux.at(i, j) = k.make_texel();
       if (!aux.premultiplied.empty())
         aux.premultiplied[std::size_t(j) * aux.width + i] = {k.g_acc.r, k.g_acc.g, k.g_acc.b,
                                                              k.g_acc.a};
-      // The beam of the cell this texel starts, when it has pixels.
-      if (certify && n * i < width && n * j < height) {
-        const auto walked = k.g_cells;
-        t.beam = k.beam_depth(i, j);
-        c.beam_steps += k.g_cells - walked;
-        c.beam_cells += k.g_box;
-      }
       c.samples_pass1 += k.g_samples;
       c.reads_pass1 += k.g_reads;
       c.tests_pass1 += k.g_tests;
@@ -89,6 +116,18 @@ void trace_aux_tile(const Sampler<T>& sampler, const FrameSetup& setup, int i0, 
       c.cells += k.g_cells;
       c.cells_pass1 += k.g_cells;
     }
+  // The beams of the cells these texels start, where they have pixels.
+  const int ci1 = std::min(i1, (width + n - 1) / n), cj1 = std::min(j1, (height + n - 1) / n);
+  if (!certify || i0 >= ci1 || j0 >= cj1) return;
+  k.reset_result();
+  for (int j = j0; j < cj1; j += kBeamBlock)
+    for (int i = i0; i < ci1; i += kBeamBlock)
+      block_beams(k, aux, n, width, height, i, j, std::min(i + kBeamBlock, ci1),
+                  std::min(j + kBeamBlock, cj1), setup.params.beam.x);
+  c.beam_steps += k.g_cells;
+  c.beam_cells += k.g_box;
+  c.cells += k.g_cells;
+  c.cells_pass1 += k.g_cells;
 }
 
 template <class T>
