@@ -9,12 +9,13 @@ import {tmpdir} from "node:os";
 import {dirname, join} from "node:path";
 import {fileURLToPath} from "node:url";
 
-import {choose, frames, launch, openFile, openPage, settled} from "../../tests/web/page_driver.mjs";
+import {choose, frames, launch, openFile, openPage} from "../../tests/web/page_driver.mjs";
 
 const root = join(dirname(fileURLToPath(import.meta.url)), "..", "..");
 const cli = process.env.ISOCAST_CLI || join(root, "build", "bin", "isocast");
 const dir = mkdtempSync(join(tmpdir(), "isocast-web-bench-"));
-const REPS = 5;
+const REPS = 7;  // rounds of one native frame and BURST web frames
+const BURST = 3;
 const SIZE = 512;
 // Built-ins at 128^3 and the CT head where fetched, with their default surfaces; certified
 // two-pass, exact, n fixed at 4.
@@ -34,28 +35,57 @@ function viewOf(volume, azimuth, elevation) {
           intersect: "exact"};
 }
 
-function nativeMs(volume, view, threads) {
-  const file = join(dir, "view.json"), stats = join(dir, "stats.json");
-  writeFileSync(file, JSON.stringify(view));
-  const times = [];
-  for (let r = 0; r < REPS; ++r) {
-    execFileSync(cli, ["render", "--volume", volume, "--view-file", file, "--threads",
-                       String(threads), "--stats", stats, "--out", join(dir, "n.png")]);
-    times.push(JSON.parse(readFileSync(stats, "utf8")).time_ms);
-  }
+// One native frame: `isocast render --view-file`, a process's first frame, without the min-max
+// pyramid's build (the page builds it once, when it opens the volume).
+function nativeMs(file, volume, threads) {
+  const stats = join(dir, "stats.json");
+  execFileSync(cli, ["render", "--volume", volume, "--view-file", file, "--threads",
+                     String(threads), "--stats", stats, "--out", join(dir, "n.png")]);
+  const s = JSON.parse(readFileSync(stats, "utf8"));
+  return s.time_ms - s.skip_build_ms;
+}
+
+// The page's frames: BURST of them asked for and awaited inside the page, one after another, as
+// the page renders while the view moves; their median. One DevTools call for all of them: on
+// this 2-core machine the browser's work for the calls and polls of a frame took a fifth of a
+// core from the frame's threads.
+async function browserMs(page) {
+  const times = await page.evaluate(async (burst) => {
+    const s = window.isocastPage, canvas = document.getElementById("canvas");
+    const times = [];
+    for (let r = 0; r < burst; ++r) {
+      const before = Number(canvas.dataset.frames);
+      await new Promise((resolve, reject) => {
+        const timer = setTimeout(() => reject(new Error("no frame in 120 s")), 120000);
+        const observer = new MutationObserver(() => {
+          if (Number(canvas.dataset.frames) > before && !s.inFlight && !s.wanted &&
+              s.lastFrame && !s.lastFrame.interactive) {
+            observer.disconnect();
+            clearTimeout(timer);
+            resolve();
+          }
+        });
+        observer.observe(canvas, {attributes: true, attributeFilter: ["data-frames"]});
+        s.render(false);
+      });
+      times.push(s.lastFrame.stats.time_ms);
+    }
+    return times;
+  }, BURST);
   return median(times);
 }
 
-async function browserMs(page, threads) {
+// Native and web frames in alternating rounds, so that both see the shared machine at the same
+// speed: the medians of the rounds' times and of their ratios.
+async function compare(page, file, volume, threads) {
   await choose(page, "#threads", String(threads));
-  const times = [];
+  const nat = [], web = [], ratio = [];
   for (let r = 0; r < REPS; ++r) {
-    const n = await frames(page);
-    await page.evaluate(() => window.isocastPage.render(false));
-    await settled(page, n);
-    times.push(await page.evaluate(() => window.isocastPage.lastFrame.stats.time_ms));
+    nat.push(nativeMs(file, volume, threads));
+    web.push(await browserMs(page));
+    ratio.push(web[r] / nat[r]);
   }
-  return median(times);
+  return {nat: median(nat), web: median(web), ratio: median(ratio)};
 }
 
 const browser = await launch();
@@ -66,17 +96,20 @@ for (const [volume, az, el] of models) {
   const link = "#" + encodeURIComponent(JSON.stringify({view, pan: [0, 0], size: `${SIZE}x${SIZE}`}));
   const {page, server} = await openPage(browser, true, link);
   if (!builtin) await openFile(page, volume);
-  const web1 = await browserMs(page, 1), web2 = await browserMs(page, 2);
+  const file = join(dir, "view.json");
+  writeFileSync(file, JSON.stringify(view));
+  const one = await compare(page, file, volume, 1), two = await compare(page, file, volume, 2);
   await page.close();
   server.close();
-  const nat1 = nativeMs(volume, view, 1), nat2 = nativeMs(volume, view, 2);
-  rows.push(`| ${builtin ? volume : "CT head (cranium.nrrd)"} | ${nat1.toFixed(1)} | ` +
-            `${web1.toFixed(1)} | ${(web1 / nat1).toFixed(2)} | ${nat2.toFixed(1)} | ` +
-            `${web2.toFixed(1)} | ${(web2 / nat2).toFixed(2)} |`);
+  rows.push(`| ${builtin ? volume : "CT head (cranium.nrrd)"} | ${one.nat.toFixed(1)} | ` +
+            `${one.web.toFixed(1)} | ${one.ratio.toFixed(2)} | ${two.nat.toFixed(1)} | ` +
+            `${two.web.toFixed(1)} | ${two.ratio.toFixed(2)} |`);
 }
-console.log(`Frames of ${SIZE}x${SIZE}, certified two-pass, exact, n 4, the median of ${REPS}; ` +
-            "native: `isocast render --view-file` (GCC -O3), web: the page's worker in headless " +
-            "Chromium (emscripten -O3).\n");
+console.log(`Frames of ${SIZE}x${SIZE}, certified two-pass, exact, n 4; ${REPS} alternating ` +
+            "rounds, the medians of their times and of their ratios; native: `isocast render " +
+            "--view-file` (GCC -O3), a process's first frame, `time_ms` less the pyramid's build; " +
+            `web: the page's worker in headless Chromium (emscripten -O3), the median of ${BURST} ` +
+            "frames one after another.\n");
 console.log("| volume | native 1 thread ms | web 1 thread ms | web/native | native 2 threads ms | " +
             "web 2 threads ms | web/native |\n|---|---|---|---|---|---|---|");
 console.log(rows.join("\n"));
