@@ -192,13 +192,15 @@ ISOCAST_INLINE void range_sides(vec2 r, ISOCAST_OUT(uint) holds, ISOCAST_OUT(uin
   }
 }
 
-// Reads voxel cell c and sets what the cell decides: which isovalues its range holds, the side
-// of the others, and the cubic of the field over [ta, tb].
-ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
+// Tests voxel cell c: which isovalues its range holds (e_active), and the side of the others.
+ISOCAST_INLINE void cell_test(ivec3 c) {
   ISOCAST_COUNT(g_tests);
   g_reads += 8u;
   range_sides(load_cell(c), e_active, e_side);
-  if (e_active == 0u) return;
+}
+
+// The cubic of the field over [ta, tb] in the tested, active voxel cell c.
+ISOCAST_INLINE void cell_cubic(ivec3 c, float ta, float tb) {
   load_cell_voxels(c);
   vec3 corner = vec3(float(c.x), float(c.y), float(c.z));
   ISOCAST_PRECISE vec3 pa = ray_at(ta) - corner;
@@ -242,6 +244,13 @@ ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
   e_c1 = c1;
   e_c2 = c2;
   e_c3 = c3;
+}
+
+// Reads voxel cell c and sets what the cell decides: which isovalues its range holds, the side
+// of the others, and where it holds one, the cubic of the field over [ta, tb].
+ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
+  cell_test(c);
+  if (e_active != 0u) cell_cubic(c, ta, tb);
 }
 
 // Whether the prepared cell holds no crossing of any active isovalue, known before the
@@ -447,9 +456,15 @@ ISOCAST_INLINE void visit_voxel_cell(ivec3 c, float ta, float tb) {
       float lo = float(c[a] + w[a]);
       if (plane_t(a, e_step[a] > 0 ? lo : lo + 1.0f) == ta) prev[a] -= e_step[a];
     }
-    vec2 span = cell_span(0, prev);
-    cell_prepare(prev + w, span.x, span.y);
-    e_state = cell_exit_side();
+    // Its interval and cubic only where its range holds an isovalue (else its range alone
+    // gives the side the ray leaves it on, as cell_exit_side would).
+    cell_test(prev + w);
+    e_state = e_side;
+    if (e_active != 0u) {
+      vec2 span = cell_span(0, prev);
+      cell_cubic(prev + w, span.x, span.y);
+      e_state = cell_exit_side();
+    }
     e_fresh = false;
   }
   cell_prepare(c + w, ta, tb);
