@@ -213,13 +213,14 @@ TEST(GlParity, EveryScalarTypeMatchesTheCpuReference) {
     RenderSettings s;
     s.surfaces = {{iso + 0.5, {1, 0.8f, 0.6f, 1}}};
     // Uncertified, as check_methods: the class counts then follow T alone (the CPU's beams come
-    // in blocks, the GPU's one a cell; GlCertify checks its certified images).
+    // in blocks, the GPU's one a cell); certified, the GL image is the GL plain baseline's.
     s.certify = false;
     const Camera cam = make_orbit_camera(v, view(30, 20, 96));
     check_parity(*gl, v, cam, s, v.source + " baseline");
     s.method = Method::TwoPass;
     s.n = 3;
     check_parity(*gl, v, cam, s, v.source + " two-pass n=3");
+    test::expect_certified_exact(*gl, v, s.surfaces, 3, view(30, 20, 96));
   }
 }
 
