@@ -5,7 +5,9 @@
 #include <sys/resource.h>
 
 #include <cstdint>
+#include <fstream>
 #include <set>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -44,6 +46,27 @@ TEST(ImageMemory, AnImageAfterOneOfItsSizeFaultsInNoPages) {
   EXPECT_EQ(second.pixels[123457], 2.0f);
 }
 
+// Whether the system gives transparent huge pages where a program asks (madvise) for them.
+bool huge_pages_offered() {
+  std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string modes;
+  std::getline(f, modes);
+  return modes.find("[always]") != std::string::npos ||
+         modes.find("[madvise]") != std::string::npos;
+}
+
+TEST(ImageMemory, AFreshLargeImageLivesInHugePages) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's allocator: images in small pages";
+#endif
+  if (!huge_pages_offered()) GTEST_SKIP() << "no transparent huge pages on this system";
+  // 36 MB of a size no other test takes, so fresh: 8,800 pages of 4 KiB, 18 huge ones.
+  const long before = minor_faults();
+  Image<float> image(3001, 3001, 3.0f);
+  EXPECT_LT(minor_faults() - before, 8800 / 4);
+  EXPECT_EQ(image.pixels[3001 * 3000 + 3000], 3.0f);
+}
+
 TEST(ImageMemory, SmallImagesAreNotKept) {
   // 64x64 floats: 16 KiB, under the smallest kept. Whatever operator new returns, a block of
   // the kept sizes freed in between must not be what a small image gets.
@@ -59,16 +82,17 @@ TEST(ImageMemory, SmallImagesAreNotKept) {
 }
 
 TEST(ImageMemory, OnlyTheLastFreedAreKept) {
-  // 40 images of 1 MiB freed: at most 16 come back (and at most 256 MiB).
+  // 40 images of 1 MiB freed: at most 16 come back (and at most 256 MiB). One that comes back
+  // faults in no page; a fresh one faults in at least one (the system may map a fresh one where
+  // a freed one was, so its address tells nothing).
   std::vector<Image<float>> images;
   for (int i = 0; i < 40; ++i) images.emplace_back(512, 512);
-  std::set<const void*> freed;
-  for (const auto& image : images) freed.insert(image.pixels.data());
   images.clear();
   int back = 0;
   for (int i = 0; i < 40; ++i) {
-    images.emplace_back(512, 512);
-    back += freed.count(images.back().pixels.data()) != 0;
+    const long before = minor_faults();
+    images.emplace_back(512, 512, 1.0f);
+    back += minor_faults() == before;
   }
   EXPECT_LE(back, 16);
   EXPECT_GE(back, 1);

@@ -2,7 +2,9 @@
 // frames come one after another at the same size (the viewer, a sequence, the bench, a script's
 // loop): freed images of 128 KiB and more (where glibc maps each allocation afresh) are kept a
 // while and given to the next image of the same size, whose pages are then mapped already. On
-// this machine a 1024x1024 frame's fresh pages cost about 6 ms of its 120 (docs/benchmarks.md).
+// this machine a 1024x1024 frame's fresh pages in 4 KiB pages cost 21-29 ms of its first frame;
+// a fresh image of a megabyte and more is mapped in huge pages (src/core/large_blocks.h), where
+// they cost 0.4-1.3 ms (docs/design.md).
 #pragma once
 
 #include <cstddef>

@@ -4,6 +4,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/large_blocks.h"
+
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
 #define ISOCAST_ASAN 1
@@ -50,14 +52,14 @@ class FreedImages {
 
   void keep(void* p, std::size_t bytes) noexcept {
     if (bytes > kMostBytes) {
-      ::operator delete(p);
+      release_large_block(p, bytes);
       return;
     }
     std::lock_guard<std::mutex> lock(mutex_);
     while (!blocks_.empty() && (blocks_.size() >= kMostBlocks || held_ + bytes > kMostBytes)) {
       held_ -= blocks_.front().first;
       ISOCAST_UNPOISON(blocks_.front().second, blocks_.front().first);
-      ::operator delete(blocks_.front().second);
+      release_large_block(blocks_.front().second, blocks_.front().first);
       blocks_.erase(blocks_.begin());
     }
     ISOCAST_POISON(p, bytes);
@@ -84,7 +86,7 @@ FreedImages& freed_images() {
 void* allocate_image_memory(std::size_t bytes) {
   if (bytes >= FreedImages::kSmallest)
     if (void* p = freed_images().take(bytes)) return p;
-  return ::operator new(bytes);
+  return allocate_large_block(bytes);
 }
 
 void release_image_memory(void* p, std::size_t bytes) noexcept {
@@ -92,7 +94,7 @@ void release_image_memory(void* p, std::size_t bytes) noexcept {
   if (bytes >= FreedImages::kSmallest)
     freed_images().keep(p, bytes);
   else
-    ::operator delete(p);
+    release_large_block(p, bytes);
 }
 
 }  // namespace isocast

@@ -4,8 +4,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <new>
 #include <type_traits>
 
+#include "core/large_blocks.h"
 #include "core/voxel_pool.h"
 #include "isocast/error.h"
 
@@ -84,7 +86,7 @@ void VoxelPool::set_keep(std::size_t keep) {
   std::lock_guard<std::mutex> lock(mutex_);
   keep_ = keep;
   while (kept_.size() > keep) {
-    std::free(kept_.back());
+    release_large_block(kept_.back(), bytes_);
     kept_.pop_back();
   }
 }
@@ -111,7 +113,7 @@ void VoxelPool::give(void* p) {
       return;
     }
   }
-  std::free(p);
+  release_large_block(p, bytes_);
 }
 
 VoxelPool::Use::Use(std::shared_ptr<VoxelPool> pool) : pool_(std::move(pool)) {
@@ -125,15 +127,19 @@ Volume Volume::allocate(Dims dims, ScalarType type, const std::string& what) {
   const std::size_t bytes = checked_byte_size(dims, type, what);
   VoxelPool* pool = current_pool && current_pool->bytes() == bytes ? current_pool : nullptr;
   void* p = pool ? pool->take() : nullptr;
-  if (p)
+  if (p) {
     std::memset(p, 0, bytes);  // into pages already mapped
-  else
-    p = std::calloc(bytes, 1);
-  if (!p)
-    throw InputError(what + ": cannot allocate " + std::to_string(bytes) + " bytes for the voxels");
+  } else {
+    try {
+      p = allocate_large_block(bytes);
+    } catch (const std::bad_alloc&) {
+      throw InputError(what + ": cannot allocate " + std::to_string(bytes) +
+                       " bytes for the voxels");
+    }
+  }
   std::shared_ptr<void> owner =
       pool ? std::shared_ptr<void>(p, [keep = pool->shared_from_this()](void* q) { keep->give(q); })
-           : std::shared_ptr<void>(p, std::free);
+           : std::shared_ptr<void>(p, [bytes](void* q) { release_large_block(q, bytes); });
   Volume v = wrap(dims, type, p, std::move(owner));
   v.source = what;
   return v;
