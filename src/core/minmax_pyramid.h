@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "isocast/image_memory.h"
 #include "isocast/render.h"
 #include "isocast/volume.h"
 #include "shaders/contract.h"
@@ -22,7 +23,9 @@ struct MinMaxPyramid {
   std::vector<std::uint32_t> offsets;     // the first word of each level
   int format = ISOCAST_RANGE_F32;         // ISOCAST_RANGE_*
   int words_per_cell = 2;
-  std::vector<std::uint32_t> words;
+  // Written in full as it is built, as a frame's images are: in their memory (fresh pages are
+  // huge ones, and a series' next step takes the last step's).
+  std::vector<std::uint32_t, ImageAllocator<std::uint32_t>> words;
   double build_ms = 0;  // how long building it took
 
   std::size_t bytes() const { return words.size() * sizeof(std::uint32_t); }
