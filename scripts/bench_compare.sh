@@ -4,11 +4,13 @@
 # build-compare/REV, so a second comparison builds nothing) and this tree in build/, then renders
 # every model and view of the manifest with both builds in turn, `isocast render --stats` with
 # the default method and settings, REPS times each, alternating the two builds so that the load
-# of a shared machine falls on both alike. Prints per configuration the least time_ms of each
-# build, their ratio (REV / this tree: above 1 is faster here), pass 1 and 2, the voxel reads and
-# cell tests of both (deterministic: equal where the two do the same work) and whether the two
-# images are the same (where not: how many pixels' depths moved, and how far); then the mean of
-# the ratios.
+# of a shared machine falls on both alike. Prints per configuration the least frame time of each
+# build (time_ms less skip_build_ms: a single render builds the min-max pyramid in its frame,
+# which later frames of the volume do not, and a probing controller's last frame did not),
+# their ratio (REV / this tree: above 1 is faster here), pass 1 and 2, the pyramid's build, the
+# voxel reads and cell tests of both (deterministic: equal where the two do the same work) and
+# whether the two images are the same (where not: how many pixels' depths moved, and how far);
+# then the mean of the ratios.
 # Usage: scripts/bench_compare.sh REV [MANIFEST]   (default bench/manifests/full.json)
 # Environment: SIZE (1024x1024), THREADS (1), REPS (3), EXTRA (more render options, e.g.
 # "--n 4"), ONLY (model names, comma separated), OUT (out/compare).
@@ -89,8 +91,8 @@ render() {  # render BIN TAG ARGS...: one frame, its stats in $out/TAG.json, its
   fi
 }
 
-echo "| model | $short ms | this ms | ratio | pass 1 ms | pass 2 ms | reads | cell tests | image |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| model | $short ms | this ms | ratio | pass 1 ms | pass 2 ms | pyramid build ms | reads | cell tests | image |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
 ratios=()
 for i in "${!configs[@]}"; do
   name=${configs[$i]%%$'\t'*}
@@ -139,9 +141,11 @@ def depth(side):  # the PFM depth image: a header of three lines, then floats
     if (scale < 0) != (sys.byteorder == "little"):
         d.byteswap()
     return d
+def frame_ms(s):  # the frame without the min-max pyramid's build, which a volume pays once
+    return s["time_ms"] - s.get("skip_build_ms", 0.0)
 def best(side):
     runs = [json.load(open("%s/c%d_%s_%d.json" % (out, i, side, r))) for r in range(reps)]
-    return min(runs, key=lambda s: s["time_ms"])
+    return min(runs, key=frame_ms)
 a, b = best("old"), best("new")
 # The same pixels, though the two builds may compress them differently.
 if filecmp.cmp("%s/c%d_old_0.png" % (out, i), "%s/c%d_new_0.png" % (out, i), shallow=False) or \
@@ -153,12 +157,13 @@ else:  # how far: the pixels whose depth moved, and by how much (mm)
     finite = [m for m in moved if not math.isinf(m) and not math.isnan(m)]
     image = "differs: %d depths moved, by %.2g mm at most, %d hit/miss" % (
         len(moved), max(finite) if finite else 0.0, len(moved) - len(finite))
-ratio = a["time_ms"] / b["time_ms"]
+ratio = frame_ms(a) / frame_ms(b)
 def pair(key):
     return "%d / %d" % (a[key], b[key])
-print("%.4f\t| %s | %.1f | %.1f | %.2f | %.1f / %.1f | %.1f / %.1f | %s | %s | %s |" % (
-    ratio, name, a["time_ms"], b["time_ms"], ratio, a["time_pass1_ms"], b["time_pass1_ms"],
-    a["time_pass2_ms"], b["time_pass2_ms"], pair("voxel_reads"), pair("cell_tests"), image))
+print("%.4f\t| %s | %.1f | %.1f | %.2f | %.1f / %.1f | %.1f / %.1f | %.1f / %.1f | %s | %s | %s |" % (
+    ratio, name, frame_ms(a), frame_ms(b), ratio, a["time_pass1_ms"], b["time_pass1_ms"],
+    a["time_pass2_ms"], b["time_pass2_ms"], a.get("skip_build_ms", 0.0), b.get("skip_build_ms", 0.0),
+    pair("voxel_reads"), pair("cell_tests"), image))
 EOF
 )
   ratios+=("${line%%$'\t'*}")
@@ -168,6 +173,7 @@ python3 - "$short" "$size" "$threads" "$reps" "${ratios[@]}" <<'EOF'
 import sys
 short, size, threads, reps = sys.argv[1:5]
 r = [float(x) for x in sys.argv[5:]]
-print("\nmean ratio %.2f over %d configurations (%s time / this tree's; %s, %s thread(s), "
-      "least of %s)" % (sum(r) / len(r), len(r), short, size, threads, reps))
+print("\nmean ratio %.2f over %d configurations (%s frame time / this tree's, without the "
+      "pyramid's build; %s, %s thread(s), least of %s)" %
+      (sum(r) / len(r), len(r), short, size, threads, reps))
 EOF

@@ -73,7 +73,7 @@ class Session {
   // render()), feeds the controller and answers as render() does.
   std::string gpu_begin(const std::string& request);
   const std::vector<std::uint8_t>& gpu_params() const { return gpu_.params; }
-  const std::vector<std::uint32_t>& gpu_pyramid() const;
+  const PyramidWords& gpu_pyramid() const;
   // The volume as the GPU's 3-D texture holds it: {"format": "u8" | "i8" | "u16" | "i16" |
   // "f32", "dims"}; gpu_voxels() its voxels (converted to float where no integer format fits).
   std::string gpu_volume();

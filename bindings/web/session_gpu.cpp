@@ -99,8 +99,8 @@ std::string Session::gpu_begin(const std::string& request) {
   });
 }
 
-const std::vector<std::uint32_t>& Session::gpu_pyramid() const {
-  static const std::vector<std::uint32_t> none{0};  // a one-word stand-in, never read
+const PyramidWords& Session::gpu_pyramid() const {
+  static const PyramidWords none{0};  // a one-word stand-in, never read
   return gpu_.pyramid ? gpu_.pyramid->words : none;
 }
 

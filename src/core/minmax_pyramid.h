@@ -17,15 +17,17 @@
 
 namespace isocast {
 
+// Written in full as a pyramid is built, as a frame's images are: in their memory (fresh pages
+// are huge ones, and a series' next step takes the last step's block).
+using PyramidWords = std::vector<std::uint32_t, ImageAllocator<std::uint32_t>>;
+
 struct MinMaxPyramid {
   std::vector<int> cells;                 // cell side per level, in voxel cells, finest first
   std::vector<std::array<int, 3>> grid;   // cells per axis per level
   std::vector<std::uint32_t> offsets;     // the first word of each level
   int format = ISOCAST_RANGE_F32;         // ISOCAST_RANGE_*
   int words_per_cell = 2;
-  // Written in full as it is built, as a frame's images are: in their memory (fresh pages are
-  // huge ones, and a series' next step takes the last step's).
-  std::vector<std::uint32_t, ImageAllocator<std::uint32_t>> words;
+  PyramidWords words;
   double build_ms = 0;  // how long building it took
 
   std::size_t bytes() const { return words.size() * sizeof(std::uint32_t); }
