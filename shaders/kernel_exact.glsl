@@ -32,7 +32,6 @@
 
 uint e_state = 0u;    // bit s: the ray is on the high side (f >= iso) of surface s
 bool e_fresh = true;  // no cell visited yet: e_state is not known
-vec3 e_inv = vec3(0);   // 1 / r_d per axis (0 where r_d is 0)
 ivec3 e_step = ivec3(0);
 float e_t0 = 0.0f;  // the ray's entry into and exit from the box of voxel centres
 float e_t1 = 0.0f;
@@ -66,7 +65,7 @@ bool exact_mode() {
 // Where the ray meets the plane x_a = x: the one expression every cell's interval, every walk's
 // step and clip_ray's box use.
 ISOCAST_INLINE float plane_t(int a, float x) {
-  ISOCAST_PRECISE float t = (x - r_o[a]) * e_inv[a];
+  ISOCAST_PRECISE float t = (x - r_o[a]) * r_inv[a];
   return t;
 }
 
@@ -511,14 +510,12 @@ void part_span() {
 
 // The ray's planes and box interval, once per ray (after clip_ray).
 void exact_begin() {
-  e_inv = vec3(r_d.x != 0.0f ? 1.0f / r_d.x : 0.0f, r_d.y != 0.0f ? 1.0f / r_d.y : 0.0f,
-               r_d.z != 0.0f ? 1.0f / r_d.z : 0.0f);
   e_step = ivec3(r_d.x > 0.0f ? 1 : (r_d.x < 0.0f ? -1 : 0), r_d.y > 0.0f ? 1 : (r_d.y < 0.0f ? -1 : 0),
                  r_d.z > 0.0f ? 1 : (r_d.z < 0.0f ? -1 : 0));
+  // clip_ray's slab test: the box's planes by plane_t's expression, so its exit is the least
+  // of the exits plane_t gives.
   e_t0 = r_t_in;
-  e_t1 = uintBitsToFloat(0x7F7FFFFFu);
-  for (int a = 0; a < 3; ++a)
-    if (e_step[a] != 0) e_t1 = min(e_t1, plane_t(a, e_step[a] > 0 ? P.box_hi[a] : 0.0f));
+  e_t1 = r_t_out;
   e_fresh = true;
   e_state = 0u;
   part_span();

@@ -9,6 +9,8 @@ vec3 r_dir_world = vec3(0);  // unit world direction, for the headlight
 float r_t_in = 0.0f;         // the lattice origin: sample k sits at t_in + k*h
 float r_h = 1.0f;
 int r_count = 0;             // samples k = 0 .. count-1; 0 when the ray misses the box
+vec3 r_inv = vec3(0);        // 1 / r_d per axis (0 where r_d is 0), as clip_ray divides
+float r_t_out = 0.0f;        // the ray's exit from the box (clip_ray; where r_count > 0)
 int r_first = 0;  // the first sample the ray takes: 0, or the one before its part (clip_part)
 
 float inf_float() {
@@ -113,6 +115,7 @@ void clip_ray() {
   r_t_in = 0.0f;
   r_count = 0;
   r_first = 0;
+  r_inv = vec3(0);
   float t0 = 0.0f;
   float t1 = uintBitsToFloat(0x7F7FFFFFu);  // the largest float
   for (int a = 0; a < 3; ++a) {
@@ -124,6 +127,7 @@ void clip_ray() {
       continue;
     }
     ISOCAST_PRECISE float inv = 1.0f / da;
+    r_inv[a] = inv;
     ISOCAST_PRECISE float ta = (0.0f - oa) * inv;
     ISOCAST_PRECISE float tb = (hi - oa) * inv;
     if (ta > tb) {
@@ -136,6 +140,7 @@ void clip_ray() {
   }
   if (!(t1 >= t0)) return;
   r_t_in = t0;
+  r_t_out = t1;
   ISOCAST_PRECISE float span = (t1 - t0) / r_h;
   r_count = int(span) + 1;
   if (P.window.w != 0 && P.mode.x == 0) clip_part();  // the exact walk keeps its own part
