@@ -60,10 +60,11 @@ TEST(ImageMemory, AFreshLargeImageLivesInHugePages) {
   GTEST_SKIP() << "AddressSanitizer's allocator: images in small pages";
 #endif
   if (!huge_pages_offered()) GTEST_SKIP() << "no transparent huge pages on this system";
-  // 36 MB of a size no other test takes, so fresh: 8,800 pages of 4 KiB, 18 huge ones.
+  // 36 MB of a size no other test takes, so fresh: 8,800 pages of 4 KiB, 18 huge ones (under
+  // half of them in small pages leaves room for a system short of free huge pages).
   const long before = minor_faults();
   Image<float> image(3001, 3001, 3.0f);
-  EXPECT_LT(minor_faults() - before, 8800 / 4);
+  EXPECT_LT(minor_faults() - before, 8800 / 2);
   EXPECT_EQ(image.pixels[3001 * 3000 + 3000], 3.0f);
 }
 
