@@ -5,12 +5,11 @@
 #include <sys/resource.h>
 
 #include <cstdint>
-#include <fstream>
 #include <set>
-#include <string>
 #include <thread>
 #include <vector>
 
+#include "core/large_blocks.h"
 #include "isocast/image.h"
 
 namespace isocast {
@@ -46,20 +45,9 @@ TEST(ImageMemory, AnImageAfterOneOfItsSizeFaultsInNoPages) {
   EXPECT_EQ(second.pixels[123457], 2.0f);
 }
 
-// Whether the system gives transparent huge pages where a program asks (madvise) for them.
-bool huge_pages_offered() {
-  std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
-  std::string modes;
-  std::getline(f, modes);
-  return modes.find("[always]") != std::string::npos ||
-         modes.find("[madvise]") != std::string::npos;
-}
-
 TEST(ImageMemory, AFreshLargeImageLivesInHugePages) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "AddressSanitizer's allocator: images in small pages";
-#endif
-  if (!huge_pages_offered()) GTEST_SKIP() << "no transparent huge pages on this system";
+  if (!large_blocks_ask_huge_pages())
+    GTEST_SKIP() << "small pages here (a sanitizer's build, or no transparent huge pages)";
   // 36 MB of a size no other test takes, so fresh: 8,800 pages of 4 KiB, 18 huge ones (under
   // half of them in small pages leaves room for a system short of free huge pages).
   const long before = minor_faults();

@@ -2,7 +2,9 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <fstream>
 #include <new>
+#include <string>
 
 #if defined(__has_feature)
 #if __has_feature(address_sanitizer)
@@ -63,6 +65,17 @@ void release_large_block(void* p, std::size_t bytes) noexcept {
     munmap(p, huge_rounded(bytes));
 }
 
+bool large_blocks_ask_huge_pages() {
+  static const bool offered = [] {
+    std::ifstream f("/sys/kernel/mm/transparent_hugepage/enabled");
+    std::string modes;
+    std::getline(f, modes);
+    return modes.find("[always]") != std::string::npos ||
+           modes.find("[madvise]") != std::string::npos;
+  }();
+  return offered;
+}
+
 #else
 
 void* allocate_large_block(std::size_t bytes) {
@@ -72,6 +85,8 @@ void* allocate_large_block(std::size_t bytes) {
 }
 
 void release_large_block(void* p, std::size_t) noexcept { std::free(p); }
+
+bool large_blocks_ask_huge_pages() { return false; }
 
 #endif
 

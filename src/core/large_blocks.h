@@ -14,4 +14,9 @@ void* allocate_large_block(std::size_t bytes);
 // Frees a block of allocate_large_block, given the same size.
 void release_large_block(void* p, std::size_t bytes) noexcept;
 
+// Whether large blocks ask for huge pages here: this build maps them (not under a sanitizer, not
+// in WebAssembly) and the system offers them where asked (transparent_hugepage "always" or
+// "madvise").
+bool large_blocks_ask_huge_pages();
+
 }  // namespace isocast
