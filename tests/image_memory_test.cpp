@@ -5,7 +5,6 @@
 #include <sys/resource.h>
 
 #include <cstdint>
-#include <set>
 #include <thread>
 #include <vector>
 

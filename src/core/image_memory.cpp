@@ -83,9 +83,11 @@ FreedImages& freed_images() {
 
 }  // namespace
 
+// Small images are operator new's (filled by the image, no zeroing needed); the kept sizes are
+// large blocks (huge pages where large enough).
 void* allocate_image_memory(std::size_t bytes) {
-  if (bytes >= FreedImages::kSmallest)
-    if (void* p = freed_images().take(bytes)) return p;
+  if (bytes < FreedImages::kSmallest) return ::operator new(bytes);
+  if (void* p = freed_images().take(bytes)) return p;
   return allocate_large_block(bytes);
 }
 
@@ -94,7 +96,7 @@ void release_image_memory(void* p, std::size_t bytes) noexcept {
   if (bytes >= FreedImages::kSmallest)
     freed_images().keep(p, bytes);
   else
-    release_large_block(p, bytes);
+    ::operator delete(p);
 }
 
 }  // namespace isocast

@@ -21,6 +21,17 @@
 
 namespace isocast {
 
+namespace {
+
+// A small block, or any block where none is mapped in huge pages: malloc's.
+void* zeroed_block(std::size_t bytes) {
+  void* p = std::calloc(bytes ? bytes : 1, 1);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+
+}  // namespace
+
 #if !defined(ISOCAST_SMALL_PAGES) && defined(MADV_HUGEPAGE)
 
 namespace {
@@ -38,11 +49,7 @@ std::size_t huge_rounded(std::size_t bytes) {
 // memory out again in small pieces), on a huge page boundary: the mapping is a huge page
 // longer, and its ends beside the aligned block are unmapped again.
 void* allocate_large_block(std::size_t bytes) {
-  if (bytes < kHugeFrom) {
-    void* p = std::calloc(bytes ? bytes : 1, 1);
-    if (!p) throw std::bad_alloc();
-    return p;
-  }
+  if (bytes < kHugeFrom) return zeroed_block(bytes);
   const std::size_t rounded = huge_rounded(bytes);
   if (rounded < bytes || rounded + kHugePage < rounded) throw std::bad_alloc();
   void* m = mmap(nullptr, rounded + kHugePage, PROT_READ | PROT_WRITE,
@@ -78,11 +85,7 @@ bool large_blocks_ask_huge_pages() {
 
 #else
 
-void* allocate_large_block(std::size_t bytes) {
-  void* p = std::calloc(bytes ? bytes : 1, 1);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
+void* allocate_large_block(std::size_t bytes) { return zeroed_block(bytes); }
 
 void release_large_block(void* p, std::size_t) noexcept { std::free(p); }
 
