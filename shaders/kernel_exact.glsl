@@ -192,9 +192,20 @@ ISOCAST_INLINE void range_sides(vec2 r, ISOCAST_OUT(uint) holds, ISOCAST_OUT(uin
 }
 
 // Tests voxel cell c: which isovalues its range holds (e_active), and the side of the others.
+// A backend that defines ISOCAST_VOXEL_SIDE decides most cells first by `int voxel_side(ivec3
+// c)`: 0 or 1, the side of a cell that holds no isovalue (as range_sides would find), -1 where
+// the range must say (the CPU: one isovalue, its voxels compared in their own type).
 ISOCAST_INLINE void cell_test(ivec3 c) {
   ISOCAST_COUNT(g_tests);
   g_reads += 8u;
+#if defined(ISOCAST_VOXEL_SIDE)
+  int side = voxel_side(c);
+  if (side >= 0) {
+    e_active = 0u;
+    e_side = uint(side);
+    return;
+  }
+#endif
   range_sides(load_cell(c), e_active, e_side);
 }
 

@@ -3,12 +3,14 @@
 // (SSE2 lanes for 16-bit and float voxels, unsigned ones by a flipped top bit), it must equal the least and largest of the floats the
 // cell's 8 voxels convert to, for every type, at the extremes of each, and at the far border
 // where the voxels are clamped; a box of cells read at once (box_range) must equal the union of
-// its cells' ranges.
+// its cells' ranges; a cell decided in the voxels' own type (grid_cell_side) must be decided as
+// its range decides it.
 #include "cpu/sampler.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -182,6 +184,81 @@ TEST(SamplerRange, FloatNanInfinitiesAndZeros) {
   std::fill(p, p + 8, 0.0f);
   p[3] = -0.0f;
   EXPECT_EQ(s.cell_range(0, 0, 0).x, 0.0f);  // either zero: they compare equal
+}
+
+// One isovalue's test of a grid cell in the voxels' own type (grid_cell_side, the exact walk's
+// first look at a voxel cell): where it decides, it must agree with the float test of the cell's
+// range that the kernel would make (kernel_exact.glsl range_sides), and it must decide every
+// cell a whole voxel or more away from the isovalue. Voxels within a few units of it, isovalues
+// on integers, within the bounds' 1/8 of them and beyond the type, at both ends of each type.
+template <class T>
+void expect_sides_agree(ScalarType type, double base) {
+  Volume v = Volume::allocate({9, 6, 5}, type, "sampler test");
+  std::mt19937 rng(unsigned(base) + 17u);
+  constexpr double least = double(std::numeric_limits<T>::lowest());
+  constexpr double largest = double(std::numeric_limits<T>::max());
+  T* p = v.as<T>();
+  for (std::size_t i = 0; i < v.voxel_count(); ++i)
+    p[i] = T(std::clamp(base + double(int(rng() % 7) - 3), least, largest));
+  for (int k = 0; k < 2; ++k)  // a block of equal voxels: cells exactly at their value
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) p[(k * 6 + j) * 9 + i] = T(base);
+  const cpu::Sampler<T> s(v);
+  int decided = 0;
+  for (const double offset : {-4.0, -3.0, -2.5, -1.0, -0.5, -0.126, -0.125, -0.0625, 0.0, 0.0625,
+                              0.125, 0.126, 0.5, 1.0, 3.0, 4.0, -1e6, 1e6}) {
+    const float iso = float(base + offset);
+    const auto bounds = s.side_bounds(iso);
+    ASSERT_TRUE(bounds.usable);
+    for (int k = 0; k < 4; ++k)
+      for (int j = 0; j < 5; ++j)
+        for (int i = 0; i < 8; ++i) {
+          const glm::vec2 r = s.grid_cell_range(i, j, k);
+          const float pad = std::max(std::fabs(r.x), std::fabs(r.y)) * 9.5367431640625e-07f;
+          const bool holds = iso >= r.x - pad && iso <= r.y + pad;
+          const bool high = !holds && iso < r.x;
+          const int side = s.grid_cell_side(i, j, k, bounds);
+          SCOPED_TRACE(testing::Message() << "iso " << iso << " cell " << i << " " << j << " "
+                                          << k << " range " << r.x << " " << r.y);
+          if (side >= 0) {
+            EXPECT_FALSE(holds);
+            EXPECT_EQ(side == 1, high);
+            ++decided;
+          }
+          if (double(r.y) <= double(iso) - 1.0) {
+            EXPECT_EQ(side, 0);
+          }
+          if (double(r.x) >= double(iso) + 1.0) {
+            EXPECT_EQ(side, 1);
+          }
+        }
+  }
+  EXPECT_GT(decided, 0);
+}
+
+TEST(SamplerSide, AgreesWithTheFloatRangeTestWhereItDecides) {
+  for (const double base : {0.0, 100.0, -100.0, -32768.0, -32766.0, 32767.0, 32765.0}) {
+    SCOPED_TRACE(testing::Message() << "int16 around " << base);
+    expect_sides_agree<std::int16_t>(ScalarType::Int16, base);
+  }
+  for (const double base : {0.0, 2.0, 400.0, 32767.0, 32768.0, 65535.0, 65533.0}) {
+    SCOPED_TRACE(testing::Message() << "uint16 around " << base);
+    expect_sides_agree<std::uint16_t>(ScalarType::UInt16, base);
+  }
+}
+
+// Other types, a NaN isovalue and a volume one voxel thick are left to the range test.
+TEST(SamplerSide, DecidesNothingWhereItCannot) {
+  const Volume f = random_volume<float>(ScalarType::Float32, 3);
+  EXPECT_FALSE(cpu::Sampler<float>(f).side_bounds(0.5f).usable);
+  const cpu::Sampler<float> fs(f);
+  EXPECT_EQ(fs.grid_cell_side(0, 0, 0, fs.side_bounds(0.5f)), -1);
+  const Volume b = random_volume<std::uint8_t>(ScalarType::UInt8, 4);
+  EXPECT_FALSE(cpu::Sampler<std::uint8_t>(b).side_bounds(0.5f).usable);
+  const Volume v = random_volume<std::int16_t>(ScalarType::Int16, 5);
+  EXPECT_FALSE(cpu::Sampler<std::int16_t>(v).side_bounds(NAN).usable);
+  const Volume thin = random_volume<std::int16_t>(ScalarType::Int16, 6, {7, 1, 4});
+  EXPECT_FALSE(cpu::Sampler<std::int16_t>(thin).side_bounds(0.5f).usable);
 }
 
 }  // namespace

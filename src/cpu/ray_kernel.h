@@ -68,7 +68,12 @@ class RayKernel : public RayLattice {
  public:
   RayKernel(const cpu::FrameSetup& setup, const cpu::Sampler<Voxel>& sampler,
             const AuxTexel* t = nullptr)
-      : RayLattice(setup), sampler_(sampler), aux(t), pyr(setup.pyramid) {}
+      : RayLattice(setup),
+        sampler_(sampler),
+        side_bounds_(P.dims.w == 1 ? sampler.side_bounds(P.iso[0].x)
+                                   : typename cpu::Sampler<Voxel>::SideBounds{}),
+        aux(t),
+        pyr(setup.pyramid) {}
 
  private:
   // The sampler's reads are always inlined (cpu/sampler.h): GCC otherwise leaves them out of
@@ -89,12 +94,20 @@ class RayKernel : public RayLattice {
   [[gnu::always_inline]] void load_cell_voxels(ivec3 c) {
     sampler_.grid_cell_voxels(c.x, c.y, c.z, e_v);
   }
+  // One isovalue's voxel cell decided in the voxels' own type where it can be (kernel_exact
+  // .glsl cell_test; Sampler::grid_cell_side): 0 or 1, the side of a cell that holds nothing,
+  // -1 where its range must say.
+#define ISOCAST_VOXEL_SIDE
+  [[gnu::always_inline]] int voxel_side(ivec3 c) const {
+    return sampler_.grid_cell_side(c.x, c.y, c.z, side_bounds_);
+  }
   float e_o[24];  // ... and the gradient's neighbours of it
   [[gnu::always_inline]] void load_neighbours(ivec3 c) {
     sampler_.cell_neighbours(c.x, c.y, c.z, e_o);
   }
   // A copy, as P: its fields stay in registers across the kernel's stores.
   const cpu::Sampler<Voxel> sampler_;
+  const typename cpu::Sampler<Voxel>::SideBounds side_bounds_;
   const AuxTexel* aux;
   const uint* pyr;  // the min-max pyramid's words, when skipping
   // The kernels' reads of T and the pyramid (kernel_twopass.glsl, kernel_walk.glsl).

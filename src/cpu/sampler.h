@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <type_traits>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -95,6 +96,57 @@ class Sampler {
     corners(first_voxel(i, j, k), 1, sy_, sz_, v);
   }
 
+  // One isovalue's test of a grid cell in the voxels' own type, before its range in float:
+  // bounds `below` and `above` at least 1/8 from the isovalue, integers, so that a cell whose
+  // voxels are all at or below `below` has its range, widened by its pad (at most 1/16 for 16
+  // bits) and rounded to float, below the isovalue (kernel_exact.glsl range_sides: it holds
+  // nothing and is on the low side), and one whose voxels are all at or above `above` is
+  // above it (it holds nothing and is on the high side). Only for 16-bit voxels, the common
+  // scans, with SSE2; elsewhere nothing is ever decided here.
+  struct SideBounds {
+    bool usable = false;
+    bool below_never = false, above_never = false;  // a bound outside the type's values
+#if defined(__SSE2__)
+    __m128i below, above;  // in lanes8's lanes, clamped to the type's values
+#endif
+  };
+  SideBounds side_bounds(float iso) const {
+    SideBounds b;
+#if defined(__SSE2__)
+    if constexpr (kSixteenBits) {
+      if (flat_ || !std::isfinite(iso)) return b;
+      constexpr double least = double(std::numeric_limits<T>::min());
+      constexpr double largest = double(std::numeric_limits<T>::max());
+      const double below = std::floor(double(iso) - 0.125), above = std::ceil(double(iso) + 0.125);
+      const int offset = std::is_same_v<T, std::uint16_t> ? -32768 : 0;
+      const auto lane = [&](double v) {
+        return _mm_set1_epi16(short(int(std::clamp(v, least, largest)) + offset));
+      };
+      b.usable = true;
+      b.below_never = below < least;
+      b.above_never = above > largest;
+      b.below = lane(below);
+      b.above = lane(above);
+    }
+#endif
+    (void)iso;
+    return b;
+  }
+  // 0: every voxel of grid cell (i, j, k) is at or below b's `below`; 1: at or above its
+  // `above`; -1: neither, or b is not usable.
+  [[gnu::always_inline]] int grid_cell_side(int i, int j, int k, const SideBounds& b) const {
+#if defined(__SSE2__)
+    if constexpr (kSixteenBits) {
+      if (!b.usable) return -1;
+      const __m128i v = lanes8(first_voxel(i, j, k), sy_, sz_);
+      if (!b.below_never && _mm_movemask_epi8(_mm_cmpgt_epi16(v, b.below)) == 0) return 0;
+      if (!b.above_never && _mm_movemask_epi8(_mm_cmplt_epi16(v, b.above)) == 0) return 1;
+    }
+#endif
+    (void)i, (void)j, (void)k, (void)b;
+    return -1;
+  }
+
   // Voxel cell (i, j, k)'s 8 voxels in the whole volume's index space (bit 0 x, bit 1 y, bit 2
   // z), the far ones clamped as sample() clamps them: the exact intersection's reads.
   [[gnu::always_inline]] void cell_voxels(int i, int j, int k, float* v) const {
@@ -162,6 +214,8 @@ class Sampler {
   }
 
  private:
+  static constexpr bool kSixteenBits =
+      std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>;
   // Voxel (i, j, k) of the whole volume's index space among those held. Unsigned arithmetic
   // wraps, so subtracting the window's first voxel last is exact.
   [[gnu::always_inline]] const T* first_voxel(int i, int j, int k) const {
@@ -179,10 +233,9 @@ class Sampler {
   [[gnu::always_inline]] static glm::vec2 voxel_range8(const T* c, std::size_t dj,
                                                        std::size_t dk) {
 #if defined(__SSE2__)
-    if constexpr (std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>) {
-      // 8 lanes of 16 bits; unsigned ones ordered as signed by flipping their top bit.
-      const __m128i flip = _mm_set1_epi16(std::is_same_v<T, std::uint16_t> ? -32768 : 0);
-      __m128i v = _mm_xor_si128(_mm_setr_epi32(pair(c), pair(c + dj), pair(c + dk), pair(c + dj + dk)), flip);
+    if constexpr (kSixteenBits) {
+      const __m128i flip = sign_flip();
+      const __m128i v = lanes8(c, dj, dk);
       __m128i lo = _mm_min_epi16(v, _mm_srli_si128(v, 8)), hi = _mm_max_epi16(v, _mm_srli_si128(v, 8));
       lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 4)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 4));
       lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 2)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 2));
@@ -224,6 +277,16 @@ class Sampler {
     int v;
     std::memcpy(&v, p, sizeof v);
     return v;
+  }
+  // 16-bit voxels as 8 signed lanes: unsigned ones ordered as signed by flipping their top bit.
+  [[gnu::always_inline]] static __m128i sign_flip() {
+    return _mm_set1_epi16(std::is_same_v<T, std::uint16_t> ? -32768 : 0);
+  }
+  // The 8 voxels of a cell away from the far border, in those lanes: 4 pairs of neighbours
+  // along x, at c, c + dj, c + dk and c + dj + dk.
+  [[gnu::always_inline]] static __m128i lanes8(const T* c, std::size_t dj, std::size_t dk) {
+    return _mm_xor_si128(_mm_setr_epi32(pair(c), pair(c + dj), pair(c + dk), pair(c + dj + dk)),
+                         sign_flip());
   }
 #endif
   const T* data_;
