@@ -186,30 +186,34 @@ TEST(SamplerRange, FloatNanInfinitiesAndZeros) {
   EXPECT_EQ(s.cell_range(0, 0, 0).x, 0.0f);  // either zero: they compare equal
 }
 
-// One isovalue's test of a grid cell in the voxels' own type (grid_cell_side, the exact walk's
-// first look at a voxel cell): where it decides, it must agree with the float test of the cell's
-// range that the kernel would make (kernel_exact.glsl range_sides), and it must decide every
-// cell a whole voxel or more away from the isovalue. Voxels within a few units of it, isovalues
-// on integers, within the bounds' 1/8 of them and beyond the type, at both ends of each type.
+// One isovalue's test of a grid cell before its range in float (grid_cell_side, the exact
+// walk's first look at a voxel cell): where it decides, it must agree with the float test of
+// the cell's range that the kernel would make (kernel_exact.glsl range_sides), and it must
+// decide every cell clearly away from the isovalue: integers a whole unit or more, floats
+// 1/1000 of (|iso| + 1) within 64 (|iso| + 1). Voxels `step` apart a few steps around `base`,
+// isovalues on them, within the bounds' margins of them and far beyond, at both ends of each
+// integer type.
 template <class T>
-void expect_sides_agree(ScalarType type, double base) {
+void expect_sides_agree(ScalarType type, double base, double step) {
   Volume v = Volume::allocate({9, 6, 5}, type, "sampler test");
-  std::mt19937 rng(unsigned(base) + 17u);
+  std::mt19937 rng(unsigned(std::fabs(base)) + 17u);
   constexpr double least = double(std::numeric_limits<T>::lowest());
   constexpr double largest = double(std::numeric_limits<T>::max());
   T* p = v.as<T>();
   for (std::size_t i = 0; i < v.voxel_count(); ++i)
-    p[i] = T(std::clamp(base + double(int(rng() % 7) - 3), least, largest));
+    p[i] = T(std::clamp(base + step * double(int(rng() % 7) - 3), least, largest));
   for (int k = 0; k < 2; ++k)  // a block of equal voxels: cells exactly at their value
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) p[(k * 6 + j) * 9 + i] = T(base);
   const cpu::Sampler<T> s(v);
-  int decided = 0;
-  for (const double offset : {-4.0, -3.0, -2.5, -1.0, -0.5, -0.126, -0.125, -0.0625, 0.0, 0.0625,
-                              0.125, 0.126, 0.5, 1.0, 3.0, 4.0, -1e6, 1e6}) {
-    const float iso = float(base + offset);
+  int decided = 0, required = 0;
+  for (const double offset : {-4.0, -3.0, -2.5, -1.0, -0.5, -0.126, -0.125, -0.0625, -1e-4, 0.0,
+                              1e-4, 0.0625, 0.125, 0.126, 0.5, 1.0, 3.0, 4.0, -1e6, 1e6}) {
+    const float iso = float(base + offset * step);
     const auto bounds = s.side_bounds(iso);
     ASSERT_TRUE(bounds.usable);
+    const double away = std::is_floating_point_v<T> ? 1e-3 * (std::fabs(double(iso)) + 1) : 1.0;
+    const double within = std::is_floating_point_v<T> ? 64 * (std::fabs(double(iso)) + 1) : INFINITY;
     for (int k = 0; k < 4; ++k)
       for (int j = 0; j < 5; ++j)
         for (int i = 0; i < 8; ++i) {
@@ -225,40 +229,88 @@ void expect_sides_agree(ScalarType type, double base) {
             EXPECT_EQ(side == 1, high);
             ++decided;
           }
-          if (double(r.y) <= double(iso) - 1.0) {
+          const bool small = std::max(std::fabs(double(r.x)), std::fabs(double(r.y))) <= within;
+          if (small && double(r.y) <= double(iso) - away) {
             EXPECT_EQ(side, 0);
+            ++required;
           }
-          if (double(r.x) >= double(iso) + 1.0) {
+          if (small && double(r.x) >= double(iso) + away) {
             EXPECT_EQ(side, 1);
+            ++required;
           }
         }
   }
-  EXPECT_GT(decided, 0);
+  EXPECT_GE(decided, required);
+  // Only where float steps vanish beside the isovalue (1e6 in steps of 1e-5) is nothing away.
+  if (!(std::is_floating_point_v<T> && std::fabs(base) * 1e-9 > step)) {
+    EXPECT_GT(required, 0);
+  }
 }
 
 TEST(SamplerSide, AgreesWithTheFloatRangeTestWhereItDecides) {
   for (const double base : {0.0, 100.0, -100.0, -32768.0, -32766.0, 32767.0, 32765.0}) {
     SCOPED_TRACE(testing::Message() << "int16 around " << base);
-    expect_sides_agree<std::int16_t>(ScalarType::Int16, base);
+    expect_sides_agree<std::int16_t>(ScalarType::Int16, base, 1.0);
   }
   for (const double base : {0.0, 2.0, 400.0, 32767.0, 32768.0, 65535.0, 65533.0}) {
     SCOPED_TRACE(testing::Message() << "uint16 around " << base);
-    expect_sides_agree<std::uint16_t>(ScalarType::UInt16, base);
+    expect_sides_agree<std::uint16_t>(ScalarType::UInt16, base, 1.0);
+  }
+  for (const double base : {0.0, 2.0, 60.0, 253.0, 255.0}) {
+    SCOPED_TRACE(testing::Message() << "uint8 around " << base);
+    expect_sides_agree<std::uint8_t>(ScalarType::UInt8, base, 1.0);
+  }
+  for (const double base : {-128.0, -126.0, 0.0, 125.0, 127.0}) {
+    SCOPED_TRACE(testing::Message() << "int8 around " << base);
+    expect_sides_agree<std::int8_t>(ScalarType::Int8, base, 1.0);
+  }
+  // Floats: steps of a unit and of a hundred-thousandth, near zero, a CT's values, and values
+  // beyond the limit (a cell there is left to its range).
+  for (const double base : {0.0, 0.05, -8.0, 400.0, -1000.0, 1e6}) {
+    for (const double step : {1.0, 1e-5, 3e4}) {
+      SCOPED_TRACE(testing::Message() << "float around " << base << " step " << step);
+      expect_sides_agree<float>(ScalarType::Float32, base, step);
+    }
   }
 }
 
-// Other types, a NaN isovalue and a volume one voxel thick are left to the range test.
+// Other types, a NaN or infinite isovalue and a volume one voxel thick are left to the range
+// test; so is a float cell with a NaN or an infinity.
 TEST(SamplerSide, DecidesNothingWhereItCannot) {
-  const Volume f = random_volume<float>(ScalarType::Float32, 3);
-  EXPECT_FALSE(cpu::Sampler<float>(f).side_bounds(0.5f).usable);
-  const cpu::Sampler<float> fs(f);
-  EXPECT_EQ(fs.grid_cell_side(0, 0, 0, fs.side_bounds(0.5f)), -1);
-  const Volume b = random_volume<std::uint8_t>(ScalarType::UInt8, 4);
-  EXPECT_FALSE(cpu::Sampler<std::uint8_t>(b).side_bounds(0.5f).usable);
+  const Volume d = random_volume<double>(ScalarType::Float64, 3);
+  EXPECT_FALSE(cpu::Sampler<double>(d).side_bounds(0.5f).usable);
+  const cpu::Sampler<double> ds(d);
+  EXPECT_EQ(ds.grid_cell_side(0, 0, 0, ds.side_bounds(0.5f)), -1);
+  const Volume w = random_volume<std::int32_t>(ScalarType::Int32, 4);
+  EXPECT_FALSE(cpu::Sampler<std::int32_t>(w).side_bounds(0.5f).usable);
   const Volume v = random_volume<std::int16_t>(ScalarType::Int16, 5);
   EXPECT_FALSE(cpu::Sampler<std::int16_t>(v).side_bounds(NAN).usable);
+  EXPECT_FALSE(cpu::Sampler<std::int16_t>(v).side_bounds(INFINITY).usable);
   const Volume thin = random_volume<std::int16_t>(ScalarType::Int16, 6, {7, 1, 4});
   EXPECT_FALSE(cpu::Sampler<std::int16_t>(thin).side_bounds(0.5f).usable);
+  Volume f = Volume::allocate({2, 2, 2}, ScalarType::Float32, "sampler test");
+  for (const float odd : {NAN, INFINITY, -INFINITY}) {
+    std::fill(f.as<float>(), f.as<float>() + 8, -5.0f);
+    const cpu::Sampler<float> fs(f);
+    EXPECT_EQ(fs.grid_cell_side(0, 0, 0, fs.side_bounds(0.0f)), 0);
+    f.as<float>()[5] = odd;
+    EXPECT_EQ(fs.grid_cell_side(0, 0, 0, fs.side_bounds(0.0f)), -1) << odd;
+  }
+}
+
+// A float cell's pad comes from its largest magnitude: voxels at -63.9 widen the range of a cell
+// whose largest voxel is -3e-5 past the isovalue 0 (pad 6.1e-5), so the range holds it, and
+// the test in the voxels' type must leave that cell to the range.
+TEST(SamplerSide, AFarVoxelsPadKeepsAFloatCellOpen) {
+  Volume f = Volume::allocate({2, 2, 2}, ScalarType::Float32, "sampler test");
+  std::fill(f.as<float>(), f.as<float>() + 8, -63.9f);
+  f.as<float>()[3] = -3e-5f;
+  const cpu::Sampler<float> s(f);
+  const glm::vec2 r = s.grid_cell_range(0, 0, 0);
+  ASSERT_LE(0.0f, r.y + std::max(std::fabs(r.x), std::fabs(r.y)) * 9.5367431640625e-07f);
+  EXPECT_EQ(s.grid_cell_side(0, 0, 0, s.side_bounds(0.0f)), -1);
+  f.as<float>()[3] = -3e-4f;  // now below the pad: decided
+  EXPECT_EQ(s.grid_cell_side(0, 0, 0, s.side_bounds(0.0f)), 0);
 }
 
 }  // namespace

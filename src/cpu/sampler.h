@@ -96,25 +96,28 @@ class Sampler {
     corners(first_voxel(i, j, k), 1, sy_, sz_, v);
   }
 
-  // One isovalue's test of a grid cell in the voxels' own type, before its range in float:
-  // bounds `below` and `above` at least 1/8 from the isovalue, integers, so that a cell whose
-  // voxels are all at or below `below` has its range, widened by its pad (at most 1/16 for 16
-  // bits) and rounded to float, below the isovalue (kernel_exact.glsl range_sides: it holds
-  // nothing and is on the low side), and one whose voxels are all at or above `above` is
-  // above it (it holds nothing and is on the high side). Only for 16-bit voxels, the common
-  // scans, with SSE2; elsewhere nothing is ever decided here.
+  // One isovalue's test of a grid cell before its range in float (kernel_exact.glsl cell_test):
+  // bounds `below` and `above` far enough from the isovalue that a cell whose voxels are all at
+  // or below `below` has its range, widened by its pad and rounded to float, below the
+  // isovalue (range_sides: it holds nothing and is on the low side), and one whose voxels are
+  // all at or above `above` has it above (nothing, the high side). With SSE2, for 8- and 16-bit
+  // voxels (integers, 1/8 from the isovalue; a pad is at most 1/16 there) and float ones (a
+  // cell's voxels must also lie within -/+ `limit`, at least 64 (|iso| + 1), which bounds its
+  // pad by limit * 2^-20; the bounds are limit * 2^-18 from the isovalue). Elsewhere, for a
+  // NaN or infinite isovalue and a volume one voxel thick, nothing is decided here.
   struct SideBounds {
     bool usable = false;
-    bool below_never = false, above_never = false;  // a bound outside the type's values
+    int below_never = 0, above_never = 0;  // 1: a bound beyond the type's values
 #if defined(__SSE2__)
-    __m128i below, above;  // in lanes8's lanes, clamped to the type's values
+    __m128i below, above;  // integers: in lanes8's 16-bit lanes, clamped to the type's values
+    __m128 below_f, above_f, limit_f, neg_limit_f;  // floats
 #endif
   };
   SideBounds side_bounds(float iso) const {
     SideBounds b;
 #if defined(__SSE2__)
-    if constexpr (kSixteenBits) {
-      if (flat_ || !std::isfinite(iso)) return b;
+    if (flat_ || !std::isfinite(iso)) return b;
+    if constexpr (kSmallIntegers) {
       constexpr double least = double(std::numeric_limits<T>::min());
       constexpr double largest = double(std::numeric_limits<T>::max());
       const double below = std::floor(double(iso) - 0.125), above = std::ceil(double(iso) + 0.125);
@@ -123,24 +126,53 @@ class Sampler {
         return _mm_set1_epi16(short(int(std::clamp(v, least, largest)) + offset));
       };
       b.usable = true;
-      b.below_never = below < least;
-      b.above_never = above > largest;
+      b.below_never = below < least ? 1 : 0;
+      b.above_never = above > largest ? 1 : 0;
       b.below = lane(below);
       b.above = lane(above);
+    } else if constexpr (std::is_same_v<T, float>) {
+      // Rounded outwards: the limit up, the bounds away from the isovalue.
+      const double limit = double(std::nextafter(float(64.0 * (std::fabs(double(iso)) + 1.0)), INFINITY));
+      if (!std::isfinite(limit)) return b;
+      const double margin = limit * 0x1p-18;
+      float below = float(double(iso) - margin), above = float(double(iso) + margin);
+      if (double(below) > double(iso) - margin) below = std::nextafter(below, -INFINITY);
+      if (double(above) < double(iso) + margin) above = std::nextafter(above, INFINITY);
+      b.usable = true;
+      b.below_f = _mm_set1_ps(below);
+      b.above_f = _mm_set1_ps(above);
+      b.limit_f = _mm_set1_ps(float(limit));
+      b.neg_limit_f = _mm_set1_ps(-float(limit));
     }
 #endif
     (void)iso;
     return b;
   }
-  // 0: every voxel of grid cell (i, j, k) is at or below b's `below`; 1: at or above its
-  // `above`; -1: neither, or b is not usable.
+  // 0: every voxel of grid cell (i, j, k) is at or below b's `below` (and, floats, at or above
+  // -limit); 1: at or above its `above` (and at most limit); -1: neither, or b is not usable.
+  // A NaN voxel is neither.
   [[gnu::always_inline]] int grid_cell_side(int i, int j, int k, const SideBounds& b) const {
 #if defined(__SSE2__)
-    if constexpr (kSixteenBits) {
+    if constexpr (kSmallIntegers) {
       if (!b.usable) return -1;
+      // Without a branch between the two: which one decides a cell is what the data says.
       const __m128i v = lanes8(first_voxel(i, j, k), sy_, sz_);
-      if (!b.below_never && _mm_movemask_epi8(_mm_cmpgt_epi16(v, b.below)) == 0) return 0;
-      if (!b.above_never && _mm_movemask_epi8(_mm_cmplt_epi16(v, b.above)) == 0) return 1;
+      const int over = _mm_movemask_epi8(_mm_cmpgt_epi16(v, b.below)) | b.below_never;
+      const int under = _mm_movemask_epi8(_mm_cmplt_epi16(v, b.above)) | b.above_never;
+      return over == 0 ? 0 : (under == 0 ? 1 : -1);
+    } else if constexpr (std::is_same_v<T, float>) {
+      if (!b.usable) return -1;
+      const T* c = first_voxel(i, j, k);
+      const __m128 lo = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c)),
+                                     reinterpret_cast<const __m64*>(c + sy_));
+      const __m128 hi = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c + sz_)),
+                                     reinterpret_cast<const __m64*>(c + sy_ + sz_));
+      const __m128 low = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(lo, b.below_f), _mm_cmple_ps(hi, b.below_f)),
+                                    _mm_and_ps(_mm_cmpge_ps(lo, b.neg_limit_f), _mm_cmpge_ps(hi, b.neg_limit_f)));
+      if (_mm_movemask_ps(low) == 15) return 0;
+      const __m128 high = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(lo, b.above_f), _mm_cmpge_ps(hi, b.above_f)),
+                                     _mm_and_ps(_mm_cmple_ps(lo, b.limit_f), _mm_cmple_ps(hi, b.limit_f)));
+      if (_mm_movemask_ps(high) == 15) return 1;
     }
 #endif
     (void)i, (void)j, (void)k, (void)b;
@@ -216,6 +248,8 @@ class Sampler {
  private:
   static constexpr bool kSixteenBits =
       std::is_same_v<T, std::int16_t> || std::is_same_v<T, std::uint16_t>;
+  static constexpr bool kSmallIntegers =
+      kSixteenBits || std::is_same_v<T, std::int8_t> || std::is_same_v<T, std::uint8_t>;
   // Voxel (i, j, k) of the whole volume's index space among those held. Unsigned arithmetic
   // wraps, so subtracting the window's first voxel last is exact.
   [[gnu::always_inline]] const T* first_voxel(int i, int j, int k) const {
@@ -282,11 +316,26 @@ class Sampler {
   [[gnu::always_inline]] static __m128i sign_flip() {
     return _mm_set1_epi16(std::is_same_v<T, std::uint16_t> ? -32768 : 0);
   }
-  // The 8 voxels of a cell away from the far border, in those lanes: 4 pairs of neighbours
-  // along x, at c, c + dj, c + dk and c + dj + dk.
+  // The 8 voxels of a cell away from the far border, 8- or 16-bit ones, in those 16-bit lanes:
+  // 4 pairs of neighbours along x, at c, c + dj, c + dk and c + dj + dk.
   [[gnu::always_inline]] static __m128i lanes8(const T* c, std::size_t dj, std::size_t dk) {
-    return _mm_xor_si128(_mm_setr_epi32(pair(c), pair(c + dj), pair(c + dk), pair(c + dj + dk)),
-                         sign_flip());
+    if constexpr (kSixteenBits) {
+      return _mm_xor_si128(_mm_setr_epi32(pair(c), pair(c + dj), pair(c + dk), pair(c + dj + dk)),
+                           sign_flip());
+    } else {  // 8 bits: 4 pairs of bytes, widened
+      const __m128i bytes = _mm_setr_epi16(pair16(c), pair16(c + dj), pair16(c + dk),
+                                           pair16(c + dj + dk), 0, 0, 0, 0);
+      if constexpr (std::is_same_v<T, std::uint8_t>)
+        return _mm_unpacklo_epi8(bytes, _mm_setzero_si128());
+      else
+        return _mm_srai_epi16(_mm_unpacklo_epi8(bytes, bytes), 8);
+    }
+  }
+  // Two neighbouring 8-bit voxels as one 16-bit lane.
+  [[gnu::always_inline]] static short pair16(const T* p) {
+    short v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
   }
 #endif
   const T* data_;
