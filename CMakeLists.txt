@@ -18,6 +18,15 @@ option(ISOCAST_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only)"
 # target has fma (-march=x86-64-v3, aarch64), and the kernels' results, bit for bit the same
 # between methods and against GL (where `precise` forbids it), must not rest on the target.
 add_compile_options(-ffp-contract=off)
+# The kernels' hot functions (ISOCAST_CLONED, shaders/shim.h) in two versions on x86-64 with GCC,
+# for x86-64-v3 (AVX2, BMI2) and for any x86-64, the one the CPU runs picked when the program
+# loads: 3-4% off pass 2 and 10% off pass 1 (docs/design.md). Both give the same floats (no fma:
+# above). OFF builds the baseline version alone, as the sanitizer suite does, whose images
+# scripts/test_sanitizers.sh compares with this build's.
+option(ISOCAST_ISA_CLONES "Kernels also built for x86-64-v3, picked at load time (x86-64, GCC)" ON)
+if(NOT ISOCAST_ISA_CLONES)
+  add_compile_definitions(ISOCAST_NO_ISA_CLONES)
+endif()
 # GLM's functions always inlined: the kernels index vectors (v[a]) and combine them in their
 # inner loops, and where GCC's inliner runs out of budget in a large function (the exact walk,
 # some voxel types' instances and not others) it calls them instead: a call per component

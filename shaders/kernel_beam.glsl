@@ -38,7 +38,7 @@ void beam_box(float t0, float t1, ISOCAST_OUT(vec3) lo, ISOCAST_OUT(vec3) hi) {
 }
 
 // Whether a cell of walk level wl that the box touches is active; false for an empty box.
-bool beam_active(int wl, vec3 lo, vec3 hi) {
+ISOCAST_CLONED bool beam_active(int wl, vec3 lo, vec3 hi) {
   if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) return false;
   ivec4 g = level_grid(wl);
   int shift = c_shift[wl];
@@ -58,7 +58,7 @@ float box_voxel_cells(vec3 lo, vec3 hi) {
 
 // The distance before which no ray of the pixels [px0, px1] x [py0, py1] can sample an active
 // cell of the finest level, none doing so before t_from; +inf when none can at all.
-float beam_depth_over(int px0, int py0, int px1, int py1, float t_from, float box_limit) {
+ISOCAST_CLONED float beam_depth_over(int px0, int py0, int px1, int py1, float t_from, float box_limit) {
   float x0 = float(px0);
   float y0 = float(py0);
   float x1 = float(px1);

@@ -331,7 +331,7 @@ float piece_root(float s0, float s1, float f0, float f1, float iso) {
 // The gradient at local position q of the prepared cell c: the trilinear interpolation of the
 // voxels' central differences at its 8 corners (what central differences one voxel apart of the
 // trilinear field give), from the cell's 8 voxels and the 24 around them.
-vec3 cell_gradient(ivec3 c, vec3 q) {
+ISOCAST_CLONED vec3 cell_gradient(ivec3 c, vec3 q) {
   g_reads += 24u;
   load_neighbours(c);
   vec3 g[8];
@@ -371,7 +371,7 @@ int lattice_past(float t) {
 
 // Every crossing of voxel cell c over [ta, tb], nearest first, shaded and composited; the state
 // goes on to the cell's exit. The cell must be prepared (cell_prepare) and active.
-void cell_crossings(ivec3 c, float ta, float tb) {
+ISOCAST_CLONED void cell_crossings(ivec3 c, float ta, float tb) {
   // The monotone pieces: [0, 1] split at the roots of f' = 3 c3 s^2 + 2 c2 s + c1 inside it,
   // by the stable quadratic formula (which also serves c3 = 0).
   // Where f' keeps one sign over [0, 1] by a margin (its Bernstein coefficients c1, c1 + c2 and
@@ -537,7 +537,7 @@ void exact_begin() {
 // voxel cell. Every cell before t_start must hold no crossing (certified two-pass). `near`: the
 // surface is expected right there (a certified start): begin with the voxel cells, and go up
 // to coarser cells as the walk leaves them, rather than down from the top.
-void exact_walk(float t_start, bool near) {
+ISOCAST_CLONED void exact_walk(float t_start, bool near) {
   if (r_count <= 0) return;
   exact_begin();
   float t_walk = max(max(t_start, e_t0), e_p0);

@@ -29,6 +29,14 @@ using glm::abs;
 // The functions of the walks' inner loops, inlined into them on the CPU (GCC's heuristics
 // otherwise keep them out of line, and the ray's state in memory across each call).
 #define ISOCAST_INLINE [[gnu::always_inline]]
+// The kernels' hot functions built for x86-64-v3 (AVX2, BMI2: three-operand forms, fewer moves)
+// and for any x86-64, picked when the program loads (CMakeLists.txt ISOCAST_ISA_CLONES). The
+// same floats in both: no fma (below), and every other operation is IEEE's in either.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(ISOCAST_NO_ISA_CLONES)
+#define ISOCAST_CLONED __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define ISOCAST_CLONED
+#endif
 // A short loop of constant trip count unrolled, so that its indices into the cell's arrays are
 // constants (GCC keeps the gradient's 8 corners a loop otherwise).
 #define ISOCAST_UNROLL _Pragma("GCC unroll 8")
@@ -42,6 +50,7 @@ using glm::abs;
 #define ISOCAST_OUT(type) out type
 #define ISOCAST_INOUT(type) inout type
 #define ISOCAST_INLINE
+#define ISOCAST_CLONED
 #define ISOCAST_UNROLL
 #ifdef GL_ES  // GLSL ES 3.00 (WebGL2) has no `precise`: its compiler may fuse (docs/design.md)
 #define ISOCAST_PRECISE
