@@ -140,6 +140,18 @@ void expect_box_ranges_match(const Volume& v) {
 
 TEST(SamplerRange, ABoxIsTheUnionOfItsCells) {
   expect_box_ranges_match<std::uint8_t>(random_volume<std::uint8_t>(ScalarType::UInt8, 1));
+  expect_box_ranges_match<std::int8_t>(random_volume<std::int8_t>(ScalarType::Int8, 11));
+  // Rows of up to a register's lanes read at once (8- and 16-bit) and wider ones voxel by voxel.
+  for (const Dims dims : {Dims{17, 3, 3}, Dims{9, 4, 3}}) {
+    expect_box_ranges_match<std::uint8_t>(random_volume<std::uint8_t>(ScalarType::UInt8, 12, dims));
+    expect_box_ranges_match<std::int8_t>(random_volume<std::int8_t>(ScalarType::Int8, 13, dims));
+    expect_box_ranges_match<std::int16_t>(random_volume<std::int16_t>(ScalarType::Int16, 14, dims));
+    expect_box_ranges_match<std::uint16_t>(random_volume<std::uint16_t>(ScalarType::UInt16, 15, dims));
+    Volume g = random_volume<float>(ScalarType::Float32, 16, dims);
+    expect_box_ranges_match<float>(g);
+    g.as<float>()[dims[0] + 2] = std::numeric_limits<float>::quiet_NaN();  // inside, read at once
+    expect_box_ranges_match<float>(g);
+  }
   expect_box_ranges_match<std::int16_t>(random_volume<std::int16_t>(ScalarType::Int16, 2));
   expect_box_ranges_match<std::uint16_t>(random_volume<std::uint16_t>(ScalarType::UInt16, 3));
   expect_box_ranges_match<std::int32_t>(random_volume<std::int32_t>(ScalarType::Int32, 4));

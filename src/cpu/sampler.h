@@ -13,6 +13,7 @@
 #include <glm/vec3.hpp>
 
 #include "isocast/volume.h"
+#include "shaders/shim.h"
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -52,11 +53,22 @@ class Sampler {
   // origin, lo <= hi), the far ones clamped as corner_range clamps them: the union of those
   // cells' corner_range, each voxel read once (a box of 2x2x2 cells has 27 voxels, against 64
   // cell by cell). -/+ infinity where one is NaN.
-  glm::vec2 box_range(glm::ivec3 lo, glm::ivec3 hi) const {
+  ISOCAST_CLONED glm::vec2 box_range(glm::ivec3 lo, glm::ivec3 hi) const {
     const int ox = ex_ - nx_, oy = ey_ - ny_, oz = ez_ - nz_;
     const int x0 = lo.x + ox, y0 = lo.y + oy, z0 = lo.z + oz;
     const int x1 = std::min(hi.x + 1 + ox, ex_ - 1), y1 = std::min(hi.y + 1 + oy, ey_ - 1),
               z1 = std::min(hi.z + 1 + oz, ez_ - 1);
+#if defined(__SSE2__)
+    // 8-, 16-bit and float voxels: each row of the box one load of 16 bytes, its lanes past the
+    // row masked, where that load stays inside the voxels held (all but a box at the very end).
+    if constexpr (kSmallIntegers || std::is_same_v<T, float>) {
+      constexpr int lanes = int(16 / sizeof(T));
+      const std::size_t held = sz_ * std::size_t(nz_);
+      if (x1 - x0 < lanes &&
+          std::size_t(first_voxel(x0, y1, z1) - data_) + std::size_t(lanes) <= held)
+        return box_range_rows(first_voxel(x0, y0, z0), x1 - x0 + 1, y1 - y0 + 1, z1 - z0 + 1);
+    }
+#endif
     T least = *first_voxel(x0, y0, z0), largest = least;
     bool nan = false;
     for (int k = z0; k <= z1; ++k)
@@ -329,6 +341,71 @@ class Sampler {
         return _mm_unpacklo_epi8(bytes, _mm_setzero_si128());
       else
         return _mm_srai_epi16(_mm_unpacklo_epi8(bytes, bytes), 8);
+    }
+  }
+  // The least and largest of a box of voxels from `first`, `w` (at most a register's lanes)
+  // by `h` by `d`, whose rows may all be read 16 bytes long: in the voxels' own type, signed
+  // or unsigned ones ordered as unsigned bytes (8 bits) or signed halves (16) by a flipped top
+  // bit; the lanes past a row take the neutral value of each side (a float zero's sign may
+  // differ from the voxel-by-voxel loop's, which no comparison sees).
+  [[gnu::always_inline]] glm::vec2 box_range_rows(const T* first, int w, int h, int d) const {
+    if constexpr (std::is_same_v<T, float>) {  // -/+ infinity where one is NaN, as box_range
+      const __m128 keep = _mm_cmplt_ps(_mm_setr_ps(0, 1, 2, 3), _mm_set1_ps(float(w)));
+      const __m128 fill_lo = _mm_andnot_ps(keep, _mm_set1_ps(INFINITY));
+      const __m128 fill_hi = _mm_andnot_ps(keep, _mm_set1_ps(-INFINITY));
+      __m128 lo = _mm_set1_ps(INFINITY), hi = _mm_set1_ps(-INFINITY), nan = _mm_setzero_ps();
+      for (int k = 0; k < d; ++k)
+        for (int j = 0; j < h; ++j) {
+          const T* row = first + (std::size_t(k) * sz_ + std::size_t(j) * sy_);
+          const __m128 v = _mm_and_ps(keep, _mm_loadu_ps(row));
+          nan = _mm_or_ps(nan, _mm_cmpunord_ps(v, v));
+          lo = _mm_min_ps(lo, _mm_or_ps(v, fill_lo));
+          hi = _mm_max_ps(hi, _mm_or_ps(v, fill_hi));
+        }
+      if (_mm_movemask_ps(nan) != 0) return {-INFINITY, INFINITY};
+      lo = _mm_min_ps(lo, _mm_movehl_ps(lo, lo)), hi = _mm_max_ps(hi, _mm_movehl_ps(hi, hi));
+      lo = _mm_min_ss(lo, _mm_shuffle_ps(lo, lo, 1)), hi = _mm_max_ss(hi, _mm_shuffle_ps(hi, hi, 1));
+      return {_mm_cvtss_f32(lo), _mm_cvtss_f32(hi)};
+    } else if constexpr (kSixteenBits) {
+      const __m128i flip = sign_flip();
+      const __m128i keep = _mm_cmplt_epi16(_mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7), _mm_set1_epi16(short(w)));
+      const __m128i fill_lo = _mm_andnot_si128(keep, _mm_set1_epi16(32767));
+      const __m128i fill_hi = _mm_andnot_si128(keep, _mm_set1_epi16(-32768));
+      __m128i lo = _mm_set1_epi16(32767), hi = _mm_set1_epi16(-32768);
+      for (int k = 0; k < d; ++k)
+        for (int j = 0; j < h; ++j) {
+          const T* row = first + (std::size_t(k) * sz_ + std::size_t(j) * sy_);
+          const __m128i v = _mm_and_si128(
+              keep, _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row)), flip));
+          lo = _mm_min_epi16(lo, _mm_or_si128(v, fill_lo));
+          hi = _mm_max_epi16(hi, _mm_or_si128(v, fill_hi));
+        }
+      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 8)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 8));
+      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 4)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 4));
+      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 2)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 2));
+      lo = _mm_xor_si128(lo, flip), hi = _mm_xor_si128(hi, flip);
+      return {float(T(_mm_cvtsi128_si32(lo))), float(T(_mm_cvtsi128_si32(hi)))};
+    } else {
+      const __m128i flip = _mm_set1_epi8(std::is_same_v<T, std::int8_t> ? char(-128) : char(0));
+      const __m128i keep = _mm_cmplt_epi8(
+          _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15), _mm_set1_epi8(char(w)));
+      const __m128i fill_lo = _mm_andnot_si128(keep, _mm_set1_epi8(char(-1)));
+      __m128i lo = _mm_set1_epi8(char(-1)), hi = _mm_setzero_si128();
+      for (int k = 0; k < d; ++k)
+        for (int j = 0; j < h; ++j) {
+          const T* row = first + (std::size_t(k) * sz_ + std::size_t(j) * sy_);
+          const __m128i v = _mm_and_si128(
+              keep, _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row)), flip));
+          lo = _mm_min_epu8(lo, _mm_or_si128(v, fill_lo));
+          hi = _mm_max_epu8(hi, v);  // the masked lanes are 0, the neutral value
+        }
+      lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 8)), hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 8));
+      lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 4)), hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 4));
+      lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 2)), hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 2));
+      lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 1)), hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 1));
+      lo = _mm_xor_si128(lo, flip), hi = _mm_xor_si128(hi, flip);
+      const auto byte = [](__m128i x) { return T(std::uint8_t(_mm_cvtsi128_si32(x) & 0xFF)); };
+      return {float(byte(lo)), float(byte(hi))};
     }
   }
   // Two neighbouring 8-bit voxels as one 16-bit lane.
