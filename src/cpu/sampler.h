@@ -280,13 +280,8 @@ class Sampler {
                                                        std::size_t dk) {
 #if defined(__SSE2__)
     if constexpr (kSixteenBits) {
-      const __m128i flip = sign_flip();
       const __m128i v = lanes8(c, dj, dk);
-      __m128i lo = _mm_min_epi16(v, _mm_srli_si128(v, 8)), hi = _mm_max_epi16(v, _mm_srli_si128(v, 8));
-      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 4)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 4));
-      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 2)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 2));
-      lo = _mm_xor_si128(lo, flip), hi = _mm_xor_si128(hi, flip);
-      return {float(T(_mm_cvtsi128_si32(lo))), float(T(_mm_cvtsi128_si32(hi)))};
+      return reduce16(v, v);
     } else if constexpr (std::is_same_v<T, float>) {
       const __m128 a = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c)),
                                     reinterpret_cast<const __m64*>(c + dj));
@@ -294,10 +289,7 @@ class Sampler {
                                     reinterpret_cast<const __m64*>(c + dj + dk));
       const __m128 nan = _mm_or_ps(_mm_cmpunord_ps(a, a), _mm_cmpunord_ps(b, b));
       if (_mm_movemask_ps(nan) != 0) return {-INFINITY, INFINITY};
-      __m128 lo = _mm_min_ps(a, b), hi = _mm_max_ps(a, b);
-      lo = _mm_min_ps(lo, _mm_movehl_ps(lo, lo)), hi = _mm_max_ps(hi, _mm_movehl_ps(hi, hi));
-      lo = _mm_min_ss(lo, _mm_shuffle_ps(lo, lo, 1)), hi = _mm_max_ss(hi, _mm_shuffle_ps(hi, hi, 1));
-      return {_mm_cvtss_f32(lo), _mm_cvtss_f32(hi)};
+      return reduce_ps(_mm_min_ps(a, b), _mm_max_ps(a, b));
     }
 #endif
     return range_tree(c, 1, dj, dk);
@@ -349,56 +341,46 @@ class Sampler {
   // bit; the lanes past a row take the neutral value of each side (a float zero's sign may
   // differ from the voxel-by-voxel loop's, which no comparison sees).
   [[gnu::always_inline]] glm::vec2 box_range_rows(const T* first, int w, int h, int d) const {
+    const auto each_row = [&](auto&& take) {
+      for (int k = 0; k < d; ++k)
+        for (int j = 0; j < h; ++j)
+          take(first + (std::size_t(k) * sz_ + std::size_t(j) * sy_));
+    };
     if constexpr (std::is_same_v<T, float>) {  // -/+ infinity where one is NaN, as box_range
       const __m128 keep = _mm_cmplt_ps(_mm_setr_ps(0, 1, 2, 3), _mm_set1_ps(float(w)));
       const __m128 fill_lo = _mm_andnot_ps(keep, _mm_set1_ps(INFINITY));
       const __m128 fill_hi = _mm_andnot_ps(keep, _mm_set1_ps(-INFINITY));
       __m128 lo = _mm_set1_ps(INFINITY), hi = _mm_set1_ps(-INFINITY), nan = _mm_setzero_ps();
-      for (int k = 0; k < d; ++k)
-        for (int j = 0; j < h; ++j) {
-          const T* row = first + (std::size_t(k) * sz_ + std::size_t(j) * sy_);
-          const __m128 v = _mm_and_ps(keep, _mm_loadu_ps(row));
-          nan = _mm_or_ps(nan, _mm_cmpunord_ps(v, v));
-          lo = _mm_min_ps(lo, _mm_or_ps(v, fill_lo));
-          hi = _mm_max_ps(hi, _mm_or_ps(v, fill_hi));
-        }
+      each_row([&](const T* row) {
+        const __m128 v = _mm_and_ps(keep, _mm_loadu_ps(row));
+        nan = _mm_or_ps(nan, _mm_cmpunord_ps(v, v));
+        lo = _mm_min_ps(lo, _mm_or_ps(v, fill_lo));
+        hi = _mm_max_ps(hi, _mm_or_ps(v, fill_hi));
+      });
       if (_mm_movemask_ps(nan) != 0) return {-INFINITY, INFINITY};
-      lo = _mm_min_ps(lo, _mm_movehl_ps(lo, lo)), hi = _mm_max_ps(hi, _mm_movehl_ps(hi, hi));
-      lo = _mm_min_ss(lo, _mm_shuffle_ps(lo, lo, 1)), hi = _mm_max_ss(hi, _mm_shuffle_ps(hi, hi, 1));
-      return {_mm_cvtss_f32(lo), _mm_cvtss_f32(hi)};
+      return reduce_ps(lo, hi);
     } else if constexpr (kSixteenBits) {
-      const __m128i flip = sign_flip();
       const __m128i keep = _mm_cmplt_epi16(_mm_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7), _mm_set1_epi16(short(w)));
       const __m128i fill_lo = _mm_andnot_si128(keep, _mm_set1_epi16(32767));
       const __m128i fill_hi = _mm_andnot_si128(keep, _mm_set1_epi16(-32768));
       __m128i lo = _mm_set1_epi16(32767), hi = _mm_set1_epi16(-32768);
-      for (int k = 0; k < d; ++k)
-        for (int j = 0; j < h; ++j) {
-          const T* row = first + (std::size_t(k) * sz_ + std::size_t(j) * sy_);
-          const __m128i v = _mm_and_si128(
-              keep, _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row)), flip));
-          lo = _mm_min_epi16(lo, _mm_or_si128(v, fill_lo));
-          hi = _mm_max_epi16(hi, _mm_or_si128(v, fill_hi));
-        }
-      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 8)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 8));
-      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 4)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 4));
-      lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 2)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 2));
-      lo = _mm_xor_si128(lo, flip), hi = _mm_xor_si128(hi, flip);
-      return {float(T(_mm_cvtsi128_si32(lo))), float(T(_mm_cvtsi128_si32(hi)))};
+      each_row([&](const T* row) {
+        const __m128i v = _mm_and_si128(keep, _mm_xor_si128(load16(row), sign_flip()));
+        lo = _mm_min_epi16(lo, _mm_or_si128(v, fill_lo));
+        hi = _mm_max_epi16(hi, _mm_or_si128(v, fill_hi));
+      });
+      return reduce16(lo, hi);
     } else {
       const __m128i flip = _mm_set1_epi8(std::is_same_v<T, std::int8_t> ? char(-128) : char(0));
       const __m128i keep = _mm_cmplt_epi8(
           _mm_setr_epi8(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15), _mm_set1_epi8(char(w)));
       const __m128i fill_lo = _mm_andnot_si128(keep, _mm_set1_epi8(char(-1)));
       __m128i lo = _mm_set1_epi8(char(-1)), hi = _mm_setzero_si128();
-      for (int k = 0; k < d; ++k)
-        for (int j = 0; j < h; ++j) {
-          const T* row = first + (std::size_t(k) * sz_ + std::size_t(j) * sy_);
-          const __m128i v = _mm_and_si128(
-              keep, _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row)), flip));
-          lo = _mm_min_epu8(lo, _mm_or_si128(v, fill_lo));
-          hi = _mm_max_epu8(hi, v);  // the masked lanes are 0, the neutral value
-        }
+      each_row([&](const T* row) {
+        const __m128i v = _mm_and_si128(keep, _mm_xor_si128(load16(row), flip));
+        lo = _mm_min_epu8(lo, _mm_or_si128(v, fill_lo));
+        hi = _mm_max_epu8(hi, v);  // the masked lanes are 0, the neutral value
+      });
       lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 8)), hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 8));
       lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 4)), hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 4));
       lo = _mm_min_epu8(lo, _mm_srli_si128(lo, 2)), hi = _mm_max_epu8(hi, _mm_srli_si128(hi, 2));
@@ -407,6 +389,23 @@ class Sampler {
       const auto byte = [](__m128i x) { return T(std::uint8_t(_mm_cvtsi128_si32(x) & 0xFF)); };
       return {float(byte(lo)), float(byte(hi))};
     }
+  }
+  [[gnu::always_inline]] static __m128i load16(const T* p) {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  }
+  // The least of lo's lanes and the largest of hi's, as the voxels' floats: 16-bit lanes in
+  // sign_flip's order (reduce16), floats (reduce_ps).
+  [[gnu::always_inline]] static glm::vec2 reduce16(__m128i lo, __m128i hi) {
+    lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 8)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 8));
+    lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 4)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 4));
+    lo = _mm_min_epi16(lo, _mm_srli_si128(lo, 2)), hi = _mm_max_epi16(hi, _mm_srli_si128(hi, 2));
+    lo = _mm_xor_si128(lo, sign_flip()), hi = _mm_xor_si128(hi, sign_flip());
+    return {float(T(_mm_cvtsi128_si32(lo))), float(T(_mm_cvtsi128_si32(hi)))};
+  }
+  [[gnu::always_inline]] static glm::vec2 reduce_ps(__m128 lo, __m128 hi) {
+    lo = _mm_min_ps(lo, _mm_movehl_ps(lo, lo)), hi = _mm_max_ps(hi, _mm_movehl_ps(hi, hi));
+    lo = _mm_min_ss(lo, _mm_shuffle_ps(lo, lo, 1)), hi = _mm_max_ss(hi, _mm_shuffle_ps(hi, hi, 1));
+    return {_mm_cvtss_f32(lo), _mm_cvtss_f32(hi)};
   }
   // Two neighbouring 8-bit voxels as one 16-bit lane.
   [[gnu::always_inline]] static short pair16(const T* p) {
