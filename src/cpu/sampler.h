@@ -175,15 +175,12 @@ class Sampler {
     } else if constexpr (std::is_same_v<T, float>) {
       if (!b.usable) return -1;
       const T* c = first_voxel(i, j, k);
-      const __m128 lo = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c)),
-                                     reinterpret_cast<const __m64*>(c + sy_));
-      const __m128 hi = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c + sz_)),
-                                     reinterpret_cast<const __m64*>(c + sy_ + sz_));
-      const __m128 low = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(lo, b.below_f), _mm_cmple_ps(hi, b.below_f)),
-                                    _mm_and_ps(_mm_cmpge_ps(lo, b.neg_limit_f), _mm_cmpge_ps(hi, b.neg_limit_f)));
+      const __m128 slice0 = float_pairs(c, c + sy_), slice1 = float_pairs(c + sz_, c + sy_ + sz_);
+      const __m128 low = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(slice0, b.below_f), _mm_cmple_ps(slice1, b.below_f)),
+                                    _mm_and_ps(_mm_cmpge_ps(slice0, b.neg_limit_f), _mm_cmpge_ps(slice1, b.neg_limit_f)));
       if (_mm_movemask_ps(low) == 15) return 0;
-      const __m128 high = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(lo, b.above_f), _mm_cmpge_ps(hi, b.above_f)),
-                                     _mm_and_ps(_mm_cmple_ps(lo, b.limit_f), _mm_cmple_ps(hi, b.limit_f)));
+      const __m128 high = _mm_and_ps(_mm_and_ps(_mm_cmpge_ps(slice0, b.above_f), _mm_cmpge_ps(slice1, b.above_f)),
+                                     _mm_and_ps(_mm_cmple_ps(slice0, b.limit_f), _mm_cmple_ps(slice1, b.limit_f)));
       if (_mm_movemask_ps(high) == 15) return 1;
     }
 #endif
@@ -283,10 +280,7 @@ class Sampler {
       const __m128i v = lanes8(c, dj, dk);
       return reduce16(v, v);
     } else if constexpr (std::is_same_v<T, float>) {
-      const __m128 a = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c)),
-                                    reinterpret_cast<const __m64*>(c + dj));
-      const __m128 b = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(c + dk)),
-                                    reinterpret_cast<const __m64*>(c + dj + dk));
+      const __m128 a = float_pairs(c, c + dj), b = float_pairs(c + dk, c + dj + dk);
       const __m128 nan = _mm_or_ps(_mm_cmpunord_ps(a, a), _mm_cmpunord_ps(b, b));
       if (_mm_movemask_ps(nan) != 0) return {-INFINITY, INFINITY};
       return reduce_ps(_mm_min_ps(a, b), _mm_max_ps(a, b));
@@ -310,9 +304,10 @@ class Sampler {
     return {float(lo), float(hi)};
   }
 #if defined(__SSE2__)
-  // Two neighbouring 16-bit voxels as one 32-bit lane.
-  [[gnu::always_inline]] static int pair(const T* p) {
-    int v;
+  // Two neighbouring voxels as one lane: 16-bit ones as 32 bits, 8-bit ones as 16.
+  [[gnu::always_inline]] static auto pair(const T* p) {
+    std::conditional_t<sizeof(T) == 1, short, int> v;
+    static_assert(sizeof v == 2 * sizeof(T));
     std::memcpy(&v, p, sizeof v);
     return v;
   }
@@ -327,8 +322,8 @@ class Sampler {
       return _mm_xor_si128(_mm_setr_epi32(pair(c), pair(c + dj), pair(c + dk), pair(c + dj + dk)),
                            sign_flip());
     } else {  // 8 bits: 4 pairs of bytes, widened
-      const __m128i bytes = _mm_setr_epi16(pair16(c), pair16(c + dj), pair16(c + dk),
-                                           pair16(c + dj + dk), 0, 0, 0, 0);
+      const __m128i bytes = _mm_setr_epi16(pair(c), pair(c + dj), pair(c + dk),
+                                           pair(c + dj + dk), 0, 0, 0, 0);
       if constexpr (std::is_same_v<T, std::uint8_t>)
         return _mm_unpacklo_epi8(bytes, _mm_setzero_si128());
       else
@@ -390,6 +385,11 @@ class Sampler {
       return {float(byte(lo)), float(byte(hi))};
     }
   }
+  // Two pairs of neighbouring float voxels, at p and q, as 4 lanes.
+  [[gnu::always_inline]] static __m128 float_pairs(const T* p, const T* q) {
+    return _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64*>(p)),
+                        reinterpret_cast<const __m64*>(q));
+  }
   [[gnu::always_inline]] static __m128i load16(const T* p) {
     return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
   }
@@ -406,12 +406,6 @@ class Sampler {
     lo = _mm_min_ps(lo, _mm_movehl_ps(lo, lo)), hi = _mm_max_ps(hi, _mm_movehl_ps(hi, hi));
     lo = _mm_min_ss(lo, _mm_shuffle_ps(lo, lo, 1)), hi = _mm_max_ss(hi, _mm_shuffle_ps(hi, hi, 1));
     return {_mm_cvtss_f32(lo), _mm_cvtss_f32(hi)};
-  }
-  // Two neighbouring 8-bit voxels as one 16-bit lane.
-  [[gnu::always_inline]] static short pair16(const T* p) {
-    short v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
   }
 #endif
   const T* data_;
