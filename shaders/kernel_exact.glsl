@@ -191,10 +191,11 @@ ISOCAST_INLINE void range_sides(vec2 r, ISOCAST_OUT(uint) holds, ISOCAST_OUT(uin
   }
 }
 
-// Tests voxel cell c: which isovalues its range holds (e_active), and the side of the others.
-// A backend that defines ISOCAST_VOXEL_SIDE decides most cells first by `int voxel_side(ivec3
-// c)`: 0 or 1, the side of a cell that holds no isovalue (as range_sides would find), -1 where
-// the range must say (the CPU: one isovalue, its voxels compared in their own type).
+// Tests voxel cell c (counted from the window's first voxel): which isovalues its range holds
+// (e_active), and the side of the others. A backend that defines ISOCAST_VOXEL_SIDE decides
+// most cells first by `int voxel_side(ivec3 c)` (c counted so too): 0 or 1, the side of a cell
+// that holds no isovalue (as range_sides would find), -1 where the range must say (the CPU:
+// one isovalue, its voxels compared in their own type).
 ISOCAST_INLINE void cell_test(ivec3 c) {
   ISOCAST_COUNT(g_tests);
   g_reads += 8u;
@@ -206,7 +207,7 @@ ISOCAST_INLINE void cell_test(ivec3 c) {
     return;
   }
 #endif
-  range_sides(load_cell(c), e_active, e_side);
+  range_sides(load_cell(c + ivec3(P.window.x, P.window.y, P.window.z)), e_active, e_side);
 }
 
 // The cubic of the field over [ta, tb] in the tested, active voxel cell c.
@@ -256,19 +257,13 @@ ISOCAST_INLINE void cell_cubic(ivec3 c, float ta, float tb) {
   e_c3 = c3;
 }
 
-// Reads voxel cell c and sets what the cell decides: which isovalues its range holds, the side
-// of the others, and where it holds one, the cubic of the field over [ta, tb].
-ISOCAST_INLINE void cell_prepare(ivec3 c, float ta, float tb) {
-  cell_test(c);
-  if (e_active != 0u) cell_cubic(c, ta, tb);
-}
-
-// Whether the prepared cell holds no crossing of any active isovalue, known before the
-// cubic's split and roots: on [0, 1] the cubic lies between the least and largest of its
-// Bernstein coefficients, and where all of them are on the side the ray comes in on by more
-// than the float error of evaluating the cubic (2^-16 of its coefficients' and the isovalue's
-// size; the error is under 2^-20 of it), every value cell_crossings would compute is on that
-// side too, and it would find nothing: its result is the cell's exit side alone.
+// Whether the prepared cell (tested, active, its cubic built) holds no crossing of any active
+// isovalue, known before the cubic's split and roots: on [0, 1] the cubic lies between the
+// least and largest of its Bernstein coefficients, and where all of them are on the side the
+// ray comes in on by more than the float error of evaluating the cubic (2^-16 of its
+// coefficients' and the isovalue's size; the error is under 2^-20 of it), every value
+// cell_crossings would compute is on that side too, and it would find nothing: its result is
+// the cell's exit side alone.
 ISOCAST_INLINE bool cell_no_crossing() {
   ISOCAST_PRECISE float b1 = e_c0 + e_c1 * 0.333333343f;
   ISOCAST_PRECISE float b2 = b1 + (e_c1 + e_c2) * 0.333333343f;
@@ -370,7 +365,7 @@ int lattice_past(float t) {
 }
 
 // Every crossing of voxel cell c over [ta, tb], nearest first, shaded and composited; the state
-// goes on to the cell's exit. The cell must be prepared (cell_prepare) and active.
+// goes on to the cell's exit. The cell must be tested and active, its cubic built (cell_cubic).
 ISOCAST_CLONED void cell_crossings(ivec3 c, float ta, float tb) {
   // The monotone pieces: [0, 1] split at the roots of f' = 3 c3 s^2 + 2 c2 s + c1 inside it,
   // by the stable quadratic formula (which also serves c3 = 0).
@@ -454,30 +449,37 @@ ISOCAST_CLONED void cell_crossings(ivec3 c, float ta, float tb) {
   }
 }
 
-// Voxel cell c (counted from the window's first voxel) over [ta, tb]: tested, and where active,
-// its crossings. The first cell of a walk that begins past the ray's entry takes its incoming
-// side from the cell before it.
-ISOCAST_INLINE void visit_voxel_cell(ivec3 c, float ta, float tb) {
-  ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
-  if (e_fresh && ta > e_t0) {
+// Voxel cell c (counted from the window's first voxel), whose planes are entered at `ent` and
+// left at tb: tested, and where active, its crossings; true where it composited some. Its
+// entry ta is found only where the cell needs it. The first cell of a walk that begins past
+// the ray's entry takes its incoming side from the cell before it.
+ISOCAST_INLINE bool visit_voxel_cell(ivec3 c, vec3 ent, float tb) {
+  if (e_fresh && max(max(ent.x, ent.y), ent.z) > e_t0) {
+    float ta = max(max(ent.x, ent.y), ent.z);
     ivec3 prev = c;
     for (int a = 0; a < 3; ++a) {
       if (e_step[a] == 0) continue;
-      float lo = float(c[a] + w[a]);
+      float lo = float(c[a] + P.window[a]);
       if (plane_t(a, e_step[a] > 0 ? lo : lo + 1.0f) == ta) prev[a] -= e_step[a];
     }
     // Its interval and cubic only where its range holds an isovalue (else its range alone
     // gives the side the ray leaves it on, as cell_exit_side would).
-    cell_test(prev + w);
+    cell_test(prev);
     e_state = e_side;
     if (e_active != 0u) {
       vec2 span = cell_span(0, prev);
-      cell_cubic(prev + w, span.x, span.y);
+      cell_cubic(prev + ivec3(P.window.x, P.window.y, P.window.z), span.x, span.y);
       e_state = cell_exit_side();
     }
     e_fresh = false;
   }
-  cell_prepare(c + w, ta, tb);
+  cell_test(c);
+  ivec3 cw = c + ivec3(P.window.x, P.window.y, P.window.z);  // in the whole volume
+  float ta = 0.0f;
+  if (e_active != 0u) {
+    ta = max(e_t0, max(max(ent.x, ent.y), ent.z));
+    cell_cubic(cw, ta, tb);
+  }
   if (e_fresh) {  // the ray's first cell: its side at the entry
     e_fresh = false;
     e_state = 0u;
@@ -487,13 +489,14 @@ ISOCAST_INLINE void visit_voxel_cell(ivec3 c, float ta, float tb) {
   }
   if (e_active == 0u) {
     e_state = e_side;
-    return;
+    return false;
   }
   if (cell_no_crossing()) {
     e_state = cell_exit_side();
-    return;
+    return false;
   }
-  cell_crossings(c + w, ta, tb);
+  cell_crossings(cw, ta, tb);
+  return true;
 }
 
 // ---------------------------------------------------------------- the walk
@@ -560,7 +563,6 @@ ISOCAST_CLONED void exact_walk(float t_start, bool near) {
   // The voxel cell at t_v: descents through several levels at one t_cur search it once.
   float t_v = t_walk;
   for (int guard = 0; guard < 1 << 26; ++guard) {
-    float ta = max(e_t0, max(max(ent.x, ent.y), ent.z));
     float tb = min(e_t1, min(min(ext.x, ext.y), ext.z));
     if (l > 0) {
       ISOCAST_COUNT(g_cells);
@@ -581,8 +583,7 @@ ISOCAST_CLONED void exact_walk(float t_start, bool near) {
         if (P.iso[s].y < r.x) e_state |= 1u << uint(s);
       e_fresh = false;
     } else {
-      visit_voxel_cell(c, ta, tb);
-      if (ray_done()) return;
+      if (visit_voxel_cell(c, ent, tb) && ray_done()) return;
     }
     if (!(tb < t_end)) return;
     ivec3 was = c;

@@ -95,10 +95,11 @@ int level_bottom() {
   return (P.skip.w & ISOCAST_SKIP_VOXELS) != 0 ? 0 : 1;
 }
 // Cells per axis (xyz) and the cell side in voxel cells (w) of level wl.
+// Level 0's is set once a kernel, with the shifts that every walk reads first (set_shifts).
+ivec4 c_voxel_grid = ivec4(1);
 ISOCAST_INLINE ivec4 level_grid(int wl) {
   if (wl > 0) return P.skip_grid[wl - 1];
-  return ivec4(max(P.window_dims.x - 1, 1), max(P.window_dims.y - 1, 1),
-               max(P.window_dims.z - 1, 1), 1);
+  return c_voxel_grid;
 }
 ISOCAST_INLINE bool level_active(int wl, ivec3 c) {
   return wl > 0 ? range_active(cell_range(wl - 1, c), true) : range_active(voxel_range(c), false);
@@ -175,6 +176,8 @@ bool c_shifts_set = false;  // they depend on P alone: once per kernel
 void set_shifts() {
   if (c_shifts_set) return;
   c_shifts_set = true;
+  c_voxel_grid = ivec4(max(P.window_dims.x - 1, 1), max(P.window_dims.y - 1, 1),
+                       max(P.window_dims.z - 1, 1), 1);
   c_shift[0] = 0;
   for (int l = 1; l <= P.skip.x; ++l) c_shift[l] = log2_pow2(P.skip_grid[l - 1].w);
 }

@@ -94,9 +94,9 @@ class RayKernel : public RayLattice {
   [[gnu::always_inline]] void load_cell_voxels(ivec3 c) {
     sampler_.grid_cell_voxels(c.x, c.y, c.z, e_v);
   }
-  // One isovalue's voxel cell decided in the voxels' own type where it can be (kernel_exact
-  // .glsl cell_test; Sampler::grid_cell_side): 0 or 1, the side of a cell that holds nothing,
-  // -1 where its range must say.
+  // One isovalue's voxel cell (counted from the window's first voxel) decided in the voxels'
+  // own type where it can be (kernel_exact.glsl cell_test; Sampler::grid_cell_side): 0 or 1,
+  // the side of a cell that holds nothing, -1 where its range must say.
 #define ISOCAST_VOXEL_SIDE
   [[gnu::always_inline]] int voxel_side(ivec3 c) const {
     return sampler_.grid_cell_side(c.x, c.y, c.z, side_bounds_);

@@ -162,19 +162,20 @@ class Sampler {
   }
   // 0: every voxel of grid cell (i, j, k) is at or below b's `below` (and, floats, at or above
   // -limit); 1: at or above its `above` (and at most limit); -1: neither, or b is not usable.
-  // A NaN voxel is neither.
+  // A NaN voxel is neither. The cell is counted from the window's first voxel, as the walks
+  // count it: no index to move into the whole volume's and back.
   [[gnu::always_inline]] int grid_cell_side(int i, int j, int k, const SideBounds& b) const {
 #if defined(__SSE2__)
     if constexpr (kSmallIntegers) {
       if (!b.usable) return -1;
       // Without a branch between the two: which one decides a cell is what the data says.
-      const __m128i v = lanes8(first_voxel(i, j, k), sy_, sz_);
+      const __m128i v = lanes8(held_voxel(i, j, k), sy_, sz_);
       const int over = _mm_movemask_epi8(_mm_cmpgt_epi16(v, b.below)) | b.below_never;
       const int under = _mm_movemask_epi8(_mm_cmplt_epi16(v, b.above)) | b.above_never;
       return over == 0 ? 0 : (under == 0 ? 1 : -1);
     } else if constexpr (std::is_same_v<T, float>) {
       if (!b.usable) return -1;
-      const T* c = first_voxel(i, j, k);
+      const T* c = held_voxel(i, j, k);
       const __m128 slice0 = float_pairs(c, c + sy_), slice1 = float_pairs(c + sz_, c + sy_ + sz_);
       const __m128 low = _mm_and_ps(_mm_and_ps(_mm_cmple_ps(slice0, b.below_f), _mm_cmple_ps(slice1, b.below_f)),
                                     _mm_and_ps(_mm_cmpge_ps(slice0, b.neg_limit_f), _mm_cmpge_ps(slice1, b.neg_limit_f)));
@@ -263,6 +264,10 @@ class Sampler {
   // wraps, so subtracting the window's first voxel last is exact.
   [[gnu::always_inline]] const T* first_voxel(int i, int j, int k) const {
     return data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i) - first_);
+  }
+  // Voxel (i, j, k) counted from the window's first voxel.
+  [[gnu::always_inline]] const T* held_voxel(int i, int j, int k) const {
+    return data_ + (std::size_t(k) * sz_ + std::size_t(j) * sy_ + std::size_t(i));
   }
   [[gnu::always_inline]] static float lerp(float a, float b, float t) { return a + (b - a) * t; }
   [[gnu::always_inline]] static void corners(const T* c, std::size_t di, std::size_t dj,
