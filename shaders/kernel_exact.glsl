@@ -106,37 +106,39 @@ vec2 cell_span(int wl, ivec3 c) {
   return vec2(ta, tb);
 }
 
-// The walk's current cell: its entry and exit plane along each axis (-/+ the largest float
-// where the ray does not move, which no exit before the box's can reach), the same expressions
-// as cell_span's, kept from cell to cell: a step's new entry plane is the old exit plane, the
-// same float. The walk keeps them in its own variables, and the level's cell side in `side`.
-ISOCAST_INLINE void cell_planes(float side, ivec3 c, ISOCAST_OUT(vec3) ent, ISOCAST_OUT(vec3) ext) {
+// The walk's current cell: its entry t_ent (the last of its entry planes along the axes the
+// ray moves along) and its exit plane along each axis (the largest float where the ray does
+// not move, which no exit before the box's can reach), the same expressions as cell_span's,
+// kept from cell to cell: a step's new entry is the old exit plane, the same float. The walk
+// keeps them in its own variables, and the level's cell side in `side`.
+ISOCAST_INLINE void cell_planes(float side, ivec3 c, ISOCAST_OUT(float) t_ent, ISOCAST_OUT(vec3) ext) {
   float far = uintBitsToFloat(0x7F7FFFFFu);
+  t_ent = -far;
   for (int a = 0; a < 3; ++a) {
-    ent[a] = -far;
     ext[a] = far;
     if (e_step[a] == 0) continue;
     float lo = float(c[a]) * side + float(P.window[a]);
     float t_lo = plane_t(a, lo);
     float t_hi = plane_t(a, lo + side);
-    ent[a] = e_step[a] > 0 ? t_lo : t_hi;
+    t_ent = max(t_ent, e_step[a] > 0 ? t_lo : t_hi);
     ext[a] = e_step[a] > 0 ? t_hi : t_lo;
   }
 }
 
 // Steps cell c (cells of `side`) to the next along the ray, whose entry is c's exit tb, across
 // every axis whose exit is tb. tb must be the least exit (below the box's): at least one axis
-// steps, and none that the ray does not move along.
+// steps, and none that the ray does not move along. The next cell's entry planes are tb along
+// the axes stepped and at most tb along the others: its entry is tb.
 ISOCAST_INLINE void cell_next(float side, ISOCAST_INOUT(ivec3) c, float tb,
-                              ISOCAST_INOUT(vec3) ent, ISOCAST_INOUT(vec3) ext) {
+                              ISOCAST_INOUT(float) t_ent, ISOCAST_INOUT(vec3) ext) {
   ISOCAST_UNROLL
   for (int a = 0; a < 3; ++a) {
     if (ext[a] > tb) continue;
     c[a] += e_step[a];
-    ent[a] = ext[a];
     float lo = float(c[a]) * side + float(P.window[a]);
     ext[a] = plane_t(a, e_step[a] > 0 ? lo + side : lo);
   }
+  t_ent = tb;
 }
 
 // Whether lo <= c <= hi componentwise: one unsigned comparison an axis (below lo wraps above).
@@ -161,10 +163,10 @@ ISOCAST_INLINE void level_box(int wl, int top, ivec3 c, ISOCAST_OUT(ivec3) lo, I
 // The walk's state on entering cell c of level wl: the level's cell side, the cell's planes, and
 // the box of cells it steps through before it must look at the levels.
 ISOCAST_INLINE void level_enter(int wl, int top, ivec3 c, ISOCAST_OUT(float) side,
-                                ISOCAST_OUT(vec3) ent, ISOCAST_OUT(vec3) ext,
+                                ISOCAST_OUT(float) t_ent, ISOCAST_OUT(vec3) ext,
                                 ISOCAST_OUT(ivec3) lo, ISOCAST_OUT(ivec3) hi) {
   side = float(level_grid(wl).w);
-  cell_planes(side, c, ent, ext);
+  cell_planes(side, c, t_ent, ext);
   level_box(wl, top, c, lo, hi);
 }
 
@@ -449,13 +451,13 @@ ISOCAST_CLONED void cell_crossings(ivec3 c, float ta, float tb) {
   }
 }
 
-// Voxel cell c (counted from the window's first voxel), whose planes are entered at `ent` and
-// left at tb: tested, and where active, its crossings; true where it composited some. Its
-// entry ta is found only where the cell needs it. The first cell of a walk that begins past
-// the ray's entry takes its incoming side from the cell before it.
-ISOCAST_INLINE bool visit_voxel_cell(ivec3 c, vec3 ent, float tb) {
-  if (e_fresh && max(max(ent.x, ent.y), ent.z) > e_t0) {
-    float ta = max(max(ent.x, ent.y), ent.z);
+// Voxel cell c (counted from the window's first voxel), whose planes are entered at t_ent and
+// left at tb: tested, and where active, its crossings; true where it composited some. The
+// first cell of a walk that begins past the ray's entry takes its incoming side from the cell
+// before it.
+ISOCAST_INLINE bool visit_voxel_cell(ivec3 c, float t_ent, float tb) {
+  if (e_fresh && t_ent > e_t0) {
+    float ta = t_ent;
     ivec3 prev = c;
     for (int a = 0; a < 3; ++a) {
       if (e_step[a] == 0) continue;
@@ -477,7 +479,7 @@ ISOCAST_INLINE bool visit_voxel_cell(ivec3 c, vec3 ent, float tb) {
   ivec3 cw = c + ivec3(P.window.x, P.window.y, P.window.z);  // in the whole volume
   float ta = 0.0f;
   if (e_active != 0u) {
-    ta = max(e_t0, max(max(ent.x, ent.y), ent.z));
+    ta = max(e_t0, t_ent);
     cell_cubic(cw, ta, tb);
   }
   if (e_fresh) {  // the ray's first cell: its side at the entry
@@ -554,11 +556,11 @@ ISOCAST_CLONED void exact_walk(float t_start, bool near) {
   ivec3 c = v0 >> c_shift[l];
   // The level's state, set again at each change of level (level_enter).
   float side = 1.0f;
-  vec3 ent = vec3(0);
+  float t_ent = 0.0f;
   vec3 ext = vec3(0);
   ivec3 box_lo = ivec3(0);
   ivec3 box_hi = ivec3(0);
-  level_enter(l, top, c, side, ent, ext, box_lo, box_hi);
+  level_enter(l, top, c, side, t_ent, ext, box_lo, box_hi);
   float t_cur = t_walk;
   // The voxel cell at t_v: descents through several levels at one t_cur search it once.
   float t_v = t_walk;
@@ -574,7 +576,7 @@ ISOCAST_CLONED void exact_walk(float t_start, bool near) {
           t_v = t_cur;
         }
         c = v0 >> c_shift[l];
-        level_enter(l, top, c, side, ent, ext, box_lo, box_hi);
+        level_enter(l, top, c, side, t_ent, ext, box_lo, box_hi);
         continue;
       }
       // every isovalue is on one side of the whole cell
@@ -583,11 +585,11 @@ ISOCAST_CLONED void exact_walk(float t_start, bool near) {
         if (P.iso[s].y < r.x) e_state |= 1u << uint(s);
       e_fresh = false;
     } else {
-      if (visit_voxel_cell(c, ent, tb) && ray_done()) return;
+      if (visit_voxel_cell(c, t_ent, tb) && ray_done()) return;
     }
     if (!(tb < t_end)) return;
     ivec3 was = c;
-    cell_next(side, c, tb, ent, ext);
+    cell_next(side, c, tb, t_ent, ext);
     t_cur = tb;
     if (in_box(c, box_lo, box_hi)) continue;  // the common case: the same level, in the grid
     ivec4 g = level_grid(l);
@@ -621,7 +623,7 @@ ISOCAST_CLONED void exact_walk(float t_start, bool near) {
       c = pc;
       was = pw;
     }
-    level_enter(l, top, c, side, ent, ext, box_lo, box_hi);
+    level_enter(l, top, c, side, t_ent, ext, box_lo, box_hi);
   }
 }
 
