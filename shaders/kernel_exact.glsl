@@ -476,6 +476,10 @@ ISOCAST_INLINE bool visit_voxel_cell(ivec3 c, float t_ent, float tb) {
     e_fresh = false;
   }
   cell_test(c);
+  if (e_active == 0u && !e_fresh) {  // the common case
+    e_state = e_side;
+    return false;
+  }
   ivec3 cw = c + ivec3(P.window.x, P.window.y, P.window.z);  // in the whole volume
   float ta = 0.0f;
   if (e_active != 0u) {
