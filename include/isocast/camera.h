@@ -34,8 +34,20 @@ struct Camera {
   int width = 0, height = 0;
 
   // Ray through the centre of pixel (px, py); row 0 is the top. Works for pixels outside the
-  // image too (the two-pass T grid may reach one texel past the edge).
-  void ray(double px, double py, Vec3& origin, Vec3& direction) const;
+  // image too (the two-pass T grid may reach one texel past the edge). Inline: the CPU builds
+  // every pixel's ray with it.
+  void ray(double px, double py, Vec3& origin, Vec3& direction) const {
+    const double aspect = double(width) / double(height);
+    const double sx = (2 * (px + 0.5) / width - 1) * half_height * aspect;
+    const double sy = (1 - 2 * (py + 0.5) / height) * half_height;
+    if (orthographic) {
+      origin = eye + right * sx + up * sy;
+      direction = forward;
+    } else {
+      origin = eye;
+      direction = normalize(forward + right * sx + up * sy);
+    }
+  }
 };
 
 // Frames the volume: the bounding sphere of its voxel centres fills the image height at zoom 1.

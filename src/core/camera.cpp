@@ -66,17 +66,4 @@ Camera make_orbit_camera(const Volume& volume, const CameraParams& p) {
   return c;
 }
 
-void Camera::ray(double px, double py, Vec3& origin, Vec3& direction) const {
-  const double aspect = double(width) / double(height);
-  const double sx = (2 * (px + 0.5) / width - 1) * half_height * aspect;
-  const double sy = (1 - 2 * (py + 0.5) / height) * half_height;
-  if (orthographic) {
-    origin = eye + right * sx + up * sy;
-    direction = forward;
-  } else {
-    origin = eye;
-    direction = normalize(forward + right * sx + up * sy);
-  }
-}
-
 }  // namespace isocast

@@ -32,15 +32,22 @@ namespace isocast::shader {
 // finished pixel (kernel_pixel.glsl).
 class RayLattice {
  public:
-  explicit RayLattice(const cpu::FrameSetup& setup) : setup_(setup), P(setup.params) {}
+  explicit RayLattice(const cpu::FrameSetup& setup)
+      : setup_(setup),
+        eye_index_(setup.world_to_index * (setup.camera.eye - setup.volume_origin)),
+        forward_index_(setup.world_to_index * setup.camera.forward),
+        P(setup.params) {}
 
   // The ray through the centre of pixel (px, py): Camera::ray in double, moved into index space
-  // and rounded to float once; then the slab test, in float as on the GPU.
+  // and rounded to float once; then the slab test, in float as on the GPU. A perspective
+  // camera's rays share its eye, an orthographic one's its direction: that one is moved into
+  // index space once a frame, the same doubles.
   void make_ray(double px, double py) {
     Vec3 origin, dir;
     setup_.camera.ray(px, py, origin, dir);
-    const Vec3 o = setup_.world_to_index * (origin - setup_.volume_origin);
-    const Vec3 d = setup_.world_to_index * dir;
+    const bool ortho = setup_.camera.orthographic;
+    const Vec3 o = ortho ? setup_.world_to_index * (origin - setup_.volume_origin) : eye_index_;
+    const Vec3 d = ortho ? forward_index_ : setup_.world_to_index * dir;
     r_o = vec3(float(o.x), float(o.y), float(o.z));
     r_d = vec3(float(d.x), float(d.y), float(d.z));
     r_dir_world = vec3(float(dir.x), float(dir.y), float(dir.z));
@@ -50,6 +57,7 @@ class RayLattice {
 
  private:
   const cpu::FrameSetup& setup_;
+  const Vec3 eye_index_, forward_index_;
 
  protected:
   // A copy, not a reference: the kernel's stores to its own members then cannot alias the
