@@ -43,7 +43,7 @@ ISOCAST_CLONED bool beam_active(int wl, vec3 lo, vec3 hi) {
   ivec4 g = level_grid(wl);
   int shift = c_shift[wl];
   ivec3 last = ivec3(g.x - 1, g.y - 1, g.z - 1);
-  ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
+  ivec3 w = window_first();
   ivec3 a = min3(max3(ivec3(lo) - w, ivec3(0)) >> shift, last);
   ivec3 b = min3(max3(ivec3(hi) - w, ivec3(0)) >> shift, last);
   g_box += uint((b.x - a.x + 1) * (b.y - a.y + 1) * (b.z - a.z + 1));

@@ -111,7 +111,8 @@ vec2 cell_span(int wl, ivec3 c) {
 // not move, which no exit before the box's can reach), the same expressions as cell_span's,
 // kept from cell to cell: a step's new entry is the old exit plane, the same float. The walk
 // keeps them in its own variables, and the level's cell side in `side`.
-ISOCAST_INLINE void cell_planes(float side, ivec3 c, ISOCAST_OUT(float) t_ent, ISOCAST_OUT(vec3) ext) {
+ISOCAST_INLINE void cell_planes(float side, ivec3 c, ISOCAST_OUT(float) t_ent,
+                                ISOCAST_OUT(vec3) ext) {
   float far = uintBitsToFloat(0x7F7FFFFFu);
   t_ent = -far;
   for (int a = 0; a < 3; ++a) {
@@ -209,7 +210,7 @@ ISOCAST_INLINE void cell_test(ivec3 c) {
     return;
   }
 #endif
-  range_sides(load_cell(c + ivec3(P.window.x, P.window.y, P.window.z)), e_active, e_side);
+  range_sides(load_cell(c + window_first()), e_active, e_side);
 }
 
 // The cubic of the field over [ta, tb] in the tested, active voxel cell c.
@@ -470,7 +471,7 @@ ISOCAST_INLINE bool visit_voxel_cell(ivec3 c, float t_ent, float tb) {
     e_state = e_side;
     if (e_active != 0u) {
       vec2 span = cell_span(0, prev);
-      cell_cubic(prev + ivec3(P.window.x, P.window.y, P.window.z), span.x, span.y);
+      cell_cubic(prev + window_first(), span.x, span.y);
       e_state = cell_exit_side();
     }
     e_fresh = false;
@@ -480,8 +481,8 @@ ISOCAST_INLINE bool visit_voxel_cell(ivec3 c, float t_ent, float tb) {
     e_state = e_side;
     return false;
   }
-  ivec3 cw = c + ivec3(P.window.x, P.window.y, P.window.z);  // in the whole volume
-  float ta = 0.0f;
+  ivec3 cw = c + window_first();  // in the whole volume
+  float ta = 0.0f;  // found only for an active cell (for every first cell too: 15 M more in pass 2)
   if (e_active != 0u) {
     ta = max(e_t0, t_ent);
     cell_cubic(cw, ta, tb);
@@ -554,7 +555,7 @@ ISOCAST_CLONED void exact_walk(float t_start, bool near) {
   if (!(t_walk < t_end)) return;
   set_shifts();
   int top = skipping() ? level_top() : 0;
-  ivec3 w = ivec3(P.window.x, P.window.y, P.window.z);
+  ivec3 w = window_first();
   ivec3 v0 = voxel_cell_at(t_walk) - w;
   int l = near ? 0 : top;
   ivec3 c = v0 >> c_shift[l];

@@ -94,6 +94,11 @@ int level_top() {
 int level_bottom() {
   return (P.skip.w & ISOCAST_SKIP_VOXELS) != 0 ? 0 : 1;
 }
+// The window's first voxel in the whole volume (distributed: a brick's; else 0): the walks
+// count their cells from it, the backends' reads from the whole volume's first.
+ISOCAST_INLINE ivec3 window_first() {
+  return ivec3(P.window.x, P.window.y, P.window.z);
+}
 // Cells per axis (xyz) and the cell side in voxel cells (w) of level wl.
 // Level 0's is set once a kernel, with the shifts that every walk reads first (set_shifts).
 ivec4 c_voxel_grid = ivec4(1);
